@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.20)
+project(sph_fluid VERSION 0.1.0 LANGUAGES C CXX)
+
+# Build options. The simulation library needs only Eigen and OpenMP; the networked programs need
+# ZeroMQ and protobuf; the viewer needs SDL2, OpenGL and Dear ImGui and is skipped when they are
+# absent (a compute box without a display builds only the server and tools).
+option(SPH_NATIVE "Compile for this CPU (-march=native)" ON)
+option(SPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPH_BUILD_TESTS "Build the GoogleTest suites" ON)
+set(SPH_BUILD_VIEWER "AUTO" CACHE STRING "Build the SDL2 viewer: ON, OFF or AUTO (when found)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# -fno-math-errno lets GCC vectorise sqrtf in the neighbour loops; it changes no finite result.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+if(SPH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
+find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
+
+add_subdirectory(proto)
+add_subdirectory(server/sim)
+add_subdirectory(common)
+add_subdirectory(server)
+add_subdirectory(tools)
+
+# The viewer: optional unless asked for.
+set(SPH_HAVE_VIEWER OFF)
+if(NOT SPH_BUILD_VIEWER STREQUAL "OFF")
+  find_package(SDL2 QUIET)
+  find_package(OpenGL QUIET COMPONENTS OpenGL)
+  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+  if(SDL2_FOUND AND OpenGL_FOUND AND IMGUI_FOUND)
+    set(SPH_HAVE_VIEWER ON)
+  elseif(SPH_BUILD_VIEWER STREQUAL "ON")
+    message(FATAL_ERROR "SPH_BUILD_VIEWER=ON but SDL2, OpenGL or imgui (libimgui-dev) was not found")
+  else()
+    message(STATUS "Viewer skipped: SDL2, OpenGL or imgui not found")
+  endif()
+endif()
+if(SPH_HAVE_VIEWER)
+  add_subdirectory(viewer)
+endif()
+
+if(SPH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,64 @@
+// The parameter table: every tunable value with its unit, default and allowed range, in one place.
+// The server, the scene loader, the viewer's sliders and every check of bad input read this table,
+// and the names here are the names used everywhere (scene files, the wire, sphctl).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace sph {
+
+enum class ParamKind { real, integer, boolean };
+
+// All values are held as double so that one table can describe them; integer and boolean
+// parameters are checked to be whole numbers (booleans 0 or 1).
+struct Parameters {
+  double particle_count = 20000;        // requested number of particles (restart)
+  double time_step = 0.004;             // s, largest step allowed; the limits may sub-step it
+  double rotation_speed = 0.0;          // rad/s about the box's rotation axis
+  double viscosity = 0.5;               // mu, Pa s
+  double stiffness = 1000.0;            // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
+  double rest_density = 1000.0;         // rho0, kg/m^3 (restart)
+  double surface_tension = 0.0728;      // sigma, N/m
+  double surface_threshold = 7.065;     // |grad c| below which no surface force acts, 1/m
+  double gravity = 9.81;                // m/s^2, along -y in the world frame
+  double restitution = 0.3;             // normal velocity kept at a wall, 0..1
+  double adaptive_time_step = 1;        // 1: obey the stability limits; 0: the seed's fixed step
+  double clamp_negative_pressure = 1;   // 1: p >= 0 (no tensile pull at the free surface)
+  double support_ratio = 2.0;           // h / particle spacing (restart)
+  double mesh_spacing = 0.5;            // surface mesh grid spacing, in units of h
+  double mesh_rate = 15.0;              // surface mesh frames per second
+};
+
+struct ParameterInfo {
+  std::string_view name;
+  std::string_view unit;  // "" for dimensionless
+  std::string_view description;
+  ParamKind kind;
+  double min;
+  double max;
+  double default_value;
+  bool needs_restart;  // takes effect only when the scene is rebuilt
+  double Parameters::*field;
+};
+
+std::span<const ParameterInfo> parameter_table();
+
+// nullptr when there is no parameter of that name.
+const ParameterInfo* find_parameter(std::string_view name);
+
+// An error message naming the parameter, the value and the allowed range, or nullopt when the
+// value is allowed. Non-finite values, non-integers for integer parameters and values other than
+// 0/1 for switches are refused.
+std::optional<std::string> check_parameter(const ParameterInfo& info, double value);
+std::optional<std::string> check_parameter(std::string_view name, double value);
+
+// "a, b, c": the known names, for "unknown parameter" messages.
+std::string parameter_names();
+
+std::string_view to_string(ParamKind kind);
+
+}  // namespace sph

@@ -1,0 +1,29 @@
+// Particle data as a structure of arrays: one contiguous array per attribute, all of the same
+// length, and one place (reorder) that permutes every array together.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sph {
+
+struct Particles {
+  // Vector3f is 12 bytes with no padding, so positions.data() is a packed x y z float32 array
+  // (what the wire and the viewer's GL buffer take as they are).
+  std::vector<Eigen::Vector3f> position;  // m, world frame
+  std::vector<Eigen::Vector3f> velocity;  // m/s
+  std::vector<Eigen::Vector3f> accel;     // m/s^2, last computed
+  std::vector<float> density;             // kg/m^3
+  std::vector<float> pressure;            // Pa
+
+  std::size_t size() const { return position.size(); }
+  void resize(std::size_t n);
+  void clear() { resize(0); }
+  // Applies the permutation new[i] = old[order[i]] to every array.
+  void reorder(std::span<const std::uint32_t> order);
+  const float* position_data() const { return position.empty() ? nullptr : position[0].data(); }
+};
+
+}  // namespace sph
