@@ -1,0 +1,50 @@
+// Surface reconstruction: marching cubes (Lorensen & Cline 1987) over a scalar field of the
+// particles, sampled on a grid aligned with the container. Only cells near particles are touched,
+// so the cost follows the fluid's surface, not the container's volume.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace sph {
+
+struct SurfaceMesh {
+  std::vector<float> vertices;        // 3 floats per vertex, world frame, m
+  std::vector<float> normals;         // 3 floats per vertex, unit, pointing out of the fluid
+  std::vector<std::uint32_t> indices; // 3 per triangle, counter-clockwise seen from outside
+  std::size_t vertex_count() const { return vertices.size() / 3; }
+  std::size_t triangle_count() const { return indices.size() / 3; }
+  void clear() {
+    vertices.clear();
+    normals.clear();
+    indices.clear();
+  }
+};
+
+struct SurfaceMeshSettings {
+  float support_radius = 0;   // h, m
+  float spacing = 0;          // initial particle spacing d, m (sets the field's scale)
+  float grid_spacing = 0;     // marching-cubes cell edge, m (the mesh_spacing parameter times h)
+  Eigen::Vector3f box_size{1, 1, 1};                        // container edges, m
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();  // world from box frame
+};
+
+// Holds the scratch buffers between calls so that a steady stream of meshes allocates nothing.
+class SurfaceMesher {
+ public:
+  SurfaceMesher();
+  ~SurfaceMesher();
+  // positions: n packed x y z float32 in the world frame. The mesh is closed where the fluid
+  // touches a wall.
+  void build(const float* positions, std::size_t n, const SurfaceMeshSettings& settings,
+             SurfaceMesh& out);
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace sph
