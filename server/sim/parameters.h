@@ -16,21 +16,21 @@ enum class ParamKind { real, integer, boolean };
 // All values are held as double so that one table can describe them; integer and boolean
 // parameters are checked to be whole numbers (booleans 0 or 1).
 struct Parameters {
-  double particle_count = 20000;        // requested number of particles (restart)
-  double time_step = 0.004;             // s, largest step allowed; the limits may sub-step it
-  double rotation_speed = 0.0;          // rad/s about the box's rotation axis
-  double viscosity = 0.5;               // mu, Pa s
-  double stiffness = 1000.0;            // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
-  double rest_density = 1000.0;         // rho0, kg/m^3 (restart)
-  double surface_tension = 0.0728;      // sigma, N/m
-  double surface_threshold = 7.065;     // |grad c| below which no surface force acts, 1/m
-  double gravity = 9.81;                // m/s^2, along -y in the world frame
-  double restitution = 0.3;             // normal velocity kept at a wall, 0..1
-  double adaptive_time_step = 1;        // 1: obey the stability limits; 0: the seed's fixed step
-  double clamp_negative_pressure = 1;   // 1: p >= 0 (no tensile pull at the free surface)
-  double support_ratio = 2.0;           // h / particle spacing (restart)
-  double mesh_spacing = 0.5;            // surface mesh grid spacing, in units of h
-  double mesh_rate = 15.0;              // surface mesh frames per second
+  double particle_count = 20000;       // requested number of particles (restart)
+  double time_step = 0.004;            // s, largest step allowed; the limits may sub-step it
+  double rotation_speed = 0.0;         // rad/s about the box's rotation axis
+  double viscosity = 0.5;              // mu, Pa s
+  double stiffness = 1000.0;           // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
+  double rest_density = 1000.0;        // rho0, kg/m^3 (restart)
+  double surface_tension = 0.0728;     // sigma, N/m
+  double surface_threshold = 7.065;    // |grad c| below which no surface force acts, 1/m
+  double gravity = 9.81;               // m/s^2, along -y in the world frame
+  double restitution = 0.3;            // normal velocity kept at a wall, 0..1
+  double adaptive_time_step = 1;       // 1: obey the stability limits; 0: the seed's fixed step
+  double clamp_negative_pressure = 1;  // 1: p >= 0 (no tensile pull at the free surface)
+  double support_ratio = 2.0;          // h / particle spacing (restart)
+  double mesh_spacing = 0.5;           // surface mesh grid spacing, in units of h
+  double mesh_rate = 15.0;             // surface mesh frames per second
 };
 
 struct ParameterInfo {

@@ -12,9 +12,9 @@
 namespace sph {
 
 struct SurfaceMesh {
-  std::vector<float> vertices;        // 3 floats per vertex, world frame, m
-  std::vector<float> normals;         // 3 floats per vertex, unit, pointing out of the fluid
-  std::vector<std::uint32_t> indices; // 3 per triangle, counter-clockwise seen from outside
+  std::vector<float> vertices;         // 3 floats per vertex, world frame, m
+  std::vector<float> normals;          // 3 floats per vertex, unit, pointing out of the fluid
+  std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise seen from outside
   std::size_t vertex_count() const { return vertices.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }
   void clear() {
@@ -25,10 +25,10 @@ struct SurfaceMesh {
 };
 
 struct SurfaceMeshSettings {
-  float support_radius = 0;   // h, m
-  float spacing = 0;          // initial particle spacing d, m (sets the field's scale)
-  float grid_spacing = 0;     // marching-cubes cell edge, m (the mesh_spacing parameter times h)
-  Eigen::Vector3f box_size{1, 1, 1};                        // container edges, m
+  float support_radius = 0;  // h, m
+  float spacing = 0;         // initial particle spacing d, m (sets the field's scale)
+  float grid_spacing = 0;    // marching-cubes cell edge, m (the mesh_spacing parameter times h)
+  Eigen::Vector3f box_size{1, 1, 1};                                // container edges, m
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();  // world from box frame
 };
 
