@@ -1,0 +1,32 @@
+// Scene files and inline scenes: JSON (protobuf's JSON mapping of sph.v1.Scene) or a Scene
+// message, checked and turned into the simulation library's plain sph::SceneDesc.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "scene.h"
+
+namespace sph {
+namespace v1 {
+class Scene;
+}
+
+// A scene that cannot be used. The message names the field and what was wrong with it.
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Fields not given keep the defaults of sph::default_scene()'s box and of the parameter table.
+// A scene without any fluid block or sphere is refused.
+SceneDesc scene_from_message(const v1::Scene& message);
+SceneDesc scene_from_json(std::string_view json);
+SceneDesc load_scene_file(const std::string& path);
+
+// The inverse, for sending a scene over the wire or writing it out.
+void scene_to_message(const SceneDesc& scene, v1::Scene& out);
+std::string scene_to_json(const SceneDesc& scene);
+
+}  // namespace sph
