@@ -56,7 +56,7 @@ if(NOT SPH_BUILD_VIEWER STREQUAL "OFF")
     message(STATUS "Viewer skipped: SDL2, OpenGL or imgui not found")
   endif()
 endif()
-if(SPH_HAVE_VIEWER)
+if(SPH_HAVE_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()
 
