@@ -1,0 +1,315 @@
+// sph-viewer: connects to an sph-server, draws the fluid, and holds the seed's sliders and HUD.
+// The lifecycle follows Dear ImGui's SDL2 + OpenGL3 example: init SDL, GL, ImGui; per frame poll
+// events, take network input, build the UI, draw, swap; shut down in reverse order.
+#include <SDL.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <backends/imgui_impl_sdl.h>
+#include <imgui.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "camera.h"
+#include "panel.h"
+#include "renderer.h"
+#include "screenshot.h"
+#include "topics.h"
+#include "viewer_session.h"
+
+namespace {
+
+using namespace sph::viewer;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string server;
+  std::string pub = std::string(sph::net::kDefaultPubEndpoint);
+  std::string cmd = std::string(sph::net::kDefaultCmdEndpoint);
+  bool fullscreen = false;
+  int width = 1280;
+  int height = 800;
+  int frames = 0;  // 0: run until closed
+  std::string screenshot;
+  double wait_seconds = 15;
+  bool hide_ui = false;
+  bool mesh = false;
+  bool colour_by_speed = false;
+  double max_fps = 60;
+  CameraPose pose;
+};
+
+// "tcp://HOST:PORT" with the port of a default endpoint.
+std::string on_host(const std::string& host, std::string_view default_endpoint) {
+  const std::string d(default_endpoint);
+  return "tcp://" + host + d.substr(d.rfind(':'));
+}
+
+// Owns SDL, the window, the GL context and ImGui, and releases them in reverse order.
+class Window {
+ public:
+  Window(const Options& o) {
+    if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
+      throw std::runtime_error(std::string("SDL_Init failed: ") + SDL_GetError() +
+                               " (no display? try SDL_VIDEODRIVER=offscreen or xvfb-run)");
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);
+    SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
+    SDL_GL_SetAttribute(SDL_GL_DEPTH_SIZE, 24);
+    Uint32 flags = SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI;
+    if (o.fullscreen) flags |= SDL_WINDOW_FULLSCREEN_DESKTOP;
+    window_ = SDL_CreateWindow("SPH fluid viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED,
+                               o.width, o.height, flags);
+    if (!window_) fail("SDL_CreateWindow");
+    context_ = SDL_GL_CreateContext(window_);
+    if (!context_) fail("SDL_GL_CreateContext (OpenGL 3.3 core)");
+    SDL_GL_MakeCurrent(window_, context_);
+    // Vsync where there is a display; the frame cap covers the rest.
+    SDL_GL_SetSwapInterval(1);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini files left in the working folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplSDL2_InitForOpenGL(window_, context_);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+  }
+  ~Window() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplSDL2_Shutdown();
+    ImGui::DestroyContext();
+    if (context_) SDL_GL_DeleteContext(context_);
+    if (window_) SDL_DestroyWindow(window_);
+    SDL_Quit();
+  }
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+
+  SDL_Window* get() const { return window_; }
+  void drawable_size(int& w, int& h) const { SDL_GL_GetDrawableSize(window_, &w, &h); }
+  void toggle_fullscreen() {
+    const bool full = SDL_GetWindowFlags(window_) & SDL_WINDOW_FULLSCREEN_DESKTOP;
+    SDL_SetWindowFullscreen(window_, full ? 0 : SDL_WINDOW_FULLSCREEN_DESKTOP);
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) {
+    const std::string message = std::string(what) + " failed: " + SDL_GetError();
+    if (context_) SDL_GL_DeleteContext(context_);
+    if (window_) SDL_DestroyWindow(window_);
+    SDL_Quit();
+    throw std::runtime_error(message);
+  }
+  SDL_Window* window_ = nullptr;
+  SDL_GLContext context_ = nullptr;
+};
+
+// Keys held down move the camera smoothly: arrows in the horizontal plane, q/e down and up.
+void move_camera(Camera& camera, float seconds) {
+  const Uint8* keys = SDL_GetKeyboardState(nullptr);
+  Eigen::Vector3f d = Eigen::Vector3f::Zero();
+  if (keys[SDL_SCANCODE_LEFT]) d.x() -= 1;
+  if (keys[SDL_SCANCODE_RIGHT]) d.x() += 1;
+  if (keys[SDL_SCANCODE_UP]) d.z() += 1;
+  if (keys[SDL_SCANCODE_DOWN]) d.z() -= 1;
+  if (keys[SDL_SCANCODE_Q]) d.y() -= 1;
+  if (keys[SDL_SCANCODE_E]) d.y() += 1;
+  if (!d.isZero()) camera.move(d, seconds);
+}
+
+int run(const Options& o) {
+  SessionSettings net;
+  net.pub_endpoint = o.server.empty() ? o.pub : on_host(o.server, sph::net::kDefaultPubEndpoint);
+  net.cmd_endpoint = o.server.empty() ? o.cmd : on_host(o.server, sph::net::kDefaultCmdEndpoint);
+  ViewerSession session(net);
+  DisplayToggles toggles{
+      .show_particles = true, .show_mesh = o.mesh, .colour_by_speed = o.colour_by_speed};
+  session.set_mesh_visible(toggles.show_mesh);
+  session.set_colour_by_speed(toggles.colour_by_speed);
+
+  Window window(o);
+  Renderer renderer;
+  Camera camera({}, o.pose);
+  std::uint64_t uploaded_particles = 0, uploaded_mesh = 0;
+
+  const auto started = Clock::now();
+  auto last_frame = started;
+  std::optional<Clock::time_point> first_particles;
+  int frames_rendered = 0, frames_counted = 0;
+  bool dragging = false, quit = false;
+
+  while (!quit) {
+    const auto now = Clock::now();
+    const float seconds = std::chrono::duration<float>(now - last_frame).count();
+    last_frame = now;
+
+    SDL_Event e;
+    while (SDL_PollEvent(&e)) {
+      ImGui_ImplSDL2_ProcessEvent(&e);
+      const ImGuiIO& io = ImGui::GetIO();
+      if (e.type == SDL_QUIT) quit = true;
+      if (e.type == SDL_KEYDOWN && !io.WantCaptureKeyboard) {
+        switch (e.key.keysym.sym) {
+          case SDLK_ESCAPE:
+            quit = true;
+            break;
+          case SDLK_TAB:
+            toggles.show_mesh = !toggles.show_mesh;
+            break;
+          case SDLK_F6:
+            window.toggle_fullscreen();
+            break;
+          case SDLK_SPACE:
+          case SDLK_p:
+            session.toggle_pause();
+            break;
+          default:
+            break;
+        }
+      }
+      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT &&
+          !io.WantCaptureMouse)
+        dragging = true;
+      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) dragging = false;
+      if (e.type == SDL_MOUSEMOTION && dragging)
+        camera.orbit(static_cast<float>(e.motion.xrel), static_cast<float>(e.motion.yrel));
+      if (e.type == SDL_MOUSEWHEEL && !io.WantCaptureMouse)
+        camera.zoom(static_cast<float>(e.wheel.y));
+    }
+    if (!ImGui::GetIO().WantCaptureKeyboard) move_camera(camera, seconds);
+
+    session.update(now);
+    if (session.particle_generation() != uploaded_particles && session.particles()) {
+      renderer.upload_particles(*session.particles());
+      uploaded_particles = session.particle_generation();
+      if (!first_particles) first_particles = now;
+    }
+    if (!session.mesh_visible()) {
+      renderer.clear_mesh();
+    } else if (session.mesh_generation() != uploaded_mesh && session.mesh()) {
+      renderer.upload_mesh(*session.mesh());
+      uploaded_mesh = session.mesh_generation();
+    }
+
+    int w = 0, h = 0;
+    window.drawable_size(w, h);
+    DrawSettings draw;
+    draw.view = camera.view();
+    draw.projection = camera.projection(h > 0 ? static_cast<float>(w) / h : 1.0f);
+    draw.viewport_width = w;
+    draw.viewport_height = h;
+    draw.show_particles = toggles.show_particles;
+    draw.show_mesh = toggles.show_mesh;
+    renderer.draw(draw);
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplSDL2_NewFrame();
+    ImGui::NewFrame();
+    if (!o.hide_ui) {
+      const ConnectionState connection = session.connection(now);
+      draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection});
+      draw_connection_banner(session, connection);
+      toggles = draw_panel(session, toggles);
+    }
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    session.set_mesh_visible(toggles.show_mesh);
+    session.set_colour_by_speed(toggles.colour_by_speed);
+
+    ++frames_rendered;
+    // In screenshot mode frames count once particles are on screen, or once waiting is over.
+    const bool waited_out = std::chrono::duration<double>(now - started).count() > o.wait_seconds;
+    if (o.frames > 0 && (first_particles || waited_out)) ++frames_counted;
+    if (o.frames > 0 && frames_counted >= o.frames) {
+      if (!o.screenshot.empty()) write_screenshot(o.screenshot, w, h);
+      quit = true;
+    }
+    SDL_GL_SwapWindow(window.get());
+
+    if (o.max_fps > 0) {
+      const auto budget = std::chrono::duration<double>(1.0 / o.max_fps);
+      const auto spent = Clock::now() - now;
+      if (spent < budget) std::this_thread::sleep_for(budget - spent);
+    }
+  }
+
+  const double total = std::chrono::duration<double>(Clock::now() - started).count();
+  if (o.frames > 0) {
+    std::printf("rendered %d frames in %.2f s (%.1f fps), %u particles, connection %s\n",
+                frames_rendered, total, frames_rendered / total, renderer.particle_count(),
+                std::string(to_string(session.connection())).c_str());
+    if (!o.screenshot.empty()) std::printf("wrote %s\n", o.screenshot.c_str());
+    if (!first_particles) {
+      std::fprintf(stderr, "sph-viewer: no particle frame arrived from %s within %.0f s\n",
+                   net.pub_endpoint.c_str(), o.wait_seconds);
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{
+      "sph-viewer: draws an sph-server's fluid and steers it.\n"
+      "Keys: arrows and q/e move the camera, mouse drag orbits, wheel zooms, Tab toggles the\n"
+      "surface mesh, F6 full screen, Space or P pause/resume, Esc quits."};
+  auto* server = app.add_option("--server", o.server,
+                                "host of an sph-server on the default ports (5570 publish, "
+                                "5571 commands)");
+  auto* pub =
+      app.add_option("--pub", o.pub, "publish endpoint of the server")->capture_default_str();
+  auto* cmd =
+      app.add_option("--cmd", o.cmd, "command endpoint of the server")->capture_default_str();
+  server->excludes(pub)->excludes(cmd);
+  app.add_flag("--fullscreen", o.fullscreen, "start in full screen (F6 toggles)");
+  app.add_option("--width", o.width, "window width, pixels")
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
+  app.add_option("--height", o.height, "window height, pixels")
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
+  auto* frames =
+      app.add_option("--frames", o.frames, "render N frames once particles arrive, then exit")
+          ->check(CLI::PositiveNumber);
+  app.add_option("--screenshot", o.screenshot, "write the last of the --frames as a PNG file")
+      ->needs(frames)
+      ->check(
+          [](const std::string& path) {
+            const bool png = path.size() > 4 && (path.ends_with(".png") || path.ends_with(".PNG"));
+            return png ? std::string() : "the file name must end in .png";
+          },
+          "FILE.png");
+  app.add_option("--wait", o.wait_seconds,
+                 "with --frames: seconds to wait for the first particle frame before counting "
+                 "frames anyway (exit code 2 if none came)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--hide-ui", o.hide_ui, "draw no HUD and panel (clean pictures for tests)");
+  app.add_flag("--mesh", o.mesh, "start with the surface mesh shown (Tab toggles)");
+  app.add_flag("--colour-by-speed", o.colour_by_speed, "colour particles by speed");
+  app.add_option("--max-fps", o.max_fps, "frame rate cap, 0 for none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--yaw", o.pose.yaw_deg, "camera yaw about +y, degrees")->capture_default_str();
+  app.add_option("--pitch", o.pose.pitch_deg, "camera pitch, degrees (positive looks down)")
+      ->check(CLI::Range(-89.0, 89.0))
+      ->capture_default_str();
+  app.add_option("--distance", o.pose.distance, "camera distance from the cube's centre, m")
+      ->check(CLI::Range(0.05, 50.0))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sph-viewer: %s\n", e.what());
+    return 1;
+  }
+}

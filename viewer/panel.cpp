@@ -1,0 +1,128 @@
+#include "panel.h"
+
+#include <imgui.h>
+
+#include <string>
+
+namespace sph::viewer {
+namespace {
+
+constexpr ImGuiWindowFlags kOverlayFlags =
+    ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+
+ImVec4 connection_colour(ConnectionState state) {
+  switch (state) {
+    case ConnectionState::connected:
+      return {0.45f, 0.9f, 0.45f, 1};
+    case ConnectionState::connecting:
+      return {0.95f, 0.8f, 0.3f, 1};
+    case ConnectionState::disconnected:
+      return {0.95f, 0.35f, 0.3f, 1};
+  }
+  return {1, 1, 1, 1};
+}
+
+// "%.4g" shows 1e-05 and 20000 alike without losing the small time steps.
+const char* slider_format(const Slider& s) {
+  return s.kind == "real" ? "%.4g" : "%.0f";
+}
+
+void draw_slider(ViewerSession& session, std::size_t i) {
+  const Slider& s = session.sliders().slider(i);
+  std::string label = s.spec.label;
+  if (!s.unit.empty()) label += " (" + s.unit + ")";
+  label += "##" + s.spec.parameter;
+  double value = s.shown;
+  ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
+  if (s.logarithmic()) flags |= ImGuiSliderFlags_Logarithmic;
+  ImGui::BeginDisabled(!s.known);
+  // Until the server has described the parameter there is no range to offer.
+  const char* format = s.known ? slider_format(s) : "waiting for the server";
+  if (ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &value, &s.min, &s.max, format,
+                          flags))
+    session.sliders().edit(i, value);
+  // One command per drag: sent when the slider is let go (or typed input is confirmed).
+  if (ImGui::IsItemDeactivatedAfterEdit()) session.commit_slider(i);
+  ImGui::EndDisabled();
+  if (s.pending()) {
+    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "  pending restart (running with %.4g)", s.value);
+  }
+  if (!s.error.empty()) ImGui::TextColored({0.95f, 0.35f, 0.3f, 1}, "  %s", s.error.c_str());
+}
+
+}  // namespace
+
+void draw_connection_banner(const ViewerSession& session, ConnectionState state) {
+  // Nothing to see yet, or what is seen is old: say so in the middle of the picture.
+  if (state == ConnectionState::connected && session.particles()) return;
+  const char* text = state == ConnectionState::disconnected
+                         ? "disconnected - waiting for the server"
+                     : state == ConnectionState::connecting ? "connecting..."
+                                                            : "connected - waiting for frames";
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos({io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f}, ImGuiCond_Always,
+                          {0.5f, 0.5f});
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("Connection", nullptr, kOverlayFlags);
+  ImGui::TextColored(connection_colour(state), "%s", text);
+  ImGui::TextDisabled("%s", session.settings().pub_endpoint.c_str());
+  ImGui::End();
+}
+
+void draw_hud(const ViewerSession& session, const HudInputs& in) {
+  ImGui::SetNextWindowPos({10, 10}, ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.45f);
+  ImGui::Begin("HUD", nullptr, kOverlayFlags);
+  ImGui::TextColored(connection_colour(in.connection), "%s",
+                     std::string(to_string(in.connection)).c_str());
+  if (session.sliders().has_state() && session.sliders().paused()) {
+    ImGui::SameLine();
+    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "paused");
+  }
+  ImGui::Text("FPS          %.1f", in.fps);
+  if (const auto* f = session.particles()) {
+    const auto& st = f->stats();
+    ImGui::Text("Stopwatch    %.2f ms", st.update_ms());
+    ImGui::Text("Particles    %u", f->particle_count());
+    ImGui::Text("Sim time     %.3f s", f->sim_time());
+    ImGui::Text("dt           %.3g s (%u sub-steps)", st.dt(), st.substeps());
+    ImGui::Text("Density err  %.2f %% mean, %.2f %% max", 100 * st.density_error_mean(),
+                100 * st.density_error_max());
+  } else {
+    ImGui::TextDisabled("no particle frame yet");
+  }
+  ImGui::Text("Camera       X %.2f  Y %.2f  Z %.2f m", in.camera_from_centre.x(),
+              in.camera_from_centre.y(), in.camera_from_centre.z());
+  ImGui::End();
+}
+
+DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t) {
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos({io.DisplaySize.x - 10, 10}, ImGuiCond_Always, {1, 0});
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("Fluid", nullptr, kOverlayFlags);
+  const SliderModel& model = session.sliders();
+  if (model.has_state() && model.read_only())
+    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "watch only: this server does not take changes");
+  ImGui::PushItemWidth(220);
+  ImGui::BeginDisabled(model.read_only());
+  for (std::size_t i = 0; i < model.sliders().size(); ++i) draw_slider(session, i);
+  if (ImGui::Button("Restart")) session.restart();
+  ImGui::SameLine();
+  if (ImGui::Button(model.paused() ? "Resume (Space)" : "Pause (Space)")) session.toggle_pause();
+  ImGui::EndDisabled();
+  ImGui::PopItemWidth();
+  if (!session.last_command_error().empty())
+    ImGui::TextColored({0.95f, 0.35f, 0.3f, 1}, "%s", session.last_command_error().c_str());
+  ImGui::Separator();
+  ImGui::Checkbox("Particles", &t.show_particles);
+  ImGui::SameLine();
+  ImGui::Checkbox("Surface mesh (Tab)", &t.show_mesh);
+  ImGui::SameLine();
+  ImGui::Checkbox("Colour by speed", &t.colour_by_speed);
+  ImGui::End();
+  return t;
+}
+
+}  // namespace sph::viewer

@@ -1,0 +1,183 @@
+#include "renderer.h"
+
+#include <array>
+#include <cstdint>
+
+#include "frame_geometry.h"
+#include "shaders.h"
+
+namespace sph::viewer {
+namespace {
+
+// Corner k of the cube [-1, 1]^3 has x = bit 0, y = bit 1, z = bit 2.
+constexpr std::array<float, 24> kCorners = {-1, -1, -1, 1, -1, -1, -1, 1, -1, 1, 1, -1,
+                                            -1, -1, 1,  1, -1, 1,  -1, 1, 1,  1, 1, 1};
+constexpr std::array<std::uint8_t, 36> kFaces = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6,
+                                                 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7,
+                                                 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+constexpr std::array<std::uint8_t, 24> kEdges = {0, 1, 2, 3, 4, 5, 6, 7, 0, 2, 1, 3,
+                                                 4, 6, 5, 7, 0, 4, 1, 5, 2, 6, 3, 7};
+
+void upload(GLenum target, const GlBuffer& buffer, const std::string& bytes) {
+  glBindBuffer(target, buffer.get());
+  // A fresh store per frame ("orphaning") lets the driver keep drawing the old one meanwhile.
+  glBufferData(target, static_cast<GLsizeiptr>(bytes.size()), bytes.data(), GL_STREAM_DRAW);
+}
+
+}  // namespace
+
+Renderer::Renderer()
+    : particle_program_(
+          build_program("particle", shaders::kParticleVertex, shaders::kParticleFragment)),
+      particle_view_projection_(uniform_location(particle_program_, "view_projection")),
+      particle_radius_(uniform_location(particle_program_, "radius")),
+      particle_pixel_scale_(uniform_location(particle_program_, "pixel_scale")),
+      particle_speed_scale_(uniform_location(particle_program_, "speed_scale")),
+      particle_vao_(make_vertex_array()),
+      positions_(make_buffer()),
+      speeds_(make_buffer()),
+      mesh_program_(build_program("mesh", shaders::kMeshVertex, shaders::kMeshFragment)),
+      mesh_view_projection_(uniform_location(mesh_program_, "view_projection")),
+      mesh_light_(uniform_location(mesh_program_, "light_direction")),
+      mesh_vao_(make_vertex_array()),
+      mesh_vertices_(make_buffer()),
+      mesh_normals_(make_buffer()),
+      mesh_index_buffer_(make_buffer()),
+      box_program_(build_program("box", shaders::kBoxVertex, shaders::kBoxFragment)),
+      box_mvp_(uniform_location(box_program_, "model_view_projection")),
+      box_tint_(uniform_location(box_program_, "tint")),
+      box_vao_(make_vertex_array()),
+      box_corners_(make_buffer()),
+      box_faces_(make_buffer()),
+      box_edges_(make_buffer()) {
+  glBindVertexArray(particle_vao_.get());
+  glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, speeds_.get());
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+
+  glBindVertexArray(mesh_vao_.get());
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vertices_.get());
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_normals_.get());
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_index_buffer_.get());
+
+  glBindVertexArray(box_vao_.get());
+  glBindBuffer(GL_ARRAY_BUFFER, box_corners_.get());
+  glBufferData(GL_ARRAY_BUFFER, sizeof(kCorners), kCorners.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, box_faces_.get());
+  glBufferData(GL_ARRAY_BUFFER, sizeof(kFaces), kFaces.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, box_edges_.get());
+  glBufferData(GL_ARRAY_BUFFER, sizeof(kEdges), kEdges.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+}
+
+void Renderer::upload_particles(const sph::v1::ParticleFrame& frame) {
+  upload(GL_ARRAY_BUFFER, positions_, frame.positions());
+  particle_count_ = frame.particle_count();
+  has_speed_ = !frame.speed().empty();
+  if (has_speed_) upload(GL_ARRAY_BUFFER, speeds_, frame.speed());
+  particle_radius_m_ = frame.particle_radius();
+  frame_max_speed_ = static_cast<float>(frame.stats().max_speed());
+  box_orientation_ = orientation_from_wire(frame.orientation());
+  box_size_ = box_size_from_wire(frame.box_size());
+}
+
+void Renderer::upload_mesh(const sph::v1::MeshFrame& frame) {
+  upload(GL_ARRAY_BUFFER, mesh_vertices_, frame.vertices());
+  upload(GL_ARRAY_BUFFER, mesh_normals_, frame.normals());
+  // The element buffer belongs to the VAO, so bind that first.
+  glBindVertexArray(mesh_vao_.get());
+  upload(GL_ELEMENT_ARRAY_BUFFER, mesh_index_buffer_, frame.indices());
+  glBindVertexArray(0);
+  mesh_indices_ = static_cast<GLsizei>(frame.triangle_count() * 3);
+}
+
+void Renderer::draw(const DrawSettings& s) {
+  glViewport(0, 0, s.viewport_width, s.viewport_height);
+  glClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2],
+               kBackgroundColour[3]);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+
+  const Eigen::Matrix4f view_projection = s.projection * s.view;
+  // Opaque things first, then the see-through ones over them.
+  if (s.show_particles) draw_particles(s, view_projection);
+  if (s.show_mesh) draw_mesh(view_projection);
+  draw_box(view_projection);
+  glBindVertexArray(0);
+}
+
+void Renderer::draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection) {
+  if (particle_count_ == 0) return;
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glUseProgram(particle_program_.get());
+  glUniformMatrix4fv(particle_view_projection_, 1, GL_FALSE, view_projection.data());
+  glUniform1f(particle_radius_, particle_radius_m_);
+  glUniform1f(particle_pixel_scale_, s.projection(1, 1) * static_cast<float>(s.viewport_height));
+  const float hottest = s.speed_scale > 0 ? s.speed_scale : frame_max_speed_;
+  glUniform1f(particle_speed_scale_, has_speed_ && hottest > 0 ? 1.0f / hottest : 0.0f);
+  glBindVertexArray(particle_vao_.get());
+  // Without a speed array the attribute reads the constant 0: plain blue.
+  if (has_speed_) {
+    glEnableVertexAttribArray(1);
+  } else {
+    glDisableVertexAttribArray(1);
+    glVertexAttrib1f(1, 0.0f);
+  }
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(particle_count_));
+}
+
+void Renderer::draw_mesh(const Eigen::Matrix4f& view_projection) {
+  if (mesh_indices_ == 0) return;
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_TRUE);
+  glUseProgram(mesh_program_.get());
+  glUniformMatrix4fv(mesh_view_projection_, 1, GL_FALSE, view_projection.data());
+  const Eigen::Vector3f light = Eigen::Vector3f(-0.4f, 0.8f, 0.5f).normalized();
+  glUniform3fv(mesh_light_, 1, light.data());
+  glBindVertexArray(mesh_vao_.get());
+  glDrawElements(GL_TRIANGLES, mesh_indices_, GL_UNSIGNED_INT, nullptr);
+}
+
+void Renderer::draw_box(const Eigen::Matrix4f& view_projection) {
+  // The unit cube [-1, 1]^3 scaled to half the edge lengths, turned by the frame's orientation.
+  Eigen::Affine3f model = Eigen::Affine3f::Identity();
+  model.rotate(box_orientation_);
+  model.scale(0.5f * box_size_);
+  const Eigen::Matrix4f mvp = view_projection * model.matrix();
+  glUseProgram(box_program_.get());
+  glUniformMatrix4fv(box_mvp_, 1, GL_FALSE, mvp.data());
+  glBindVertexArray(box_vao_.get());
+
+  // Faces: a faint glass tint, not hiding what is inside or behind, writing no depth.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glUniform4f(box_tint_, 0.55f, 0.7f, 0.9f, 0.08f);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, box_faces_.get());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(kFaces.size()), GL_UNSIGNED_BYTE, nullptr);
+
+  // Edges: solid, hidden only behind particles.
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glUniform4fv(box_tint_, 1, kEdgeColour);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, box_edges_.get());
+  // Two pixels wide: allowed in a core context that is not forward-compatible (we ask for none).
+  glLineWidth(2.0f);
+  glDrawElements(GL_LINES, static_cast<GLsizei>(kEdges.size()), GL_UNSIGNED_BYTE, nullptr);
+  glLineWidth(1.0f);
+}
+
+}  // namespace sph::viewer

@@ -1,0 +1,79 @@
+// Draws one picture: the particles as sphere-shaded point sprites, the surface mesh, and the
+// container as a transparent cube with solid edges. Frames are uploaded to GL buffers once, when
+// they arrive, as the packed float32 bytes they travel in; drawing does no per-particle work on
+// the CPU. Needs a current OpenGL 3.3 core context for its whole life.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+
+#include "gl_program.h"
+#include "sph.pb.h"
+
+namespace sph::viewer {
+
+// The colours tests look for: the edges are drawn in exactly this colour (no lighting, no
+// blending), the background is cleared to this one.
+inline constexpr float kEdgeColour[4] = {0.92f, 0.92f, 0.85f, 1.0f};
+inline constexpr float kBackgroundColour[4] = {0.07f, 0.08f, 0.10f, 1.0f};
+
+struct DrawSettings {
+  Eigen::Matrix4f view = Eigen::Matrix4f::Identity();
+  Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();
+  int viewport_width = 1;
+  int viewport_height = 1;
+  bool show_particles = true;
+  bool show_mesh = false;
+  // Speed (m/s) drawn as white when colouring by speed; the frames' own maximum when 0.
+  float speed_scale = 0;
+};
+
+class Renderer {
+ public:
+  // Builds the programs and the cube; throws std::runtime_error with the driver's message.
+  Renderer();
+
+  // Uploads a particle frame (already checked by the subscriber: sizes match the count).
+  void upload_particles(const sph::v1::ParticleFrame& frame);
+  void upload_mesh(const sph::v1::MeshFrame& frame);
+  void clear_mesh() { mesh_indices_ = 0; }
+
+  void draw(const DrawSettings& settings);
+
+  std::uint32_t particle_count() const { return particle_count_; }
+
+ private:
+  void draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection);
+  void draw_mesh(const Eigen::Matrix4f& view_projection);
+  void draw_box(const Eigen::Matrix4f& view_projection);
+
+  GlProgram particle_program_;
+  GLint particle_view_projection_, particle_radius_, particle_pixel_scale_, particle_speed_scale_;
+  GlVertexArray particle_vao_;
+  GlBuffer positions_;
+  GlBuffer speeds_;
+  std::uint32_t particle_count_ = 0;
+  bool has_speed_ = false;
+  float particle_radius_m_ = 0;
+  float frame_max_speed_ = 0;
+
+  GlProgram mesh_program_;
+  GLint mesh_view_projection_, mesh_light_;
+  GlVertexArray mesh_vao_;
+  GlBuffer mesh_vertices_;
+  GlBuffer mesh_normals_;
+  GlBuffer mesh_index_buffer_;
+  GLsizei mesh_indices_ = 0;
+
+  GlProgram box_program_;
+  GLint box_mvp_, box_tint_;
+  GlVertexArray box_vao_;
+  GlBuffer box_corners_;
+  GlBuffer box_faces_;
+  GlBuffer box_edges_;
+  Eigen::Quaternionf box_orientation_ = Eigen::Quaternionf::Identity();
+  Eigen::Vector3f box_size_ = Eigen::Vector3f::Ones();
+};
+
+}  // namespace sph::viewer

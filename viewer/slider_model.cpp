@@ -1,0 +1,136 @@
+#include "slider_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sph::viewer {
+
+std::vector<SliderSpec> seed_sliders() {
+  return {{"viscosity", "Viscosity"},
+          {"stiffness", "Stiffness"},
+          {"surface_tension", "Surface tension"},
+          {"particle_count", "Particles"},
+          {"time_step", "Timestep"},
+          {"rotation_speed", "Rotation Speed"}};
+}
+
+bool Slider::pending() const {
+  if (!needs_restart) return false;
+  if (sent) return *sent != value;
+  return server_pending.has_value();
+}
+
+SliderModel::SliderModel(std::vector<SliderSpec> specs) {
+  sliders_.reserve(specs.size());
+  for (auto& spec : specs) {
+    Slider s;
+    s.spec = std::move(spec);
+    sliders_.push_back(std::move(s));
+  }
+}
+
+std::optional<std::size_t> SliderModel::index_of(const std::string& parameter) const {
+  for (std::size_t i = 0; i < sliders_.size(); ++i)
+    if (sliders_[i].spec.parameter == parameter) return i;
+  return std::nullopt;
+}
+
+bool SliderModel::apply_state(const sph::v1::State& state) {
+  if (has_state_ && state.revision() < revision_) return false;
+  take(state);
+  return true;
+}
+
+void SliderModel::reset_state(const sph::v1::State& state) {
+  take(state);
+}
+
+void SliderModel::set_replied(const std::string& parameter, bool ok, const std::string& error,
+                              const sph::v1::State* state) {
+  if (auto i = index_of(parameter)) {
+    sliders_[*i].sent.reset();
+    sliders_[*i].error = ok ? std::string() : error;
+  }
+  // A refused set leaves the server unchanged, so its state puts the slider back; an accepted one
+  // carries the new value (or pending value) and makes it the shown one.
+  if (state && state->parameters_size() > 0) apply_state(*state);
+  for (auto& s : sliders_) refresh_shown(s);
+}
+
+void SliderModel::take(const sph::v1::State& state) {
+  has_state_ = true;
+  may_steer_ = state.may_steer();
+  paused_ = state.paused();
+  revision_ = state.revision();
+  for (auto& s : sliders_) {
+    s.known = false;
+    for (const auto& p : state.parameters()) {
+      if (p.name() != s.spec.parameter) continue;
+      // A server must not describe an empty or inverted range; such an entry is left unknown so
+      // the slider stays disabled rather than offering values the server would refuse.
+      if (!std::isfinite(p.min()) || !std::isfinite(p.max()) || p.min() > p.max()) break;
+      s.known = true;
+      s.unit = p.unit();
+      s.kind = p.kind();
+      s.min = p.min();
+      s.max = p.max();
+      s.value = p.value();
+      s.needs_restart = p.needs_restart();
+      if (p.has_pending())
+        s.server_pending = p.pending_value();
+      else
+        s.server_pending.reset();
+      break;
+    }
+    refresh_shown(s);
+  }
+}
+
+void SliderModel::refresh_shown(Slider& s) const {
+  // The user's hand wins while it holds the slider, then the value we sent until its reply.
+  if (s.editing) {
+    s.shown = allowed_value(s, s.shown);
+    return;
+  }
+  if (s.sent)
+    s.shown = *s.sent;
+  else if (s.server_pending)
+    s.shown = *s.server_pending;
+  else
+    s.shown = s.value;
+  s.shown = allowed_value(s, s.shown);
+}
+
+double SliderModel::allowed_value(const Slider& s, double value) const {
+  if (!std::isfinite(value)) value = s.value;
+  if (s.kind == "integer") value = std::round(value);
+  if (s.kind == "bool") value = value >= 0.5 ? 1.0 : 0.0;
+  value = std::clamp(value, s.min, s.max);
+  // Rounding then clamping could leave a fraction when a bound itself is fractional; an integer
+  // parameter's bounds come from the table as whole numbers, so the result stays whole.
+  return value;
+}
+
+double SliderModel::edit(std::size_t i, double value) {
+  Slider& s = sliders_.at(i);
+  if (read_only() || !s.known) return s.shown;
+  s.editing = true;
+  s.shown = allowed_value(s, value);
+  return s.shown;
+}
+
+std::optional<SetRequest> SliderModel::commit(std::size_t i) {
+  Slider& s = sliders_.at(i);
+  if (!s.editing) return std::nullopt;
+  s.editing = false;
+  if (read_only() || !s.known) {
+    refresh_shown(s);
+    return std::nullopt;
+  }
+  const double target = s.sent ? *s.sent : (s.server_pending ? *s.server_pending : s.value);
+  if (s.shown == target) return std::nullopt;
+  s.sent = s.shown;
+  return SetRequest{s.spec.parameter, s.shown};
+}
+
+}  // namespace sph::viewer

@@ -1,0 +1,102 @@
+// The seed's panel as a model without a window: six sliders whose ranges and values come from the
+// server's State, so the viewer can never send an out-of-range value, and which follow changes
+// made elsewhere (another viewer, sphctl) through the state topic.
+//
+// One drag of a slider sends one "set" command with the value where it was released; while the
+// user holds a slider, states from elsewhere move the other sliders but not that one; after the
+// release the slider shows the value sent until the server's reply confirms or refuses it.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sph.pb.h"
+
+namespace sph::viewer {
+
+// A slider of the panel: which parameter of the server's table it drives and how it is labelled.
+struct SliderSpec {
+  std::string parameter;
+  std::string label;
+};
+
+// viscosity, stiffness, surface tension, Particles, Timestep, Rotation Speed: the seed's order.
+std::vector<SliderSpec> seed_sliders();
+
+struct Slider {
+  SliderSpec spec;
+  bool known = false;  // the server's state lists this parameter
+  std::string unit;
+  std::string kind;  // "real", "integer" or "bool"
+  double min = 0;
+  double max = 1;
+  double value = 0;  // in effect on the server
+  bool needs_restart = false;
+  std::optional<double> server_pending;  // set on the server, waits for Restart
+  std::optional<double> sent;            // sent by this viewer, no reply yet
+  bool editing = false;                  // the user holds the slider
+  double shown = 0;                      // what the slider draws
+  std::string error;                     // the server's refusal of our last set, if any
+
+  // Large ranges that start above zero (stiffness 1..1e7, time step 1e-5..0.02) are only usable
+  // on a logarithmic scale.
+  bool logarithmic() const { return min > 0 && max / min >= 1000; }
+  // A value that waits for Restart, whether confirmed by the server or just sent.
+  bool pending() const;
+};
+
+// A parameter change for the command client to send: exactly one per committed drag.
+struct SetRequest {
+  std::string parameter;
+  double value;
+};
+
+class SliderModel {
+ public:
+  explicit SliderModel(std::vector<SliderSpec> specs = seed_sliders());
+
+  // Applies a state from the state topic or a reply. States older than the last one applied are
+  // stale (the clone pattern: a reply can overtake a published state or fall behind one) and
+  // ignored; returns whether it was applied.
+  bool apply_state(const sph::v1::State& state);
+  // Takes a state whatever its revision: the first one from a server after (re)connecting, since
+  // a restarted server counts its revisions from zero again.
+  void reset_state(const sph::v1::State& state);
+  // The reply to a set command we sent for `parameter` arrived (ok, or refused with `error`).
+  // On refusal the slider goes back to the server's value (the reply's state) and keeps the
+  // server's message to show. A timeout without reply passes no state.
+  void set_replied(const std::string& parameter, bool ok, const std::string& error,
+                   const sph::v1::State* state);
+
+  // The user moves slider i to `value`: the shown value becomes the nearest allowed value
+  // (clamped to [min, max], whole for integers, 0/1 for switches). Returns it. Ignored when
+  // read-only or the server has not described the parameter yet.
+  double edit(std::size_t i, double value);
+  // The user released slider i: one SetRequest when the shown value differs from the server's
+  // value (or pending value), none otherwise.
+  std::optional<SetRequest> commit(std::size_t i);
+
+  const std::vector<Slider>& sliders() const { return sliders_; }
+  const Slider& slider(std::size_t i) const { return sliders_.at(i); }
+  std::optional<std::size_t> index_of(const std::string& parameter) const;
+  // No state yet, or the server says this client may only watch.
+  bool read_only() const { return !has_state_ || !may_steer_; }
+  bool has_state() const { return has_state_; }
+  std::uint64_t revision() const { return revision_; }
+  bool paused() const { return paused_; }
+
+ private:
+  void take(const sph::v1::State& state);
+  void refresh_shown(Slider& s) const;
+  double allowed_value(const Slider& s, double value) const;
+
+  std::vector<Slider> sliders_;
+  bool has_state_ = false;
+  bool may_steer_ = false;
+  bool paused_ = false;
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace sph::viewer

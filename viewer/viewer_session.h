@@ -1,0 +1,115 @@
+// Everything the viewer knows about its server, without a window: the subscription (topics follow
+// the display toggles, so the server builds meshes only while someone shows them), the command
+// worker, the slider model, the latest frames and the connection state. The render loop calls
+// update() once a frame; tests drive the same class against a real sph-server.
+//
+// Late joining follows the clone pattern (DESIGN.md): subscribe first, then ask for the state.
+// Reconnecting needs no new sockets (ZeroMQ reconnects and re-sends the subscriptions); the
+// session notices silence, asks for the state until a server answers, and takes the first answer
+// as the new truth (a restarted server counts its revisions from zero).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <zmq.hpp>
+
+#include "client.h"
+#include "command_worker.h"
+#include "slider_model.h"
+#include "sph.pb.h"
+
+namespace sph::viewer {
+
+enum class ConnectionState {
+  connecting,    // nothing heard from a server yet
+  connected,     // heard within the silence limit
+  disconnected,  // heard before, silent since
+};
+std::string_view to_string(ConnectionState state);
+
+// The topics for the display toggles: always the state; one particle topic (with speeds only when
+// colouring by speed, so plain viewers do not pay for them); the mesh only while it is shown.
+std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed);
+
+struct SessionSettings {
+  using Millis = std::chrono::milliseconds;
+  std::string pub_endpoint;
+  std::string cmd_endpoint;
+  Millis command_timeout{1000};
+  // Without any message for this long, ask the server for its state (a paused server publishes
+  // little); a viewer that hears nothing, not even a reply, for `silence_limit` is disconnected.
+  Millis heartbeat{700};
+  Millis silence_limit{2500};
+};
+
+class ViewerSession {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit ViewerSession(SessionSettings settings);
+  ~ViewerSession();
+  ViewerSession(const ViewerSession&) = delete;
+  ViewerSession& operator=(const ViewerSession&) = delete;
+
+  // Takes in what arrived on both sockets and sends a heartbeat when due.
+  void update(Clock::time_point now = Clock::now());
+
+  void set_mesh_visible(bool visible);
+  bool mesh_visible() const { return mesh_visible_; }
+  void set_colour_by_speed(bool on);
+  bool colour_by_speed() const { return colour_by_speed_; }
+  const std::set<std::string>& topics() const { return subscriber_.topics(); }
+
+  // Steering (ignored while the server says we may only watch).
+  SliderModel& sliders() { return sliders_; }
+  const SliderModel& sliders() const { return sliders_; }
+  // Commits slider i; sends one set command when its value changed.
+  void commit_slider(std::size_t i);
+  void restart();
+  void toggle_pause();
+
+  ConnectionState connection(Clock::time_point now = Clock::now()) const;
+  // Latest frames; nullptr until one arrived. The generation counters grow with each new frame,
+  // so the renderer uploads a frame exactly once.
+  const sph::v1::ParticleFrame* particles() const { return particles_ ? &*particles_ : nullptr; }
+  std::uint64_t particle_generation() const { return particle_generation_; }
+  const sph::v1::MeshFrame* mesh() const { return mesh_ ? &*mesh_ : nullptr; }
+  std::uint64_t mesh_generation() const { return mesh_generation_; }
+  // The last refusal or failure of a command, for the panel; empty when the last one succeeded.
+  const std::string& last_command_error() const { return last_command_error_; }
+  std::uint64_t dropped_messages() const { return subscriber_.dropped(); }
+  const SessionSettings& settings() const { return settings_; }
+
+ private:
+  void take_published(Clock::time_point now);
+  void take_replies(Clock::time_point now);
+  void ask_state();
+  void take_state(const sph::v1::State& state, bool from_reply);
+  void resubscribe();
+
+  SessionSettings settings_;
+  // Declared first so it is destroyed last, after every socket.
+  zmq::context_t context_;
+  net::Subscriber subscriber_;
+  std::unique_ptr<CommandWorker> commands_;
+  SliderModel sliders_;
+
+  bool mesh_visible_ = false;
+  bool colour_by_speed_ = false;
+  std::optional<sph::v1::ParticleFrame> particles_;
+  std::uint64_t particle_generation_ = 0;
+  std::optional<sph::v1::MeshFrame> mesh_;
+  std::uint64_t mesh_generation_ = 0;
+  std::string last_command_error_;
+
+  std::optional<Clock::time_point> last_heard_;
+  Clock::time_point last_asked_{};
+  // The next state taken is the first from a (possibly new) server: take it whatever its revision.
+  bool fresh_connection_ = true;
+};
+
+}  // namespace sph::viewer
