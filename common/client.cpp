@@ -210,6 +210,7 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
     return fail("unknown topic");
   }
   out.topic = std::move(topic);
+  out.bytes = body.size();
   return out;
 }
 

@@ -73,6 +73,7 @@ class CommandClient {
 struct Published {
   std::string topic;
   std::variant<v1::ParticleFrame, v1::MeshFrame, v1::State> body;
+  std::size_t bytes = 0;  // size of the serialised body on the wire
   const v1::ParticleFrame* particles() const { return std::get_if<v1::ParticleFrame>(&body); }
   const v1::MeshFrame* mesh() const { return std::get_if<v1::MeshFrame>(&body); }
   const v1::State* state() const { return std::get_if<v1::State>(&body); }

@@ -1,0 +1,108 @@
+// sph-server: the headless SPH fluid server. Parses the command line (CLI11 lives only in this
+// file: it compiles slowly), builds the scene, binds, prints where it listens, and runs until
+// SIGINT or SIGTERM.
+#include <pthread.h>
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+#include <map>
+
+#include "codec.h"
+#include "scene_loader.h"
+#include "server.h"
+
+namespace {
+
+// Parses "name=value" overrides given with --set.
+std::map<std::string, double> parse_overrides(const std::vector<std::string>& items) {
+  std::map<std::string, double> out;
+  for (const std::string& item : items) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::runtime_error("--set " + item + ": expected name=value");
+    const std::string value = item.substr(eq + 1);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size())
+      throw std::runtime_error("--set " + item + ": '" + value + "' is not a number");
+    out[item.substr(0, eq)] = v;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sph::server::ServerConfig config;
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  bool start_paused = false;
+
+  CLI::App app{
+      "sph-server: steps an SPH fluid (Mueller, Charypar & Gross 2003) and publishes it "
+      "over ZeroMQ.\nPrints 'listening pub=ENDPOINT cmd=ENDPOINT' once bound. Stops "
+      "cleanly on SIGINT/SIGTERM (exit code 0); exit code 1 on a bad scene, option or "
+      "endpoint."};
+  app.add_option("--scene", scene_path, "scene file (JSON); default: the built-in dam break")
+      ->check(CLI::ExistingFile);
+  app.add_option("--pub", config.pub_endpoint,
+                 "publish endpoint (frames, meshes, state); port * picks a free one")
+      ->capture_default_str();
+  app.add_option("--cmd", config.cmd_endpoint, "command endpoint; port * picks a free one")
+      ->capture_default_str();
+  app.add_flag("--allow-remote", config.allow_remote,
+               "allow endpoints that other machines can reach (default: loopback and ipc:// only)");
+  app.add_option("--rate", config.publish_rate, "particle frames per second, Hz")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--threads", config.threads, "simulation threads (0: OpenMP default)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  app.add_flag("--realtime", config.realtime, "pace simulated time to the wall clock");
+  app.add_option("--max-particles", config.max_particles,
+                 "memory limit: larger particle counts are refused")
+      ->check(CLI::Range(1, 1'000'000))
+      ->capture_default_str();
+  app.add_option("--subscriber-queue", config.subscriber_queue,
+                 "messages queued per subscriber before frames are dropped for it")
+      ->check(CLI::Range(1, 10'000))
+      ->capture_default_str();
+  app.add_option("--set", overrides, "override a parameter of the scene: name=value (repeatable)");
+  app.add_flag("--paused", start_paused, "start paused (resume with 'sphctl resume')");
+  CLI11_PARSE(app, argc, argv);
+
+  // Signals are taken by sigwait below, in this thread only: block them before any thread starts
+  // so that the server's threads inherit the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    sph::SceneDesc scene =
+        scene_path.empty() ? sph::default_scene() : sph::load_scene_file(scene_path);
+    if (!overrides.empty()) {
+      if (auto err = sph::net::apply_values(parse_overrides(overrides), scene.params))
+        throw std::runtime_error("--set: " + *err);
+    }
+    config.start_paused = start_paused;
+    sph::server::Server server(scene, config);
+    server.start();
+    std::cout << "listening pub=" << server.pub_endpoint() << " cmd=" << server.cmd_endpoint()
+              << " scene=" << scene.name << std::endl;
+    int signal = 0;
+    sigwait(&signals, &signal);
+    server.stop();
+    std::cout << "stopped on signal " << signal << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "sph-server: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

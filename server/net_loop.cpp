@@ -1,0 +1,135 @@
+#include "net_loop.h"
+
+#include <array>
+#include <iterator>
+#include <zmq_addon.hpp>
+
+#include "sph.pb.h"
+#include "thread_messages.h"
+#include "topics.h"
+
+namespace sph::server {
+
+namespace tm = thread_msg;
+
+NetLoop::NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair,
+                 const ServerConfig& config)
+    : router_(std::move(router)), xpub_(std::move(xpub)), pair_(std::move(pair)), config_(config) {}
+
+void NetLoop::run(const std::atomic<bool>& stop) {
+  std::array<zmq::pollitem_t, 3> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
+                                        {xpub_.handle(), 0, ZMQ_POLLIN, 0},
+                                        {pair_.handle(), 0, ZMQ_POLLIN, 0}}};
+  while (!stop.load(std::memory_order_relaxed)) {
+    // A short timeout so that a stop request is seen within a tenth of a second.
+    zmq::poll(items.data(), items.size(), std::chrono::milliseconds(100));
+    if (items[2].revents & ZMQ_POLLIN) on_simulation();
+    if (items[1].revents & ZMQ_POLLIN) on_subscription();
+    if (items[0].revents & ZMQ_POLLIN) on_command();
+  }
+}
+
+void NetLoop::on_command() {
+  for (int burst = 0; burst < 64; ++burst) {
+    std::vector<zmq::message_t> parts;
+    if (!zmq::recv_multipart(router_, std::back_inserter(parts), zmq::recv_flags::dontwait)) return;
+    if (parts.size() < 2) continue;  // no body at all: nothing to answer
+    // [identity][...envelope...][body]: a DEALER sends [body], a REQ socket [empty][body]; the
+    // reply goes back with the same envelope.
+    zmq::message_t body = std::move(parts.back());
+    parts.pop_back();
+    v1::Command command;
+    if (!command.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+      reply_now(std::move(parts), 0, v1::MALFORMED,
+                "the " + std::to_string(body.size()) + " bytes received do not parse as a Command");
+      continue;
+    }
+    if (static_cast<int>(pending_.size()) >= config_.max_pending_commands) {
+      reply_now(std::move(parts), command.request_id(), v1::RESOURCE_LIMIT,
+                "server busy: " + std::to_string(pending_.size()) +
+                    " commands are waiting for the simulation; try again");
+      continue;
+    }
+    const std::uint64_t ticket = next_ticket_++;
+    pending_.emplace(ticket, std::move(parts));
+    std::array<zmq::message_t, 3> out{zmq::message_t(tm::kCommand.data(), tm::kCommand.size()),
+                                      tm::pack_u64(ticket), std::move(body)};
+    zmq::send_multipart(pair_, out);
+  }
+}
+
+void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
+                        const std::string& error) {
+  v1::Reply reply;
+  reply.set_protocol_version(net::kProtocolVersion);
+  reply.set_request_id(request_id);
+  reply.set_ok(false);
+  reply.set_code(static_cast<v1::ErrorCode>(code));
+  reply.set_error(error);
+  if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
+  envelope.emplace_back(reply.SerializeAsString());
+  // ROUTER drops what it cannot deliver; never block on a client.
+  zmq::send_multipart(router_, envelope, zmq::send_flags::dontwait);
+}
+
+void NetLoop::on_subscription() {
+  for (int burst = 0; burst < 256; ++burst) {
+    zmq::message_t event;
+    if (!xpub_.recv(event, zmq::recv_flags::dontwait)) break;
+    // Subscription events are one byte (1 subscribe, 0 unsubscribe) then the topic. The XPUB
+    // reports each topic's first subscriber and its last unsubscribe only, so a set suffices.
+    if (event.size() < 1) continue;
+    const auto* bytes = static_cast<const char*>(event.data());
+    std::string topic(bytes + 1, event.size() - 1);
+    if (bytes[0] == 1)
+      subscriptions_.insert(std::move(topic));
+    else if (bytes[0] == 0)
+      subscriptions_.erase(topic);
+  }
+  send_wants();
+}
+
+void NetLoop::send_wants() {
+  // ZeroMQ matches by prefix: a subscription wants a topic when it is a prefix of it.
+  const auto wanted = [&](std::string_view topic) {
+    for (const std::string& s : subscriptions_)
+      if (topic.starts_with(s)) return true;
+    return false;
+  };
+  std::uint8_t wants = 0;
+  if (wanted(net::kTopicParticles)) wants |= tm::kWantPlain;
+  if (wanted(net::kTopicParticlesSpeed)) wants |= tm::kWantSpeed;
+  if (wanted(net::kTopicMesh)) wants |= tm::kWantMesh;
+  if (wants == wants_) return;
+  wants_ = wants;
+  std::array<zmq::message_t, 2> out{zmq::message_t(tm::kWants.data(), tm::kWants.size()),
+                                    zmq::message_t(&wants, 1)};
+  zmq::send_multipart(pair_, out);
+}
+
+void NetLoop::on_simulation() {
+  for (int burst = 0; burst < 256; ++burst) {
+    std::vector<zmq::message_t> parts;
+    if (!zmq::recv_multipart(pair_, std::back_inserter(parts), zmq::recv_flags::dontwait)) return;
+    if (parts.size() != 3) continue;
+    const std::string_view tag = parts[0].to_string_view();
+    if (tag == tm::kPublish) {
+      if (parts[1].to_string_view() == net::kTopicState) last_state_ = parts[2].to_string();
+      // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow
+      // viewer loses frames and slows nobody.
+      std::array<zmq::message_t, 2> out{std::move(parts[1]), std::move(parts[2])};
+      zmq::send_multipart(xpub_, out, zmq::send_flags::dontwait);
+    } else if (tag == tm::kReply) {
+      std::uint64_t ticket = 0;
+      if (!tm::unpack_u64(parts[1], ticket)) continue;
+      auto it = pending_.find(ticket);
+      if (it == pending_.end()) continue;
+      std::vector<zmq::message_t> out = std::move(it->second);
+      pending_.erase(it);
+      out.push_back(std::move(parts[2]));
+      zmq::send_multipart(router_, out, zmq::send_flags::dontwait);
+    }
+  }
+}
+
+}  // namespace sph::server

@@ -1,0 +1,44 @@
+// The network thread: owns the client-facing sockets (ROUTER for commands, XPUB for frames) and
+// its end of the pair to the simulation thread. It never touches the simulation: it checks that a
+// command parses, forwards it, routes the reply back, forwards publications, and tells the
+// simulation thread which topics have subscribers.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+#include <zmq.hpp>
+
+#include "server_config.h"
+
+namespace sph::server {
+
+class NetLoop {
+ public:
+  NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, const ServerConfig& config);
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  void on_command();
+  void on_subscription();
+  void on_simulation();
+  void reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
+                 const std::string& error);
+  void send_wants();
+
+  zmq::socket_t router_;
+  zmq::socket_t xpub_;
+  zmq::socket_t pair_;
+  ServerConfig config_;
+
+  std::uint64_t next_ticket_ = 1;
+  std::map<std::uint64_t, std::vector<zmq::message_t>> pending_;  // ticket -> reply envelope
+  std::set<std::string> subscriptions_;  // as the XPUB reports them (each topic once)
+  std::uint8_t wants_ = 0;
+  std::string last_state_;  // the latest State published, for replies the network thread makes
+};
+
+}  // namespace sph::server

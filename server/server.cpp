@@ -1,0 +1,89 @@
+#include "server.h"
+
+#include <stdexcept>
+
+#include "net_loop.h"
+#include "sim_loop.h"
+
+namespace sph::server {
+
+struct Server::Loops {
+  Loops(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t net_pair, zmq::socket_t sim_pair,
+        const SceneDesc& scene, const ServerConfig& config)
+      : net(std::move(router), std::move(xpub), std::move(net_pair), config),
+        sim(std::move(sim_pair), scene, config) {}
+  NetLoop net;
+  SimLoop sim;
+};
+
+namespace {
+
+std::string bind_and_resolve(zmq::socket_t& socket, const std::string& endpoint,
+                             std::string_view role) {
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("cannot bind the " + std::string(role) + " socket to " + endpoint +
+                             ": " + e.what());
+  }
+  return socket.get(zmq::sockopt::last_endpoint);
+}
+
+}  // namespace
+
+Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(config), context_(1) {
+  if (!config.allow_remote) {
+    check_endpoint_is_local(config.pub_endpoint);
+    check_endpoint_is_local(config.cmd_endpoint);
+  }
+  if (!(config.publish_rate > 0 && config.publish_rate <= 1000))
+    throw std::runtime_error("publish rate must be in (0, 1000] Hz");
+  if (scene.params.particle_count > static_cast<double>(config.max_particles))
+    throw std::runtime_error("the scene asks for " +
+                             std::to_string(static_cast<long long>(scene.params.particle_count)) +
+                             " particles, beyond the limit of " +
+                             std::to_string(config.max_particles) + " (--max-particles)");
+
+  zmq::socket_t xpub(context_, zmq::socket_type::xpub);
+  xpub.set(zmq::sockopt::linger, 0);
+  xpub.set(zmq::sockopt::sndhwm, config.subscriber_queue);
+  zmq::socket_t router(context_, zmq::socket_type::router);
+  router.set(zmq::sockopt::linger, 0);
+  // A command is small (a scene is a few kB of JSON): bigger messages are hostile or broken, and
+  // the peer sending one is disconnected before it costs memory.
+  router.set(zmq::sockopt::maxmsgsize, std::int64_t{16} << 20);
+  router.set(zmq::sockopt::sndhwm, 256);
+  pub_endpoint_ = bind_and_resolve(xpub, config.pub_endpoint, "publish");
+  cmd_endpoint_ = bind_and_resolve(router, config.cmd_endpoint, "command");
+
+  // The pair between the two threads; a unique name per server so several may share a process.
+  const std::string pair_endpoint =
+      "inproc://sph-server-threads-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  zmq::socket_t net_pair(context_, zmq::socket_type::pair);
+  zmq::socket_t sim_pair(context_, zmq::socket_type::pair);
+  net_pair.bind(pair_endpoint);
+  sim_pair.connect(pair_endpoint);
+  loops_ = std::make_unique<Loops>(std::move(router), std::move(xpub), std::move(net_pair),
+                                   std::move(sim_pair), scene, config);
+}
+
+void Server::start() {
+  if (sim_thread_.joinable()) return;
+  // Sockets move to the threads that own them from here on; thread creation is the memory
+  // barrier ZeroMQ asks for when a socket changes threads.
+  net_thread_ = std::thread([this] { loops_->net.run(stop_); });
+  sim_thread_ = std::thread([this] { loops_->sim.run(stop_); });
+}
+
+void Server::stop() {
+  stop_.store(true);
+  if (sim_thread_.joinable()) sim_thread_.join();
+  if (net_thread_.joinable()) net_thread_.join();
+}
+
+Server::~Server() {
+  stop();
+  loops_.reset();  // close the sockets before the context
+}
+
+}  // namespace sph::server

@@ -1,0 +1,44 @@
+// sph-server as a library: binds the sockets, then runs the simulation thread and the network
+// thread until stop(). main.cpp adds the command line and signals; tests and benchmarks can use
+// this directly.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+#include <zmq.hpp>
+
+#include "scene.h"
+#include "server_config.h"
+
+namespace sph::server {
+
+class Server {
+ public:
+  // Builds the scene and binds both endpoints. Throws std::runtime_error (naming the endpoint or
+  // the problem) when an endpoint is not local without allow_remote, a bind fails, or the scene is
+  // refused.
+  Server(const SceneDesc& scene, const ServerConfig& config);
+  ~Server();  // stops and joins
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // The endpoints actually bound (a `*` port resolved to the port the system chose).
+  const std::string& pub_endpoint() const { return pub_endpoint_; }
+  const std::string& cmd_endpoint() const { return cmd_endpoint_; }
+
+  void start();
+  void stop();  // returns once both threads have ended
+
+ private:
+  ServerConfig config_;
+  zmq::context_t context_;
+  std::string pub_endpoint_, cmd_endpoint_;
+  std::atomic<bool> stop_{false};
+  struct Loops;
+  std::unique_ptr<Loops> loops_;
+  std::thread sim_thread_, net_thread_;
+};
+
+}  // namespace sph::server

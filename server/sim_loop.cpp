@@ -1,0 +1,204 @@
+#include "sim_loop.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <iostream>
+#include <iterator>
+#include <zmq_addon.hpp>
+
+#include "command_handler.h"
+#include "frame_builder.h"
+#include "thread_messages.h"
+#include "topics.h"
+
+namespace sph::server {
+
+namespace tm = thread_msg;
+
+namespace {
+std::chrono::nanoseconds period_of(double hz) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / hz));
+}
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+SimLoop::SimLoop(zmq::socket_t pair, const SceneDesc& scene, const ServerConfig& config)
+    : pair_(std::move(pair)), state_(scene, config.max_particles), config_(config) {
+  state_.paused = config.start_paused;
+}
+
+void SimLoop::run(const std::atomic<bool>& stop) {
+  // OpenMP's thread count belongs to the calling thread, so set it here, not in main.
+  if (config_.threads > 0) omp_set_num_threads(config_.threads);
+  const auto now = Clock::now();
+  next_frame_ = next_mesh_ = rate_window_start_ = now;
+  reset_pacing();
+  publish_state();
+
+  while (!stop.load(std::memory_order_relaxed)) {
+    receive(false, Clock::now());
+    const bool stepping = !state_.paused || state_.steps_remaining > 0;
+    if (stepping) {
+      step_once();
+      if (config_.realtime) {
+        // Wait until the wall clock catches up with the simulated time; commands still get in.
+        const auto due =
+            pace_wall_ + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(state_.sim.time() - pace_sim_));
+        if (Clock::now() - due > std::chrono::milliseconds(250)) reset_pacing();  // cannot keep up
+        while (Clock::now() < due && !stop.load(std::memory_order_relaxed))
+          receive(true, std::min(due, next_wake()));
+      }
+    }
+    publish_due(Clock::now());
+    if (!stepping && !stop.load(std::memory_order_relaxed)) {
+      // Paused: sleep until a command arrives or a frame is due (frames keep going out so that
+      // viewers joining now see the fluid), at most 100 ms so that a stop is seen promptly.
+      receive(true, std::min(next_wake(), Clock::now() + std::chrono::milliseconds(100)));
+    }
+  }
+}
+
+SimLoop::Clock::time_point SimLoop::next_wake() const {
+  return (wants_ & tm::kWantMesh) ? std::min(next_frame_, next_mesh_) : next_frame_;
+}
+
+void SimLoop::reset_pacing() {
+  pace_wall_ = Clock::now();
+  pace_sim_ = state_.sim.time();
+}
+
+void SimLoop::receive(bool wait, Clock::time_point until) {
+  while (true) {
+    std::vector<zmq::message_t> parts;
+    if (!zmq::recv_multipart(pair_, std::back_inserter(parts), zmq::recv_flags::dontwait)) {
+      if (!wait) return;
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
+      if (left.count() <= 0) return;
+      zmq::pollitem_t item{pair_.handle(), 0, ZMQ_POLLIN, 0};
+      zmq::poll(&item, 1, left);
+      if (!(item.revents & ZMQ_POLLIN)) return;
+      wait = false;  // handle what came, and everything queued behind it, then return
+      continue;
+    }
+    handle(parts);
+  }
+}
+
+void SimLoop::handle(std::vector<zmq::message_t>& parts) {
+  if (parts.empty()) return;
+  const std::string_view tag = parts[0].to_string_view();
+  if (tag == tm::kWants && parts.size() == 2 && parts[1].size() == 1) {
+    const std::uint8_t before = wants_;
+    wants_ = *static_cast<const std::uint8_t*>(parts[1].data());
+    if ((wants_ & tm::kWantMesh) && !(before & tm::kWantMesh)) next_mesh_ = Clock::now();
+    if (!(wants_ & tm::kWantMesh)) state_.mesh_ms = 0;  // nobody wants meshes: none are built
+  } else if (tag == tm::kCommand && parts.size() == 3) {
+    std::uint64_t ticket = 0;
+    if (tm::unpack_u64(parts[1], ticket)) handle_command(ticket, parts[2]);
+  }
+}
+
+void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
+  v1::Command command;
+  // The network thread has parsed it once already; a failure here cannot happen, but if it did
+  // the client still gets an answer.
+  if (!command.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+    v1::Reply reply;
+    reply.set_protocol_version(net::kProtocolVersion);
+    reply.set_code(v1::MALFORMED);
+    reply.set_error("command does not parse");
+    *reply.mutable_state() = make_state(state_);
+    send_reply(ticket, reply);
+    return;
+  }
+  const bool was_paused = state_.paused;
+  const std::uint64_t frame_before = state_.sim.frame();
+  CommandOutcome outcome = server::handle_command(command, state_);
+  if (outcome.deferred) {
+    state_.step_ticket = ticket;
+    state_.step_request_id = command.request_id();
+    return;
+  }
+  send_reply(ticket, outcome.reply);
+  if (outcome.changed) {
+    publish_state();
+    // A rebuilt scene or a resumed run starts its real-time clock afresh.
+    if (state_.sim.frame() < frame_before || (was_paused && !state_.paused)) reset_pacing();
+    // Frames reflect the change at once rather than at the next tick.
+    next_frame_ = Clock::now();
+  }
+}
+
+void SimLoop::step_once() {
+  state_.sim.step();
+  ++rate_window_steps_;
+  const auto now = Clock::now();
+  const double window = std::chrono::duration<double>(now - rate_window_start_).count();
+  if (window >= 1.0) {
+    state_.steps_per_second = rate_window_steps_ / window;
+    rate_window_steps_ = 0;
+    rate_window_start_ = now;
+  }
+  if (state_.steps_remaining > 0 && --state_.steps_remaining == 0 && state_.step_ticket) {
+    v1::Reply reply;
+    reply.set_protocol_version(net::kProtocolVersion);
+    reply.set_request_id(state_.step_request_id);
+    reply.set_ok(true);
+    *reply.mutable_state() = make_state(state_);
+    send_reply(*state_.step_ticket, reply);
+    state_.step_ticket.reset();
+    next_frame_ = now;  // show where the steps ended
+  }
+}
+
+void SimLoop::publish_due(Clock::time_point now) {
+  if (now >= next_frame_) {
+    next_frame_ += period_of(config_.publish_rate);
+    if (next_frame_ < now) next_frame_ = now + period_of(config_.publish_rate);
+    if (wants_ & (tm::kWantPlain | tm::kWantSpeed)) {
+      const auto t0 = Clock::now();
+      if (build_particle_frame(state_, frame_)) {
+        if (wants_ & tm::kWantPlain) publish(net::kTopicParticles, serialise(frame_));
+        if (wants_ & tm::kWantSpeed) {
+          add_speed(state_, frame_);
+          publish(net::kTopicParticlesSpeed, serialise(frame_));
+        }
+      } else {
+        std::cerr << "sph-server: frame " << state_.sim.frame()
+                  << " holds a non-finite position; not published\n";
+      }
+      state_.publish_ms = ms_since(t0);
+    }
+  }
+  if ((wants_ & tm::kWantMesh) && now >= next_mesh_) {
+    const auto period = period_of(state_.sim.parameters().mesh_rate);
+    next_mesh_ += period;
+    if (next_mesh_ < now) next_mesh_ = now + period;
+    state_.mesh_ms = build_mesh_frame(state_, mesher_, mesh_, mesh_frame_);
+    ++state_.mesh_frames;
+    publish(net::kTopicMesh, serialise(mesh_frame_));
+  }
+}
+
+void SimLoop::publish(std::string_view topic, zmq::message_t body) {
+  std::array<zmq::message_t, 3> parts{zmq::message_t(tm::kPublish.data(), tm::kPublish.size()),
+                                      zmq::message_t(topic.data(), topic.size()), std::move(body)};
+  zmq::send_multipart(pair_, parts);
+}
+
+void SimLoop::publish_state() {
+  publish(net::kTopicState, serialise(make_state(state_)));
+}
+
+void SimLoop::send_reply(std::uint64_t ticket, const v1::Reply& reply) {
+  std::array<zmq::message_t, 3> parts{zmq::message_t(tm::kReply.data(), tm::kReply.size()),
+                                      tm::pack_u64(ticket), serialise(reply)};
+  zmq::send_multipart(pair_, parts);
+}
+
+}  // namespace sph::server

@@ -1,0 +1,58 @@
+// The simulation thread: steps the fluid as fast as it can (or paced to real time), applies
+// commands between two steps, and hands particle frames, meshes, state and replies to the network
+// thread at their own rates. It never waits for a client.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+#include <zmq.hpp>
+
+#include "server_config.h"
+#include "sim_state.h"
+#include "surface_mesh.h"
+
+namespace sph::server {
+
+class SimLoop {
+ public:
+  // `pair`: this thread's end of the inproc pair to the network thread.
+  SimLoop(zmq::socket_t pair, const SceneDesc& scene, const ServerConfig& config);
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  // Handles queued messages; waits up to `until` for the first one when `wait` is true.
+  void receive(bool wait, Clock::time_point until);
+  void handle(std::vector<zmq::message_t>& parts);
+  void handle_command(std::uint64_t ticket, const zmq::message_t& body);
+  void step_once();
+  void publish_due(Clock::time_point now);
+  void publish(std::string_view topic, zmq::message_t body);
+  void publish_state();
+  void send_reply(std::uint64_t ticket, const v1::Reply& reply);
+  void reset_pacing();
+  Clock::time_point next_wake() const;
+
+  zmq::socket_t pair_;
+  SimState state_;
+  ServerConfig config_;
+  std::uint8_t wants_ = 0;
+
+  SurfaceMesher mesher_;
+  SurfaceMesh mesh_;
+  v1::ParticleFrame frame_;  // reused: its buffers keep their capacity between frames
+  v1::MeshFrame mesh_frame_;
+
+  Clock::time_point next_frame_;
+  Clock::time_point next_mesh_;
+  Clock::time_point rate_window_start_;
+  std::uint64_t rate_window_steps_ = 0;
+  // Real-time pacing: the wall time and simulated time of the last reset.
+  Clock::time_point pace_wall_;
+  double pace_sim_ = 0;
+};
+
+}  // namespace sph::server

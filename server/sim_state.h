@@ -1,0 +1,39 @@
+// What the simulation thread owns: the simulation and the server-side state around it (paused,
+// revision, the values the running scene was built with). Only the simulation thread touches it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "simulation.h"
+#include "sph.pb.h"
+
+namespace sph::server {
+
+struct SimState {
+  explicit SimState(const SceneDesc& scene, std::size_t max_particles_)
+      : sim(scene), in_effect(sim.parameters()), max_particles(max_particles_) {}
+
+  Simulation sim;
+  Parameters in_effect;  // what the running scene was built with (needs_restart values)
+  bool paused = false;
+  std::uint64_t revision = 1;  // grows with every change
+  std::size_t max_particles;
+
+  // A "step N" in progress: steps still to take and the request to answer when they are done.
+  std::uint32_t steps_remaining = 0;
+  std::optional<std::uint64_t> step_ticket;
+  std::uint64_t step_request_id = 0;
+
+  // Statistics the server adds to the simulation's own.
+  double steps_per_second = 0;
+  double mesh_ms = 0;  // last mesh build; 0 while nobody wants meshes
+  std::uint64_t mesh_frames = 0;
+  double publish_ms = 0;
+};
+
+// The State message for clients: every parameter with unit, range and pending value.
+v1::State make_state(const SimState& s);
+
+}  // namespace sph::server

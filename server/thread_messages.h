@@ -1,0 +1,30 @@
+// The messages between the server's two threads, over an inproc PAIR socket pair. The network
+// thread owns the client-facing sockets; the simulation thread owns the simulation. Every message
+// is multipart, its first frame one of these tags.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <string_view>
+#include <zmq.hpp>
+
+namespace sph::server::thread_msg {
+
+inline constexpr std::string_view kCommand = "cmd";  // net -> sim: [cmd][ticket][Command]
+inline constexpr std::string_view kWants = "wants";  // net -> sim: [wants][bits]
+inline constexpr std::string_view kPublish = "pub";  // sim -> net: [pub][topic][body]
+inline constexpr std::string_view kReply = "reply";  // sim -> net: [reply][ticket][Reply]
+
+// What the subscribers want, from the publish socket's subscription events.
+enum WantBits : std::uint8_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };
+
+inline zmq::message_t pack_u64(std::uint64_t value) {
+  return zmq::message_t(&value, sizeof value);
+}
+inline bool unpack_u64(const zmq::message_t& m, std::uint64_t& value) {
+  if (m.size() != sizeof value) return false;
+  std::memcpy(&value, m.data(), sizeof value);
+  return true;
+}
+
+}  // namespace sph::server::thread_msg

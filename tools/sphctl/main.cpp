@@ -1,0 +1,181 @@
+// sphctl: drives a running sph-server from the shell. CLI11 lives only in this file.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "client.h"
+#include "sphctl_print.h"
+#include "topics.h"
+
+namespace {
+
+// Exit codes, documented in --help.
+constexpr int kExitOk = 0;
+constexpr int kExitServerError = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitNoServer = 3;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double parse_value(const std::string& item, const std::string& text) {
+  if (text == "true" || text == "on") return 1;
+  if (text == "false" || text == "off") return 0;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw UsageError("set " + item + ": '" + text + "' is not a number");
+  return v;
+}
+
+std::map<std::string, double> parse_assignments(const std::vector<std::string>& items) {
+  std::map<std::string, double> out;
+  for (const std::string& item : items) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("set " + item + ": expected name=value");
+    out[item.substr(0, eq)] = parse_value(item, item.substr(eq + 1));
+  }
+  return out;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError("load: cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int report(const sph::net::CommandResult& r, bool json, bool print_state) {
+  if (r.status == sph::net::CommandStatus::no_server) {
+    std::cerr << "sphctl: " << r.error << "\n";
+    return kExitNoServer;
+  }
+  if (!r.ok()) {
+    std::cerr << "sphctl: server refused (" << sph::v1::ErrorCode_Name(r.code) << "): " << r.error
+              << "\n";
+    return kExitServerError;
+  }
+  if (print_state)
+    std::cout << (json ? sphctl::to_json(r.state) + "\n" : sphctl::state_text(r.state));
+  return kExitOk;
+}
+
+struct WatchOptions {
+  int frames = 0;  // 0: until interrupted
+  bool json = false;
+  bool mesh = false;
+  bool speed = false;
+  bool state = false;
+};
+
+int watch(zmq::context_t& ctx, const std::string& pub, double timeout_s, const WatchOptions& o) {
+  sph::net::Subscriber sub(ctx, pub, 16);
+  // With --mesh only mesh frames are watched (and counted); otherwise particle frames.
+  const std::string_view counted =
+      o.mesh ? sph::net::kTopicMesh
+             : (o.speed ? sph::net::kTopicParticlesSpeed : sph::net::kTopicParticles);
+  sub.subscribe(counted);
+  if (o.state) sub.subscribe(sph::net::kTopicState);
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  int seen = 0;
+  while (o.frames == 0 || seen < o.frames) {
+    auto msg = sub.poll(timeout);
+    if (!msg) {
+      std::cerr << "sphctl: no " << counted << " message from " << pub << " within " << timeout_s
+                << " s (is sph-server running there?)\n";
+      return kExitNoServer;
+    }
+    std::cout << sphctl::frame_line(*msg, msg->bytes, o.json) << std::endl;
+    if (msg->topic == counted) ++seen;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sphctl: command client for sph-server.\n"
+      "Exit codes: 0 ok, 1 the server refused the command (its error is printed), 2 usage error, "
+      "3 no server (no reply or no frames within --timeout)."};
+  app.require_subcommand(1);
+  std::string cmd_ep{sph::net::kDefaultCmdEndpoint}, pub_ep{sph::net::kDefaultPubEndpoint};
+  double timeout_s = 3.0;
+  app.add_option("--cmd", cmd_ep, "command endpoint of the server")->capture_default_str();
+  app.add_option("--pub", pub_ep, "publish endpoint of the server (watch)")->capture_default_str();
+  app.add_option("--timeout", timeout_s, "seconds to wait for a reply or a frame")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
+
+  bool json = false;
+  auto* get = app.add_subcommand("get", "print the server's state (parameters, revision, ...)");
+  get->add_flag("--json", json, "print the State message as JSON (protobuf JSON mapping)");
+
+  std::vector<std::string> assignments;
+  auto* set = app.add_subcommand("set", "set parameters, all at once or none: name=value ...");
+  set->add_option("assignments", assignments, "name=value (true/false/on/off for switches)")
+      ->required();
+  set->add_flag("--json", json, "print the new state as JSON");
+
+  auto* restart = app.add_subcommand("restart", "rebuild the scene with the current parameters");
+  auto* pause = app.add_subcommand("pause", "stop stepping (frames keep coming)");
+  auto* resume = app.add_subcommand("resume", "start stepping again");
+  std::uint32_t steps = 0;
+  auto* step = app.add_subcommand("step", "take N steps while paused; returns when they are done");
+  step->add_option("N", steps, "number of steps")->required()->check(CLI::PositiveNumber);
+  std::string scene_file;
+  auto* load = app.add_subcommand("load", "load a scene file (JSON) into the server");
+  load->add_option("FILE", scene_file, "scene file")->required();
+
+  WatchOptions wo;
+  auto* watch_cmd = app.add_subcommand("watch", "print published frames as they arrive");
+  watch_cmd->add_option("--frames", wo.frames, "stop after N frames (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  watch_cmd->add_flag("--json", wo.json, "one JSON object per frame");
+  watch_cmd->add_flag("--mesh", wo.mesh, "watch surface mesh frames (vertex, triangle counts)");
+  watch_cmd->add_flag("--speed", wo.speed, "watch frames carrying per-particle speed");
+  watch_cmd->add_flag("--state", wo.state, "also print state changes");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+
+  try {
+    zmq::context_t ctx(1);
+    if (*watch_cmd) return watch(ctx, pub_ep, timeout_s, wo);
+    const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+    sph::net::CommandClient client(ctx, cmd_ep, timeout);
+    if (*get) return report(client.get_state(), json, true);
+    if (*set) return report(client.set(parse_assignments(assignments)), json, json);
+    if (*restart) return report(client.restart(), false, false);
+    if (*pause) return report(client.pause(), false, false);
+    if (*resume) return report(client.resume(), false, false);
+    if (*step) return report(client.step(steps), false, false);
+    if (*load) return report(client.load_scene_json(read_file(scene_file)), false, false);
+  } catch (const UsageError& e) {
+    std::cerr << "sphctl: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const zmq::error_t& e) {
+    std::cerr << "sphctl: " << e.what() << " (check the endpoint)\n";
+    return kExitUsage;
+  }
+  return kExitUsage;
+}

@@ -1,0 +1,76 @@
+#include "sphctl_print.h"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <iomanip>
+#include <sstream>
+
+namespace sphctl {
+
+std::string to_json(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
+  if (!status.ok()) return "{\"error\": \"cannot print as JSON\"}";
+  return out;
+}
+
+std::string state_text(const sph::v1::State& s) {
+  std::ostringstream out;
+  out << "scene " << s.scene_name() << "  revision " << s.revision() << "  "
+      << (s.paused() ? "paused" : "running") << "  frame " << s.frame() << "  t " << s.sim_time()
+      << " s  particles " << s.particle_count() << "\n";
+  for (const auto& p : s.parameters()) {
+    out << "  " << std::left << std::setw(24) << p.name() << std::right << std::setw(12)
+        << p.value();
+    if (!p.unit().empty()) out << " " << p.unit();
+    out << "  [" << p.min() << ", " << p.max() << "]";
+    if (p.needs_restart()) out << " (restart)";
+    if (p.has_pending()) out << "  pending " << p.pending_value() << " at restart";
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string frame_line(const sph::net::Published& msg, std::size_t body_bytes, bool json) {
+  std::ostringstream out;
+  if (const auto* f = msg.particles()) {
+    if (json) {
+      sph::v1::ParticleFrame copy = *f;
+      copy.clear_positions();
+      copy.clear_speed();
+      out << "{\"topic\":\"" << msg.topic << "\",\"bytes\":" << body_bytes
+          << ",\"frame\":" << to_json(copy) << "}";
+    } else {
+      const auto& st = f->stats();
+      out << msg.topic << " frame " << f->frame() << " t " << f->sim_time() << " particles "
+          << f->particle_count() << " revision " << f->revision() << " bytes " << body_bytes
+          << " step_ms " << st.update_ms() << " dt " << st.dt() << " substeps " << st.substeps()
+          << " steps/s " << st.steps_per_second() << " max_speed " << st.max_speed()
+          << " density_error_max " << st.density_error_max() << " mesh_ms " << st.mesh_ms();
+    }
+  } else if (const auto* m = msg.mesh()) {
+    if (json) {
+      sph::v1::MeshFrame copy = *m;
+      copy.clear_vertices();
+      copy.clear_normals();
+      copy.clear_indices();
+      out << "{\"topic\":\"mesh\",\"bytes\":" << body_bytes << ",\"mesh\":" << to_json(copy) << "}";
+    } else {
+      out << "mesh frame " << m->frame() << " t " << m->sim_time() << " vertices "
+          << m->vertex_count() << " triangles " << m->triangle_count() << " mesh_ms "
+          << m->mesh_ms() << " bytes " << body_bytes;
+    }
+  } else if (const auto* s = msg.state()) {
+    if (json)
+      out << "{\"topic\":\"state\",\"bytes\":" << body_bytes << ",\"state\":" << to_json(*s) << "}";
+    else
+      out << "state revision " << s->revision() << " " << (s->paused() ? "paused" : "running")
+          << " scene " << s->scene_name() << " particles " << s->particle_count();
+  }
+  return out.str();
+}
+
+}  // namespace sphctl
