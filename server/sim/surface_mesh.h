@@ -30,6 +30,10 @@ struct SurfaceMeshSettings {
   float grid_spacing = 0;    // marching-cubes cell edge, m (the mesh_spacing parameter times h)
   Eigen::Vector3f box_size{1, 1, 1};                                // container edges, m
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();  // world from box frame
+  // The surface is where the field sum_j d^3 W_poly6(x - x_j) (the fluid's smoothed volume
+  // fraction: ~1 inside, 0 outside) equals this. 1/2 puts a flat free surface where the fluid
+  // ends, half a particle spacing above the top layer of particles (tests/mesh checks it).
+  float iso_level = 0.5f;
 };
 
 // Holds the scratch buffers between calls so that a steady stream of meshes allocates nothing.

@@ -1,0 +1,216 @@
+#include "surface_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace sph {
+
+namespace {
+
+// Far beyond any useful mesh (and the int arithmetic of the block table stays safe).
+constexpr int kMaxNodesPerAxis = 4096;
+constexpr std::size_t kMaxBlocks = std::size_t(1) << 22;
+
+}  // namespace
+
+SurfaceGrid SurfaceGrid::make(const Eigen::Vector3f& box_size, float grid_spacing) {
+  if (!box_size.allFinite() || (box_size.array() <= 0).any()) {
+    std::ostringstream err;
+    err << "surface mesh: box size " << box_size.transpose()
+        << " must be a positive finite length on every axis (m)";
+    throw std::invalid_argument(err.str());
+  }
+  if (!std::isfinite(grid_spacing) || grid_spacing <= 0) {
+    std::ostringstream err;
+    err << "surface mesh: grid spacing " << grid_spacing << " must be a positive length (m)";
+    throw std::invalid_argument(err.str());
+  }
+  SurfaceGrid g;
+  g.box_size = box_size;
+  for (int a = 0; a < 3; ++a) {
+    const double n = std::max(1.0, std::round(double(box_size[a]) / grid_spacing));
+    if (n + 2 > kMaxNodesPerAxis) {
+      std::ostringstream err;
+      err << "surface mesh: grid spacing " << grid_spacing << " m gives " << n
+          << " cells across a box edge of " << box_size[a] << " m; at most " << kMaxNodesPerAxis - 2
+          << " are allowed: use a coarser mesh spacing";
+      throw std::invalid_argument(err.str());
+    }
+    g.cells[a] = int(n);
+    g.nodes[a] = int(n) + 2;
+    g.blocks[a] = (g.nodes[a] + kFieldBlock - 1) / kFieldBlock;
+    g.cell[a] = float(box_size[a] / n);
+  }
+  if (g.block_count() > kMaxBlocks) {
+    std::ostringstream err;
+    err << "surface mesh: grid spacing " << grid_spacing << " m gives a grid of "
+        << g.cells.transpose() << " cells, too many to index: use a coarser mesh spacing";
+    throw std::invalid_argument(err.str());
+  }
+  return g;
+}
+
+int SparseField::slot(int bx, int by, int bz) const {
+  if (bx < 0 || by < 0 || bz < 0 || bx >= grid_.blocks.x() || by >= grid_.blocks.y() ||
+      bz >= grid_.blocks.z())
+    return -1;
+  return slot_[grid_.block_index(bx, by, bz)];
+}
+
+void SparseField::build(const SurfaceGrid& grid, const float* positions, std::size_t n,
+                        const Eigen::Quaternionf& world_from_box, float support_radius,
+                        float spacing) {
+  grid_ = grid;
+  reach_ = Eigen::Vector3f::Constant(support_radius).cwiseQuotient(grid.cell);
+  scale_ = grid.cell / support_radius;
+  // d^3 * 315/(64 pi h^9) (h^2 - r^2)^3 = 315/(64 pi) (d/h)^3 (1 - r^2/h^2)^3.
+  const double ratio = double(spacing) / support_radius;
+  weight_ = float(315.0 / (64.0 * std::numbers::pi) * ratio * ratio * ratio);
+
+  make_splats(positions, n, world_from_box.conjugate(), support_radius);
+  bin_splats();
+
+  values_.resize(active_.size() * kFieldBlockNodes);
+  const int active = int(active_.size());
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int s = 0; s < active; ++s) splat_block(s, active_[s]);
+}
+
+void SparseField::make_splats(const float* positions, std::size_t n,
+                              const Eigen::Quaternionf& box_from_world, float support_radius) {
+  splats_.clear();
+  const Eigen::Matrix3f rotation = box_from_world.toRotationMatrix();
+  const Eigen::Array3f half = 0.5f * grid_.box_size.array();
+  const Eigen::Array3f wall_high = grid_.cells.cast<float>().array() + 0.5f;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f world = Eigen::Map<const Eigen::Vector3f>(positions + 3 * i);
+    if (!world.allFinite()) {
+      std::ostringstream err;
+      err << "surface mesh: particle " << i << " has a non-finite position " << world.transpose();
+      throw std::invalid_argument(err.str());
+    }
+    const Eigen::Array3f box = (rotation * world).array().max(-half).min(half);
+    const Eigen::Array3f g = (box + half) / grid_.cell.array() + 0.5f;
+    // Per axis, the coordinate itself and its mirror images across the walls within h:
+    // across the low wall (node coordinate 1/2) g -> 1 - g, across the high one g -> 2N + 1 - g.
+    float choices[3][3];
+    int count[3];
+    for (int a = 0; a < 3; ++a) {
+      count[a] = 0;
+      choices[a][count[a]++] = g[a];
+      if ((g[a] - 0.5f) * grid_.cell[a] < support_radius) choices[a][count[a]++] = 1.0f - g[a];
+      if ((wall_high[a] - g[a]) * grid_.cell[a] < support_radius)
+        choices[a][count[a]++] = 2.0f * wall_high[a] - g[a];
+    }
+    for (int z = 0; z < count[2]; ++z)
+      for (int y = 0; y < count[1]; ++y)
+        for (int x = 0; x < count[0]; ++x)
+          splats_.emplace_back(choices[0][x], choices[1][y], choices[2][z]);
+  }
+}
+
+void SparseField::bin_splats() {
+  const std::size_t blocks = grid_.block_count();
+  marked_.assign(blocks, 0);
+  list_start_.assign(blocks + 1, 0);
+  const Eigen::Array3i first_node = Eigen::Array3i::Ones();
+  const Eigen::Array3i last_node = grid_.cells.array();  // interior nodes 1 .. N
+  const Eigen::Array3i last_any = grid_.nodes.array() - 1;
+
+  // Node range of a splat: interior nodes closer than h. Returns false when there is none.
+  const auto node_range = [&](const Eigen::Vector3f& g, Eigen::Array3i& lo, Eigen::Array3i& hi) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max(first_node[a], int(std::ceil(g[a] - reach_[a])));
+      hi[a] = std::min(last_node[a], int(std::floor(g[a] + reach_[a])));
+      if (lo[a] > hi[a]) return false;
+    }
+    return true;
+  };
+
+  // Pass 1: count the splats each block receives, and mark the blocks holding a node within one
+  // node of a splat's range, so that every node with a value has its neighbours stored too
+  // (marching cubes reads the cell corners, central differences the neighbours).
+  Eigen::Array3i lo, hi;
+  for (const Eigen::Vector3f& g : splats_) {
+    if (!node_range(g, lo, hi)) continue;
+    const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
+    for (int bz = b0.z(); bz <= b1.z(); ++bz)
+      for (int by = b0.y(); by <= b1.y(); ++by)
+        for (int bx = b0.x(); bx <= b1.x(); ++bx) ++list_start_[grid_.block_index(bx, by, bz) + 1];
+    const Eigen::Array3i m0 = (lo - 1).max(0) / kFieldBlock;
+    const Eigen::Array3i m1 = (hi + 1).min(last_any) / kFieldBlock;
+    for (int bz = m0.z(); bz <= m1.z(); ++bz)
+      for (int by = m0.y(); by <= m1.y(); ++by)
+        for (int bx = m0.x(); bx <= m1.x(); ++bx) marked_[grid_.block_index(bx, by, bz)] = 1;
+  }
+  for (std::size_t b = 0; b < blocks; ++b) list_start_[b + 1] += list_start_[b];
+
+  // Pass 2: fill the lists, in splat order so that sums (and meshes) do not depend on threads.
+  list_.resize(list_start_[blocks]);
+  std::vector<std::uint32_t>& cursor = list_start_;  // advanced per block, then shifted back
+  for (std::uint32_t s = 0; s < splats_.size(); ++s) {
+    if (!node_range(splats_[s], lo, hi)) continue;
+    const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
+    for (int bz = b0.z(); bz <= b1.z(); ++bz)
+      for (int by = b0.y(); by <= b1.y(); ++by)
+        for (int bx = b0.x(); bx <= b1.x(); ++bx)
+          list_[cursor[grid_.block_index(bx, by, bz)]++] = s;
+  }
+  for (std::size_t b = blocks; b > 0; --b) list_start_[b] = list_start_[b - 1];
+  list_start_[0] = 0;
+
+  slot_.assign(blocks, -1);
+  active_.clear();
+  for (std::size_t b = 0; b < blocks; ++b) {
+    if (!marked_[b]) continue;
+    slot_[b] = int(active_.size());
+    active_.push_back(int(b));
+  }
+}
+
+void SparseField::splat_block(int slot, int block) {
+  float* out = values_.data() + std::size_t(slot) * kFieldBlockNodes;
+  std::fill(out, out + kFieldBlockNodes, 0.0f);
+  const int bx = block % grid_.blocks.x();
+  const int by = (block / grid_.blocks.x()) % grid_.blocks.y();
+  const int bz = block / (grid_.blocks.x() * grid_.blocks.y());
+  const Eigen::Array3i origin(bx * kFieldBlock, by * kFieldBlock, bz * kFieldBlock);
+  const Eigen::Array3i lo_limit = origin.max(1);
+  const Eigen::Array3i hi_limit = (origin + kFieldBlock - 1).min(grid_.cells.array());
+
+  for (std::uint32_t k = list_start_[block]; k < list_start_[block + 1]; ++k) {
+    const Eigen::Vector3f& g = splats_[list_[k]];
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max(lo_limit[a], int(std::ceil(g[a] - reach_[a])));
+      hi[a] = std::min(hi_limit[a], int(std::floor(g[a] + reach_[a])));
+    }
+    if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) continue;
+    // Squared distances in units of h^2 along x, once per splat.
+    float ux2[kFieldBlock];
+    for (int x = lo[0]; x <= hi[0]; ++x) {
+      const float u = (float(x) - g[0]) * scale_[0];
+      ux2[x - lo[0]] = u * u;
+    }
+    const int width = hi[0] - lo[0] + 1;
+    for (int z = lo[2]; z <= hi[2]; ++z) {
+      const float uz = (float(z) - g[2]) * scale_[2];
+      for (int y = lo[1]; y <= hi[1]; ++y) {
+        const float uy = (float(y) - g[1]) * scale_[1];
+        const float q_yz = 1.0f - uz * uz - uy * uy;
+        if (q_yz <= 0) continue;
+        float* row = out + ((z - origin[2]) * kFieldBlock + (y - origin[1])) * kFieldBlock +
+                     (lo[0] - origin[0]);
+        for (int i = 0; i < width; ++i) {
+          const float q = std::max(q_yz - ux2[i], 0.0f);
+          row[i] += weight_ * q * q * q;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace sph
