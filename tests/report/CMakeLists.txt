@@ -1,0 +1,13 @@
+# The report's measures (synthetic data), its child-process runner, the quick stability suite
+# against the real solver, and the quick sweep with its thresholds (sph-report --quick --check).
+add_executable(report_measures_tests measures_test.cpp child_process_test.cpp)
+target_link_libraries(report_measures_tests PRIVATE sph_report GTest::gtest_main)
+gtest_discover_tests(report_measures_tests DISCOVERY_TIMEOUT 30)
+
+add_executable(report_stability_tests stability_test.cpp)
+target_link_libraries(report_stability_tests PRIVATE sph_report GTest::gtest_main)
+gtest_discover_tests(report_stability_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+add_test(NAME report_quick_sweep
+         COMMAND sph-report --quick --check --out ${CMAKE_CURRENT_BINARY_DIR}/quick)
+set_tests_properties(report_quick_sweep PROPERTIES TIMEOUT 400)

@@ -1,0 +1,78 @@
+// The child-process runner that keeps a crashing or hanging case from taking the report down.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "child_process.h"
+#include "stability.h"
+#include "sweep.h"
+
+namespace sph::report {
+namespace {
+
+TEST(ChildProcess, CapturesOutputAndExitCode) {
+  const auto r = run_child({"/bin/sh", "-c", "echo hello; exit 3"}, 10);
+  EXPECT_EQ(r.output, "hello\n");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(run_child({"/bin/sh", "-c", "true"}, 10).ok());
+}
+
+TEST(ChildProcess, ReportsACrashBySignal) {
+  const auto r = run_child({"/bin/sh", "-c", "kill -SEGV $$"}, 10);
+  EXPECT_EQ(r.signal, SIGSEGV);
+  EXPECT_NE(r.describe().find("signal 11"), std::string::npos) << r.describe();
+}
+
+TEST(ChildProcess, KillsAHangAfterTheTimeout) {
+  const auto r = run_child({"/bin/sh", "-c", "exec sleep 30"}, 0.5);
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_FALSE(r.ok());
+}
+
+TEST(StabilityResult, KeyValueRoundTrip) {
+  StabilityResult r;
+  r.name = "gravity_x50";
+  r.particles = 1234;
+  r.failure = "wall budget";
+  r.density_bound = 0.5;
+  r.health.non_finite = true;
+  r.health.max_outside = 2;
+  r.health.max_density_error = 0.25;
+  r.health.guard_events = 7;
+  r.health.substeps = 99;
+  r.health.sim_time = 0.1;
+  const StabilityResult back = from_key_values(to_key_values(r));
+  EXPECT_EQ(back.name, r.name);
+  EXPECT_EQ(back.particles, 1234);
+  EXPECT_EQ(back.failure, "wall budget");
+  EXPECT_TRUE(back.health.non_finite);
+  EXPECT_EQ(back.health.max_outside, 2);
+  EXPECT_DOUBLE_EQ(back.health.max_density_error, 0.25);
+  EXPECT_EQ(back.health.guard_events, 7u);
+  EXPECT_EQ(back.health.substeps, 99);
+  EXPECT_FALSE(back.stable());
+}
+
+TEST(Thresholds, FailedRunsAndWrongStagesAreCaught) {
+  Report report;
+  CaseResult bad;
+  bad.case_name = "dam_break";
+  bad.particles = 2000;
+  bad.error = 5.0;  // the front far from the data
+  report.cases.push_back(bad);
+  StageTiming t;
+  t.scene = "x";
+  t.sigma = 0;
+  t.ran[static_cast<int>(Stage::colour_field)] = true;  // ran although sigma = 0
+  t.mu = 0.5;
+  t.ran[static_cast<int>(Stage::viscosity)] = true;
+  report.stages.push_back(t);
+  const auto failures = check_thresholds(report, true);
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_NE(failures[0].find("front RMS"), std::string::npos) << failures[0];
+  EXPECT_NE(failures[1].find("colour-field"), std::string::npos) << failures[1];
+}
+
+}  // namespace
+}  // namespace sph::report

@@ -1,0 +1,170 @@
+// The report's error measures on synthetic data with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "measures.h"
+#include "validation.h"
+
+namespace sph::report {
+namespace {
+
+// A lattice column of spacing d, width w, height H on the floor y = 0, with hydrostatic pressure
+// and density scaled by `pressure_factor`.
+struct Column {
+  std::vector<Eigen::Vector3f> position;
+  std::vector<float> pressure, density;
+};
+Column make_column(double d, double w, double H, double rho0, double g, double k,
+                   double pressure_factor) {
+  Column c;
+  for (double y = 0.5 * d; y < H; y += d)
+    for (double x = 0.5 * d; x < w; x += d)
+      for (double z = 0.5 * d; z < w; z += d) {
+        c.position.emplace_back(x, y, z);
+        const double p = pressure_factor * rho0 * g * (H - y);
+        c.pressure.push_back(static_cast<float>(p));
+        c.density.push_back(static_cast<float>(rho0 + p / k));
+      }
+  return c;
+}
+
+HydrostaticSetup setup_for(double H) {
+  HydrostaticSetup s;
+  s.floor_y = 0;
+  s.height = H;
+  s.rest_density = 1000;
+  s.gravity = 9.81;
+  s.stiffness = 1000;
+  s.support = 0.02;
+  s.bins = 10;
+  return s;
+}
+
+TEST(HydrostaticProfile, ExactColumnHasNoErrorAndTheRightCompression) {
+  const Column c = make_column(0.005, 0.05, 0.2, 1000, 9.81, 1000, 1.0);
+  HydrostaticProfile profile(setup_for(0.2));
+  profile.add(c.position, c.pressure, c.density);
+  const auto r = profile.result();
+  EXPECT_LT(r.pressure_rms, 1e-4);
+  EXPECT_LT(r.pressure_rms_interior, 1e-4);
+  EXPECT_NEAR(r.bottom_compression_expected, 9.81 * 0.2 / 1000, 1e-12);
+  EXPECT_NEAR(r.bottom_compression, r.bottom_compression_expected, 1e-5);
+}
+
+TEST(HydrostaticProfile, TenPercentTooMuchPressureIsSeen) {
+  const Column c = make_column(0.005, 0.05, 0.2, 1000, 9.81, 1000, 1.1);
+  HydrostaticProfile profile(setup_for(0.2));
+  profile.add(c.position, c.pressure, c.density);
+  const auto r = profile.result();
+  // RMS of 0.1 (H - y)/H over the depth: 0.1 / sqrt(3).
+  EXPECT_NEAR(r.pressure_rms, 0.1 / std::sqrt(3.0), 3e-3);
+  EXPECT_NEAR(r.bottom_compression / r.bottom_compression_expected, 1.1, 1e-3);
+}
+
+TEST(HydrostaticProfile, EmptyBinIsAnError) {
+  Column c = make_column(0.005, 0.05, 0.1, 1000, 9.81, 1000, 1.0);  // only half the height
+  HydrostaticProfile profile(setup_for(0.2));
+  profile.add(c.position, c.pressure, c.density);
+  EXPECT_THROW(profile.result(), std::runtime_error);
+}
+
+TEST(FrontPosition, IgnoresLoneSprayButFollowsTheBulk) {
+  std::vector<Eigen::Vector3f> p;
+  const double d = 0.01;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 5; ++j) p.emplace_back(-1 + (i + 0.5) * d, -0.5 + (j + 0.5) * d, 0);
+  const double bulk = 20 * d - 0.5 * d;  // last column centre, from the back wall at x = -1
+  EXPECT_NEAR(front_position(p, -1, -0.5, 2 * d, 2 * d), bulk, 1e-6);
+  p.emplace_back(-1 + 0.5, -0.5 + 0.005, 0);  // one spray particle far ahead near the floor
+  p.emplace_back(-1 + 0.6, -0.5 + 0.005, 0);  // and another
+  EXPECT_NEAR(front_position(p, -1, -0.5, 2 * d, 2 * d), bulk, 1e-6);
+  p.emplace_back(-1 + 0.9, -0.5 + 0.5, 0);  // far above the floor: not in the band at all
+  EXPECT_NEAR(front_position(p, -1, -0.5, 2 * d, 2 * d), bulk, 1e-6);
+  EXPECT_NEAR(height_at_wall(p, -1, -0.5, 2 * d, 2 * d), 4.5 * d, 1e-6);
+  EXPECT_EQ(front_position({}, 0, 0, 1, 1), 0.0);
+}
+
+TEST(ReferenceComparison, RmsOfAConstantOffset) {
+  const std::vector<double> ref_t{1, 2, 3}, ref_z{1, 2, 3};
+  const std::vector<double> run_t{0, 0.5, 1.5, 2.5, 3.5}, run_z{0.1, 0.6, 1.6, 2.6, 3.6};
+  EXPECT_NEAR(rms_against_reference(run_t, run_z, ref_t, ref_z), 0.1, 1e-12);
+  const std::vector<double> short_t{0, 2}, short_z{0, 2};
+  EXPECT_THROW(rms_against_reference(short_t, short_z, ref_t, ref_z), std::runtime_error);
+  EXPECT_NEAR(interpolate(run_t, run_z, 1.0), 1.1, 1e-12);
+}
+
+TEST(ReferenceComparison, ReadsTheShippedMartinMoyceData) {
+  const Reference ref =
+      read_reference_csv(SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv");
+  ASSERT_EQ(ref.t.size(), 15u);
+  EXPECT_DOUBLE_EQ(ref.t.front(), 0.41);
+  EXPECT_DOUBLE_EQ(ref.z.front(), 1.11);
+  EXPECT_DOUBLE_EQ(ref.t.back(), 3.33);
+  EXPECT_DOUBLE_EQ(ref.z.back(), 4.11);
+}
+
+TEST(ReferenceComparison, BadFileNamesTheLine) {
+  const auto path = std::filesystem::temp_directory_path() / "sph_report_bad_reference.csv";
+  {
+    std::ofstream out(path);
+    out << "# comment\nT,Z\n0.1,1\n0.2;x\n";
+  }
+  try {
+    read_reference_csv(path.string());
+    FAIL() << "a malformed line was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":4:"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(read_reference_csv("/nonexistent/reference.csv"), std::runtime_error);
+}
+
+TEST(OscillationFit, FindsTheFrequencyOfADampedNoisySinusoidWithDrift) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.002);
+  const double omega = 24.0;
+  std::vector<double> t, s;
+  for (int i = 0; i < 400; ++i) {
+    const double ti = i * 0.002;
+    t.push_back(ti);
+    s.push_back(0.01 + 0.003 * ti + 0.05 * std::exp(-0.2 * ti) * std::sin(omega * ti) + noise(rng));
+  }
+  const auto fit = fit_oscillation(t, s, 0.3 * omega, 4 * omega);
+  EXPECT_NEAR(fit.omega, omega, 0.01 * omega);
+  EXPECT_GT(fit.r_squared, 0.9);
+  EXPECT_NEAR(fit.amplitude, 0.05, 0.01);
+}
+
+TEST(OscillationFit, PureNoiseFitsPoorly) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 1);
+  std::vector<double> t, s;
+  for (int i = 0; i < 400; ++i) t.push_back(i * 0.002), s.push_back(noise(rng));
+  EXPECT_LT(fit_oscillation(t, s, 5, 100).r_squared, 0.2);
+}
+
+TEST(Quadrupole, ZeroForALatticeBallPositiveWhenStretchedAlongZ) {
+  std::vector<Eigen::Vector3f> ball, stretched;
+  for (int i = -6; i <= 6; ++i)
+    for (int j = -6; j <= 6; ++j)
+      for (int k = -6; k <= 6; ++k)
+        if (i * i + j * j + k * k <= 36) {
+          ball.emplace_back(i, j, k);
+          stretched.emplace_back(0.95f * i, 0.95f * j, 1.1f * k);
+        }
+  EXPECT_NEAR(quadrupole_deformation(ball), 0.0, 1e-9);
+  EXPECT_GT(quadrupole_deformation(stretched), 0.1);
+}
+
+TEST(Droplet, RayleighFrequency) {
+  // omega^2 = 8 sigma / (rho R^3) for sigma = 0.0728, rho = 1000, R = 0.01: 582.4 rad^2/s^2.
+  EXPECT_NEAR(droplet_omega(0.0728, 1000, 0.01), std::sqrt(582.4), 1e-6);
+}
+
+}  // namespace
+}  // namespace sph::report

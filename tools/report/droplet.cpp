@@ -1,0 +1,107 @@
+// Oscillating droplet: a ball of radius R with surface tension and no gravity, started in its
+// l = 2 mode from the velocity potential phi = (A/2) (2 z^2 - x^2 - y^2), i.e.
+// v = A (-x, -y, 2 z) (divergence-free). Its shape then oscillates at omega^2 = 8 sigma/(rho R^3).
+// The shape is tracked by the quadrupole moment of the particle cloud, and omega by a
+// least-squares sinusoid fit.
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <ostream>
+
+#include "validation.h"
+
+namespace sph::report {
+
+double droplet_omega(double sigma, double rho, double radius) {
+  // Rayleigh: omega_l^2 = l (l - 1) (l + 2) sigma / (rho R^3); l = 2 gives 8.
+  return std::sqrt(8 * sigma / (rho * radius * radius * radius));
+}
+
+CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
+  CaseResult out;
+  out.case_name = "droplet";
+  out.requested_particles = config.particles;
+  out.policy = config.policy;
+  out.error_name = "|omega - omega_th| / omega_th";
+
+  const float r = static_cast<float>(config.radius);
+  SceneDesc scene;
+  scene.name = "report_droplet";
+  scene.description = "l = 2 droplet oscillation without gravity";
+  scene.box_size = Eigen::Vector3f::Constant(6 * r);  // walls far from the drop
+  scene.spheres.push_back({Eigen::Vector3f::Zero(), r, Eigen::Vector3f::Zero()});
+  scene.params.particle_count = config.particles;
+  scene.params.gravity = 0;
+  scene.params.surface_tension = config.surface_tension;
+  scene.params.viscosity = config.viscosity;
+  scene.params.stiffness = config.stiffness;
+
+  Simulation sim(scene);
+  out.particles = static_cast<int>(sim.particles().size());
+  const double rho0 = sim.parameters().rest_density;
+  const double omega_th = droplet_omega(config.surface_tension, rho0, config.radius);
+  const double period = 2 * std::numbers::pi / omega_th;
+
+  // The surface moves radially by v_r = 2 A R P2(cos theta); its displacement amplitude over R is
+  // 2 A / omega, so A = amplitude * omega / 2.
+  const float A = static_cast<float>(0.5 * config.amplitude * omega_th);
+  Particles& p = sim.particles_mutable();
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  for (const auto& x : p.position) centre += x;
+  centre /= static_cast<float>(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector3f d = p.position[i] - centre;
+    p.velocity[i] = A * Eigen::Vector3f(-d.x(), -d.y(), 2 * d.z());
+  }
+
+  Parameters params = sim.parameters();
+  const double c = std::sqrt(params.stiffness);
+  if (config.policy == DtPolicy::fixed) {
+    out.fixed_dt = 0.25 * sim.support_radius() / c;  // CFL prediction
+    params.adaptive_time_step = 0;
+    params.time_step = out.fixed_dt;
+  } else {
+    params.time_step = period / 200;  // samples of the shape; sub-stepped by the limits
+  }
+  sim.set_parameters(params);
+
+  RunMonitor run(sim);
+  run.check();
+  std::vector<double> t{0.0}, q{quadrupole_deformation(p.position)};
+  const double end = config.periods * period;
+  double next_report = period / 2;
+  while (sim.time() < end - 1e-12) {
+    run.step();
+    if (run.health().non_finite) break;
+    t.push_back(sim.time());
+    q.push_back(quadrupole_deformation(sim.particles().position));
+    if (sim.time() >= end / 2) run.start_late_phase();
+    if (sim.time() >= next_report) {
+      progress << "  droplet " << out.particles << " " << to_string(config.policy)
+               << ": t = " << sim.time() / period << " periods, wall " << run.health().wall_s
+               << " s\n"
+               << std::flush;
+      next_report += period / 2;
+    }
+  }
+  out.health = run.health();
+  out.measures = {{"omega_theory", omega_th}, {"h", sim.support_radius()}};
+  if (out.health.non_finite || t.size() < 8) {
+    out.ok = false;
+    out.note = "non-finite value or too few samples";
+    out.error = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  // Search 0.3..4 omega_th; the run spans `periods` theoretical periods, so even the lowest
+  // candidate completes about one period inside it.
+  const auto fit = fit_oscillation(t, q, 0.3 * omega_th, 4.0 * omega_th);
+  out.error = std::abs(fit.omega - omega_th) / omega_th;
+  out.measures.push_back({"omega_measured", fit.omega});
+  out.measures.push_back({"fit_r_squared", fit.r_squared});
+  out.measures.push_back({"deformation_amplitude", fit.amplitude});
+  if (fit.r_squared < 0.5) out.note = "poor sinusoid fit (R^2 < 0.5): frequency unreliable";
+  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+  return out;
+}
+
+}  // namespace sph::report

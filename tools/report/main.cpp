@@ -1,0 +1,124 @@
+// sph-report: error against run time (still water, dam break, droplet over a sweep of particle
+// counts and time-step policies), the stability suite, the fixed-step limit study and what each
+// shipped scene leaves out. Writes CSV, Markdown and PNG into --out.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "child_process.h"
+#include "report_writer.h"
+#include "sweep.h"
+
+namespace {
+
+using namespace sph::report;
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  return buf;
+}
+
+// The hidden child modes: one stability case or one fixed-step probe, result on stdout.
+int run_child_mode(const std::string& name, bool quick, const FixedStepProbe& probe) {
+  StabilityResult r;
+  try {
+    r = name == "fixed_step_probe" ? run_fixed_step_probe(probe)
+                                   : run_stability_case(name, quick, std::cerr);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "sph-report: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    r.name = name;
+    r.crashed = true;
+    r.failure = std::string("exception: ") + e.what();
+  }
+  std::cout << to_key_values(r) << std::flush;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sph-report: measures the SPH solver's error against run time (still water, dam break "
+      "against Martin & Moyce 1952, l = 2 droplet), runs the stability suite on stiff and extreme "
+      "settings, finds the largest stable fixed time step against stiffness, and times each "
+      "shipped scene with and without its optional stages. Writes results.csv, stability.csv, "
+      "dt_limits.csv, stages.csv, dambreak_<particles>.csv, report.md and PNG plots into --out."};
+  SweepOptions opt;
+  opt.reference_csv = SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv";
+  opt.scene_dir = SPH_SOURCE_DIR "/scenes";
+  std::string parts = "validation,stability,dt,scenes";
+  app.add_flag("--quick", opt.quick, "small sweep (under 2 minutes) for CI");
+  app.add_option("--out", opt.out_dir, "output directory (created if missing)")->required();
+  app.add_flag("--check", opt.check,
+               "exit with status 1 when a result misses its threshold (quick thresholds)");
+  app.add_option("--parts", parts, "comma-separated subset of: validation, stability, dt, scenes")
+      ->capture_default_str();
+  app.add_option("--reference", opt.reference_csv, "Martin & Moyce T,Z data")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--scenes", opt.scene_dir, "directory of shipped scene files")
+      ->check(CLI::ExistingDirectory)
+      ->capture_default_str();
+  app.add_option("--timeout", opt.case_timeout_s, "seconds before a stability case counts as hung")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  // Child modes (used by the report itself to isolate crashes and hangs).
+  std::string child_case;
+  FixedStepProbe probe{1000, 1e-3, 1000, 300};
+  app.add_option("--stability-case", child_case)->group("");
+  app.add_option("--probe-k", probe.stiffness)->group("");
+  app.add_option("--probe-dt", probe.dt)->group("");
+  app.add_option("--probe-particles", probe.particles)->group("");
+  app.add_option("--probe-steps", probe.steps)->group("");
+  if (argc > 1 && std::string(argv[1]) == "--stability-case") {
+    // The child mode does not need --out.
+    app.get_option("--out")->required(false);
+  }
+  CLI11_PARSE(app, argc, argv);
+  if (!child_case.empty()) return run_child_mode(child_case, opt.quick, probe);
+
+  std::istringstream list(parts);
+  for (std::string part; std::getline(list, part, ',');) {
+    if (part == "validation")
+      opt.validation = true;
+    else if (part == "stability")
+      opt.stability = true;
+    else if (part == "dt")
+      opt.dt_study = true;
+    else if (part == "scenes")
+      opt.scenes = true;
+    else {
+      std::cerr << "sph-report: --parts: unknown part '" << part
+                << "' (known: validation, stability, dt, scenes)\n";
+      return 2;
+    }
+  }
+  std::ostringstream command;
+  command << "sph-report";
+  for (int i = 1; i < argc; ++i) command << ' ' << argv[i];
+  opt.command = command.str();
+  opt.started_utc = utc_now();
+  opt.self = self_executable();
+
+  try {
+    std::filesystem::create_directories(opt.out_dir);
+    const Report report = run_report(opt, std::cerr);
+    std::cerr << "sph-report: wrote " << opt.out_dir << "/report.md in " << report.total_wall_s
+              << " s\n";
+    if (opt.check && !report.threshold_failures.empty()) {
+      for (const auto& f : report.threshold_failures) std::cerr << "FAILED: " << f << "\n";
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "sph-report: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,260 @@
+#include "measures.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+namespace sph::report {
+
+HydrostaticProfile::HydrostaticProfile(const HydrostaticSetup& setup)
+    : setup_(setup), sum_p_(setup.bins, 0.0), sum_rho_(setup.bins, 0.0), count_(setup.bins, 0) {
+  if (setup.bins < 3 || !(setup.height > 0))
+    throw std::invalid_argument("hydrostatic profile: need at least 3 bins and a positive height");
+}
+
+void HydrostaticProfile::add(std::span<const Eigen::Vector3f> position,
+                             std::span<const float> pressure, std::span<const float> density) {
+  const double width = setup_.height / setup_.bins;
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    const double above = position[i].y() - setup_.floor_y;
+    if (above < 0 || above >= setup_.height) continue;  // the fuzzy surface layer is left out
+    const int bin = std::min(setup_.bins - 1, static_cast<int>(above / width));
+    sum_p_[bin] += pressure[i];
+    sum_rho_[bin] += density[i];
+    ++count_[bin];
+  }
+}
+
+HydrostaticProfile::Result HydrostaticProfile::result() const {
+  const auto& s = setup_;
+  const double width = s.height / s.bins;
+  const double p_scale = s.rest_density * s.gravity * s.height;  // rho0 g H, Pa
+  Result r;
+  double sq = 0, sq_interior = 0;
+  int n_interior = 0;
+  // Straight-line fit rho(y)/rho0 - 1 = a + b y over the interior bins (least squares).
+  double sy = 0, se = 0, syy = 0, sye = 0;
+  for (int b = 0; b < s.bins; ++b) {
+    if (count_[b] == 0)
+      throw std::runtime_error("hydrostatic profile: no particle in depth bin " +
+                               std::to_string(b) + " (the column is not where it should be)");
+    const double y = (b + 0.5) * width;
+    const double p = sum_p_[b] / count_[b];
+    const double rho = sum_rho_[b] / count_[b];
+    const double expected = s.rest_density * s.gravity * (s.height - y);  // p = rho0 g (H - y)
+    r.bin_centre.push_back(y);
+    r.bin_pressure.push_back(p);
+    r.bin_expected.push_back(expected);
+    r.bin_density.push_back(rho);
+    const double e = (p - expected) / p_scale;
+    sq += e * e;
+    if (y >= s.support && s.height - y >= s.support) {
+      sq_interior += e * e;
+      ++n_interior;
+      const double compression = rho / s.rest_density - 1.0;
+      sy += y;
+      se += compression;
+      syy += y * y;
+      sye += y * compression;
+    }
+  }
+  if (n_interior < 2)
+    throw std::runtime_error(
+        "hydrostatic profile: fewer than 2 depth bins lie h away from the "
+        "floor and the surface; make the column taller or h smaller");
+  r.pressure_rms = std::sqrt(sq / s.bins);
+  r.pressure_rms_interior = std::sqrt(sq_interior / n_interior);
+  const double n = n_interior;
+  const double slope = (n * sye - sy * se) / (n * syy - sy * sy);
+  r.bottom_compression = (se - slope * sy) / n;  // the fit's value at y = 0 (the floor)
+  r.bottom_compression_expected = s.gravity * s.height / s.stiffness;  // delta rho/rho0 = g H / k
+  return r;
+}
+
+namespace {
+
+// Shared by front_position and height_at_wall: the largest coordinate among `values` that has
+// `support_count` other values within `gap` below it.
+double supported_maximum(std::vector<double>& values, double gap, int support_count) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end(), std::greater<>());
+  const std::size_t k = static_cast<std::size_t>(std::max(support_count, 0));
+  for (std::size_t i = 0; i + k < values.size(); ++i)
+    if (values[i] - values[i + k] <= gap) return values[i];
+  return values.front();  // too few particles to tell spray from bulk
+}
+
+}  // namespace
+
+double front_position(std::span<const Eigen::Vector3f> position, double back_x, double floor_y,
+                      double band, double gap, int support_count) {
+  std::vector<double> x;
+  for (const auto& p : position)
+    if (p.y() >= floor_y && p.y() < floor_y + band) x.push_back(p.x() - back_x);
+  return supported_maximum(x, gap, support_count);
+}
+
+double height_at_wall(std::span<const Eigen::Vector3f> position, double back_x, double floor_y,
+                      double band, double gap, int support_count) {
+  std::vector<double> y;
+  for (const auto& p : position)
+    if (p.x() >= back_x && p.x() < back_x + band) y.push_back(p.y() - floor_y);
+  return supported_maximum(y, gap, support_count);
+}
+
+double interpolate(std::span<const double> t, std::span<const double> y, double t_query) {
+  if (t.empty() || t.size() != y.size())
+    throw std::invalid_argument("interpolate: empty series or mismatched lengths");
+  if (t_query <= t.front()) return y.front();
+  if (t_query >= t.back()) return y.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), t_query);
+  const std::size_t j = static_cast<std::size_t>(it - t.begin());
+  const double w = (t_query - t[j - 1]) / (t[j] - t[j - 1]);
+  return y[j - 1] + w * (y[j] - y[j - 1]);
+}
+
+double rms_against_reference(std::span<const double> run_t, std::span<const double> run_z,
+                             std::span<const double> ref_t, std::span<const double> ref_z) {
+  if (ref_t.empty() || ref_t.size() != ref_z.size())
+    throw std::invalid_argument("reference series empty or mismatched");
+  if (run_t.empty() || run_t.front() > ref_t.front() || run_t.back() < ref_t.back()) {
+    std::ostringstream msg;
+    msg << "the run covers T in [" << (run_t.empty() ? 0 : run_t.front()) << ", "
+        << (run_t.empty() ? 0 : run_t.back()) << "] but the reference needs [" << ref_t.front()
+        << ", " << ref_t.back() << "]";
+    throw std::runtime_error(msg.str());
+  }
+  double sq = 0;
+  for (std::size_t i = 0; i < ref_t.size(); ++i) {
+    const double d = interpolate(run_t, run_z, ref_t[i]) - ref_z[i];
+    sq += d * d;
+  }
+  return std::sqrt(sq / ref_t.size());
+}
+
+Reference read_reference_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open reference data " + path);
+  Reference ref;
+  std::string line;
+  bool header_seen = false;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {
+      if (line.rfind("T,Z", 0) != 0)
+        throw std::runtime_error(path + ":" + std::to_string(line_no) +
+                                 ": expected the header 'T,Z', got '" + line + "'");
+      header_seen = true;
+      continue;
+    }
+    std::istringstream fields(line);
+    double t = 0, z = 0;
+    char comma = 0;
+    if (!(fields >> t >> comma >> z) || comma != ',')
+      throw std::runtime_error(path + ":" + std::to_string(line_no) +
+                               ": expected 'T,Z' numbers, got '" + line + "'");
+    if (!ref.t.empty() && t <= ref.t.back())
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": T must increase");
+    ref.t.push_back(t);
+    ref.z.push_back(z);
+  }
+  if (ref.t.size() < 2) throw std::runtime_error(path + ": fewer than two data points");
+  return ref;
+}
+
+namespace {
+
+struct LinearFit {
+  double residual = 0;
+  double amplitude = 0;
+};
+
+// Least squares of s against the columns [1, t, cos(w t), sin(w t)].
+LinearFit fit_at(std::span<const double> t, std::span<const double> s, double omega) {
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Eigen::Vector4d row(1.0, t[i], std::cos(omega * t[i]), std::sin(omega * t[i]));
+    ata += row * row.transpose();
+    atb += row * s[i];
+  }
+  const Eigen::Vector4d c = ata.ldlt().solve(atb);
+  LinearFit fit;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double model =
+        c[0] + c[1] * t[i] + c[2] * std::cos(omega * t[i]) + c[3] * std::sin(omega * t[i]);
+    fit.residual += (s[i] - model) * (s[i] - model);
+  }
+  fit.amplitude = std::hypot(c[2], c[3]);
+  return fit;
+}
+
+}  // namespace
+
+OscillationFit fit_oscillation(std::span<const double> t, std::span<const double> s,
+                               double omega_min, double omega_max) {
+  if (t.size() != s.size() || t.size() < 8)
+    throw std::invalid_argument("fit_oscillation: need at least 8 samples of equal-length series");
+  if (!(omega_min > 0) || !(omega_max > omega_min))
+    throw std::invalid_argument("fit_oscillation: need 0 < omega_min < omega_max");
+  // Variance left after removing a straight line: what the oscillation has to explain.
+  const double n = static_cast<double>(t.size());
+  double st = 0, ss = 0, stt = 0, sts = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    st += t[i];
+    ss += s[i];
+    stt += t[i] * t[i];
+    sts += t[i] * s[i];
+  }
+  const double slope = (n * sts - st * ss) / (n * stt - st * st);
+  const double offset = (ss - slope * st) / n;
+  double detrended = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double d = s[i] - offset - slope * t[i];
+    detrended += d * d;
+  }
+  // A fine scan (the residual has many local minima), then golden-section refinement.
+  constexpr int kScan = 1500;
+  const double step = (omega_max - omega_min) / kScan;
+  double best_omega = omega_min, best_residual = fit_at(t, s, omega_min).residual;
+  for (int i = 1; i <= kScan; ++i) {
+    const double w = omega_min + i * step;
+    const double r = fit_at(t, s, w).residual;
+    if (r < best_residual) best_residual = r, best_omega = w;
+  }
+  double lo = std::max(omega_min, best_omega - step), hi = std::min(omega_max, best_omega + step);
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+    if (fit_at(t, s, a).residual < fit_at(t, s, b).residual)
+      hi = b;
+    else
+      lo = a;
+  }
+  OscillationFit out;
+  out.omega = 0.5 * (lo + hi);
+  const LinearFit fit = fit_at(t, s, out.omega);
+  out.amplitude = fit.amplitude;
+  out.r_squared = detrended > 0 ? 1.0 - fit.residual / detrended : 0.0;
+  return out;
+}
+
+double quadrupole_deformation(std::span<const Eigen::Vector3f> position) {
+  if (position.empty()) return 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : position) centre += p.cast<double>();
+  centre /= static_cast<double>(position.size());
+  double q = 0, r2 = 0;
+  for (const auto& p : position) {
+    const Eigen::Vector3d d = p.cast<double>() - centre;
+    q += 2 * d.z() * d.z() - d.x() * d.x() - d.y() * d.y();
+    r2 += d.squaredNorm();
+  }
+  return r2 > 0 ? q / r2 : 0.0;
+}
+
+}  // namespace sph::report

@@ -1,0 +1,95 @@
+// Error measures of the validation cases, as pure functions of particle data and time series, so
+// that each can be unit-tested on synthetic input without running the solver.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace sph::report {
+
+// A hydrostatic column: the fluid rests on the floor y = floor_y and fills it to the height H.
+struct HydrostaticSetup {
+  double floor_y = 0;       // m
+  double height = 0;        // H, m
+  double rest_density = 0;  // rho0, kg/m^3
+  double gravity = 0;       // g, m/s^2
+  double stiffness = 0;     // k in p = k (rho - rho0), m^2/s^2
+  double support = 0;  // h, m: bins closer than h to the floor or surface are "near a boundary"
+  int bins = 10;       // depth bins over [floor, floor + H]
+};
+
+// Accumulates pressure and density per depth bin over several snapshots (averaging out the
+// sound waves that remain after settling).
+class HydrostaticProfile {
+ public:
+  explicit HydrostaticProfile(const HydrostaticSetup& setup);
+  void add(std::span<const Eigen::Vector3f> position, std::span<const float> pressure,
+           std::span<const float> density);
+
+  struct Result {
+    // RMS over the depth bins of (p_measured - rho0 g (H - y)), relative to rho0 g H.
+    double pressure_rms = 0;
+    // The same over the bins at least h away from the floor and the surface.
+    double pressure_rms_interior = 0;
+    // (rho - rho0)/rho0 at the floor, from a straight-line fit of the interior bins (the wall
+    // bins lack half their kernel support), and what hydrostatics predicts: g H / k.
+    double bottom_compression = 0;
+    double bottom_compression_expected = 0;
+    std::vector<double> bin_centre;    // m above the floor
+    std::vector<double> bin_pressure;  // Pa, mean
+    std::vector<double> bin_expected;  // Pa
+    std::vector<double> bin_density;   // kg/m^3, mean
+  };
+  // Throws std::runtime_error when a bin received no particle (the column is not where the setup
+  // says it is).
+  Result result() const;
+
+ private:
+  HydrostaticSetup setup_;
+  std::vector<double> sum_p_, sum_rho_;
+  std::vector<long> count_;
+};
+
+// The largest x - back_x of a particle in the band floor_y <= y < floor_y + band that has at least
+// `support_count` other band particles within `gap` behind it (in x): spray particles that flew
+// ahead on their own do not count. Returns 0 when the band is empty.
+double front_position(std::span<const Eigen::Vector3f> position, double back_x, double floor_y,
+                      double band, double gap, int support_count = 2);
+
+// The same measured upwards: the largest y - floor_y of a particle within `band` of the back wall
+// (back_x <= x < back_x + band) with support below it.
+double height_at_wall(std::span<const Eigen::Vector3f> position, double back_x, double floor_y,
+                      double band, double gap, int support_count = 2);
+
+// Linear interpolation of (t, y) at t_query; t must be increasing. Outside the range the end value.
+double interpolate(std::span<const double> t, std::span<const double> y, double t_query);
+
+// RMS over the reference points of (run(T_ref) - Z_ref), the run interpolated at each T_ref.
+// Throws std::runtime_error when the run does not cover the reference's T range.
+double rms_against_reference(std::span<const double> run_t, std::span<const double> run_z,
+                             std::span<const double> ref_t, std::span<const double> ref_z);
+
+struct Reference {
+  std::vector<double> t, z;
+};
+// Reads a "T,Z" CSV (lines starting with '#' are comments, the first other line is the header).
+// Throws std::runtime_error naming the file and the line on bad input.
+Reference read_reference_csv(const std::string& path);
+
+// Angular frequency of the dominant oscillation of s(t): the omega in [omega_min, omega_max] whose
+// least-squares fit s ~ c0 + c1 t + A cos(omega t) + B sin(omega t) leaves the least residual.
+struct OscillationFit {
+  double omega = 0;      // rad/s
+  double amplitude = 0;  // sqrt(A^2 + B^2)
+  double r_squared = 0;  // fraction of the (detrended) variance the fit explains
+};
+OscillationFit fit_oscillation(std::span<const double> t, std::span<const double> s,
+                               double omega_min, double omega_max);
+
+// The l = 2 shape measure of a particle cloud about its centre of mass:
+// sum (2 z^2 - x^2 - y^2) / sum (x^2 + y^2 + z^2); zero for a sphere and for a cubic lattice.
+double quadrupole_deformation(std::span<const Eigen::Vector3f> position);
+
+}  // namespace sph::report

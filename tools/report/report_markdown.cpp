@@ -1,0 +1,162 @@
+// The Markdown report: every figure in it comes from the run that wrote it.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "report_writer.h"
+
+namespace sph::report {
+
+namespace {
+
+std::string num(double v, int digits = 3) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string yes_no(bool b) {
+  return b ? "yes" : "no";
+}
+
+void validation_section(std::ostream& md, const Report& r) {
+  md << "## Error against run time\n\n";
+  for (const auto& line : r.setup) md << "- " << line << "\n";
+  md << "\nOne row per run. `dt` is the fixed step, or for the adaptive policy the mean sub-step "
+        "the stability limits chose. Wall time is the time spent inside `Simulation::step()`.\n\n";
+  md << "| case | particles | dt policy | dt (s) | simulated (s) | wall (s) | error | value | "
+        "guard events | remarks |\n|---|---:|---|---:|---:|---:|---|---:|---:|---|\n";
+  for (const auto& c : r.cases) {
+    const double dt = c.policy == DtPolicy::fixed ? c.fixed_dt : c.health.mean_dt();
+    md << "| " << c.case_name << " | " << c.particles << " | " << to_string(c.policy) << " | "
+       << num(dt) << " | " << num(c.health.sim_time) << " | " << num(c.health.wall_s) << " | "
+       << c.error_name << " | " << num(c.error) << " | " << c.health.guard_events << " | "
+       << (c.ok ? "" : "FAILED ") << c.note << " |\n";
+  }
+  md << "\n### Still water details\n\n| particles | dt policy | pressure RMS | interior RMS | "
+        "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
+        "|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : r.cases) {
+    if (c.case_name != "still_water") continue;
+    md << "| " << c.particles << " | " << to_string(c.policy) << " | " << num(c.error) << " | "
+       << num(c.measure("pressure_rms_interior")) << " | " << num(c.measure("bottom_compression"))
+       << " | " << num(c.measure("bottom_compression_expected")) << " | "
+       << num(c.measure("max_speed_settled")) << " | " << num(c.measure("rms_speed_settled"))
+       << " |\n";
+  }
+  md << "\n### Dam break details\n\n| particles | dt policy | front RMS (Z) | Z at T = 3.33 | "
+        "data | largest compression | series |\n|---:|---|---:|---:|---:|---:|---|\n";
+  for (const auto& run : r.dam_break_runs) {
+    for (const auto& c : r.cases) {
+      if (c.case_name != "dam_break" || c.requested_particles != run.particles ||
+          c.policy != run.policy)
+        continue;
+      md << "| " << c.particles << " | " << to_string(c.policy) << " | " << num(c.error) << " | "
+         << num(c.measure("Z_at_last_reference_T")) << " | " << num(c.measure("Z_reference_last"))
+         << " | " << num(c.health.max_density_error) << " | `" << run.series_file << "` |\n";
+    }
+  }
+  md << "\n### Droplet details\n\n| particles | dt policy | omega measured (rad/s) | omega theory "
+        "| relative error | fit R^2 |\n|---:|---|---:|---:|---:|---:|\n";
+  for (const auto& c : r.cases) {
+    if (c.case_name != "droplet") continue;
+    md << "| " << c.particles << " | " << to_string(c.policy) << " | "
+       << num(c.measure("omega_measured")) << " | " << num(c.measure("omega_theory")) << " | "
+       << num(c.error) << " | " << num(c.measure("fit_r_squared")) << " |\n";
+  }
+  md << "\n";
+  for (const auto& plot : r.plots) md << "![" << plot << "](" << plot << ")\n\n";
+}
+
+void stability_section(std::ostream& md, const Report& r) {
+  md << "## Stability on stiff and extreme cases\n\n"
+        "Base: the built-in dam break (1 m cube) with the settings listed. Stable = no non-finite "
+        "value ever, no particle outside the box (own check in the box frame and the library's "
+        "count), compression in the second half of the run under the bound, no crash or hang "
+        "(each case runs in its own process with a time limit). Cases marked `study` are where "
+        "the seed's fixed step is expected to break; they are not promises.\n\n"
+        "| case | settings | stable | kind | particles | simulated (s) | wall (s) | dt min / "
+        "mean (s) | max compression | late compression (bound) | guard events | non-finite | "
+        "outside | remarks |\n"
+        "|---|---|---|---|---:|---:|---:|---|---:|---|---:|---|---:|---|\n";
+  for (const auto& s : r.stability) {
+    const Health& h = s.health;
+    md << "| " << s.name << " | " << s.settings << " | " << (s.stable() ? "**yes**" : "**NO**")
+       << " | " << (s.must_be_stable ? "must hold" : "study") << " | " << s.particles << " | "
+       << num(h.sim_time) << " | " << num(h.wall_s) << " | " << num(h.min_dt) << " / "
+       << num(h.mean_dt()) << " | " << num(h.max_density_error) << " | "
+       << num(h.late_density_error) << " (" << num(s.density_bound) << ") | " << h.guard_events
+       << " | " << yes_no(h.non_finite) << " | " << std::max(h.max_outside, h.max_outside_reported)
+       << " | " << s.failure << " |\n";
+  }
+  if (!r.dt_limits.empty()) {
+    md << "\n### Largest stable fixed step against stiffness\n\n"
+       << "adaptive_time_step = 0, the built-in dam break with " << r.dt_probe_particles
+       << " particles, " << r.dt_probe_steps
+       << " steps per probe; a probe fails on any non-finite value, particle outside, guard "
+          "roll-back, or compression of 100%. Searched within the table's time_step range by "
+          "doubling/halving from the CFL prediction and 4 geometric bisections (about 10% "
+          "resolution).\n\n"
+          "| k (m^2/s^2) | c = sqrt(k) (m/s) | h (m) | CFL 0.25 h/c (s) | largest stable dt (s) | "
+          "smallest unstable (s) | stable / CFL | probes |\n"
+          "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& d : r.dt_limits)
+      md << "| " << num(d.stiffness) << " | " << num(std::sqrt(d.stiffness)) << " | "
+         << num(d.support) << " | " << num(d.cfl_dt) << " | " << num(d.largest_stable) << " | "
+         << (d.smallest_unstable > 0 ? num(d.smallest_unstable) : "none up to the table max")
+         << " | " << num(d.largest_stable / d.cfl_dt) << " | " << d.probes << " |\n";
+  }
+  md << "\n";
+}
+
+void stages_section(std::ostream& md, const Report& r) {
+  if (r.stages.empty()) return;
+  md << "## What a scene leaves out\n\n"
+        "Each shipped scene (scenes/*.json) as shipped and with every optional stage on (a "
+        "feature the scene leaves off gets the table default: sigma 0.0728 N/m, mu 0.5 Pa s, "
+        "rotation 0.5 rad/s). Stages ran = the library's StepStats::stage_ran. Times are means "
+        "over the timed steps after 2 warm-up steps. The surface mesh is the server's stage, "
+        "built only while a viewer subscribes; its cost is one marching-cubes build of the final "
+        "state, paid mesh_rate times per second of wall time, not per step.\n\n"
+        "| scene | variant | particles | sigma | mu | rotation | stages ran | ms/step | "
+        "sub-steps/step | ms/sub-step | mesh build (ms) |\n"
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|\n";
+  for (const auto& t : r.stages) {
+    std::string ran;
+    for (int k = 0; k < kStageCount; ++k)
+      if (t.ran[k])
+        ran += (ran.empty() ? "" : ", ") + std::string(to_string(static_cast<Stage>(k)));
+    md << "| " << t.scene << " | " << t.variant << " | " << t.particles << " | " << num(t.sigma)
+       << " | " << num(t.mu) << " | " << num(t.rotation) << " | " << ran << " | "
+       << num(t.ms_per_step) << " | " << num(t.substeps_per_step) << " | " << num(t.ms_per_substep)
+       << " | " << (t.mesh_ms >= 0 ? num(t.mesh_ms) : "n/a") << " |\n";
+  }
+  md << "\nPer-stage times (ms per step) are in `stages.csv`.\n\n";
+}
+
+}  // namespace
+
+void write_markdown(const std::string& path, const Report& r) {
+  std::ofstream md(path);
+  if (!md) throw std::runtime_error("cannot write " + path);
+  md << "# SPH report: error against run time, stability, stages\n\n"
+     << "Produced by `" << r.command << "` (" << (r.quick ? "quick" : "full") << " sweep), started "
+     << r.started_utc << ", " << num(r.total_wall_s, 4)
+     << " s wall in total. The machine has 2 cores shared with other jobs, so wall times are "
+        "noisy (repeat runs differ by tens of percent).\n\n";
+  for (const auto& note : r.notes) md << "> " << note << "\n\n";
+  if (!r.threshold_failures.empty()) {
+    md << "**Threshold checks failed:**\n\n";
+    for (const auto& f : r.threshold_failures) md << "- " << f << "\n";
+    md << "\n";
+  }
+  validation_section(md, r);
+  stability_section(md, r);
+  stages_section(md, r);
+}
+
+}  // namespace sph::report

@@ -1,0 +1,117 @@
+// The figures, drawn by gnuplot (Debian package gnuplot-nox) from small data files it writes next
+// to them; the script stays in the output directory so the figures can be redrawn by hand.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "child_process.h"
+#include "report_writer.h"
+
+namespace sph::report {
+
+namespace {
+
+std::string find_in_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::filesystem::path candidate = std::filesystem::path(dir) / program;
+    if (std::filesystem::exists(candidate)) return candidate.string();
+  }
+  return "";
+}
+
+// wall error particles, one file per case and policy.
+std::string write_case_data(const std::filesystem::path& dir, const std::vector<CaseResult>& cases,
+                            const std::string& name, DtPolicy policy) {
+  const std::string file = "plotdata_" + name + "_" + to_string(policy) + ".dat";
+  std::ofstream out(dir / file);
+  out << "# wall_s error particles\n";
+  for (const auto& c : cases)
+    if (c.case_name == name && c.policy == policy && c.ok && std::isfinite(c.error))
+      out << c.health.wall_s << ' ' << c.error << ' ' << c.particles << '\n';
+  return file;
+}
+
+void error_panel(std::ostream& gp, const std::filesystem::path& dir, const Report& r,
+                 const std::string& name, const std::string& title, const std::string& ylabel) {
+  const std::string ad = write_case_data(dir, r.cases, name, DtPolicy::adaptive);
+  const std::string fx = write_case_data(dir, r.cases, name, DtPolicy::fixed);
+  gp << "set title '" << title << "'\nset ylabel '" << ylabel << "'\n";
+  gp << "plot '" << ad << "' u 1:2 w lp pt 7 lc rgb '#1f77b4' t 'adaptive dt', '" << ad
+     << "' u 1:2:3 w labels offset 0,1 font ',8' notitle, '" << fx
+     << "' u 1:2 w lp pt 5 lc rgb '#d62728' t 'fixed dt = 0.25 h/c'";
+  if (name == "dam_break")
+    // Issue 6 quotes these for a widely used C++ SPH library on this machine and dam break; they
+    // are not measured here. Weakly compressible: 0.24-0.34 in 0.5-48 s (the two ends drawn).
+    gp << ", '-' u 1:2 w p pt 6 ps 1.5 lc rgb '#2ca02c' t 'other library, incompressible (quoted)'"
+          ", '-' u 1:2 w p pt 4 ps 1.5 lc rgb '#9467bd' t 'other library, WCSPH range (quoted)'\n"
+          "12 0.15\n85 0.10\ne\n0.5 0.34\n48 0.24\ne\n";
+  else
+    gp << "\n";
+}
+
+}  // namespace
+
+std::vector<std::string> make_plots(const std::string& dir_name, const std::string& reference_csv,
+                                    Report& report) {
+  const std::filesystem::path dir(dir_name);
+  const std::string gnuplot = find_in_path("gnuplot");
+  std::ofstream gp(dir / "plots.gp");
+  gp << "# Written by sph-report; run `gnuplot plots.gp` in this directory to redraw.\n"
+        "set terminal pngcairo size 1500,480 font ',10'\nset grid\nset key top right font ',8'\n"
+        "set output 'error_vs_wall.png'\nset multiplot layout 1,3\n"
+        "set logscale xy\nset xlabel 'wall time (s)'\n";
+  error_panel(gp, dir, report, "dam_break", "dam break: front vs Martin & Moyce", "RMS of Z = x/a");
+  error_panel(gp, dir, report, "still_water", "still water: hydrostatic pressure",
+              "RMS(p - rho0 g (H-y)) / (rho0 g H)");
+  error_panel(gp, dir, report, "droplet", "droplet: l = 2 frequency", "|omega/omega_th - 1|");
+  gp << "unset multiplot\nunset logscale\n";
+  std::vector<std::string> made{"error_vs_wall.png"};
+
+  if (!report.dam_break_runs.empty()) {
+    gp << "set terminal pngcairo size 900,560 font ',10'\nset output 'dambreak_front.png'\n"
+          "set title 'dam break front Z(T), T = t sqrt(2g/a)'\nset xlabel 'T'\n"
+          "set ylabel 'Z = x / a'\nset key top left\nset datafile separator ','\n"
+          "set xrange [0:8]\nplot '"
+       << std::filesystem::absolute(reference_csv).string()
+       << "' skip 8 u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952'";
+    for (const auto& run : report.dam_break_runs)
+      gp << ", '" << run.series_file << "' skip 1 u 1:2 w l lw 2 "
+         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
+         << to_string(run.policy) << "'";
+    gp << "\nset datafile separator whitespace\nunset xrange\n";
+    made.push_back("dambreak_front.png");
+  }
+  if (!report.dt_limits.empty()) {
+    std::ofstream data(dir / "plotdata_dt_limits.dat");
+    data << "# k cfl_dt largest_stable\n";
+    for (const auto& d : report.dt_limits)
+      data << d.stiffness << ' ' << d.cfl_dt << ' ' << d.largest_stable << '\n';
+    gp << "set terminal pngcairo size 700,500 font ',10'\nset output 'dt_limits.png'\n"
+          "set title 'largest stable fixed dt'\nset logscale xy\nset xlabel 'k (m^2/s^2)'\n"
+          "set ylabel 'dt (s)'\nset key top right\n"
+          "plot 'plotdata_dt_limits.dat' u 1:3 w lp pt 7 t 'largest stable (measured)', "
+          "'plotdata_dt_limits.dat' u 1:2 w l dt 2 t 'CFL 0.25 h / sqrt(k)'\n";
+    made.push_back("dt_limits.png");
+  }
+  gp.close();
+
+  if (gnuplot.empty()) {
+    report.notes.push_back(
+        "gnuplot was not found (Debian package gnuplot-nox): no PNG figures; "
+        "the CSV tables and plots.gp were still written.");
+    return {};
+  }
+  const ChildOutcome run = run_child(
+      {"/bin/sh", "-c", "cd '" + dir.string() + "' && '" + gnuplot + "' plots.gp 2>&1"}, 120);
+  if (!run.ok()) {
+    report.notes.push_back("gnuplot failed (" + run.describe() + "): " + run.output);
+    return {};
+  }
+  return made;
+}
+
+}  // namespace sph::report

@@ -1,0 +1,35 @@
+// What a scene leaves out: which stages of the step pipeline ran for each shipped scene, and its
+// time per step against the same scene with every optional stage switched on (surface tension,
+// viscosity, moving walls). The surface mesh is built by the server only while a viewer
+// subscribes to it; it is timed separately here with the library's mesher.
+#pragma once
+
+#include <array>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "simulation.h"
+
+namespace sph::report {
+
+struct StageTiming {
+  std::string scene;    // scene name
+  std::string variant;  // "as shipped" or "all stages on"
+  int particles = 0;
+  int steps = 0;  // timed user steps (after warm-up)
+  double sigma = 0, mu = 0, rotation = 0;
+  double ms_per_step = 0;
+  double substeps_per_step = 0;
+  double ms_per_substep = 0;
+  std::array<bool, kStageCount> ran{};
+  std::array<double, kStageCount> stage_ms_per_step{};
+  double mesh_ms = -1;  // one surface-mesh build on the final state, ms (-1: not measured)
+};
+
+// Loads each *.json in `scene_dir` (sorted by name) through the scene loader. quick: at most 4000
+// particles and 8 timed steps; otherwise the scene's own count and 30 steps.
+std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool quick,
+                                              std::ostream& progress);
+
+}  // namespace sph::report

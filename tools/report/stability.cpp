@@ -1,0 +1,322 @@
+#include "stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "parameters.h"
+#include "scene.h"
+
+namespace sph::report {
+
+namespace {
+
+constexpr double kDefaultStiffness = Parameters{}.stiffness;
+constexpr double kDefaultGravity = Parameters{}.gravity;
+
+double table_max(std::string_view name) {
+  const ParameterInfo* info = find_parameter(name);
+  if (!info) throw std::logic_error("parameter table has no '" + std::string(name) + "'");
+  return info->max;
+}
+
+struct CaseSetup {
+  SceneDesc scene = default_scene();
+  std::function<void(Simulation&)> prepare;  // after construction: move particles etc.
+  int steps = 25;                            // user steps
+  double wall_budget_s = 15;                 // stop early (and say so) after this much stepping
+};
+
+// The built-in dam break (the 1 m cube) at a small particle count.
+CaseSetup base_case(bool quick) {
+  CaseSetup c;
+  c.scene.params.particle_count = quick ? 1500 : 4000;
+  c.steps = quick ? 25 : 250;  // 0.1 s or 1 s at the default 4 ms step
+  c.wall_budget_s = quick ? 15 : 90;
+  return c;
+}
+
+CaseSetup make_case(std::string_view name, bool quick) {
+  CaseSetup c = base_case(quick);
+  Parameters& p = c.scene.params;
+  if (name == "default") {
+  } else if (name == "stiff_x100_limits_on") {
+    p.stiffness = 100 * kDefaultStiffness;
+  } else if (name == "stiff_x10000_limits_on") {
+    p.stiffness = 10000 * kDefaultStiffness;
+    c.steps = quick ? 10 : 25;  // c = 3162 m/s: thousands of sub-steps per step
+  } else if (name == "stiff_x100_limits_off" || name == "stiff_x10000_limits_off") {
+    p.stiffness = (name == "stiff_x100_limits_off" ? 100 : 10000) * kDefaultStiffness;
+    p.adaptive_time_step = 0;
+  } else if (name == "time_step_max") {
+    p.time_step = table_max("time_step");
+  } else if (name == "viscosity_zero") {
+    p.viscosity = 0;
+  } else if (name == "viscosity_max") {
+    p.viscosity = table_max("viscosity");
+  } else if (name == "surface_tension_max") {
+    p.surface_tension = table_max("surface_tension");
+  } else if (name == "gravity_x50") {
+    p.gravity = std::min(50 * kDefaultGravity, table_max("gravity"));
+  } else if (name == "rotation_max") {
+    p.rotation_speed = table_max("rotation_speed");
+  } else if (name == "one_cell") {
+    // Every particle inside a cube of edge h/2 at the box centre: all are neighbours of all.
+    c.prepare = [](Simulation& sim) {
+      Particles& q = sim.particles_mutable();
+      const float edge = 0.5f * sim.support_radius();
+      const std::size_t n = q.size();
+      const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+      for (std::size_t i = 0; i < n; ++i) {
+        const int ix = static_cast<int>(i) % side, iy = (static_cast<int>(i) / side) % side,
+                  iz = static_cast<int>(i) / (side * side);
+        q.position[i] =
+            edge * (Eigen::Vector3f(ix, iy, iz) / side - Eigen::Vector3f::Constant(0.5f));
+        q.velocity[i].setZero();
+      }
+    };
+  } else if (name == "outside_box") {
+    // Every second particle starts outside: just beyond a wall, far beyond one, or below the floor.
+    c.prepare = [](Simulation& sim) {
+      Particles& q = sim.particles_mutable();
+      const Eigen::Vector3f box = sim.scene().box_size;
+      for (std::size_t i = 1; i < q.size(); i += 2) {
+        switch ((i / 2) % 3) {
+          case 0:
+            q.position[i].x() += box.x();
+            break;
+          case 1:
+            q.position[i] += Eigen::Vector3f(0, 0, 100 * box.z());
+            break;
+          default:
+            q.position[i].y() -= 2 * box.y();
+            break;
+        }
+      }
+    };
+  } else if (name == "single_particle") {
+    p.particle_count = 1;
+  } else if (name == "two_at_one_position") {
+    p.particle_count = 2;
+    c.prepare = [](Simulation& sim) {
+      Particles& q = sim.particles_mutable();
+      if (q.size() < 2) throw std::runtime_error("the library seeded fewer than 2 particles");
+      for (std::size_t i = 1; i < q.size(); ++i) q.position[i] = q.position[0];
+      for (auto& v : q.velocity) v.setZero();
+    };
+  } else if (name == "largest_count") {
+    p.particle_count = table_max("particle_count");
+    c.steps = 3;
+    c.wall_budget_s = 240;
+  } else {
+    throw std::invalid_argument("unknown stability case '" + std::string(name) + "'");
+  }
+  return c;
+}
+
+std::string describe(std::string_view name) {
+  std::ostringstream s;
+  if (name == "default")
+    s << "built-in dam break as it is";
+  else if (name == "stiff_x100_limits_on")
+    s << "k = " << 100 * kDefaultStiffness << ", adaptive dt";
+  else if (name == "stiff_x10000_limits_on")
+    s << "k = " << 10000 * kDefaultStiffness << ", adaptive dt";
+  else if (name == "stiff_x100_limits_off")
+    s << "k = " << 100 * kDefaultStiffness << ", fixed dt = 4 ms";
+  else if (name == "stiff_x10000_limits_off")
+    s << "k = " << 10000 * kDefaultStiffness << ", fixed dt = 4 ms";
+  else if (name == "time_step_max")
+    s << "time_step = " << table_max("time_step") << " s (table max)";
+  else if (name == "viscosity_zero")
+    s << "mu = 0";
+  else if (name == "viscosity_max")
+    s << "mu = " << table_max("viscosity") << " Pa s (table max)";
+  else if (name == "surface_tension_max")
+    s << "sigma = " << table_max("surface_tension") << " N/m (table max)";
+  else if (name == "gravity_x50")
+    s << "g = " << std::min(50 * kDefaultGravity, table_max("gravity")) << " m/s^2";
+  else if (name == "rotation_max")
+    s << "rotation " << table_max("rotation_speed") << " rad/s (table max)";
+  else if (name == "one_cell")
+    s << "all particles in a cube of edge h/2";
+  else if (name == "outside_box")
+    s << "every 2nd particle starts outside the box";
+  else if (name == "single_particle")
+    s << "particle_count = 1";
+  else if (name == "two_at_one_position")
+    s << "2 particles at one position";
+  else if (name == "largest_count")
+    s << "particle_count = " << table_max("particle_count") << " (table max), 3 steps";
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<StabilityCase> stability_cases(bool quick) {
+  const std::vector<StabilityCase> all{
+      {"default", "", true, false},
+      {"stiff_x100_limits_on", "", true, false},
+      {"stiff_x10000_limits_on", "", true, false},
+      {"stiff_x100_limits_off", "", false, false},
+      {"stiff_x10000_limits_off", "", false, false},
+      {"time_step_max", "", true, false},
+      {"viscosity_zero", "", true, false},
+      {"viscosity_max", "", true, false},
+      {"surface_tension_max", "", true, false},
+      {"gravity_x50", "", true, false},
+      {"rotation_max", "", true, false},
+      {"one_cell", "", true, false},
+      {"outside_box", "", true, false},
+      {"single_particle", "", true, false},
+      {"two_at_one_position", "", true, false},
+      {"largest_count", "", true, true},
+  };
+  std::vector<StabilityCase> out;
+  for (auto c : all) {
+    if (quick && c.full_only) continue;
+    c.settings = describe(c.name);
+    out.push_back(c);
+  }
+  return out;
+}
+
+bool StabilityResult::stable() const {
+  return !crashed && !health.non_finite && health.max_outside == 0 &&
+         health.max_outside_reported == 0 && health.late_density_error < density_bound;
+}
+
+StabilityResult run_stability_case(std::string_view name, bool quick, std::ostream& progress) {
+  CaseSetup setup = make_case(name, quick);
+  StabilityResult r;
+  r.name = std::string(name);
+  r.settings = describe(name);
+  for (const auto& c : stability_cases(false))
+    if (c.name == name) r.must_be_stable = c.must_be_stable;
+  // Bounded compression: 50%, or three times the hydrostatic g H / k of the 0.8 m column when
+  // gravity and stiffness make that larger (the equation of state's own answer, not instability).
+  const Parameters& p = setup.scene.params;
+  r.density_bound = std::max(0.5, 3 * std::abs(p.gravity) * 0.8 / p.stiffness);
+
+  Simulation sim(setup.scene);
+  if (setup.prepare) setup.prepare(sim);
+  r.particles = static_cast<int>(sim.particles().size());
+  RunMonitor run(sim);
+  for (int s = 0; s < setup.steps; ++s) {
+    if (2 * s >= setup.steps) run.start_late_phase();
+    run.step();
+    if (run.health().wall_s > setup.wall_budget_s) {
+      r.failure = "wall budget of " + std::to_string(setup.wall_budget_s) + " s reached after " +
+                  std::to_string(s + 1) + " steps";
+      break;
+    }
+  }
+  r.health = run.health();
+  progress << "  " << name << ": " << (r.stable() ? "stable" : "NOT stable")
+           << ", t = " << r.health.sim_time << " s, wall " << r.health.wall_s << " s\n"
+           << std::flush;
+  return r;
+}
+
+double probe_support_radius(int particles) {
+  SceneDesc scene = default_scene();
+  scene.params.particle_count = particles;
+  return Simulation(scene).support_radius();
+}
+
+StabilityResult run_fixed_step_probe(const FixedStepProbe& probe) {
+  SceneDesc scene = default_scene();
+  scene.params.particle_count = probe.particles;
+  scene.params.stiffness = probe.stiffness;
+  scene.params.adaptive_time_step = 0;
+  scene.params.time_step = probe.dt;
+  StabilityResult r;
+  r.name = "fixed_step_probe";
+  r.density_bound = 1.0;
+  Simulation sim(scene);
+  r.particles = static_cast<int>(sim.particles().size());
+  RunMonitor run(sim);
+  for (int s = 0; s < probe.steps; ++s) {
+    run.step();
+    const Health& h = run.health();
+    if (h.non_finite || h.guard_events > 0 || h.max_density_error >= r.density_bound) break;
+  }
+  r.health = run.health();
+  return r;
+}
+
+bool probe_stable(const StabilityResult& r) {
+  return !r.crashed && !r.health.non_finite && r.health.max_outside == 0 &&
+         r.health.guard_events == 0 && r.health.max_density_error < r.density_bound;
+}
+
+std::string to_key_values(const StabilityResult& r) {
+  std::ostringstream s;
+  s.precision(10);
+  const Health& h = r.health;
+  s << "name=" << r.name << "\nparticles=" << r.particles << "\ncrashed=" << r.crashed
+    << "\nfailure=" << r.failure << "\ndensity_bound=" << r.density_bound
+    << "\nnon_finite=" << h.non_finite << "\nmax_outside=" << h.max_outside
+    << "\nmax_outside_reported=" << h.max_outside_reported
+    << "\nmax_density_error=" << h.max_density_error
+    << "\nlate_density_error=" << h.late_density_error << "\nmin_dt=" << h.min_dt
+    << "\nmax_dt=" << h.max_dt << "\nsteps=" << h.steps << "\nsubsteps=" << h.substeps
+    << "\nguard_events=" << h.guard_events << "\nsim_time=" << h.sim_time << "\nwall_s=" << h.wall_s
+    << "\nmax_speed=" << h.max_speed << "\n";
+  return s.str();
+}
+
+StabilityResult from_key_values(std::string_view text) {
+  StabilityResult r;
+  Health& h = r.health;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    auto num = [&] { return std::stod(value); };
+    if (key == "name")
+      r.name = value;
+    else if (key == "particles")
+      r.particles = std::stoi(value);
+    else if (key == "crashed")
+      r.crashed = value == "1";
+    else if (key == "failure")
+      r.failure = value;
+    else if (key == "density_bound")
+      r.density_bound = num();
+    else if (key == "non_finite")
+      h.non_finite = value == "1";
+    else if (key == "max_outside")
+      h.max_outside = std::stoi(value);
+    else if (key == "max_outside_reported")
+      h.max_outside_reported = std::stoi(value);
+    else if (key == "max_density_error")
+      h.max_density_error = num();
+    else if (key == "late_density_error")
+      h.late_density_error = num();
+    else if (key == "min_dt")
+      h.min_dt = num();
+    else if (key == "max_dt")
+      h.max_dt = num();
+    else if (key == "steps")
+      h.steps = std::stol(value);
+    else if (key == "substeps")
+      h.substeps = std::stol(value);
+    else if (key == "guard_events")
+      h.guard_events = std::stoull(value);
+    else if (key == "sim_time")
+      h.sim_time = num();
+    else if (key == "wall_s")
+      h.wall_s = num();
+    else if (key == "max_speed")
+      h.max_speed = num();
+  }
+  return r;
+}
+
+}  // namespace sph::report

@@ -1,0 +1,59 @@
+// The stability suite: stiff and extreme settings on the built-in dam break, each checked every
+// step for non-finite values, particles outside the box, the largest compression, the sub-steps
+// taken and the guard's roll-backs; and, with the stability limits off, the largest fixed step
+// that stays stable against the CFL prediction dt = 0.25 h / sqrt(k).
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "run_monitor.h"
+
+namespace sph::report {
+
+struct StabilityCase {
+  std::string name;
+  std::string settings;  // what differs from the built-in dam break, in words
+  bool must_be_stable;   // false: a study of where the seed's fixed step breaks, not a promise
+  bool full_only;        // too slow for --quick
+};
+std::vector<StabilityCase> stability_cases(bool quick);
+
+struct StabilityResult {
+  std::string name;
+  std::string settings;
+  bool must_be_stable = true;
+  Health health;
+  int particles = 0;
+  bool crashed = false;      // the case's process died, threw or hung
+  std::string failure;       // what happened then
+  double density_bound = 0;  // the bound the late density error was held to
+  bool stable() const;
+};
+
+// Runs one case in this process. `quick` shortens it. Throws std::invalid_argument for an unknown
+// name; exceptions from the library propagate (the caller records them as crashes).
+StabilityResult run_stability_case(std::string_view name, bool quick, std::ostream& progress);
+
+// One probe of the fixed-step study: `steps` steps of the dam break with adaptive_time_step = 0.
+struct FixedStepProbe {
+  double stiffness = 0;
+  double dt = 0;
+  int particles = 0;
+  int steps = 0;
+};
+StabilityResult run_fixed_step_probe(const FixedStepProbe& probe);
+// A probe is stable when nothing is non-finite or outside, the guard never fired and the
+// compression stayed under 100%.
+bool probe_stable(const StabilityResult& r);
+
+// h of the probe scene at this particle count (for the CFL prediction), m.
+double probe_support_radius(int particles);
+
+// Serialises a result as "key=value" lines (the child-process protocol) and back.
+std::string to_key_values(const StabilityResult& r);
+StabilityResult from_key_values(std::string_view text);
+
+}  // namespace sph::report

@@ -1,0 +1,125 @@
+// Still water: a column of height H at rest on the floor of a box whose floor it fills. After it
+// settles, the pressure must follow hydrostatics, p = rho0 g (H - y), the bottom must be
+// compressed by delta rho / rho0 = g H / k (p = k (rho - rho0)), and nothing should move.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <ostream>
+
+#include "validation.h"
+
+namespace sph::report {
+
+std::string to_string(DtPolicy policy) {
+  return policy == DtPolicy::adaptive ? "adaptive" : "fixed";
+}
+
+double CaseResult::measure(const std::string& name) const {
+  for (const auto& [key, value] : measures)
+    if (key == name) return value;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progress) {
+  CaseResult out;
+  out.case_name = "still_water";
+  out.requested_particles = config.particles;
+  out.policy = config.policy;
+  out.error_name = "pressure RMS / (rho0 g H)";
+
+  SceneDesc scene;
+  scene.name = "report_still_water";
+  scene.description = "hydrostatic column filling the floor of its box";
+  const float w = static_cast<float>(config.width), h = static_cast<float>(config.height);
+  scene.box_size = Eigen::Vector3f(w, 1.5f * h, w);
+  const float floor_y = -0.5f * scene.box_size.y();
+  scene.blocks.push_back({Eigen::Vector3f(-0.5f * w, floor_y, -0.5f * w),
+                          Eigen::Vector3f(0.5f * w, floor_y + h, 0.5f * w),
+                          {0, 0, 0}});
+  scene.params.particle_count = config.particles;
+  scene.params.surface_tension = 0;  // hydrostatics has no surface term: the stage is left out
+
+  Simulation sim(scene);
+  out.particles = static_cast<int>(sim.particles().size());
+  Parameters params = sim.parameters();
+  const double c = std::sqrt(params.stiffness);
+  if (config.policy == DtPolicy::fixed) {
+    out.fixed_dt = 0.25 * sim.support_radius() / c;  // CFL prediction, DESIGN.md
+    params.adaptive_time_step = 0;
+    params.time_step = out.fixed_dt;
+  }
+  sim.set_parameters(params);
+
+  RunMonitor run(sim);
+  run.check();
+  HydrostaticSetup setup;
+  setup.floor_y = floor_y;
+  setup.height = config.height;
+  setup.rest_density = params.rest_density;
+  setup.gravity = params.gravity;
+  setup.stiffness = params.stiffness;
+  setup.support = sim.support_radius();
+  // About two particle layers per bin at least, and at most 16 bins.
+  setup.bins = std::clamp(static_cast<int>(config.height / (2 * sim.spacing())), 4, 16);
+  HydrostaticProfile profile(setup);
+
+  const double end = config.settle_time + config.measure_time;
+  double max_speed_late = 0, rms_speed_late = 0;
+  long samples = 0;
+  double next_report = 0.1;
+  while (sim.time() < end - 1e-12) {
+    run.step();
+    if (run.health().non_finite) break;
+    if (sim.time() >= config.settle_time) {
+      run.start_late_phase();
+      const Particles& p = sim.particles();
+      profile.add(p.position, p.pressure, p.density);
+      double sum_v2 = 0, vmax = 0;
+      for (const auto& v : p.velocity) {
+        sum_v2 += v.squaredNorm();
+        vmax = std::max(vmax, static_cast<double>(v.norm()));
+      }
+      max_speed_late = std::max(max_speed_late, vmax);
+      rms_speed_late += std::sqrt(sum_v2 / std::max<std::size_t>(1, p.size()));
+      ++samples;
+    }
+    if (sim.time() >= next_report) {
+      progress << "  still water " << out.particles << " " << to_string(config.policy)
+               << ": t = " << sim.time() << " s, wall " << run.health().wall_s << " s\n"
+               << std::flush;
+      next_report += 0.1;
+    }
+  }
+  out.health = run.health();
+  if (out.health.non_finite || samples == 0) {
+    out.ok = false;
+    out.note = out.health.non_finite ? "non-finite value" : "no sample after settling";
+    out.error = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  try {
+    const auto r = profile.result();
+    out.error = r.pressure_rms;
+    const double sqrt_gh = std::sqrt(params.gravity * config.height);
+    out.measures = {
+        {"pressure_rms_interior", r.pressure_rms_interior},
+        {"bottom_compression", r.bottom_compression},
+        {"bottom_compression_expected", r.bottom_compression_expected},
+        {"bottom_compression_rel_error",
+         std::abs(r.bottom_compression - r.bottom_compression_expected) /
+             r.bottom_compression_expected},
+        {"max_speed_settled", max_speed_late},
+        {"rms_speed_settled", rms_speed_late / samples},
+        {"max_speed_over_sqrt_gH", max_speed_late / sqrt_gh},
+        {"h", sim.support_radius()},
+    };
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.note = e.what();
+    out.error = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+  return out;
+}
+
+}  // namespace sph::report

@@ -1,0 +1,207 @@
+#include "sweep.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+#include <sstream>
+
+#include "child_process.h"
+
+namespace sph::report {
+
+namespace {
+
+struct Plan {
+  std::vector<StillWaterConfig> still;
+  std::vector<DamBreakConfig> dam;
+  std::vector<DropletConfig> drop;
+  std::vector<double> dt_stiffness;
+  int dt_particles = 1000;
+  int dt_steps = 300;
+};
+
+Plan make_plan(const SweepOptions& o) {
+  Plan plan;
+  const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
+  if (o.quick) {
+    StillWaterConfig s;
+    s.particles = 1000;
+    s.settle_time = 0.3;
+    plan.still.push_back(s);
+    DamBreakConfig d;
+    d.particles = 2000;
+    plan.dam.push_back(d);
+    DropletConfig r;
+    r.particles = 1000;
+    plan.drop.push_back(r);
+    plan.dt_stiffness = {1e3, 1e5};
+    plan.dt_steps = 200;
+  } else {
+    for (int n : {1000, 4000, 16000})
+      for (auto p : both) {
+        StillWaterConfig c;
+        c.particles = n, c.policy = p;
+        plan.still.push_back(c);
+      }
+    for (int n : {2000, 4000, 8000, 16000, 32000})
+      for (auto p : both) {
+        DamBreakConfig c;
+        c.particles = n, c.policy = p;
+        plan.dam.push_back(c);
+      }
+    for (int n : {1000, 4000, 16000})
+      for (auto p : both) {
+        DropletConfig c;
+        c.particles = n, c.policy = p;
+        plan.drop.push_back(c);
+      }
+    plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
+    plan.dt_steps = 400;
+  }
+  return plan;
+}
+
+std::vector<std::string> setup_lines(const Plan& plan) {
+  std::vector<std::string> lines;
+  std::ostringstream s;
+  if (!plan.still.empty()) {
+    const auto& c = plan.still.front();
+    s << "still water: a column " << c.width << " m x " << c.height << " m x " << c.width
+      << " m filling the floor of a box " << 1.5 * c.height
+      << " m high; table defaults except sigma = 0; profile averaged over " << c.measure_time
+      << " s after " << c.settle_time
+      << " s of settling, in depth bins of about two particle layers; interior = bins at least h "
+         "from the floor and the surface; bottom compression from a straight-line fit of the "
+         "interior bins' density extrapolated to the floor.";
+    lines.push_back(s.str());
+    s.str("");
+  }
+  if (!plan.dam.empty()) {
+    const auto& c = plan.dam.front();
+    s << "dam break: a = " << c.a << " m, column a x 2a x " << c.depth << "a (full 3-D, walls at "
+      << "front and back) in a tank " << c.tank_length << "a x " << c.tank_height << "a x "
+      << c.depth << "a; k = " << c.stiffness << ", mu = " << c.viscosity
+      << " Pa s (water), sigma = 0 (Weber ~2000), clamp p >= 0, restitution 0.3, box walls (no "
+         "wall particles); front = largest x of a particle within 2d of the floor with two "
+         "others within 2d behind it, plus d/2; H likewise at the back wall; run to T = "
+      << c.end_T << ".";
+    lines.push_back(s.str());
+    s.str("");
+  }
+  if (!plan.drop.empty()) {
+    const auto& c = plan.drop.front();
+    s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
+      << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness
+      << ", no gravity, box 6R; initial velocity A (-x, -y, 2z) (the l = 2 potential) with a "
+         "deformation amplitude of "
+      << c.amplitude << " R; run for " << c.periods
+      << " theoretical periods; omega from a least-squares sinusoid fit of the quadrupole "
+         "moment sum(2z^2 - x^2 - y^2)/sum(r^2).";
+    lines.push_back(s.str());
+  }
+  lines.push_back(
+      "fixed dt = the CFL prediction 0.25 h / sqrt(k) with adaptive_time_step = 0; "
+      "adaptive = the library's stability limits (DESIGN.md) under the output "
+      "interval as time_step.");
+  return lines;
+}
+
+StabilityResult run_isolated(const SweepOptions& o, std::vector<std::string> args,
+                             std::ostream& progress) {
+  args.insert(args.begin(), o.self);
+  const ChildOutcome child = run_child(args, o.case_timeout_s);
+  StabilityResult r = from_key_values(child.output);
+  if (!child.ok() || r.name.empty()) {
+    r.crashed = true;
+    r.failure = "process " + child.describe() + (r.failure.empty() ? "" : "; " + r.failure);
+    progress << "  " << args[2] << ": " << r.failure << "\n" << std::flush;
+  }
+  return r;
+}
+
+void run_validation(const SweepOptions& o, const Plan& plan, Report& report,
+                    std::ostream& progress) {
+  for (const auto& c : plan.still) {
+    progress << "still water, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    report.cases.push_back(run_still_water(c, progress));
+  }
+  for (auto c : plan.dam) {
+    const std::string file = "dambreak_" + std::to_string(c.particles) +
+                             (c.policy == DtPolicy::fixed ? "_fixed" : "") + ".csv";
+    c.reference_csv = o.reference_csv;
+    c.series_csv = (std::filesystem::path(o.out_dir) / file).string();
+    progress << "dam break, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    report.cases.push_back(run_dam_break(c, progress));
+    report.dam_break_runs.push_back({c.particles, c.policy, file});
+  }
+  for (const auto& c : plan.drop) {
+    progress << "droplet, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    report.cases.push_back(run_droplet(c, progress));
+  }
+}
+
+}  // namespace
+
+Report run_report(const SweepOptions& o, std::ostream& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Plan plan = make_plan(o);
+  Report report;
+  report.command = o.command;
+  report.quick = o.quick;
+  report.started_utc = o.started_utc;
+  const std::filesystem::path out(o.out_dir);
+
+  if (o.validation) {
+    report.setup = setup_lines(plan);
+    run_validation(o, plan, report, progress);
+    write_results_csv((out / "results.csv").string(), report.cases);
+  }
+  if (o.stability) {
+    progress << "stability suite\n";
+    for (const auto& c : stability_cases(o.quick)) {
+      std::vector<std::string> args{"--stability-case", c.name};
+      if (o.quick) args.push_back("--quick");
+      StabilityResult r = run_isolated(o, args, progress);
+      r.name = c.name;
+      r.settings = c.settings;
+      r.must_be_stable = c.must_be_stable;
+      report.stability.push_back(r);
+    }
+    write_stability_csv((out / "stability.csv").string(), report.stability);
+  }
+  if (o.dt_study) {
+    progress << "largest stable fixed dt against stiffness\n";
+    report.dt_probe_particles = plan.dt_particles;
+    report.dt_probe_steps = plan.dt_steps;
+    const ProbeRunner runner = [&](const FixedStepProbe& p) {
+      std::ostringstream k, dt;
+      k.precision(17);
+      dt.precision(17);
+      k << p.stiffness;
+      dt << p.dt;
+      return run_isolated(o,
+                          {"--stability-case", "fixed_step_probe", "--probe-k", k.str(),
+                           "--probe-dt", dt.str(), "--probe-particles", std::to_string(p.particles),
+                           "--probe-steps", std::to_string(p.steps)},
+                          progress);
+    };
+    for (double k : plan.dt_stiffness)
+      report.dt_limits.push_back(
+          find_largest_stable_dt(k, plan.dt_particles, plan.dt_steps, runner, progress));
+    write_dt_limits_csv((out / "dt_limits.csv").string(), report.dt_limits);
+  }
+  if (o.scenes) {
+    progress << "what each scene leaves out (" << o.scene_dir << ")\n";
+    report.stages = measure_scene_stages(o.scene_dir, o.quick, progress);
+    write_stages_csv((out / "stages.csv").string(), report.stages);
+  }
+  report.plots = make_plots(o.out_dir, o.reference_csv, report);
+  report.threshold_failures = check_thresholds(report, o.quick);
+  report.total_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_markdown((out / "report.md").string(), report);
+  return report;
+}
+
+}  // namespace sph::report

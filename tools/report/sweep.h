@@ -1,0 +1,30 @@
+// The sweep: which runs the quick and the full report make, the thresholds --check holds them to,
+// and the driver that runs everything and writes the outputs.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "report_writer.h"
+
+namespace sph::report {
+
+struct SweepOptions {
+  bool quick = false;
+  bool check = false;
+  bool validation = false, stability = false, dt_study = false, scenes = false;
+  std::string out_dir;
+  std::string reference_csv;
+  std::string scene_dir;
+  std::string command;
+  std::string started_utc;
+  std::string self;             // this executable, for the child-process cases
+  double case_timeout_s = 300;  // a stability case running longer counts as hung
+};
+
+Report run_report(const SweepOptions& options, std::ostream& progress);
+
+// Threshold checks of --check; each failure is a sentence. Public for the tests.
+std::vector<std::string> check_thresholds(const Report& report, bool quick);
+
+}  // namespace sph::report
