@@ -1,0 +1,124 @@
+#include "codec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace sph::net {
+namespace {
+
+TEST(Codec, FloatsRoundTripAndSizeIsChecked) {
+  const std::vector<float> in{1.5f, -2.25f, 3e-7f, 0.f, 1e30f, -0.f};
+  const std::string bytes = pack_floats(in);
+  EXPECT_EQ(bytes.size(), in.size() * 4);
+  std::vector<float> out;
+  ASSERT_TRUE(unpack_floats(bytes, out));
+  EXPECT_EQ(out, in);
+  EXPECT_TRUE(unpack_floats(bytes, out, in.size()));
+  EXPECT_FALSE(unpack_floats(bytes, out, in.size() + 1));
+  EXPECT_TRUE(out.empty());
+  EXPECT_FALSE(unpack_floats(bytes.substr(1), out));
+}
+
+TEST(Codec, ParticleFrameChecksCountsAndFiniteness) {
+  v1::ParticleFrame f;
+  f.set_particle_count(2);
+  const std::vector<float> xyz{0, 1, 2, 3, 4, 5};
+  f.set_positions(pack_floats(xyz));
+  EXPECT_FALSE(check_particle_frame(f));
+  f.set_particle_count(3);
+  EXPECT_TRUE(check_particle_frame(f));
+  f.set_particle_count(2);
+  f.set_speed(pack_floats(std::vector<float>{1.f}));
+  EXPECT_TRUE(check_particle_frame(f));
+  f.clear_speed();
+  std::vector<float> bad = xyz;
+  bad[4] = std::numeric_limits<float>::quiet_NaN();
+  f.set_positions(pack_floats(bad));
+  auto err = check_particle_frame(f);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("non-finite"), std::string::npos);
+}
+
+TEST(Codec, MeshRoundTripAndIndexCheck) {
+  SurfaceMesh mesh;
+  mesh.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  mesh.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1};
+  mesh.indices = {0, 1, 2};
+  v1::MeshFrame frame;
+  fill_mesh(mesh, frame);
+  EXPECT_EQ(frame.vertex_count(), 3u);
+  EXPECT_EQ(frame.triangle_count(), 1u);
+  SurfaceMesh back;
+  ASSERT_TRUE(decode_mesh(frame, back));
+  EXPECT_EQ(back.vertices, mesh.vertices);
+  EXPECT_EQ(back.normals, mesh.normals);
+  EXPECT_EQ(back.indices, mesh.indices);
+  mesh.indices[2] = 3;  // beyond the vertex count
+  fill_mesh(mesh, frame);
+  EXPECT_TRUE(check_mesh_frame(frame));
+  EXPECT_FALSE(decode_mesh(frame, back));
+}
+
+TEST(Codec, StateShowsPendingRestartValuesAndRoundTrips) {
+  Parameters in_effect;
+  Parameters requested = in_effect;
+  requested.particle_count = 1234;  // needs restart
+  requested.viscosity = 2.5;        // live
+  v1::State state;
+  fill_parameters(requested, in_effect, state);
+  ASSERT_EQ(state.parameters_size(), static_cast<int>(parameter_table().size()));
+  const v1::ParameterState* count = find_parameter(state, "particle_count");
+  ASSERT_NE(count, nullptr);
+  EXPECT_TRUE(count->needs_restart());
+  EXPECT_EQ(count->value(), in_effect.particle_count);
+  EXPECT_TRUE(count->has_pending());
+  EXPECT_EQ(count->pending_value(), 1234);
+  const v1::ParameterState* mu = find_parameter(state, "viscosity");
+  ASSERT_NE(mu, nullptr);
+  EXPECT_EQ(mu->value(), 2.5);
+  EXPECT_FALSE(mu->has_pending());
+  EXPECT_EQ(mu->unit(), "Pa s");
+  EXPECT_EQ(parameters_in_effect(state).particle_count, in_effect.particle_count);
+  EXPECT_EQ(parameters_requested(state).particle_count, 1234);
+  EXPECT_EQ(parameters_requested(state).viscosity, 2.5);
+  EXPECT_EQ(find_parameter(state, "no_such"), nullptr);
+}
+
+TEST(Codec, ApplyValuesIsAllOrNothing) {
+  Parameters p;
+  const Parameters before = p;
+  auto err = apply_values(std::map<std::string, double>{{"viscosity", 3}, {"zzz_unknown", 1}}, p);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("zzz_unknown"), std::string::npos);
+  EXPECT_EQ(p.viscosity, before.viscosity);
+  err = apply_values(std::map<std::string, double>{{"stiffness", 5000}, {"viscosity", -1}}, p);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("viscosity"), std::string::npos);
+  EXPECT_EQ(p.stiffness, before.stiffness);
+  err = apply_values(std::map<std::string, double>{{"gravity", std::nan("")}}, p);
+  ASSERT_TRUE(err);
+  EXPECT_FALSE(
+      apply_values(std::map<std::string, double>{{"stiffness", 5000}, {"viscosity", 1}}, p));
+  EXPECT_EQ(p.stiffness, 5000);
+  EXPECT_EQ(p.viscosity, 1);
+  EXPECT_TRUE(apply_values(std::map<std::string, double>{}, p));
+}
+
+TEST(Codec, StatsListOnlyStagesThatRan) {
+  StepStats s;
+  s.wall_ms = 4;
+  s.substeps = 3;
+  s.stage_ran[static_cast<int>(Stage::density)] = true;
+  s.stage_ms[static_cast<int>(Stage::density)] = 1.5;
+  v1::StepStats out;
+  fill_stats(s, out);
+  EXPECT_EQ(out.update_ms(), 4);
+  EXPECT_EQ(out.substeps(), 3u);
+  ASSERT_EQ(out.stage_ms().size(), 1u);
+  EXPECT_EQ(out.stage_ms().at(std::string(to_string(Stage::density))), 1.5);
+}
+
+}  // namespace
+}  // namespace sph::net

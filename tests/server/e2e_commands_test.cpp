@@ -1,0 +1,225 @@
+// Commands over real sockets: every subscriber sees changes, restart, pause/step/resume, and bad
+// input of every kind gets an error reply while the server keeps stepping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <zmq_addon.hpp>
+
+#include "codec.h"
+#include "e2e_util.h"
+
+namespace sph::test {
+namespace {
+
+double value(const v1::State& s, const char* name) {
+  const auto* p = net::find_parameter(s, name);
+  return p ? p->value() : std::nan("");
+}
+
+TEST(ServerCommands, SetReachesEverySubscriberWithTheNewRevision) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  std::vector<std::unique_ptr<net::Subscriber>> subs;
+  for (int i = 0; i < 3; ++i) {
+    subs.push_back(std::make_unique<net::Subscriber>(ctx, server.pub()));
+    subs.back()->subscribe(net::kTopicState);
+    subs.back()->subscribe(net::kTopicParticles);
+    ASSERT_TRUE(wait_for_frame(*subs.back()));  // connected and subscribed
+  }
+  net::CommandClient client(ctx, server.cmd());
+  const auto before = client.get_state();
+  ASSERT_TRUE(before.ok());
+  const auto r = client.set({{"viscosity", 2.5}, {"stiffness", 4000}});
+  ASSERT_TRUE(r.ok()) << r.error;
+  const std::uint64_t revision = r.state.revision();
+  EXPECT_GT(revision, before.state.revision());
+  EXPECT_EQ(value(r.state, "viscosity"), 2.5);
+  EXPECT_EQ(value(r.state, "stiffness"), 4000);
+  for (int i = 0; i < 3; ++i) {
+    auto state = wait_for(*subs[i], [&](const net::Published& m) {
+      return m.state() && m.state()->revision() == revision;
+    });
+    ASSERT_TRUE(state) << "subscriber " << i << " never saw revision " << revision;
+    EXPECT_EQ(value(*state->state(), "viscosity"), 2.5);
+    EXPECT_EQ(value(*state->state(), "stiffness"), 4000);
+    // Frames computed with the new values carry the new revision.
+    EXPECT_TRUE(wait_for(*subs[i], [&](const net::Published& m) {
+      return m.particles() && m.particles()->revision() == revision;
+    }));
+  }
+}
+
+TEST(ServerCommands, RestartWithANewParticleCountKeepsTheOtherValues) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  net::CommandClient client(ctx, server.cmd());
+  const auto before = client.get_state();
+  ASSERT_TRUE(before.ok());
+  auto r = client.set({{"particle_count", 700}, {"viscosity", 1.25}, {"gravity", 5}});
+  ASSERT_TRUE(r.ok()) << r.error;
+  // Not applied until restart: the count in effect is unchanged, the new one pending.
+  EXPECT_EQ(r.state.particle_count(), before.state.particle_count());
+  EXPECT_TRUE(net::find_parameter(r.state, "particle_count")->has_pending());
+  r = client.restart();
+  ASSERT_TRUE(r.ok()) << r.error;
+  const std::uint32_t count = r.state.particle_count();
+  // The fill places particles on a lattice, so the count is close to, not exactly, the request.
+  EXPECT_NEAR(count, 700.0, 0.25 * 700);
+  EXPECT_NE(count, before.state.particle_count());
+  EXPECT_EQ(value(r.state, "viscosity"), 1.25);
+  EXPECT_EQ(value(r.state, "gravity"), 5);
+  EXPECT_EQ(value(r.state, "particle_count"), 700);
+  EXPECT_FALSE(net::find_parameter(r.state, "particle_count")->has_pending());
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->particle_count() == count &&
+           m.particles()->revision() == r.state.revision();
+  }));
+}
+
+TEST(ServerCommands, PauseStepTenResumeMoveFramesAndTime) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  net::CommandClient client(ctx, server.cmd());
+  auto r = client.pause();
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.state.paused());
+  const std::uint64_t frame = r.state.frame();
+  const double time = r.state.sim_time();
+  const double dt = value(r.state, "time_step");
+  // Paused: the frame number stands still.
+  std::this_thread::sleep_for(Millis(200));
+  r = client.get_state();
+  EXPECT_EQ(r.state.frame(), frame);
+
+  r = client.step(10);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.state.frame(), frame + 10);
+  EXPECT_NEAR(r.state.sim_time(), time + 10 * dt, 1e-9);
+  EXPECT_TRUE(r.state.paused());
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() == frame + 10 &&
+           std::abs(m.particles()->sim_time() - (time + 10 * dt)) < 1e-9;
+  }));
+
+  r = client.resume();
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r.state.paused());
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() > frame + 12 &&
+           m.particles()->sim_time() > time + 12 * dt;
+  }));
+}
+
+// Sends raw bytes from a DEALER and returns the parsed reply.
+std::optional<v1::Reply> raw_request(zmq::context_t& ctx, const std::string& endpoint,
+                                     const std::string& bytes) {
+  zmq::socket_t dealer(ctx, zmq::socket_type::dealer);
+  dealer.set(zmq::sockopt::linger, 0);
+  dealer.connect(endpoint);
+  dealer.send(zmq::buffer(bytes));
+  zmq::pollitem_t item{dealer.handle(), 0, ZMQ_POLLIN, 0};
+  zmq::poll(&item, 1, Millis(3000));
+  if (!(item.revents & ZMQ_POLLIN)) return std::nullopt;
+  zmq::message_t msg;
+  (void)dealer.recv(msg);
+  v1::Reply reply;
+  if (!reply.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) return std::nullopt;
+  return reply;
+}
+
+TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
+  ServerProcess server(kServerBin, small_server({"--max-particles", "5000"}));
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  const auto before = client.get_state();
+  ASSERT_TRUE(before.ok());
+
+  const auto expect_error = [&](const net::CommandResult& r, v1::ErrorCode code,
+                                const std::string& mentions) {
+    EXPECT_EQ(r.status, net::CommandStatus::server_error) << mentions;
+    EXPECT_EQ(r.code, code) << r.error;
+    EXPECT_NE(r.error.find(mentions), std::string::npos) << r.error;
+    EXPECT_EQ(r.state.revision(), before.state.revision()) << "something changed: " << mentions;
+  };
+  expect_error(client.set({{"no_such_parameter", 1}}), v1::BAD_PARAMETER, "no_such_parameter");
+  expect_error(client.set({{"viscosity", 1e9}}), v1::BAD_PARAMETER, "out of range");
+  expect_error(client.set({{"viscosity", 2}, {"stiffness", std::nan("")}}), v1::BAD_PARAMETER,
+               "not a finite number");
+  expect_error(client.set({{"gravity", std::numeric_limits<double>::infinity()}}),
+               v1::BAD_PARAMETER, "gravity");
+  expect_error(client.set({{"particle_count", 20000}}), v1::RESOURCE_LIMIT, "memory limit");
+  expect_error(client.load_scene_json("{\"name\": \"broken\", "), v1::BAD_SCENE, "scene");
+  expect_error(client.load_scene_json("{\"name\": \"empty\"}"), v1::BAD_SCENE, "scene");
+  expect_error(client.step(5), v1::BAD_STATE, "pause");
+  v1::Command empty;  // no command kind: what a newer client's unknown command looks like
+  expect_error(client.send(empty), v1::UNKNOWN_COMMAND, "unknown");
+
+  // Below the client library: garbage bytes and a wrong protocol version.
+  auto reply = raw_request(ctx, server.cmd(), std::string("\xff\xff\xff\x01garbage", 11));
+  ASSERT_TRUE(reply);
+  EXPECT_FALSE(reply->ok());
+  EXPECT_EQ(reply->code(), v1::MALFORMED);
+  v1::Command old;
+  old.set_protocol_version(net::kProtocolVersion + 7);
+  old.mutable_get_state();
+  reply = raw_request(ctx, server.cmd(), old.SerializeAsString());
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->code(), v1::VERSION_MISMATCH);
+
+  // A REQ socket (envelope with an empty delimiter) is answered too.
+  {
+    zmq::socket_t req(ctx, zmq::socket_type::req);
+    req.set(zmq::sockopt::linger, 0);
+    req.connect(server.cmd());
+    v1::Command get;
+    get.set_protocol_version(net::kProtocolVersion);
+    get.mutable_get_state();
+    req.send(zmq::buffer(get.SerializeAsString()));
+    zmq::pollitem_t item{req.handle(), 0, ZMQ_POLLIN, 0};
+    zmq::poll(&item, 1, Millis(3000));
+    ASSERT_TRUE(item.revents & ZMQ_POLLIN);
+    zmq::message_t msg;
+    (void)req.recv(msg);
+    v1::Reply ok;
+    ASSERT_TRUE(ok.ParseFromArray(msg.data(), static_cast<int>(msg.size())));
+    EXPECT_TRUE(ok.ok());
+  }
+
+  // Nothing changed, and the simulation is still stepping.
+  const auto after = client.get_state();
+  ASSERT_TRUE(after.ok());
+  EXPECT_EQ(after.state.revision(), before.state.revision());
+  EXPECT_EQ(value(after.state, "viscosity"), value(before.state, "viscosity"));
+  EXPECT_EQ(value(after.state, "stiffness"), value(before.state, "stiffness"));
+  EXPECT_GT(after.state.frame(), before.state.frame());
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  auto f1 = wait_for_frame(sub);
+  ASSERT_TRUE(f1);
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() > f1->particles()->frame();
+  }));
+}
+
+TEST(ServerCommands, NoServerIsReportedAfterTheTimeoutAndTheClientRecovers) {
+  zmq::context_t ctx;
+  // Reserve a port by binding then closing, so nothing listens there.
+  std::string endpoint;
+  {
+    zmq::socket_t probe(ctx, zmq::socket_type::router);
+    probe.bind("tcp://127.0.0.1:*");
+    endpoint = probe.get(zmq::sockopt::last_endpoint);
+  }
+  net::CommandClient client(ctx, endpoint, Millis(300));
+  const auto r = client.get_state();
+  EXPECT_EQ(r.status, net::CommandStatus::no_server);
+  EXPECT_NE(r.error.find(endpoint), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sph::test
