@@ -2,7 +2,6 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <memory>
 
 namespace sph::net {
 
@@ -41,13 +40,13 @@ int run_keygen(const KeygenOptions& options, std::ostream& out, std::ostream& er
   try {
     const KeyPair keys = generate_key_pair();
     const WrittenKeyFiles files = write_key_pair(keys, options.dir, options.name, options.force);
-    out << "public key " << keys.public_key << "\n"
-        << "  " << files.public_file.string()
-        << "         public: copy it to the other side (the server's allow-list folder, or to "
-           "the clients as --server-key)\n"
-        << "  " << files.secret_file.string()
-        << "  secret (mode 0600): stays on this machine (--curve-secret on a server, --curve-key "
-           "on a client)\n";
+    out << "public key: " << keys.public_key << "\n"
+        << "wrote " << files.public_file.string()
+        << " (public: copy it to the other side, into the server's allow-list folder or to the "
+           "clients as --server-key)\n"
+        << "wrote " << files.secret_file.string()
+        << " (secret, mode 0600: stays on this machine, as --curve-secret on a server or "
+           "--curve-key on a client)\n";
     return 0;
   } catch (const KeyError& e) {
     err << "sphctl keygen: " << e.what() << "\n";
@@ -55,17 +54,13 @@ int run_keygen(const KeygenOptions& options, std::ostream& out, std::ostream& er
   }
 }
 
-CLI::App* add_keygen_command(CLI::App& app) {
-  // The options live as long as the subcommand, which the app owns.
-  auto options = std::make_shared<KeygenOptions>();
+CLI::App* add_keygen_command(CLI::App& app, KeygenOptions& options) {
   CLI::App* sub = app.add_subcommand(
-      "keygen", "Write a CURVE key pair: NAME.key (public) and NAME.key_secret (secret, 0600)");
-  sub->add_option("name", options->name, "Key name, e.g. server or laptop")->required();
-  sub->add_option("--dir", options->dir, "Folder for the key files (default: current folder)");
-  sub->add_flag("--force", options->force, "Overwrite an existing key pair of that name");
-  sub->callback([options] {
-    if (run_keygen(*options, std::cout, std::cerr) != 0) throw CLI::RuntimeError(1);
-  });
+      "keygen",
+      "write a CURVE key pair: NAME.key (public) and NAME.key_secret (secret, mode 0600)");
+  sub->add_option("name", options.name, "key name, e.g. server or laptop")->required();
+  sub->add_option("--dir", options.dir, "folder for the key files (default: current folder)");
+  sub->add_flag("--force", options.force, "overwrite an existing key pair of that name");
   return sub;
 }
 

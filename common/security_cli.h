@@ -31,8 +31,9 @@ struct KeygenOptions {
 // (0 on success; 1 with the reason on `err`).
 int run_keygen(const KeygenOptions& options, std::ostream& out, std::ostream& err);
 
-// Adds `keygen NAME [--dir DIR] [--force]` to `app`; the subcommand runs run_keygen when parsed
-// and, on failure, throws CLI::RuntimeError with exit code 1 (after printing the reason).
-CLI::App* add_keygen_command(CLI::App& app);
+// Adds `keygen NAME [--dir DIR] [--force]` to `app`, filling `options` when parsed. The caller
+// then runs it: `if (*keygen) return run_keygen(options, std::cout, std::cerr);`. `options` must
+// outlive the parse.
+CLI::App* add_keygen_command(CLI::App& app, KeygenOptions& options);
 
 }  // namespace sph::net
