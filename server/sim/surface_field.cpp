@@ -181,33 +181,42 @@ void SparseField::splat_block(int slot, int block) {
   const Eigen::Array3i lo_limit = origin.max(1);
   const Eigen::Array3i hi_limit = (origin + kFieldBlock - 1).min(grid_.cells.array());
 
+  // Nodes outside the interior (padding, or beyond the grid) get a squared distance that no
+  // splat reaches, so that whole block rows can be updated at once (one SIMD vector of 8).
+  constexpr float kOutOfReach = 4.0f;
+  using Row = Eigen::Array<float, kFieldBlock, 1>;
+  // Locals, not members: stores to the block cannot alias them, so the row loop vectorises.
+  const float weight = weight_;
+  const Eigen::Vector3f reach = reach_, scale = scale_;
   for (std::uint32_t k = list_start_[block]; k < list_start_[block + 1]; ++k) {
     const Eigen::Vector3f& g = splats_[list_[k]];
     int lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::max(lo_limit[a], int(std::ceil(g[a] - reach_[a])));
-      hi[a] = std::min(hi_limit[a], int(std::floor(g[a] + reach_[a])));
+    for (int a = 1; a < 3; ++a) {
+      lo[a] = std::max(lo_limit[a], int(std::ceil(g[a] - reach[a])));
+      hi[a] = std::min(hi_limit[a], int(std::floor(g[a] + reach[a])));
     }
-    if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) continue;
-    // Squared distances in units of h^2 along x, once per splat.
-    float ux2[kFieldBlock];
-    for (int x = lo[0]; x <= hi[0]; ++x) {
-      const float u = (float(x) - g[0]) * scale_[0];
-      ux2[x - lo[0]] = u * u;
+    if (lo[1] > hi[1] || lo[2] > hi[2]) continue;
+    // Squared distances along x in units of h^2, for the whole block row.
+    Row ux2;
+    for (int i = 0; i < kFieldBlock; ++i) {
+      const int x = origin[0] + i;
+      const float u = (float(x) - g[0]) * scale[0];
+      ux2[i] = (x >= lo_limit[0] && x <= hi_limit[0]) ? u * u : kOutOfReach;
     }
-    const int width = hi[0] - lo[0] + 1;
     for (int z = lo[2]; z <= hi[2]; ++z) {
-      const float uz = (float(z) - g[2]) * scale_[2];
-      for (int y = lo[1]; y <= hi[1]; ++y) {
-        const float uy = (float(y) - g[1]) * scale_[1];
-        const float q_yz = 1.0f - uz * uz - uy * uy;
-        if (q_yz <= 0) continue;
-        float* row = out + ((z - origin[2]) * kFieldBlock + (y - origin[1])) * kFieldBlock +
-                     (lo[0] - origin[0]);
-        for (int i = 0; i < width; ++i) {
-          const float q = std::max(q_yz - ux2[i], 0.0f);
-          row[i] += weight_ * q * q * q;
-        }
+      const float uz = (float(z) - g[2]) * scale[2];
+      const float disc = 1.0f - uz * uz;
+      if (disc <= 0) continue;
+      // Rows of this plane that the sphere of radius h cuts: |y - g_y| < sqrt(1 - uz^2) h/cell.
+      const float half_chord = std::sqrt(disc) / scale[1];
+      const int y0 = std::max(lo[1], int(std::ceil(g[1] - half_chord)));
+      const int y1 = std::min(hi[1], int(std::floor(g[1] + half_chord)));
+      for (int y = y0; y <= y1; ++y) {
+        const float uy = (float(y) - g[1]) * scale[1];
+        const float q_yz = disc - uy * uy;
+        Eigen::Map<Row> row(out + ((z - origin[2]) * kFieldBlock + (y - origin[1])) * kFieldBlock);
+        const Row q = (q_yz - ux2).max(0.0f);
+        row += weight * q * q * q;
       }
     }
   }

@@ -58,6 +58,7 @@ class SparseField {
   // Blocks that hold values, in increasing block index. Every node with a non-zero value and its
   // 26 neighbours lie in active blocks.
   const std::vector<int>& active_blocks() const { return active_; }
+  std::size_t splat_count() const { return splats_.size(); }
   // The storage slot of a block (its position in active_blocks()), or -1 when it is not active.
   int slot(int block) const { return slot_[block]; }
   int slot(int bx, int by, int bz) const;  // -1 also outside the block grid

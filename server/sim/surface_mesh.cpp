@@ -105,6 +105,7 @@ struct SurfaceMesher::Workspace {
   std::vector<std::uint32_t> cells;     // B^3 per slot: local index | case << 16, surface cells
   std::vector<std::uint32_t> edge_ids;  // 3 B^3 per slot: vertex id of each crossed edge
   std::vector<float> scratch;           // kExtNodes per thread
+  SurfaceMeshStats stats;
 
   void count(int slot, float iso, float* ext);
   void vertices(int slot, float iso, const Eigen::Matrix3f& world_from_box, float* ext,
@@ -117,16 +118,20 @@ SurfaceMesher::~SurfaceMesher() = default;
 
 void SurfaceMesher::build(const float* positions, std::size_t n,
                           const SurfaceMeshSettings& settings, SurfaceMesh& out) {
+  const double start = omp_get_wtime();
   check_settings(settings);
   const SurfaceGrid grid = SurfaceGrid::make(settings.box_size, settings.grid_spacing);
   if (n > 0 && positions == nullptr)
     throw std::invalid_argument("surface mesh: positions is null for a non-empty particle set");
+  Workspace& ws = *ws_;
+  ws.stats = SurfaceMeshStats{};
+  ws.stats.grid_blocks = grid.block_count();
   out.clear();
   if (n == 0) return;
 
-  Workspace& ws = *ws_;
   const Eigen::Quaternionf orientation = settings.orientation.normalized();
   ws.field.build(grid, positions, n, orientation, settings.support_radius, settings.spacing);
+  const double field_done = omp_get_wtime();
 
   const int slots = int(ws.field.active_blocks().size());
   const int threads = omp_get_max_threads();
@@ -158,6 +163,17 @@ void SurfaceMesher::build(const float* positions, std::size_t n,
 
 #pragma omp parallel for schedule(dynamic, 4)
   for (int s = 0; s < slots; ++s) ws.triangles(s, out);
+
+  const double end = omp_get_wtime();
+  ws.stats.field_ms = 1e3 * (field_done - start);
+  ws.stats.contour_ms = 1e3 * (end - field_done);
+  ws.stats.total_ms = 1e3 * (end - start);
+  ws.stats.splats = ws.field.splat_count();
+  ws.stats.active_blocks = std::size_t(slots);
+}
+
+const SurfaceMeshStats& SurfaceMesher::last_stats() const {
+  return ws_->stats;
 }
 
 void SurfaceMesher::Workspace::count(int slot, float iso, float* ext) {

@@ -36,6 +36,16 @@ struct SurfaceMeshSettings {
   float iso_level = 0.5f;
 };
 
+// What the last build did and where its time went (wall clock, ms).
+struct SurfaceMeshStats {
+  double field_ms = 0;    // particles to the sparse field (mirroring, binning, splatting)
+  double contour_ms = 0;  // marching cubes: counting, vertices and normals, triangles
+  double total_ms = 0;
+  std::size_t splats = 0;         // particles plus their mirror images across nearby walls
+  std::size_t active_blocks = 0;  // blocks of 8^3 grid nodes that were sampled
+  std::size_t grid_blocks = 0;    // blocks of the whole grid (what a dense grid would touch)
+};
+
 // Holds the scratch buffers between calls so that a steady stream of meshes allocates nothing.
 class SurfaceMesher {
  public:
@@ -45,6 +55,7 @@ class SurfaceMesher {
   // touches a wall.
   void build(const float* positions, std::size_t n, const SurfaceMeshSettings& settings,
              SurfaceMesh& out);
+  const SurfaceMeshStats& last_stats() const;
 
  private:
   struct Workspace;
