@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "surface_mesh.h"
+#include "surface_mesh_check.h"
 
 namespace sph::test {
 
@@ -17,17 +18,5 @@ std::vector<float> lattice_ball(const Eigen::Vector3f& centre, float r, float d)
 std::vector<float> lattice_block(const Eigen::Vector3f& min, const Eigen::Vector3f& max, float d);
 // Applies p -> rotation * p to packed positions.
 std::vector<float> rotated(const std::vector<float>& positions, const Eigen::Quaternionf& rotation);
-
-// "" when the mesh is a closed, consistently oriented 2-manifold: indices in range, no
-// triangle with a repeated vertex or an area below min_area, every directed edge used once and its
-// reverse once (so each edge is shared by exactly two triangles), the triangles around each vertex
-// a single fan, finite vertices and unit normals. Otherwise what is wrong, for the failure message.
-std::string topology_problem(const SurfaceMesh& mesh, double min_area);
-
-// The volume enclosed by a closed mesh, by the divergence theorem: V = 1/6 sum a . (b x c).
-double enclosed_volume(const SurfaceMesh& mesh);
-
-Eigen::Vector3f vertex(const SurfaceMesh& mesh, std::size_t i);
-Eigen::Vector3f normal(const SurfaceMesh& mesh, std::size_t i);
 
 }  // namespace sph::test

@@ -14,11 +14,6 @@
 namespace sph {
 namespace {
 
-using test::enclosed_volume;
-using test::normal;
-using test::topology_problem;
-using test::vertex;
-
 constexpr float kSpacing = 0.02f;      // d, m
 constexpr float kH = 2.0f * kSpacing;  // h = 2d, as the solver's default support ratio
 
@@ -71,15 +66,16 @@ TEST_P(BallMesh, IsClosedWithTheBallsVolumeAndOutwardNormals) {
 
   std::size_t inward = 0, disagree = 0;
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-    const Eigen::Vector3f radial = (vertex(mesh, i) - centre).normalized();
-    inward += normal(mesh, i).dot(radial) < 0.5f;
+    const Eigen::Vector3f radial = (mesh_vertex(mesh, i) - centre).normalized();
+    inward += mesh_normal(mesh, i).dot(radial) < 0.5f;
   }
   // Vertex normals (field gradient) and face windings agree.
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     const std::uint32_t* v = &mesh.indices[3 * t];
-    const Eigen::Vector3f face =
-        (vertex(mesh, v[1]) - vertex(mesh, v[0])).cross(vertex(mesh, v[2]) - vertex(mesh, v[0]));
-    disagree += face.dot(normal(mesh, v[0]) + normal(mesh, v[1]) + normal(mesh, v[2])) <= 0;
+    const Eigen::Vector3f face = (mesh_vertex(mesh, v[1]) - mesh_vertex(mesh, v[0]))
+                                     .cross(mesh_vertex(mesh, v[2]) - mesh_vertex(mesh, v[0]));
+    disagree +=
+        face.dot(mesh_normal(mesh, v[0]) + mesh_normal(mesh, v[1]) + mesh_normal(mesh, v[2])) <= 0;
   }
   EXPECT_EQ(inward, 0u) << "vertices whose normal is more than 60 degrees off the radius";
   EXPECT_EQ(disagree, 0u) << "triangles wound against their vertex normals";
@@ -104,16 +100,16 @@ TEST_P(PoolMesh, TopIsFlatAtTheFluidsHeight) {
   std::size_t top = 0;
   float lowest = 1e9f, highest = -1e9f;
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-    if (normal(mesh, i).y() < 0.5f) continue;  // walls and floor
+    if (mesh_normal(mesh, i).y() < 0.5f) continue;  // walls and floor
     // The rim where the top meets a wall blends the two faces' normals.
-    const Eigen::Vector3f p = vertex(mesh, i);
+    const Eigen::Vector3f p = mesh_vertex(mesh, i);
     if (std::abs(p.x()) > 0.5f * box.x() - s.grid_spacing ||
         std::abs(p.z()) > 0.5f * box.z() - s.grid_spacing)
       continue;
     ++top;
-    lowest = std::min(lowest, vertex(mesh, i).y());
-    highest = std::max(highest, vertex(mesh, i).y());
-    EXPECT_GT(normal(mesh, i).y(), 0.99f) << "the top of a pool at rest is flat";
+    lowest = std::min(lowest, mesh_vertex(mesh, i).y());
+    highest = std::max(highest, mesh_vertex(mesh, i).y());
+    EXPECT_GT(mesh_normal(mesh, i).y(), 0.99f) << "the top of a pool at rest is flat";
   }
   ASSERT_GT(top, 50u);
   RecordProperty("top_offset_in_h_low", std::to_string((lowest - height) / kH));
@@ -122,8 +118,8 @@ TEST_P(PoolMesh, TopIsFlatAtTheFluidsHeight) {
   EXPECT_NEAR(highest, height, kH / 4);
   // The mesh is closed along the walls and floor, on them.
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
-    EXPECT_TRUE((vertex(mesh, i).cwiseAbs().array() <= 0.5f * box.array() + 1e-5f).all())
-        << vertex(mesh, i).transpose();
+    EXPECT_TRUE((mesh_vertex(mesh, i).cwiseAbs().array() <= 0.5f * box.array() + 1e-5f).all())
+        << mesh_vertex(mesh, i).transpose();
 }
 
 INSTANTIATE_TEST_SUITE_P(GridSpacingInH, PoolMesh, ::testing::Values(0.5f, 0.25f));
@@ -140,9 +136,9 @@ TEST(SurfaceMesh, FluidTouchingWallsGivesAClosedMesh) {
   EXPECT_NEAR(enclosed_volume(mesh), block, 0.10 * block);
   std::size_t on_wall = 0;
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-    if (vertex(mesh, i).x() > lo.x() + 1e-4f) continue;
+    if (mesh_vertex(mesh, i).x() > lo.x() + 1e-4f) continue;
     ++on_wall;
-    EXPECT_LT(normal(mesh, i).x(), -0.5f) << "the face on the -x wall points out through it";
+    EXPECT_LT(mesh_normal(mesh, i).x(), -0.5f) << "the face on the -x wall points out through it";
   }
   EXPECT_GT(on_wall, 20u);
 }
@@ -175,10 +171,12 @@ TEST(SurfaceMesh, RotatedBoxTransformsVerticesAndNormals) {
   ASSERT_EQ(mesh.indices, reference.indices);
   float worst_position = 0, worst_normal = 0;
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-    worst_position = std::max(worst_position,
-                              (vertex(mesh, i) - turned.orientation * vertex(reference, i)).norm());
-    worst_normal = std::max(worst_normal,
-                            (normal(mesh, i) - turned.orientation * normal(reference, i)).norm());
+    worst_position =
+        std::max(worst_position,
+                 (mesh_vertex(mesh, i) - turned.orientation * mesh_vertex(reference, i)).norm());
+    worst_normal =
+        std::max(worst_normal,
+                 (mesh_normal(mesh, i) - turned.orientation * mesh_normal(reference, i)).norm());
   }
   EXPECT_LT(worst_position, 1e-5f);
   EXPECT_LT(worst_normal, 1e-3f);

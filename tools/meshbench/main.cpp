@@ -1,0 +1,140 @@
+// sph-meshbench: surface mesh time, triangle count and bytes per mesh frame for the built-in dam
+// break, stepped to a developed state, at the given grid spacings (in units of h).
+//
+//   sph-meshbench [--particles 50000] [--settle 0.4] [--spacings 0.5,0.25] [--repeats 30]
+//                 [--threads 0,1]   (OpenMP threads per run; 0 = all)
+//
+// The machine may be shared: the load average before and after is printed with the figures, and
+// CPU time per build is given beside wall time (CPU time is less sensitive to other processes).
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scene.h"
+#include "simulation.h"
+#include "surface_mesh.h"
+#include "surface_mesh_check.h"
+
+namespace {
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Times the surface mesher on a developed dam break"};
+  int particles = 50000;
+  double settle = 0.4;
+  std::vector<double> spacings{0.5, 0.25};
+  int repeats = 30;
+  std::vector<int> thread_counts{0, 1};
+  app.add_option("--particles", particles, "particles in the dam break")
+      ->check(CLI::Range(1, 2000000));
+  app.add_option("--settle", settle, "simulated time to step before meshing, s")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--spacings", spacings, "grid spacings in units of h")
+      ->delimiter(',')
+      ->check(CLI::Range(0.1, 2.0));
+  app.add_option("--repeats", repeats, "timed builds per spacing")->check(CLI::Range(1, 10000));
+  app.add_option("--threads", thread_counts, "OpenMP threads per run, 0 = all")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 256));
+  CLI11_PARSE(app, argc, argv);
+  const int all_threads = omp_get_max_threads();
+
+  try {
+    sph::SceneDesc scene = sph::default_scene();
+    scene.params.particle_count = particles;
+    sph::Simulation sim(scene);
+    std::printf("dam break: %zu particles, h = %.4f m, d = %.4f m, box %.2f x %.2f x %.2f m\n",
+                sim.particles().size(), sim.support_radius(), sim.spacing(), scene.box_size.x(),
+                scene.box_size.y(), scene.box_size.z());
+    const auto t0 = std::chrono::steady_clock::now();
+    while (sim.time() < settle) sim.step();
+    const double step_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("stepped to t = %.3f s in %llu steps (%.1f s wall)\n", sim.time(),
+                static_cast<unsigned long long>(sim.frame()), step_s);
+    std::printf("fluid volume n d^3 = %.4f m^3; load average before timing: %s\n",
+                double(sim.particles().size()) * std::pow(double(sim.spacing()), 3),
+                load_average().c_str());
+
+    for (int threads : thread_counts)
+      for (double spacing : spacings) {
+        omp_set_num_threads(threads > 0 ? threads : all_threads);
+        sph::SurfaceMeshSettings s;
+        s.support_radius = sim.support_radius();
+        s.spacing = sim.spacing();
+        s.grid_spacing = float(spacing) * sim.support_radius();
+        s.box_size = sim.scene().box_size;
+        s.orientation = sim.orientation();
+        sph::SurfaceMesher mesher;
+        sph::SurfaceMesh mesh;
+        const float* p = sim.particles().position_data();
+        const std::size_t n = sim.particles().size();
+        mesher.build(p, n, s, mesh);  // warm-up: buffers grow to size once
+        std::vector<double> wall, field, contour;
+        const double cpu0 = process_cpu_ms();
+        for (int r = 0; r < repeats; ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          mesher.build(p, n, s, mesh);
+          wall.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a)
+                  .count());
+          field.push_back(mesher.last_stats().field_ms);
+          contour.push_back(mesher.last_stats().contour_ms);
+        }
+        const double cpu_per_build = (process_cpu_ms() - cpu0) / repeats;
+        const std::size_t bytes = (mesh.vertices.size() + mesh.normals.size()) * sizeof(float) +
+                                  mesh.indices.size() * sizeof(std::uint32_t);
+        const std::string problem = sph::topology_problem(mesh, 0.0);
+        const sph::SurfaceMeshStats& st = mesher.last_stats();
+        std::printf("\ngrid spacing h*%.3g = %.4f m, %d threads (%d builds)\n", spacing,
+                    s.grid_spacing, omp_get_max_threads(), repeats);
+        std::printf("  mesh time   median %.2f ms, min %.2f, p90 %.2f, max %.2f (wall)\n",
+                    percentile(wall, 0.5), percentile(wall, 0.0), percentile(wall, 0.9),
+                    percentile(wall, 1.0));
+        std::printf("  split       field %.2f ms + contour %.2f ms (medians)\n",
+                    percentile(field, 0.5), percentile(contour, 0.5));
+        std::printf("  cpu time    %.2f ms per build, all threads\n", cpu_per_build);
+        std::printf("  mesh        %zu triangles, %zu vertices, %zu bytes per frame (%.2f MB)\n",
+                    mesh.triangle_count(), mesh.vertex_count(), bytes, double(bytes) / 1e6);
+        std::printf(
+            "  sparse      %zu of %zu blocks sampled, %zu splats (particles + wall images)\n",
+            st.active_blocks, st.grid_blocks, st.splats);
+        std::printf("  topology    %s, enclosed volume %.4f m^3\n",
+                    problem.empty() ? "closed 2-manifold" : problem.c_str(),
+                    sph::enclosed_volume(mesh));
+      }
+    std::printf("\nload average after timing: %s\n", load_average().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sph-meshbench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
