@@ -22,8 +22,12 @@ std::string_view to_string(CommandStatus status) {
 
 // --- CommandClient -------------------------------------------------------------------------------
 
-CommandClient::CommandClient(zmq::context_t& context, std::string endpoint, Millis timeout)
-    : context_(context), endpoint_(std::move(endpoint)), timeout_(timeout) {
+CommandClient::CommandClient(zmq::context_t& context, std::string endpoint, Millis timeout,
+                             ClientSecurity security)
+    : context_(context),
+      endpoint_(std::move(endpoint)),
+      timeout_(timeout),
+      security_(std::move(security)) {
   open_socket();
 }
 
@@ -32,6 +36,7 @@ void CommandClient::open_socket() {
   // Unsent requests die with the socket: a request that timed out must not reach a server that
   // comes up later and be applied behind the user's back.
   socket_.set(zmq::sockopt::linger, 0);
+  security_.configure(socket_);
   socket_.connect(endpoint_);
 }
 
@@ -127,10 +132,12 @@ CommandResult CommandClient::load_scene_json(std::string json) {
 
 // --- Subscriber ----------------------------------------------------------------------------------
 
-Subscriber::Subscriber(zmq::context_t& context, std::string endpoint, int receive_queue)
+Subscriber::Subscriber(zmq::context_t& context, std::string endpoint, int receive_queue,
+                       const ClientSecurity& security)
     : endpoint_(std::move(endpoint)), socket_(context, zmq::socket_type::sub) {
   socket_.set(zmq::sockopt::linger, 0);
   socket_.set(zmq::sockopt::rcvhwm, receive_queue);
+  security.configure(socket_);
   socket_.connect(endpoint_);
 }
 

@@ -14,6 +14,7 @@
 #include <variant>
 #include <zmq.hpp>
 
+#include "security.h"
 #include "sph.pb.h"
 
 namespace sph::net {
@@ -39,7 +40,9 @@ class CommandClient {
   using Millis = std::chrono::milliseconds;
 
   // Connects lazily: no server needs to be up yet. `context` must outlive the client.
-  CommandClient(zmq::context_t& context, std::string endpoint, Millis timeout = Millis(3000));
+  // `security`: CURVE keys for a server started with --curve-secret (default: plain).
+  CommandClient(zmq::context_t& context, std::string endpoint, Millis timeout = Millis(3000),
+                ClientSecurity security = {});
 
   // Sends one command and waits up to the timeout for its reply. Fills protocol_version and
   // request_id. Replies to earlier, timed-out requests are recognised by their id and dropped;
@@ -67,6 +70,7 @@ class CommandClient {
   Millis timeout_;
   zmq::socket_t socket_;
   std::uint64_t next_request_id_ = 1;
+  ClientSecurity security_;  // applied to every socket open_socket() builds
 };
 
 // One message from the publish socket.
@@ -86,7 +90,9 @@ class Subscriber {
   // `receive_queue`: messages held for this client before the oldest are dropped (ZeroMQ receive
   // high-water mark). A viewer wants only the latest frame, so the default is small: it bounds the
   // memory a slow client holds (a 100k-particle frame is 1.2 MB).
-  Subscriber(zmq::context_t& context, std::string endpoint, int receive_queue = 4);
+  // `security`: CURVE keys for a server started with --curve-secret (default: plain).
+  Subscriber(zmq::context_t& context, std::string endpoint, int receive_queue = 4,
+             const ClientSecurity& security = {});
 
   // Topics can change at any time (for example the mesh on and off); the server sees it.
   void subscribe(std::string_view topic);

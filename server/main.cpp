@@ -9,6 +9,7 @@
 
 #include "codec.h"
 #include "scene_loader.h"
+#include "security_cli.h"
 #include "server.h"
 
 namespace {
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--set", overrides, "override a parameter of the scene: name=value (repeatable)");
   app.add_flag("--paused", start_paused, "start paused (resume with 'sphctl resume')");
+  sph::net::add_server_security_options(app, config.security);
   CLI11_PARSE(app, argc, argv);
 
   // Signals are taken by sigwait below, in this thread only: block them before any thread starts
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
     server.start();
     std::cout << "listening pub=" << server.pub_endpoint() << " cmd=" << server.cmd_endpoint()
               << " scene=" << scene.name << std::endl;
+    std::cerr << "sph-server: security: " << server.security_description() << std::endl;
     int signal = 0;
     sigwait(&signals, &signal);
     server.stop();

@@ -13,8 +13,12 @@ namespace sph::server {
 namespace tm = thread_msg;
 
 NetLoop::NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair,
-                 const ServerConfig& config)
-    : router_(std::move(router)), xpub_(std::move(xpub)), pair_(std::move(pair)), config_(config) {}
+                 const ServerConfig& config, const net::ServerSecurity* security)
+    : router_(std::move(router)),
+      xpub_(std::move(xpub)),
+      pair_(std::move(pair)),
+      config_(config),
+      security_(security) {}
 
 void NetLoop::run(const std::atomic<bool>& stop) {
   std::array<zmq::pollitem_t, 3> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
@@ -44,6 +48,15 @@ void NetLoop::on_command() {
                 "the " + std::to_string(body.size()) + " bytes received do not parse as a Command");
       continue;
     }
+    // A client whose CURVE key is on the watch list only may ask for the state, nothing else.
+    const bool may_steer = security_ == nullptr || security_->may_steer(body);
+    if (!may_steer && command.kind_case() != v1::Command::kGetState) {
+      reply_now(std::move(parts), command.request_id(), v1::NOT_ALLOWED,
+                "not allowed to steer: this client's key may only watch (it is not on the "
+                "server's --allow-steer list)",
+                /*may_steer=*/false);
+      continue;
+    }
     if (static_cast<int>(pending_.size()) >= config_.max_pending_commands) {
       reply_now(std::move(parts), command.request_id(), v1::RESOURCE_LIMIT,
                 "server busy: " + std::to_string(pending_.size()) +
@@ -51,6 +64,7 @@ void NetLoop::on_command() {
       continue;
     }
     const std::uint64_t ticket = next_ticket_++;
+    if (!may_steer) watch_only_tickets_.insert(ticket);
     pending_.emplace(ticket, std::move(parts));
     std::array<zmq::message_t, 3> out{zmq::message_t(tm::kCommand.data(), tm::kCommand.size()),
                                       tm::pack_u64(ticket), std::move(body)};
@@ -59,7 +73,7 @@ void NetLoop::on_command() {
 }
 
 void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
-                        const std::string& error) {
+                        const std::string& error, bool may_steer) {
   v1::Reply reply;
   reply.set_protocol_version(net::kProtocolVersion);
   reply.set_request_id(request_id);
@@ -67,6 +81,7 @@ void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t requ
   reply.set_code(static_cast<v1::ErrorCode>(code));
   reply.set_error(error);
   if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
+  if (!may_steer) reply.mutable_state()->set_may_steer(false);
   envelope.emplace_back(reply.SerializeAsString());
   // ROUTER drops what it cannot deliver; never block on a client.
   zmq::send_multipart(router_, envelope, zmq::send_flags::dontwait);
@@ -126,6 +141,14 @@ void NetLoop::on_simulation() {
       if (it == pending_.end()) continue;
       std::vector<zmq::message_t> out = std::move(it->second);
       pending_.erase(it);
+      if (watch_only_tickets_.erase(ticket)) {
+        // The simulation thread does not know the client: mark its state read-only here.
+        v1::Reply reply;
+        if (reply.ParseFromArray(parts[2].data(), static_cast<int>(parts[2].size()))) {
+          reply.mutable_state()->set_may_steer(false);
+          parts[2] = zmq::message_t(reply.SerializeAsString());
+        }
+      }
       out.push_back(std::move(parts[2]));
       zmq::send_multipart(router_, out, zmq::send_flags::dontwait);
     }

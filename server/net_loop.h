@@ -12,13 +12,16 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "security.h"
 #include "server_config.h"
 
 namespace sph::server {
 
 class NetLoop {
  public:
-  NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, const ServerConfig& config);
+  // `security` (may be null: everyone steers) tells watch-only clients from steering ones.
+  NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, const ServerConfig& config,
+          const net::ServerSecurity* security = nullptr);
   void run(const std::atomic<bool>& stop);
 
  private:
@@ -26,7 +29,7 @@ class NetLoop {
   void on_subscription();
   void on_simulation();
   void reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
-                 const std::string& error);
+                 const std::string& error, bool may_steer = true);
   void send_wants();
 
   zmq::socket_t router_;
@@ -38,6 +41,8 @@ class NetLoop {
   std::map<std::uint64_t, std::vector<zmq::message_t>> pending_;  // ticket -> reply envelope
   std::set<std::string> subscriptions_;  // as the XPUB reports them (each topic once)
   std::uint8_t wants_ = 0;
+  const net::ServerSecurity* security_ = nullptr;
+  std::set<std::uint64_t> watch_only_tickets_;  // their replies say may_steer = false
   std::string last_state_;  // the latest State published, for replies the network thread makes
 };
 

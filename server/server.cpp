@@ -1,16 +1,18 @@
 #include "server.h"
 
+#include <iostream>
 #include <stdexcept>
 
 #include "net_loop.h"
+#include "security.h"
 #include "sim_loop.h"
 
 namespace sph::server {
 
 struct Server::Loops {
   Loops(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t net_pair, zmq::socket_t sim_pair,
-        const SceneDesc& scene, const ServerConfig& config)
-      : net(std::move(router), std::move(xpub), std::move(net_pair), config),
+        const SceneDesc& scene, const ServerConfig& config, const net::ServerSecurity* security)
+      : net(std::move(router), std::move(xpub), std::move(net_pair), config, security),
         sim(std::move(sim_pair), scene, config) {}
   NetLoop net;
   SimLoop sim;
@@ -32,6 +34,10 @@ std::string bind_and_resolve(zmq::socket_t& socket, const std::string& endpoint,
 }  // namespace
 
 Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(config), context_(1) {
+  // Keys before anything else: a remote endpoint without them is refused with the how-to.
+  if (auto problem =
+          net::check_server_security(config.security, {config.pub_endpoint, config.cmd_endpoint}))
+    throw std::runtime_error(*problem);
   if (!config.allow_remote) {
     check_endpoint_is_local(config.pub_endpoint);
     check_endpoint_is_local(config.cmd_endpoint);
@@ -44,6 +50,13 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
                              " particles, beyond the limit of " +
                              std::to_string(config.max_particles) + " (--max-particles)");
 
+  // Loads the keys (KeyError names the file) and starts the ZAP handler before any bind.
+  security_ =
+      std::make_unique<net::ServerSecurity>(context_, config.security, [](const std::string& line) {
+        if (line.find(" refused ") != std::string::npos)
+          std::cerr << "sph-server: " << line << "\n";
+      });
+
   zmq::socket_t xpub(context_, zmq::socket_type::xpub);
   xpub.set(zmq::sockopt::linger, 0);
   xpub.set(zmq::sockopt::sndhwm, config.subscriber_queue);
@@ -53,6 +66,8 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
   // the peer sending one is disconnected before it costs memory.
   router.set(zmq::sockopt::maxmsgsize, std::int64_t{16} << 20);
   router.set(zmq::sockopt::sndhwm, 256);
+  security_->configure_publish_socket(xpub);
+  security_->configure_command_socket(router);
   pub_endpoint_ = bind_and_resolve(xpub, config.pub_endpoint, "publish");
   cmd_endpoint_ = bind_and_resolve(router, config.cmd_endpoint, "command");
 
@@ -64,7 +79,11 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
   net_pair.bind(pair_endpoint);
   sim_pair.connect(pair_endpoint);
   loops_ = std::make_unique<Loops>(std::move(router), std::move(xpub), std::move(net_pair),
-                                   std::move(sim_pair), scene, config);
+                                   std::move(sim_pair), scene, config, security_.get());
+}
+
+std::string Server::security_description() const {
+  return security_->describe();
 }
 
 void Server::start() {

@@ -12,6 +12,10 @@
 #include "scene.h"
 #include "server_config.h"
 
+namespace sph::net {
+class ServerSecurity;
+}
+
 namespace sph::server {
 
 class Server {
@@ -28,12 +32,18 @@ class Server {
   const std::string& pub_endpoint() const { return pub_endpoint_; }
   const std::string& cmd_endpoint() const { return cmd_endpoint_; }
 
+  // "open (...)" or "CURVE, server key ..., N steering keys, M watch-only keys".
+  std::string security_description() const;
+
   void start();
   void stop();  // returns once both threads have ended
 
  private:
   ServerConfig config_;
   zmq::context_t context_;
+  // After the context, before the sockets: its ZAP handler must outlive them and die before the
+  // context does.
+  std::unique_ptr<net::ServerSecurity> security_;
   std::string pub_endpoint_, cmd_endpoint_;
   std::atomic<bool> stop_{false};
   struct Loops;

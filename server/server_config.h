@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string>
 
+#include "security.h"
 #include "topics.h"
 
 namespace sph::server {
@@ -21,6 +22,8 @@ struct ServerConfig {
   int subscriber_queue = 16;
   bool start_paused = false;
   int max_pending_commands = 64;  // commands waiting for the simulation thread, beyond: refused
+  // CURVE keys and allow-lists (common/security.h): who may watch, who may steer.
+  net::ServerSecurityOptions security;
 };
 
 // Refuses (with a message naming the endpoint) an endpoint that would serve other machines when

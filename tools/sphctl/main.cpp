@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "client.h"
+#include "security_cli.h"
 #include "sphctl_print.h"
 #include "topics.h"
 
@@ -79,8 +80,9 @@ struct WatchOptions {
   bool state = false;
 };
 
-int watch(zmq::context_t& ctx, const std::string& pub, double timeout_s, const WatchOptions& o) {
-  sph::net::Subscriber sub(ctx, pub, 16);
+int watch(zmq::context_t& ctx, const std::string& pub, double timeout_s, const WatchOptions& o,
+          const sph::net::ClientSecurity& security) {
+  sph::net::Subscriber sub(ctx, pub, 16, security);
   // With --mesh only mesh frames are watched (and counted); otherwise particle frames.
   const std::string_view counted =
       o.mesh ? sph::net::kTopicMesh
@@ -117,6 +119,11 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for a reply or a frame")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
+
+  sph::net::ClientSecurityOptions security_options;
+  sph::net::add_client_security_options(app, security_options);
+  sph::net::KeygenOptions keygen_options;
+  auto* keygen = sph::net::add_keygen_command(app, keygen_options);
 
   bool json = false;
   auto* get = app.add_subcommand("get", "print the server's state (parameters, revision, ...)");
@@ -158,11 +165,14 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  if (*keygen) return sph::net::run_keygen(keygen_options, std::cout, std::cerr);
+
   try {
+    const sph::net::ClientSecurity security(security_options);
     zmq::context_t ctx(1);
-    if (*watch_cmd) return watch(ctx, pub_ep, timeout_s, wo);
+    if (*watch_cmd) return watch(ctx, pub_ep, timeout_s, wo, security);
     const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
-    sph::net::CommandClient client(ctx, cmd_ep, timeout);
+    sph::net::CommandClient client(ctx, cmd_ep, timeout, security);
     if (*get) return report(client.get_state(), json, true);
     if (*set) return report(client.set(parse_assignments(assignments)), json, json);
     if (*restart) return report(client.restart(), false, false);
@@ -170,6 +180,9 @@ int main(int argc, char** argv) {
     if (*resume) return report(client.resume(), false, false);
     if (*step) return report(client.step(steps), false, false);
     if (*load) return report(client.load_scene_json(read_file(scene_file)), false, false);
+  } catch (const sph::net::KeyError& e) {
+    std::cerr << "sphctl: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const UsageError& e) {
     std::cerr << "sphctl: " << e.what() << "\n";
     return kExitUsage;
