@@ -76,8 +76,9 @@ std::optional<std::string> check_server_security(const ServerSecurityOptions& op
                "server.key_secret\n"
                "  sphctl keygen laptop                 # on each client machine\n"
                "  mkdir steer && cp laptop.key steer/  # copy each client's public .key here\n"
-               "  sph-server ... --curve-secret server.key_secret --allow-steer steer/\n"
-               "                [--allow-watch watch/] # keys that may only watch\n"
+               "  sph-server --allow-remote --pub tcp://0.0.0.0:5570 --cmd tcp://0.0.0.0:5571 \\\n"
+               "      --curve-secret server.key_secret --allow-steer steer/\n"
+               "      [--allow-watch watch/]           # keys that may only watch\n"
                "and give server.key to the clients (sph-viewer/sphctl --curve-key "
                "laptop.key_secret --server-key server.key).\n"
                "Or pass --insecure-open to serve without authentication on a network you trust.";
