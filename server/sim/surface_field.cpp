@@ -60,9 +60,9 @@ int SparseField::slot(int bx, int by, int bz) const {
   return slot_[grid_.block_index(bx, by, bz)];
 }
 
-void SparseField::build(const SurfaceGrid& grid, const float* positions, std::size_t n,
-                        const Eigen::Quaternionf& world_from_box, float support_radius,
-                        float spacing) {
+void SparseField::prepare(const SurfaceGrid& grid, const float* positions, std::size_t n,
+                          const Eigen::Quaternionf& world_from_box, float support_radius,
+                          float spacing) {
   grid_ = grid;
   reach_ = Eigen::Vector3f::Constant(support_radius).cwiseQuotient(grid.cell);
   scale_ = grid.cell / support_radius;
@@ -74,9 +74,6 @@ void SparseField::build(const SurfaceGrid& grid, const float* positions, std::si
   bin_splats();
 
   values_.resize(active_.size() * kFieldBlockNodes);
-  const int active = int(active_.size());
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int s = 0; s < active; ++s) splat_block(s, active_[s]);
 }
 
 void SparseField::make_splats(const float* positions, std::size_t n,
@@ -171,7 +168,8 @@ void SparseField::bin_splats() {
   }
 }
 
-void SparseField::splat_block(int slot, int block) {
+void SparseField::sample(int slot) {
+  const int block = active_[slot];
   float* out = values_.data() + std::size_t(slot) * kFieldBlockNodes;
   std::fill(out, out + kFieldBlockNodes, 0.0f);
   const int bx = block % grid_.blocks.x();

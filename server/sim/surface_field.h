@@ -47,12 +47,15 @@ struct SurfaceGrid {
 // along a wall lies on the wall (halfway between the last node inside and the padding node).
 class SparseField {
  public:
-  // Resamples the field for n particles (packed x y z, world frame) in a box with orientation
-  // world_from_box. Positions are clamped into the box: the solver keeps particles inside and the
-  // mesh cannot represent fluid beyond the walls. Throws std::invalid_argument on a non-finite
-  // position. Reuses its buffers: allocates only when the fluid needs more than ever before.
-  void build(const SurfaceGrid& grid, const float* positions, std::size_t n,
-             const Eigen::Quaternionf& world_from_box, float support_radius, float spacing);
+  // Prepares the field for n particles (packed x y z, world frame) in a box with orientation
+  // world_from_box: mirror images, binning, active blocks. Positions are clamped into the box: the
+  // solver keeps particles inside and the mesh cannot represent fluid beyond the walls. Throws
+  // std::invalid_argument on a non-finite position. Reuses its buffers: allocates only when the
+  // fluid needs more than ever before. The values are then made by sample(), once per slot.
+  void prepare(const SurfaceGrid& grid, const float* positions, std::size_t n,
+               const Eigen::Quaternionf& world_from_box, float support_radius, float spacing);
+  // Sums the splats into one active block; distinct slots may be sampled concurrently.
+  void sample(int slot);
 
   const SurfaceGrid& grid() const { return grid_; }
   // Blocks that hold values, in increasing block index. Every node with a non-zero value and its
@@ -71,7 +74,6 @@ class SparseField {
   void make_splats(const float* positions, std::size_t n, const Eigen::Quaternionf& box_from_world,
                    float support_radius);
   void bin_splats();
-  void splat_block(int slot, int block);
 
   SurfaceGrid grid_;
   Eigen::Vector3f reach_{0, 0, 0};  // h in node units per axis

@@ -130,39 +130,44 @@ void SurfaceMesher::build(const float* positions, std::size_t n,
   if (n == 0) return;
 
   const Eigen::Quaternionf orientation = settings.orientation.normalized();
-  ws.field.build(grid, positions, n, orientation, settings.support_radius, settings.spacing);
-  const double field_done = omp_get_wtime();
+  ws.field.prepare(grid, positions, n, orientation, settings.support_radius, settings.spacing);
 
   const int slots = int(ws.field.active_blocks().size());
-  const int threads = omp_get_max_threads();
-  ws.scratch.resize(std::size_t(threads) * kExtNodes);
+  ws.scratch.resize(std::size_t(omp_get_max_threads()) * kExtNodes);
   ws.vertex_offset.assign(slots + 1, 0);
   ws.triangle_offset.assign(slots + 1, 0);
   ws.cell_count.resize(slots);
   ws.cells.resize(std::size_t(slots) * B * B * B);
   ws.edge_ids.resize(std::size_t(slots) * 3 * B * B * B);
   const float iso = settings.iso_level;
-
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int s = 0; s < slots; ++s)
-    ws.count(s, iso, ws.scratch.data() + std::size_t(omp_get_thread_num()) * kExtNodes);
-
-  for (int s = 0; s < slots; ++s) {
-    ws.vertex_offset[s + 1] += ws.vertex_offset[s];
-    ws.triangle_offset[s + 1] += ws.triangle_offset[s];
-  }
-  out.vertices.resize(3 * std::size_t(ws.vertex_offset[slots]));
-  out.normals.resize(3 * std::size_t(ws.vertex_offset[slots]));
-  out.indices.resize(3 * std::size_t(ws.triangle_offset[slots]));
-
   const Eigen::Matrix3f world_from_box = orientation.toRotationMatrix();
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int s = 0; s < slots; ++s)
-    ws.vertices(s, iso, world_from_box,
-                ws.scratch.data() + std::size_t(omp_get_thread_num()) * kExtNodes, out);
+  double field_done = 0;
 
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int s = 0; s < slots; ++s) ws.triangles(s, out);
+  // One parallel region for all passes: on a busy machine every region start costs a wake-up.
+#pragma omp parallel
+  {
+    float* ext = ws.scratch.data() + std::size_t(omp_get_thread_num()) * kExtNodes;
+#pragma omp for schedule(dynamic, 4)
+    for (int s = 0; s < slots; ++s) ws.field.sample(s);
+#pragma omp master
+    field_done = omp_get_wtime();
+#pragma omp for schedule(dynamic, 4)
+    for (int s = 0; s < slots; ++s) ws.count(s, iso, ext);
+#pragma omp single
+    {
+      for (int s = 0; s < slots; ++s) {
+        ws.vertex_offset[s + 1] += ws.vertex_offset[s];
+        ws.triangle_offset[s + 1] += ws.triangle_offset[s];
+      }
+      out.vertices.resize(3 * std::size_t(ws.vertex_offset[slots]));
+      out.normals.resize(3 * std::size_t(ws.vertex_offset[slots]));
+      out.indices.resize(3 * std::size_t(ws.triangle_offset[slots]));
+    }
+#pragma omp for schedule(dynamic, 4)
+    for (int s = 0; s < slots; ++s) ws.vertices(s, iso, world_from_box, ext, out);
+#pragma omp for schedule(dynamic, 4)
+    for (int s = 0; s < slots; ++s) ws.triangles(s, out);
+  }
 
   const double end = omp_get_wtime();
   ws.stats.field_ms = 1e3 * (field_done - start);
