@@ -3,7 +3,9 @@
 // SIGINT or SIGTERM.
 #include <pthread.h>
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -101,7 +103,12 @@ int main(int argc, char** argv) {
     std::cerr << "sph-server: security: " << server.security_description() << std::endl;
     int signal = 0;
     sigwait(&signals, &signal);
-    server.stop();
+    // A stop within a second: a step of a large scene can take longer, and is then abandoned
+    // (nothing of it is kept anyway).
+    if (!server.stop(std::chrono::milliseconds(800))) {
+      std::cout << "stopped on signal " << signal << " (step in progress abandoned)" << std::endl;
+      std::_Exit(0);
+    }
     std::cout << "stopped on signal " << signal << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "sph-server: " << e.what() << std::endl;

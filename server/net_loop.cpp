@@ -57,6 +57,19 @@ void NetLoop::on_command() {
                 /*may_steer=*/false);
       continue;
     }
+    if (command.has_get_state() && command.protocol_version() == net::kProtocolVersion &&
+        !last_state_.empty()) {
+      // Answered here from the latest snapshot: frame and time as of the last finished step.
+      v1::Reply reply;
+      reply.set_protocol_version(net::kProtocolVersion);
+      reply.set_request_id(command.request_id());
+      reply.set_ok(true);
+      reply.mutable_state()->ParseFromString(last_state_);
+      if (!may_steer) reply.mutable_state()->set_may_steer(false);
+      parts.emplace_back(reply.SerializeAsString());
+      zmq::send_multipart(router_, parts, zmq::send_flags::dontwait);
+      continue;
+    }
     if (static_cast<int>(pending_.size()) >= config_.max_pending_commands) {
       reply_now(std::move(parts), command.request_id(), v1::RESOURCE_LIMIT,
                 "server busy: " + std::to_string(pending_.size()) +
@@ -126,8 +139,12 @@ void NetLoop::on_simulation() {
   for (int burst = 0; burst < 256; ++burst) {
     std::vector<zmq::message_t> parts;
     if (!zmq::recv_multipart(pair_, std::back_inserter(parts), zmq::recv_flags::dontwait)) return;
-    if (parts.size() != 3) continue;
     const std::string_view tag = parts[0].to_string_view();
+    if (tag == tm::kSnapshot && parts.size() == 2) {
+      last_state_ = parts[1].to_string();
+      continue;
+    }
+    if (parts.size() != 3) continue;
     if (tag == tm::kPublish) {
       if (parts[1].to_string_view() == net::kTopicState) last_state_ = parts[2].to_string();
       // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow

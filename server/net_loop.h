@@ -43,7 +43,7 @@ class NetLoop {
   std::uint8_t wants_ = 0;
   const net::ServerSecurity* security_ = nullptr;
   std::set<std::uint64_t> watch_only_tickets_;  // their replies say may_steer = false
-  std::string last_state_;  // the latest State published, for replies the network thread makes
+  std::string last_state_;  // the latest State from the simulation thread, for get_state
 };
 
 }  // namespace sph::server

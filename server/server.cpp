@@ -91,13 +91,21 @@ void Server::start() {
   // Sockets move to the threads that own them from here on; thread creation is the memory
   // barrier ZeroMQ asks for when a socket changes threads.
   net_thread_ = std::thread([this] { loops_->net.run(stop_); });
-  sim_thread_ = std::thread([this] { loops_->sim.run(stop_); });
+  std::promise<void> done;
+  sim_done_ = done.get_future();
+  sim_thread_ = std::thread([this, done = std::move(done)]() mutable {
+    loops_->sim.run(stop_);
+    done.set_value();
+  });
 }
 
-void Server::stop() {
+bool Server::stop(std::optional<std::chrono::milliseconds> grace) {
   stop_.store(true);
-  if (sim_thread_.joinable()) sim_thread_.join();
   if (net_thread_.joinable()) net_thread_.join();
+  if (!sim_thread_.joinable()) return true;
+  if (grace && sim_done_.wait_for(*grace) != std::future_status::ready) return false;
+  sim_thread_.join();
+  return true;
 }
 
 Server::~Server() {

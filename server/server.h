@@ -4,7 +4,10 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <zmq.hpp>
@@ -36,7 +39,10 @@ class Server {
   std::string security_description() const;
 
   void start();
-  void stop();  // returns once both threads have ended
+  // Asks both threads to stop and waits up to `grace` for the simulation thread (a step in
+  // progress is never interrupted). Returns false when the step is still running then: the caller
+  // may end the process without waiting for it. Without a grace period it waits for the step.
+  bool stop(std::optional<std::chrono::milliseconds> grace = std::nullopt);
 
  private:
   ServerConfig config_;
@@ -49,6 +55,7 @@ class Server {
   struct Loops;
   std::unique_ptr<Loops> loops_;
   std::thread sim_thread_, net_thread_;
+  std::future<void> sim_done_;  // ready once the simulation thread has left its loop
 };
 
 }  // namespace sph::server

@@ -124,9 +124,11 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
     state_.step_request_id = command.request_id();
     return;
   }
+  // State first, then the reply: the network thread then answers a get_state that follows this
+  // reply with the new state.
+  if (outcome.changed) publish_state();
   send_reply(ticket, outcome.reply);
   if (outcome.changed) {
-    publish_state();
     // A rebuilt scene or a resumed run starts its real-time clock afresh.
     if (state_.sim.frame() < frame_before || (was_paused && !state_.paused)) reset_pacing();
     // Frames reflect the change at once rather than at the next tick.
@@ -144,12 +146,14 @@ void SimLoop::step_once() {
     rate_window_steps_ = 0;
     rate_window_start_ = now;
   }
+  if (now - last_snapshot_ >= period_of(config_.publish_rate)) send_snapshot();
   if (state_.steps_remaining > 0 && --state_.steps_remaining == 0 && state_.step_ticket) {
     v1::Reply reply;
     reply.set_protocol_version(net::kProtocolVersion);
     reply.set_request_id(state_.step_request_id);
     reply.set_ok(true);
     *reply.mutable_state() = make_state(state_);
+    send_snapshot();
     send_reply(*state_.step_ticket, reply);
     state_.step_ticket.reset();
     next_frame_ = now;  // show where the steps ended
@@ -193,6 +197,14 @@ void SimLoop::publish(std::string_view topic, zmq::message_t body) {
 
 void SimLoop::publish_state() {
   publish(net::kTopicState, serialise(make_state(state_)));
+  last_snapshot_ = Clock::now();
+}
+
+void SimLoop::send_snapshot() {
+  std::array<zmq::message_t, 2> parts{zmq::message_t(tm::kSnapshot.data(), tm::kSnapshot.size()),
+                                      serialise(make_state(state_))};
+  zmq::send_multipart(pair_, parts);
+  last_snapshot_ = Clock::now();
 }
 
 void SimLoop::send_reply(std::uint64_t ticket, const v1::Reply& reply) {

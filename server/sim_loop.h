@@ -32,6 +32,7 @@ class SimLoop {
   void publish_due(Clock::time_point now);
   void publish(std::string_view topic, zmq::message_t body);
   void publish_state();
+  void send_snapshot();  // the state for get_state, not published
   void send_reply(std::uint64_t ticket, const v1::Reply& reply);
   void reset_pacing();
   Clock::time_point next_wake() const;
@@ -48,6 +49,7 @@ class SimLoop {
 
   Clock::time_point next_frame_;
   Clock::time_point next_mesh_;
+  Clock::time_point last_snapshot_;
   Clock::time_point rate_window_start_;
   std::uint64_t rate_window_steps_ = 0;
   // Real-time pacing: the wall time and simulated time of the last reset.

@@ -14,6 +14,9 @@ inline constexpr std::string_view kCommand = "cmd";  // net -> sim: [cmd][ticket
 inline constexpr std::string_view kWants = "wants";  // net -> sim: [wants][bits]
 inline constexpr std::string_view kPublish = "pub";  // sim -> net: [pub][topic][body]
 inline constexpr std::string_view kReply = "reply";  // sim -> net: [reply][ticket][Reply]
+// sim -> net: [snap][State]: the latest state, at most at the publish rate, so that the network
+// thread answers get_state at once even while a long step runs.
+inline constexpr std::string_view kSnapshot = "snap";
 
 // What the subscribers want, from the publish socket's subscription events.
 enum WantBits : std::uint8_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <zmq_addon.hpp>
 
 #include "codec.h"
@@ -196,7 +197,14 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   EXPECT_EQ(after.state.revision(), before.state.revision());
   EXPECT_EQ(value(after.state, "viscosity"), value(before.state, "viscosity"));
   EXPECT_EQ(value(after.state, "stiffness"), value(before.state, "stiffness"));
-  EXPECT_GT(after.state.frame(), before.state.frame());
+  // get_state answers from the latest snapshot (one per step at most at the frame rate), so give
+  // a slow shared machine a few seconds to show a later frame.
+  bool stepped = false;
+  for (int i = 0; i < 100 && !stepped; ++i) {
+    stepped = client.get_state().state.frame() > before.state.frame();
+    if (!stepped) std::this_thread::sleep_for(Millis(50));
+  }
+  EXPECT_TRUE(stepped) << "the simulation stopped stepping";
   net::Subscriber sub(ctx, server.pub());
   sub.subscribe(net::kTopicParticles);
   auto f1 = wait_for_frame(sub);
