@@ -83,6 +83,20 @@ TEST_P(BallMesh, IsClosedWithTheBallsVolumeAndOutwardNormals) {
 
 INSTANTIATE_TEST_SUITE_P(GridSpacingInH, BallMesh, ::testing::Values(1.0f, 0.5f, 0.25f));
 
+// The ends of the mesh_spacing parameter's range (0.1 h .. 2 h): coarse or fine, still closed.
+TEST(SurfaceMesh, ExtremeGridSpacingsStayClosed) {
+  const Eigen::Vector3f box(0.4f, 0.4f, 0.4f);
+  const auto ball = test::lattice_ball({0.01f, 0.05f, 0.02f}, 0.1f, kSpacing);
+  auto pool = test::lattice_block(-0.5f * box, {0.2f, -0.12f, 0.2f}, kSpacing);
+  pool.insert(pool.end(), ball.begin(), ball.end());
+  for (float spacing : {0.1f, 2.0f}) {
+    const auto s = settings(spacing, box);
+    const SurfaceMesh mesh = mesh_of(pool, s);
+    EXPECT_GT(mesh.triangle_count(), 0u) << spacing;
+    EXPECT_EQ(topology_problem(mesh, min_area(s)), "") << "grid spacing " << spacing << " h";
+  }
+}
+
 class PoolMesh : public ::testing::TestWithParam<float> {};
 
 // A pool of 12 layers filling the floor of the box: the fluid ends at 12 d above the floor, half a
