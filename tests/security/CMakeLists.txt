@@ -5,3 +5,16 @@ add_executable(security_unit_test curve_keys_test.cpp exposure_policy_test.cpp
 target_include_directories(security_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(security_unit_test PRIVATE sph_common GTest::gtest_main)
 gtest_discover_tests(security_unit_test)
+
+# End-to-end: the real sph-server and sphctl (the process helpers are the server tests' own).
+if(TARGET sph-server AND TARGET sphctl)
+  add_executable(security_e2e_test server_security_test.cpp server_restart_test.cpp
+                                   ${PROJECT_SOURCE_DIR}/tests/server/process.cpp)
+  target_include_directories(security_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                       ${PROJECT_SOURCE_DIR}/tests/server)
+  target_link_libraries(security_e2e_test PRIVATE sph_common GTest::gtest_main)
+  target_compile_definitions(security_e2e_test PRIVATE SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
+                                                       SPHCTL_BIN="$<TARGET_FILE:sphctl>")
+  add_dependencies(security_e2e_test sph-server sphctl)
+  gtest_discover_tests(security_e2e_test PROPERTIES TIMEOUT 90)
+endif()
