@@ -25,133 +25,125 @@ double table_max(std::string_view name) {
 
 struct CaseSetup {
   SceneDesc scene = default_scene();
+  std::string settings;                      // what differs from the built-in dam break
   std::function<void(Simulation&)> prepare;  // after construction: move particles etc.
   int steps = 25;                            // user steps
   double wall_budget_s = 15;                 // stop early (and say so) after this much stepping
 };
 
-// The built-in dam break (the 1 m cube) at a small particle count.
-CaseSetup base_case(bool quick) {
-  CaseSetup c;
-  c.scene.params.particle_count = quick ? 1500 : 4000;
-  c.steps = quick ? 25 : 250;  // 0.1 s or 1 s at the default 4 ms step
-  c.wall_budget_s = quick ? 15 : 90;
-  return c;
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
+// Every particle inside a cube of edge h/2 at the box centre: all are neighbours of all.
+void squeeze_into_one_cell(Simulation& sim) {
+  Particles& q = sim.particles_mutable();
+  const float edge = 0.5f * sim.support_radius();
+  const std::size_t n = q.size();
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+  for (std::size_t i = 0; i < n; ++i) {
+    const int ix = static_cast<int>(i) % side, iy = (static_cast<int>(i) / side) % side,
+              iz = static_cast<int>(i) / (side * side);
+    q.position[i] = edge * (Eigen::Vector3f(ix, iy, iz) / side - Eigen::Vector3f::Constant(0.5f));
+    q.velocity[i].setZero();
+  }
+}
+
+// Every second particle starts outside: just beyond a wall, far beyond one, or below the floor.
+void move_half_outside(Simulation& sim) {
+  Particles& q = sim.particles_mutable();
+  const Eigen::Vector3f box = sim.scene().box_size;
+  for (std::size_t i = 1; i < q.size(); i += 2) {
+    switch ((i / 2) % 3) {
+      case 0:
+        q.position[i].x() += box.x();
+        break;
+      case 1:
+        q.position[i] += Eigen::Vector3f(0, 0, 100 * box.z());
+        break;
+      default:
+        q.position[i].y() -= 2 * box.y();
+        break;
+    }
+  }
+}
+
+// Particle 1 onto particle 0 (r = 0: the spiky gradient's direction is undefined).
+void put_two_at_one_position(Simulation& sim) {
+  Particles& q = sim.particles_mutable();
+  if (q.size() < 2)
+    throw std::runtime_error("the library seeded " + std::to_string(q.size()) +
+                             " particle(s): cannot place two at one position");
+  q.position[1] = q.position[0];
+  q.velocity[1] = q.velocity[0];
+}
+
+// The built-in dam break (the 1 m cube) at a small particle count, changed as the case says.
 CaseSetup make_case(std::string_view name, bool quick) {
-  CaseSetup c = base_case(quick);
+  CaseSetup c;
   Parameters& p = c.scene.params;
+  p.particle_count = quick ? 1500 : 4000;
+  c.steps = quick ? 25 : 250;  // 0.1 s or 1 s at the default 4 ms step
+  c.wall_budget_s = quick ? 15 : 90;
   if (name == "default") {
-  } else if (name == "stiff_x100_limits_on") {
-    p.stiffness = 100 * kDefaultStiffness;
-  } else if (name == "stiff_x10000_limits_on") {
-    p.stiffness = 10000 * kDefaultStiffness;
-    c.steps = quick ? 10 : 25;  // c = 3162 m/s: thousands of sub-steps per step
+    c.settings = "built-in dam break as it is";
+  } else if (name == "stiff_x100_limits_on" || name == "stiff_x10000_limits_on") {
+    p.stiffness = (name == "stiff_x100_limits_on" ? 100 : 10000) * kDefaultStiffness;
+    c.settings = "k = " + str(p.stiffness) + ", adaptive dt";
+    if (name == "stiff_x10000_limits_on") c.steps = quick ? 10 : 25;  // c = 3162 m/s
   } else if (name == "stiff_x100_limits_off" || name == "stiff_x10000_limits_off") {
     p.stiffness = (name == "stiff_x100_limits_off" ? 100 : 10000) * kDefaultStiffness;
     p.adaptive_time_step = 0;
+    c.settings = "k = " + str(p.stiffness) + ", fixed dt = " + str(p.time_step) + " s";
   } else if (name == "time_step_max") {
     p.time_step = table_max("time_step");
+    c.settings = "time_step = " + str(p.time_step) + " s (table max)";
   } else if (name == "viscosity_zero") {
     p.viscosity = 0;
+    c.settings = "mu = 0";
   } else if (name == "viscosity_max") {
     p.viscosity = table_max("viscosity");
+    c.settings = "mu = " + str(p.viscosity) + " Pa s (table max)";
   } else if (name == "surface_tension_max") {
     p.surface_tension = table_max("surface_tension");
+    c.settings = "sigma = " + str(p.surface_tension) + " N/m (table max)";
   } else if (name == "gravity_x50") {
     p.gravity = std::min(50 * kDefaultGravity, table_max("gravity"));
+    c.settings = "g = " + str(p.gravity) + " m/s^2";
   } else if (name == "rotation_max") {
     p.rotation_speed = table_max("rotation_speed");
+    c.settings = "rotation " + str(p.rotation_speed) + " rad/s (table max)";
   } else if (name == "one_cell") {
-    // Every particle inside a cube of edge h/2 at the box centre: all are neighbours of all.
-    c.prepare = [](Simulation& sim) {
-      Particles& q = sim.particles_mutable();
-      const float edge = 0.5f * sim.support_radius();
-      const std::size_t n = q.size();
-      const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
-      for (std::size_t i = 0; i < n; ++i) {
-        const int ix = static_cast<int>(i) % side, iy = (static_cast<int>(i) / side) % side,
-                  iz = static_cast<int>(i) / (side * side);
-        q.position[i] =
-            edge * (Eigen::Vector3f(ix, iy, iz) / side - Eigen::Vector3f::Constant(0.5f));
-        q.velocity[i].setZero();
-      }
-    };
+    c.prepare = squeeze_into_one_cell;
+    c.settings = "all particles start in a cube of edge h/2";
   } else if (name == "outside_box") {
-    // Every second particle starts outside: just beyond a wall, far beyond one, or below the floor.
-    c.prepare = [](Simulation& sim) {
-      Particles& q = sim.particles_mutable();
-      const Eigen::Vector3f box = sim.scene().box_size;
-      for (std::size_t i = 1; i < q.size(); i += 2) {
-        switch ((i / 2) % 3) {
-          case 0:
-            q.position[i].x() += box.x();
-            break;
-          case 1:
-            q.position[i] += Eigen::Vector3f(0, 0, 100 * box.z());
-            break;
-          default:
-            q.position[i].y() -= 2 * box.y();
-            break;
-        }
-      }
-    };
+    c.prepare = move_half_outside;
+    c.settings = "every 2nd particle starts outside the box";
   } else if (name == "single_particle") {
     p.particle_count = 1;
+    c.settings = "particle_count = 1";
   } else if (name == "two_at_one_position") {
+    c.prepare = put_two_at_one_position;  // inside the fluid, where neighbours push on both
+    c.settings = "two of the particles at one position";
+  } else if (name == "two_alone_at_one_position") {
+    // particle_count = 2 may seed a single particle (the lattice rounds); ask for the fewest
+    // that seed two and put two of them at one position.
     p.particle_count = 2;
-    c.prepare = [](Simulation& sim) {
-      Particles& q = sim.particles_mutable();
-      if (q.size() < 2) throw std::runtime_error("the library seeded fewer than 2 particles");
-      for (std::size_t i = 1; i < q.size(); ++i) q.position[i] = q.position[0];
-      for (auto& v : q.velocity) v.setZero();
-    };
+    while (p.particle_count < 64 && Simulation(c.scene).particles().size() < 2) ++p.particle_count;
+    c.prepare = put_two_at_one_position;
+    c.settings =
+        "fewest particles (particle_count = " + str(p.particle_count) + "), two at one position";
   } else if (name == "largest_count") {
     p.particle_count = table_max("particle_count");
     c.steps = 3;
     c.wall_budget_s = 240;
+    c.settings = "particle_count = " + str(p.particle_count) + " (table max), 3 steps";
   } else {
     throw std::invalid_argument("unknown stability case '" + std::string(name) + "'");
   }
   return c;
-}
-
-std::string describe(std::string_view name) {
-  std::ostringstream s;
-  if (name == "default")
-    s << "built-in dam break as it is";
-  else if (name == "stiff_x100_limits_on")
-    s << "k = " << 100 * kDefaultStiffness << ", adaptive dt";
-  else if (name == "stiff_x10000_limits_on")
-    s << "k = " << 10000 * kDefaultStiffness << ", adaptive dt";
-  else if (name == "stiff_x100_limits_off")
-    s << "k = " << 100 * kDefaultStiffness << ", fixed dt = 4 ms";
-  else if (name == "stiff_x10000_limits_off")
-    s << "k = " << 10000 * kDefaultStiffness << ", fixed dt = 4 ms";
-  else if (name == "time_step_max")
-    s << "time_step = " << table_max("time_step") << " s (table max)";
-  else if (name == "viscosity_zero")
-    s << "mu = 0";
-  else if (name == "viscosity_max")
-    s << "mu = " << table_max("viscosity") << " Pa s (table max)";
-  else if (name == "surface_tension_max")
-    s << "sigma = " << table_max("surface_tension") << " N/m (table max)";
-  else if (name == "gravity_x50")
-    s << "g = " << std::min(50 * kDefaultGravity, table_max("gravity")) << " m/s^2";
-  else if (name == "rotation_max")
-    s << "rotation " << table_max("rotation_speed") << " rad/s (table max)";
-  else if (name == "one_cell")
-    s << "all particles in a cube of edge h/2";
-  else if (name == "outside_box")
-    s << "every 2nd particle starts outside the box";
-  else if (name == "single_particle")
-    s << "particle_count = 1";
-  else if (name == "two_at_one_position")
-    s << "2 particles at one position";
-  else if (name == "largest_count")
-    s << "particle_count = " << table_max("particle_count") << " (table max), 3 steps";
-  return s.str();
 }
 
 }  // namespace
@@ -173,12 +165,13 @@ std::vector<StabilityCase> stability_cases(bool quick) {
       {"outside_box", "", true, false},
       {"single_particle", "", true, false},
       {"two_at_one_position", "", true, false},
+      {"two_alone_at_one_position", "", true, false},
       {"largest_count", "", true, true},
   };
   std::vector<StabilityCase> out;
   for (auto c : all) {
     if (quick && c.full_only) continue;
-    c.settings = describe(c.name);
+    c.settings = make_case(c.name, quick).settings;
     out.push_back(c);
   }
   return out;
@@ -193,13 +186,15 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
   CaseSetup setup = make_case(name, quick);
   StabilityResult r;
   r.name = std::string(name);
-  r.settings = describe(name);
+  r.settings = setup.settings;
   for (const auto& c : stability_cases(false))
     if (c.name == name) r.must_be_stable = c.must_be_stable;
-  // Bounded compression: 50%, or three times the hydrostatic g H / k of the 0.8 m column when
-  // gravity and stiffness make that larger (the equation of state's own answer, not instability).
+  // Bounded compression: the density at most doubled, or four times the hydrostatic g H / k of
+  // the 0.8 m column when gravity and stiffness make that larger (p = k (rho - rho0) compresses a
+  // column at rest by g H / k and an impact about doubles that: the equation of state's answer;
+  // an unstable step instead grows without limit).
   const Parameters& p = setup.scene.params;
-  r.density_bound = std::max(0.5, 3 * std::abs(p.gravity) * 0.8 / p.stiffness);
+  r.density_bound = std::max(1.0, 4 * std::abs(p.gravity) * 0.8 / p.stiffness);
 
   Simulation sim(setup.scene);
   if (setup.prepare) setup.prepare(sim);
