@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cmath>
 #include <thread>
+
+#include "codec.h"
 
 #include "e2e_util.h"
 
@@ -85,6 +88,56 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
   // Its queue is bounded: the server's memory does not grow with the frames it cannot deliver
   // (2.5 s at 100 Hz of 36 kB frames would be 9 MB per topic).
   EXPECT_LT(rss_after - rss_before, 8 * 1024) << "kB";
+}
+
+TEST(ServerFrames, SpeedIsSentOnlyOnItsTopic) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::Subscriber plain(ctx, server.pub());
+  plain.subscribe(net::kTopicParticles);
+  auto p = wait_for_frame(plain);
+  ASSERT_TRUE(p);
+  EXPECT_TRUE(p->particles()->speed().empty());
+
+  net::Subscriber speed(ctx, server.pub());
+  speed.subscribe(net::kTopicParticlesSpeed);
+  auto s = wait_for_frame(speed);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->topic, net::kTopicParticlesSpeed);
+  const std::uint32_t n = s->particles()->particle_count();
+  ASSERT_EQ(s->particles()->speed().size(), n * 4u);
+  std::vector<float> v;
+  ASSERT_TRUE(net::unpack_floats(s->particles()->speed(), v, n));
+  for (float x : v) {
+    EXPECT_TRUE(std::isfinite(x));
+    EXPECT_GE(x, 0.f);
+  }
+  // Plain frames stay plain while someone else wants speed.
+  plain.drain_latest();
+  p = wait_for_frame(plain);
+  ASSERT_TRUE(p);
+  EXPECT_TRUE(p->particles()->speed().empty());
+}
+
+TEST(ServerFrames, RealtimePacesSimulatedTimeToTheWallClock) {
+  // 100 particles with the largest step run far faster than real time unpaced.
+  ServerProcess server(kServerBin, {"--threads", "1", "--set", "particle_count=100", "--set",
+                                    "time_step=0.02", "--realtime"});
+  zmq::context_t ctx;
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  auto a = wait_for_frame(sub);
+  ASSERT_TRUE(a);
+  const auto t0 = Clock::now();
+  std::this_thread::sleep_for(Millis(1500));
+  sub.drain_latest();
+  auto b = wait_for_frame(sub);
+  ASSERT_TRUE(b);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double sim = b->particles()->sim_time() - a->particles()->sim_time();
+  // Never ahead of the wall clock (one step and one frame period of slack).
+  EXPECT_LE(sim, wall + 0.02 + 0.05) << "sim " << sim << " s in " << wall << " s";
+  EXPECT_GT(sim, 0.0);
 }
 
 TEST(ServerFrames, SigtermStopsPromptlyWithExitCode0) {

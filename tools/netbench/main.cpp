@@ -50,6 +50,7 @@ sph::SceneDesc scene_with(std::size_t n) {
 }
 
 struct FrameCost {
+  std::uint32_t particle_count = 0;  // what the fill made of the request
   std::size_t bytes_plain = 0, bytes_speed = 0;
   double build_ms = 0;    // build + serialise, positions only (median)
   double speed_ms = 0;    // extra for the speed array + second serialisation (median)
@@ -61,9 +62,7 @@ struct FrameCost {
 FrameCost frame_cost(std::size_t n, int repeats) {
   FrameCost c;
   SimState state(scene_with(n), n * 2);
-  const auto t0 = Clock::now();
-  state.sim.step();
-  c.step_ms = ms(Clock::now() - t0);
+  state.sim.step();  // moving particles and real statistics in the frame
 
   zmq::context_t ctx;
   zmq::socket_t pub(ctx, zmq::socket_type::pub);
@@ -85,6 +84,7 @@ FrameCost frame_cost(std::size_t n, int repeats) {
     zmq::message_t with_speed = sph::server::serialise(frame);
     const auto c2 = Clock::now();
     c.bytes_plain = plain.size();
+    c.particle_count = frame.particle_count();
     c.bytes_speed = with_speed.size();
     build.push_back(ms(b - a));
     speed.push_back(ms(c2 - b));
@@ -170,7 +170,8 @@ RateResult step_rate(Server& server, zmq::context_t& ctx, int subscribers, doubl
 }
 
 // From sending `set` to receiving the first frame computed with the new revision.
-std::vector<double> set_latency(Server& server, zmq::context_t& ctx, int repeats) {
+std::vector<double> set_latency(Server& server, zmq::context_t& ctx, int repeats,
+                                sph::v1::StepStats& last_stats) {
   sph::net::Subscriber sub(ctx, server.pub_endpoint(), 4);
   sub.subscribe(sph::net::kTopicParticles);
   sph::net::CommandClient client(ctx, server.cmd_endpoint(), std::chrono::seconds(60));
@@ -187,6 +188,7 @@ std::vector<double> set_latency(Server& server, zmq::context_t& ctx, int repeats
       auto m = sub.poll(std::chrono::seconds(60));
       if (!m) break;
       if (m->particles() && m->particles()->revision() >= r.state.revision()) {
+        last_stats = m->particles()->stats();
         out.push_back(ms(Clock::now() - t0));
         break;
       }
@@ -233,8 +235,6 @@ int main(int argc, char** argv) {
         "build+serialise: %.3f ms; speed adds %.3f ms; build+send+receive over TCP: %.3f ms"
         " (medians of 20)\n",
         c.build_ms, c.speed_ms, c.deliver_ms);
-    std::printf("one step (single measurement): %.1f ms -> publishing = %.2f%% of a step\n",
-                c.step_ms, 100 * c.build_ms / c.step_ms);
 
     ServerConfig config;
     config.pub_endpoint = "tcp://127.0.0.1:*";
@@ -244,16 +244,30 @@ int main(int argc, char** argv) {
     Server server(scene_with(n), config);
     server.start();
     zmq::context_t ctx;
+    double idle_rate = 0;
     for (int subs : {0, 1, 8}) {
       const RateResult r = step_rate(server, ctx, subs, window);
+      if (subs == 0) idle_rate = r.steps_per_second;
       std::printf("step rate with %d subscribers: %.2f steps/s", subs, r.steps_per_second);
       if (subs > 0) std::printf(" (%.1f frames/s each)", r.frames_per_subscriber);
       std::printf("\n");
     }
-    const auto lat = set_latency(server, ctx, n >= 50000 ? 3 : 8);
+    sph::v1::StepStats stats;
+    const auto lat = set_latency(server, ctx, n >= 50000 ? 3 : 8, stats);
     if (!lat.empty())
       std::printf("set -> first frame with the new revision: median %.1f ms, max %.1f ms (%zu)\n",
                   median(lat), *std::max_element(lat.begin(), lat.end()), lat.size());
+    // The simulation thread's share: building + serialising one frame against one step.
+    const double step_ms = idle_rate > 0 ? 1000 / idle_rate : 0;
+    std::printf(
+        "in the server: particles %u, step %.1f ms (server's update_ms), frame build %.3f "
+        "ms (publish_ms)\n",
+        c.particle_count, stats.update_ms(), stats.publish_ms());
+    if (step_ms > 0)
+      std::printf(
+          "publishing cost: %.3f ms per frame = %.3f%% of a %.1f ms step (1 / steps/s, "
+          "0 subscribers); at most one frame per step is built\n",
+          c.build_ms, 100 * c.build_ms / step_ms, step_ms);
     server.stop();
   }
   return 0;
