@@ -1,0 +1,59 @@
+#include "stages.h"
+
+namespace sph {
+
+void sort_by_cell(StageContext& ctx) {
+  Particles& ps = ctx.particles;
+  ctx.grid.build(ps.position, ctx.kernels.poly6.h, ctx.order);
+  ps.reorder(ctx.order);
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  ctx.fields.resize(ps.size());
+  FluidFields& f = ctx.fields;
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    f.x[i] = ps.position[i].x();
+    f.y[i] = ps.position[i].y();
+    f.z[i] = ps.position[i].z();
+  }
+}
+
+void compute_density(StageContext& ctx) {
+  Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  const float h2 = ctx.kernels.poly6.h2;
+  const float scale = ctx.mass * ctx.kernels.poly6.value_coef;
+  const float k = float(ctx.params.stiffness);
+  const float rho0 = float(ctx.params.rest_density);
+  const bool clamp = ctx.params.clamp_negative_pressure != 0;
+  const Eigen::Matrix3f box_from_world = ctx.box.orientation.toRotationMatrix().transpose();
+  const Eigen::Vector3f half = ctx.box.half_size;
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()});
+    const float* cx = buf.field(0);
+    const float* cy = buf.field(1);
+    const float* cz = buf.field(2);
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      float sum = 0;
+#pragma omp simd reduction(+ : sum)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float t = h2 - r2;
+        sum += r2 < h2 ? t * t * t : 0.0f;
+      }
+      float rho = scale * sum;  // > 0: the particle itself always counts
+      const Eigen::Vector3f pb = box_from_world * Eigen::Vector3f(xi, yi, zi);
+      rho += ctx.walls.evaluate(pb, half).density;
+      float p = k * (rho - rho0);
+      if (clamp && p < 0) p = 0;
+      ps.density[i] = rho;
+      ps.pressure[i] = p;
+      f.inv_density[i] = 1.0f / rho;
+      f.pressure_density[i] = p / rho;
+    }
+  });
+}
+
+}  // namespace sph

@@ -1,0 +1,34 @@
+// Initial particles: the scene's fluid volumes filled on one cubic lattice of spacing d, and the
+// particle mass calibrated against that lattice.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "kernels.h"
+#include "scene.h"
+
+namespace sph {
+
+struct FluidLattice {
+  float spacing = 0;  // d, m
+  std::vector<Eigen::Vector3f> position;
+  std::vector<Eigen::Vector3f> velocity;
+};
+
+// Sum of the blocks' and spheres' volumes, m^3 (overlaps counted twice; only used for d).
+double fluid_volume(const SceneDesc& scene);
+
+// Fills the volumes on the lattice x = -box/2 + (i + 1/2) d, one lattice for the whole box, so
+// overlapping volumes share points and the outermost points sit d/2 from the walls. d starts at
+// cbrt(volume / requested) and is refined a few times so the count lands near `requested`; the
+// actual count is whatever the lattice holds (at least one particle).
+FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
+
+// m = rho0 / sum_j W_poly6(|x_j|) over an infinite lattice of spacing d, the particle itself
+// included, so that the density summation gives exactly rho0 inside a fluid at rest.
+// (m = rho0 d^3 would give about 1.01 rho0 at h = 2d.)
+float calibrated_mass(float rest_density, float spacing, const Poly6Kernel& poly6);
+
+}  // namespace sph

@@ -1,0 +1,83 @@
+// SPH smoothing kernels of Müller, Charypar & Gross 2003 (3D, zero for r >= h), as small values
+// built from the support radius h. Each caches the powers of h it needs; there is no static state.
+// Scalar helpers here serve set-up code and tests; the hot loops in the stages use the cached
+// coefficients directly on gathered float arrays.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <numbers>
+
+namespace sph {
+
+// W_poly6(r) = 315/(64 pi h^9) (h^2 - r^2)^3, used for density and the colour field.
+struct Poly6Kernel {
+  float h = 0, h2 = 0;
+  float value_coef = 0;      // 315/(64 pi h^9)
+  float gradient_coef = 0;   // -945/(32 pi h^9)
+  float laplacian_coef = 0;  // -945/(32 pi h^9)
+
+  explicit Poly6Kernel(float support) : h(support), h2(support * support) {
+    const double h9 = std::pow(double(support), 9);
+    value_coef = float(315.0 / (64.0 * std::numbers::pi * h9));
+    gradient_coef = float(-945.0 / (32.0 * std::numbers::pi * h9));
+    laplacian_coef = gradient_coef;
+  }
+  // Takes r^2 so the density loop needs no square root.
+  float value(float r2) const {
+    if (r2 >= h2) return 0;
+    const float t = h2 - r2;
+    return value_coef * t * t * t;
+  }
+  // grad W = -945/(32 pi h^9) (h^2 - r^2)^2 r_vec; zero at r = 0 by symmetry.
+  Eigen::Vector3f gradient(const Eigen::Vector3f& r) const {
+    const float r2 = r.squaredNorm();
+    if (r2 >= h2) return Eigen::Vector3f::Zero();
+    const float t = h2 - r2;
+    return gradient_coef * t * t * r;
+  }
+  // lap W = -945/(32 pi h^9) (h^2 - r^2)(3 h^2 - 7 r^2).
+  float laplacian(float r2) const {
+    if (r2 >= h2) return 0;
+    return laplacian_coef * (h2 - r2) * (3 * h2 - 7 * r2);
+  }
+};
+
+// grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, used for pressure. Its direction is undefined
+// at r = 0, so that pair contributes nothing (two coincident particles push each other nowhere).
+struct SpikyKernel {
+  float h = 0, h2 = 0;
+  float gradient_coef = 0;  // -45/(pi h^6)
+
+  explicit SpikyKernel(float support) : h(support), h2(support * support) {
+    gradient_coef = float(-45.0 / (std::numbers::pi * std::pow(double(support), 6)));
+  }
+  Eigen::Vector3f gradient(const Eigen::Vector3f& r) const {
+    const float r2 = r.squaredNorm();
+    if (r2 >= h2 || r2 <= 0) return Eigen::Vector3f::Zero();
+    const float len = std::sqrt(r2);
+    const float t = h - len;
+    return (gradient_coef * t * t / len) * r;
+  }
+};
+
+// lap W_visc(r) = 45/(pi h^6) (h - r), used for viscosity. (Only the Laplacian of Müller's
+// viscosity kernel is ever needed; it is positive, so viscosity always smooths velocities.)
+struct ViscosityKernel {
+  float h = 0;
+  float laplacian_coef = 0;  // 45/(pi h^6)
+
+  explicit ViscosityKernel(float support) : h(support) {
+    laplacian_coef = float(45.0 / (std::numbers::pi * std::pow(double(support), 6)));
+  }
+  float laplacian(float r) const { return r >= h ? 0.0f : laplacian_coef * (h - r); }
+};
+
+struct Kernels {
+  Poly6Kernel poly6;
+  SpikyKernel spiky;
+  ViscosityKernel viscosity;
+  explicit Kernels(float support) : poly6(support), spiky(support), viscosity(support) {}
+};
+
+}  // namespace sph

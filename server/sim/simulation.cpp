@@ -1,0 +1,260 @@
+#include "simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "container.h"
+#include "fluid_fill.h"
+#include "integrate_stage.h"
+#include "stages.h"
+#include "time_step_limits.h"
+#include "wall_boundary.h"
+
+namespace sph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A step of the user's time_step is split into at most this many sub-steps; when the stability
+// limits ask for more (stiffness 1e7, say) the step advances less simulated time instead of
+// taking unbounded wall time, and StepStats::dt shows what was advanced.
+constexpr int kMaxSubsteps = 64;
+// A failing sub-step is retried with half the dt at most this many times.
+constexpr int kMaxRetries = 16;
+
+void check_all(const Parameters& params) {
+  for (const ParameterInfo& info : parameter_table())
+    if (auto err = check_parameter(info, params.*(info.field)))
+      throw std::invalid_argument(*err);
+}
+
+}  // namespace
+
+std::string_view to_string(Stage stage) {
+  switch (stage) {
+    case Stage::neighbours: return "neighbours";
+    case Stage::density: return "density";
+    case Stage::colour_field: return "colour_field";
+    case Stage::forces: return "forces";
+    case Stage::viscosity: return "viscosity";
+    case Stage::integrate: return "integrate";
+    case Stage::boundary: return "boundary";
+    case Stage::count: break;
+  }
+  return "unknown";
+}
+
+struct Simulation::Impl {
+  SceneDesc scene;
+  Parameters requested;  // as last set
+  Parameters active;     // in use: requested, except restart values wait for restart()
+  Particles particles;
+  Particles backup;  // state before the current sub-step, for the guard's roll-back
+  NeighbourGrid grid;
+  FluidFields fields;
+  std::vector<CandidateBuffer> buffers;
+  std::vector<std::uint32_t> order;
+  std::vector<Eigen::Vector3f> surface_accel;
+  Kernels kernels{1.0f};
+  WallBoundary walls;
+  float h = 0, d = 0, mass = 0;
+  double time = 0, angle = 0;
+  std::uint64_t frame = 0, guard_events = 0;
+  StepStats stats;
+
+  void rebuild();
+  Container container() const;
+  Eigen::Quaternionf orientation() const;
+  void sanitize_input();
+  double substep(double cap, double remaining, StepStats& s);
+  void finish_stats(StepStats& s) const;
+};
+
+void Simulation::Impl::rebuild() {
+  active = requested;
+  scene.params = requested;
+  FluidLattice lattice = fill_fluid(scene, std::size_t(active.particle_count));
+  d = lattice.spacing;
+  h = float(active.support_ratio) * d;
+  kernels = Kernels(h);
+  mass = calibrated_mass(float(active.rest_density), d, kernels.poly6);
+  walls = WallBoundary(d, mass, kernels);
+  particles.resize(lattice.position.size());
+  particles.position = std::move(lattice.position);
+  particles.velocity = std::move(lattice.velocity);
+  std::fill(particles.accel.begin(), particles.accel.end(), Eigen::Vector3f::Zero());
+  std::fill(particles.density.begin(), particles.density.end(), float(active.rest_density));
+  std::fill(particles.pressure.begin(), particles.pressure.end(), 0.0f);
+  time = angle = 0;
+  frame = guard_events = 0;
+  stats = StepStats{};
+}
+
+Eigen::Quaternionf Simulation::Impl::orientation() const {
+  if (angle == 0) return Eigen::Quaternionf::Identity();
+  return Eigen::Quaternionf(Eigen::AngleAxisf(float(angle), scene.rotation_axis.normalized()));
+}
+
+Container Simulation::Impl::container() const {
+  Container box;
+  box.half_size = 0.5f * scene.box_size;
+  box.orientation = orientation();
+  box.angular_velocity = float(active.rotation_speed) * scene.rotation_axis.normalized();
+  box.restitution = float(active.restitution);
+  box.margin = std::max(1e-4f * h, 1e-6f * box.half_size.maxCoeff());
+  return box;
+}
+
+// Values a caller wrote through particles_mutable() may be anything: non-finite values are
+// replaced (position: the box centre, others: zero) and particles outside are put inside.
+void Simulation::Impl::sanitize_input() {
+  const std::ptrdiff_t n = std::ptrdiff_t(particles.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (!particles.position[i].allFinite()) particles.position[i].setZero();
+    if (!particles.velocity[i].allFinite()) particles.velocity[i].setZero();
+    if (!particles.accel[i].allFinite()) particles.accel[i].setZero();
+  }
+  enforce_container(container(), particles);
+}
+
+// One sub-step: the pipeline. Returns the dt taken, or -dt when the guard rejects the result
+// (the caller rolls back). cap bounds the dt; remaining is what is left of the user's step.
+double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
+  const Container box = container();
+  StageContext ctx{particles, fields, grid,   buffers, order, surface_accel,
+                   kernels,   mass,   active, box,     walls};
+  const bool surface_tension = active.surface_tension > 0;
+  const bool viscosity = active.viscosity > 0;
+  auto timed = [&](Stage stage, auto&& run) {
+    const auto t0 = Clock::now();
+    run();
+    s.stage_ms[int(stage)] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    s.stage_ran[int(stage)] = true;
+  };
+
+  timed(Stage::neighbours, [&] { sort_by_cell(ctx); });
+  timed(Stage::density, [&] { compute_density(ctx); });
+  if (surface_tension) timed(Stage::colour_field, [&] { compute_surface_tension(ctx); });
+  timed(Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
+  // Viscosity is summed inside the forces loop (one gather serves both); its time is part of
+  // forces. The flag shows whether it ran.
+  if (viscosity) s.stage_ran[int(Stage::viscosity)] = true;
+
+  double dt = std::min(cap, remaining);
+  bool ok = true;
+  timed(Stage::integrate, [&] {
+    if (active.adaptive_time_step != 0) {
+      const MotionBounds mb = motion_bounds(particles);
+      const double limit = stability_limits(active, h, mb.max_speed, mb.max_accel).smallest();
+      // Equal sub-steps: ceil(remaining / limit) of them, rather than a sliver at the end.
+      if (limit < dt) dt = std::min(cap, remaining / std::ceil(remaining / limit));
+    }
+    ok = integrate(particles, float(dt), 0.5f * scene.box_size.minCoeff());
+  });
+  if (!ok) return -dt;
+  angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
+  timed(Stage::boundary, [&] { enforce_container(container(), particles); });  // new angle
+  return dt;
+}
+
+void Simulation::Impl::finish_stats(StepStats& s) const {
+  const double rho0 = active.rest_density;
+  double err_sum = 0, err_max = -1e300, v2max = 0, ke = 0;
+  const std::ptrdiff_t n = std::ptrdiff_t(particles.size());
+#pragma omp parallel for reduction(+ : err_sum, ke) reduction(max : err_max, v2max) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const double err = (particles.density[i] - rho0) / rho0;
+    const double v2 = particles.velocity[i].squaredNorm();
+    err_sum += err;
+    err_max = std::max(err_max, err);
+    v2max = std::max(v2max, v2);
+    ke += v2;
+  }
+  s.density_error_mean = n > 0 ? err_sum / double(n) : 0;
+  s.density_error_max = n > 0 ? err_max : 0;
+  s.max_speed = std::sqrt(v2max);
+  s.kinetic_energy = 0.5 * mass * ke;
+  s.particles_outside = count_outside(container(), particles);
+  s.guard_events = guard_events;
+}
+
+Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>()) { load(scene); }
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::load(const SceneDesc& scene) {
+  if (std::string err = validate_scene(scene); !err.empty()) throw std::invalid_argument(err);
+  check_all(scene.params);
+  impl_->scene = scene;
+  impl_->requested = scene.params;
+  impl_->rebuild();
+}
+
+void Simulation::set_parameters(const Parameters& params) {
+  check_all(params);
+  impl_->requested = params;
+  for (const ParameterInfo& info : parameter_table())
+    if (!info.needs_restart) impl_->active.*(info.field) = params.*(info.field);
+}
+
+const Parameters& Simulation::parameters() const { return impl_->requested; }
+void Simulation::restart() { impl_->rebuild(); }
+
+const StepStats& Simulation::step() {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  StepStats s;
+  const std::size_t threads = std::size_t(std::max(1, omp_get_max_threads()));
+  if (m.buffers.size() < threads) m.buffers.resize(threads);
+  m.sanitize_input();
+
+  const double target = m.active.time_step;
+  double remaining = target;
+  while (remaining > 1e-9 * target && s.substeps < kMaxSubsteps) {
+    m.backup = m.particles;
+    double cap = remaining;
+    double dt = m.substep(cap, remaining, s);
+    for (int retry = 0; dt < 0 && retry < kMaxRetries; ++retry) {
+      // Guard: roll back and retry with half the dt that failed.
+      ++m.guard_events;
+      m.particles = m.backup;
+      cap = -dt / 2;
+      dt = m.substep(cap, remaining, s);
+    }
+    if (dt < 0) {
+      // Even tiny steps fail: keep the last good state and give up this step's remaining time.
+      ++m.guard_events;
+      m.particles = m.backup;
+      break;
+    }
+    remaining -= dt;
+    m.time += dt;
+    s.dt += dt;
+    ++s.substeps;
+  }
+  ++m.frame;
+  m.finish_stats(s);
+  s.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  m.stats = s;
+  return m.stats;
+}
+
+const StepStats& Simulation::last_stats() const { return impl_->stats; }
+double Simulation::time() const { return impl_->time; }
+std::uint64_t Simulation::frame() const { return impl_->frame; }
+const Particles& Simulation::particles() const { return impl_->particles; }
+Particles& Simulation::particles_mutable() { return impl_->particles; }
+const SceneDesc& Simulation::scene() const { return impl_->scene; }
+Eigen::Quaternionf Simulation::orientation() const { return impl_->orientation(); }
+float Simulation::support_radius() const { return impl_->h; }
+float Simulation::spacing() const { return impl_->d; }
+float Simulation::particle_mass() const { return impl_->mass; }
+
+}  // namespace sph

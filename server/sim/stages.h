@@ -1,0 +1,51 @@
+// The pair-loop stages of one sub-step (Müller, Charypar & Gross 2003). Each reads and writes the
+// particle arrays through a StageContext; the solver (simulation.cpp) chains them.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "candidates.h"
+#include "container.h"
+#include "kernels.h"
+#include "neighbour_grid.h"
+#include "parameters.h"
+#include "particles.h"
+#include "wall_boundary.h"
+
+namespace sph {
+
+struct StageContext {
+  Particles& particles;
+  FluidFields& fields;
+  NeighbourGrid& grid;
+  std::vector<CandidateBuffer>& buffers;  // one per OpenMP thread
+  std::vector<std::uint32_t>& order;      // scratch for the sort permutation
+  std::vector<Eigen::Vector3f>& surface_accel;  // colour-field output, m/s^2
+  const Kernels& kernels;
+  float mass;  // kg per particle
+  const Parameters& params;
+  const Container& box;
+  const WallBoundary& walls;
+};
+
+// Neighbours: sort the particles by cell (Particles::reorder) and fill fields.x/y/z.
+void sort_by_cell(StageContext& ctx);
+
+// rho_i = m sum_j W_poly6(r_ij) (self included) + the walls' share (wall_boundary.h); p_i = k (rho_i - rho0), clamped to p >= 0 when
+// clamp_negative_pressure is on. Fills inv_density and pressure_density for the later gathers.
+void compute_density(StageContext& ctx);
+
+// Colour field c = sum_j m/rho_j W_poly6: n = grad c, and where |n| > surface_threshold the
+// surface force density f = -sigma lap(c) n/|n|; stores a = f/rho_i in surface_accel.
+void compute_surface_tension(StageContext& ctx);
+
+// a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
+//   f_pressure  = -sum_j m (p_i + p_j)/(2 rho_j) grad W_spiky(r_ij)
+//   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
+// plus the walls' pressure push (wall_boundary.h).
+// Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.
+void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension);
+
+}  // namespace sph
