@@ -2,6 +2,14 @@
 // the viewer and the tests all use these, so every client speaks the protocol the same way.
 //
 // Neither class is thread-safe: like the ZeroMQ sockets they own, each belongs to one thread.
+//
+// Keeping in step with the server (the clone pattern of the ZeroMQ guide): subscribe to "state"
+// first, then get_state(); keep the State with the highest revision and drop older ones. Every
+// ParticleFrame carries the revision it was computed with: a frame newer than the State you hold
+// means a state message was lost (a slow subscriber's queue drops messages), so ask again.
+//
+// Commands other than get_state are applied between two simulation steps, so their reply can take
+// as long as one step (seconds for a few hundred thousand particles): choose the timeout to match.
 #pragma once
 
 #include <chrono>
