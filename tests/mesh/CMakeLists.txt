@@ -10,3 +10,8 @@ gtest_discover_tests(mesh_tests)
 add_executable(mesh_alloc_tests mesh_checks.cpp surface_mesh_alloc_test.cpp)
 target_link_libraries(mesh_alloc_tests PRIVATE sph_sim GTest::gtest_main)
 gtest_discover_tests(mesh_alloc_tests)
+
+# On the solver's output (links the whole simulation library).
+add_executable(mesh_sim_tests dam_break_mesh_test.cpp)
+target_link_libraries(mesh_sim_tests PRIVATE sph_sim GTest::gtest_main)
+gtest_discover_tests(mesh_sim_tests)
