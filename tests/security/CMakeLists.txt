@@ -18,3 +18,12 @@ if(TARGET sph-server AND TARGET sphctl)
   add_dependencies(security_e2e_test sph-server sphctl)
   gtest_discover_tests(security_e2e_test PROPERTIES TIMEOUT 90)
 endif()
+
+# A quick soak (about 45 s): 32 clients against a CURVE server, a quarter of them watch-only. The
+# step rate is reported, not checked (tests never fail on a slow machine); the full run with the
+# rate check is `sph-soak --seconds 300` (figures in docs/remote.md).
+if(TARGET sph-soak)
+  add_test(NAME soak_quick COMMAND sph-soak --curve --seconds 30 --baseline-seconds 8
+                                   --clients 32 --particles 2000 --no-rate-check)
+  set_tests_properties(soak_quick PROPERTIES TIMEOUT 180)
+endif()

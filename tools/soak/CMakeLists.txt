@@ -1,0 +1,9 @@
+# sph-soak: bounded soak test of sph-server on loopback (32 misbehaving clients, step rate, memory,
+# command outcomes). A quick run is registered with ctest in tests/security.
+if(TARGET sph-server)
+  file(GLOB SPH_SOAK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_executable(sph-soak ${SPH_SOAK_SOURCES})
+  target_link_libraries(sph-soak PRIVATE sph_common)
+  target_compile_definitions(sph-soak PRIVATE SPH_SERVER_BIN="$<TARGET_FILE:sph-server>")
+  add_dependencies(sph-soak sph-server)
+endif()
