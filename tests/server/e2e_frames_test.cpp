@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <iostream>
 #include <thread>
 
 #include "codec.h"
@@ -81,6 +82,8 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
   ASSERT_TRUE(wait_for_frame(stuck));  // connected; from here on it never reads again
   const double during = step_rate(reader, Millis(2500));
   const long rss_after = server.resident_kb();
+  std::cout << "steps/s before a stuck subscriber " << before << ", with it " << during
+            << "; server memory " << rss_before << " -> " << rss_after << " kB\n";
 
   // The stuck subscriber must not stall the simulation: same step rate within the noise of a
   // shared machine (a blocking publisher would drop it to ~0).
