@@ -5,9 +5,11 @@
 
 namespace sph::viewer {
 
-CommandWorker::CommandWorker(zmq::context_t& context, std::string endpoint, Millis timeout)
-    : thread_([this, &context, endpoint = std::move(endpoint), timeout]() mutable {
-        run(context, std::move(endpoint), timeout);
+CommandWorker::CommandWorker(zmq::context_t& context, std::string endpoint, Millis timeout,
+                             net::ClientSecurity security)
+    : thread_([this, &context, endpoint = std::move(endpoint), timeout,
+               security = std::move(security)]() mutable {
+        run(context, std::move(endpoint), timeout, security);
       }) {}
 
 CommandWorker::~CommandWorker() {
@@ -51,9 +53,10 @@ std::size_t CommandWorker::outstanding(CommandPurpose purpose) const {
   return static_cast<std::size_t>(std::count(in_flight_.begin(), in_flight_.end(), purpose));
 }
 
-void CommandWorker::run(zmq::context_t& context, std::string endpoint, Millis timeout) {
+void CommandWorker::run(zmq::context_t& context, std::string endpoint, Millis timeout,
+                        const net::ClientSecurity& security) {
   // Created here so the socket is used by this thread only.
-  net::CommandClient client(context, std::move(endpoint), timeout);
+  net::CommandClient client(context, std::move(endpoint), timeout, security);
   while (true) {
     Job job;
     {

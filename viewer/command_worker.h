@@ -32,7 +32,9 @@ class CommandWorker {
   using Millis = std::chrono::milliseconds;
 
   // `context` must outlive the worker. No server needs to be up.
-  CommandWorker(zmq::context_t& context, std::string endpoint, Millis timeout);
+  // `security`: CURVE keys for the command socket (default: none).
+  CommandWorker(zmq::context_t& context, std::string endpoint, Millis timeout,
+                net::ClientSecurity security = {});
   ~CommandWorker();
   CommandWorker(const CommandWorker&) = delete;
   CommandWorker& operator=(const CommandWorker&) = delete;
@@ -52,7 +54,8 @@ class CommandWorker {
     sph::v1::Command command;
     std::string parameter;
   };
-  void run(zmq::context_t& context, std::string endpoint, Millis timeout);
+  void run(zmq::context_t& context, std::string endpoint, Millis timeout,
+           const net::ClientSecurity& security);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;

@@ -19,6 +19,7 @@
 #include "panel.h"
 #include "renderer.h"
 #include "screenshot.h"
+#include "security_cli.h"
 #include "topics.h"
 #include "viewer_session.h"
 
@@ -40,6 +41,7 @@ struct Options {
   bool hide_ui = false;
   bool mesh = false;
   bool colour_by_speed = false;
+  sph::net::ClientSecurityOptions security;  // --curve-key / --server-key
   double max_fps = 60;
   CameraPose pose;
 };
@@ -126,6 +128,7 @@ int run(const Options& o) {
   SessionSettings net;
   net.pub_endpoint = o.server.empty() ? o.pub : on_host(o.server, sph::net::kDefaultPubEndpoint);
   net.cmd_endpoint = o.server.empty() ? o.cmd : on_host(o.server, sph::net::kDefaultCmdEndpoint);
+  net.security = sph::net::ClientSecurity(o.security);  // KeyError names the bad file
   ViewerSession session(net);
   DisplayToggles toggles{
       .show_particles = true, .show_mesh = o.mesh, .colour_by_speed = o.colour_by_speed};
@@ -305,6 +308,7 @@ int main(int argc, char** argv) {
   app.add_option("--distance", o.pose.distance, "camera distance from the cube's centre, m")
       ->check(CLI::Range(0.05, 50.0))
       ->capture_default_str();
+  sph::net::add_client_security_options(app, o.security);
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

@@ -8,15 +8,11 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "colours.h"
 #include "gl_program.h"
 #include "sph.pb.h"
 
 namespace sph::viewer {
-
-// The colours tests look for: the edges are drawn in exactly this colour (no lighting, no
-// blending), the background is cleared to this one.
-inline constexpr float kEdgeColour[4] = {0.92f, 0.92f, 0.85f, 1.0f};
-inline constexpr float kBackgroundColour[4] = {0.07f, 0.08f, 0.10f, 1.0f};
 
 struct DrawSettings {
   Eigen::Matrix4f view = Eigen::Matrix4f::Identity();

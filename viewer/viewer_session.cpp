@@ -26,11 +26,13 @@ std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed) {
 }
 
 ViewerSession::ViewerSession(SessionSettings settings)
-    : settings_(std::move(settings)), context_(1), subscriber_(context_, settings_.pub_endpoint) {
+    : settings_(std::move(settings)),
+      context_(1),
+      subscriber_(context_, settings_.pub_endpoint, 4, settings_.security) {
   // Subscribe first, then ask: no state change can fall between the two.
   resubscribe();
-  commands_ =
-      std::make_unique<CommandWorker>(context_, settings_.cmd_endpoint, settings_.command_timeout);
+  commands_ = std::make_unique<CommandWorker>(context_, settings_.cmd_endpoint,
+                                              settings_.command_timeout, settings_.security);
   ask_state();
 }
 
@@ -116,7 +118,11 @@ void ViewerSession::take_published(Clock::time_point now) {
     ask_state();
 }
 
-void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
+void ViewerSession::take_state(const sph::v1::State& received, bool from_reply) {
+  // may_steer is per client: take it from replies only, keep it for published states.
+  if (from_reply) may_steer_ = received.may_steer();
+  sph::v1::State state = received;
+  state.set_may_steer(may_steer_);
   // The state topic of one server is in order, so a revision going backwards there means a new
   // server; a reply may be overtaken by a published state and is then simply stale.
   const bool backwards = sliders_.has_state() && state.revision() < sliders_.revision();

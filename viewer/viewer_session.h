@@ -19,6 +19,7 @@
 
 #include "client.h"
 #include "command_worker.h"
+#include "security.h"
 #include "slider_model.h"
 #include "sph.pb.h"
 
@@ -44,6 +45,7 @@ struct SessionSettings {
   // little); a viewer that hears nothing, not even a reply, for `silence_limit` is disconnected.
   Millis heartbeat{700};
   Millis silence_limit{2500};
+  net::ClientSecurity security;  // CURVE keys (--curve-key/--server-key), or none
 };
 
 class ViewerSession {
@@ -110,6 +112,9 @@ class ViewerSession {
   Clock::time_point last_asked_{};
   // The next state taken is the first from a (possibly new) server: take it whatever its revision.
   bool fresh_connection_ = true;
+  // Whether this viewer may steer: only a reply to it says so (published states go to every
+  // client alike); false until the first reply, so a watch-only viewer never shows live sliders.
+  bool may_steer_ = false;
 };
 
 }  // namespace sph::viewer

@@ -7,3 +7,18 @@ endif()
 add_executable(viewer_unit_tests slider_model_test.cpp camera_test.cpp)
 target_link_libraries(viewer_unit_tests PRIVATE sph_viewer_core GTest::gtest_main)
 gtest_discover_tests(viewer_unit_tests DISCOVERY_TIMEOUT 30)
+
+if(NOT TARGET sph-server)
+  return()
+endif()
+pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
+add_executable(viewer_e2e_tests child_process.cpp session_e2e_test.cpp screenshot_e2e_test.cpp)
+target_link_libraries(viewer_e2e_tests PRIVATE sph_viewer_core PkgConfig::STB_TESTS
+                      GTest::gtest_main)
+target_compile_definitions(viewer_e2e_tests PRIVATE
+  SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
+  SPH_VIEWER_BIN="$<TARGET_FILE:sph-viewer>"
+  SPH_VIEWER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(viewer_e2e_tests sph-server sph-viewer)
+# Each test starts its own server (and viewer); none needs more than ~20 s on a busy machine.
+gtest_discover_tests(viewer_e2e_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 90)

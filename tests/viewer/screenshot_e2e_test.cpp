@@ -1,0 +1,264 @@
+// The real sph-viewer against a real sph-server with no display (SDL_VIDEODRIVER=offscreen):
+// its screenshot must show the cube's edges where the camera projection puts them, turned by the
+// frame's orientation, and blue particle pixels exactly where the particles are.
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "camera.h"
+#include "client.h"
+#include "colours.h"
+#include "frame_geometry.h"
+#include "test_support.h"
+#include "topics.h"
+
+namespace sph::viewer {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kWidth = 640;
+constexpr int kHeight = 400;
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+  const std::uint8_t* at(int x, int y) const { return &rgb[(std::size_t(y) * width + x) * 3]; }
+};
+
+Image load_png(const std::string& path) {
+  Image img;
+  int channels = 0;
+  std::uint8_t* data = stbi_load(path.c_str(), &img.width, &img.height, &channels, 3);
+  if (!data) return img;
+  img.rgb.assign(data, data + std::size_t(img.width) * img.height * 3);
+  stbi_image_free(data);
+  return img;
+}
+
+// Particle blue, lit or in shadow, possibly under the cube's faint glass tint; never the grey
+// background, the white edges or the glass over the background.
+bool is_particle_blue(const std::uint8_t* p) {
+  return p[2] > p[0] + 40 && p[2] > p[1] + 20;
+}
+
+bool is_edge_colour(const std::uint8_t* p) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(int(p[k]) - int(std::lround(kEdgeColour[k] * 255))) > 40) return false;
+  return true;
+}
+
+// The latest particle frame the server publishes (it keeps publishing while paused).
+v1::ParticleFrame fetch_frame(const std::string& pub) {
+  zmq::context_t context;
+  net::Subscriber sub(context, pub);
+  sub.subscribe(net::kTopicParticles);
+  std::optional<v1::ParticleFrame> frame;
+  test::eventually([&] { return frame.has_value(); }, 15s,
+                   [&] {
+                     if (auto msg = sub.poll(100ms))
+                       if (const auto* f = msg->particles()) frame = *f;
+                   });
+  if (!frame) throw std::runtime_error("no particle frame from " + pub);
+  return *frame;
+}
+
+// Runs the viewer to a screenshot with its default camera and no UI.
+Image screenshot(const test::ServerEndpoints& e, const test::TempDir& dir) {
+  const std::string png = (dir.path() / "shot.png").string();
+  test::ChildProcess viewer(
+      SPH_VIEWER_BIN,
+      {"--pub", e.pub, "--cmd", e.cmd, "--frames", "5", "--screenshot", png, "--hide-ui", "--width",
+       std::to_string(kWidth), "--height", std::to_string(kHeight)},
+      {{"SDL_VIDEODRIVER", "offscreen"}});
+  const auto code = viewer.wait(60s);
+  EXPECT_EQ(code, std::optional<int>(0)) << viewer.output();
+  return load_png(png);
+}
+
+struct Projected {
+  Eigen::Vector2f pixel;
+  float diameter;
+};
+
+std::vector<Projected> project_particles(const v1::ParticleFrame& f, const Camera& camera) {
+  const Eigen::Matrix4f proj = camera.projection(float(kWidth) / kHeight);
+  const Eigen::Matrix4f vp = proj * camera.view();
+  std::vector<float> xyz(f.particle_count() * 3);
+  std::memcpy(xyz.data(), f.positions().data(), xyz.size() * sizeof(float));
+  std::vector<Projected> out;
+  for (std::size_t i = 0; i < f.particle_count(); ++i) {
+    const ScreenPoint s =
+        project_to_pixels({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}, vp, kWidth, kHeight);
+    out.push_back({s.pixel, sphere_diameter_px(f.particle_radius(), proj, s.clip_w, kHeight)});
+  }
+  return out;
+}
+
+// Pixels that some particle's sprite may cover: each disc plus a pixel and a half for rounding.
+std::vector<bool> particle_mask(const std::vector<Projected>& particles) {
+  std::vector<bool> mask(std::size_t(kWidth) * kHeight, false);
+  for (const auto& p : particles) {
+    const float r = std::max(p.diameter, 1.0f) / 2 + 1.5f;
+    for (int y = int(p.pixel.y() - r); y <= int(p.pixel.y() + r) + 1; ++y)
+      for (int x = int(p.pixel.x() - r); x <= int(p.pixel.x() + r) + 1; ++x) {
+        if (x < 0 || y < 0 || x >= kWidth || y >= kHeight) continue;
+        if ((Eigen::Vector2f(x + 0.5f, y + 0.5f) - p.pixel).norm() <= r)
+          mask[std::size_t(y) * kWidth + x] = true;
+      }
+  }
+  return mask;
+}
+
+// Of the samples along the 12 edges that no particle can hide, the fraction drawn in the edge
+// colour (within one pixel), and how many samples that was.
+std::pair<double, int> edge_hits(const Image& img, const Eigen::Quaternionf& orientation,
+                                 const Eigen::Vector3f& box_size, const std::vector<bool>& mask,
+                                 const Camera& camera) {
+  const Eigen::Matrix4f vp = camera.projection(float(kWidth) / kHeight) * camera.view();
+  int tested = 0, hit = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      const int differ = a ^ b;
+      if (differ != 1 && differ != 2 && differ != 4) continue;  // not an edge
+      const auto corner = [&](int k) {
+        const Eigen::Vector3f unit(k & 1 ? 1.f : -1.f, k & 2 ? 1.f : -1.f, k & 4 ? 1.f : -1.f);
+        return Eigen::Vector3f(orientation * (0.5f * box_size.cwiseProduct(unit)));
+      };
+      for (int s = 1; s < 20; ++s) {
+        const float t = s / 20.0f;
+        const auto p = project_to_pixels((1 - t) * corner(a) + t * corner(b), vp, kWidth, kHeight);
+        const int x = int(p.pixel.x()), y = int(p.pixel.y());
+        if (x < 2 || y < 2 || x >= kWidth - 2 || y >= kHeight - 2) continue;
+        bool hidden = false, found = false;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) hidden |= mask[std::size_t(y + dy) * kWidth + x + dx];
+        if (hidden) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) found |= is_edge_colour(img.at(x + dx, y + dy));
+        ++tested;
+        hit += found;
+      }
+    }
+  return {tested ? double(hit) / tested : 0.0, tested};
+}
+
+TEST(ViewerScreenshot, ShowsTheCubesEdgesAndBlueParticlesWhereTheyAre) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  const v1::ParticleFrame frame = fetch_frame(server.endpoints.pub);
+  ASSERT_GT(frame.particle_count(), 100u);
+  test::TempDir dir;
+  const Image img = screenshot(server.endpoints, dir);
+  ASSERT_EQ(img.width, kWidth);
+  ASSERT_EQ(img.height, kHeight);
+
+  const Camera camera;  // the viewer's default camera
+  const auto particles = project_particles(frame, camera);
+  const auto mask = particle_mask(particles);
+
+  // Blue at the particles: nearly every particle's centre pixel shows a particle (the front
+  // edges of the cube may cross a few).
+  int blue_centres = 0;
+  for (const auto& p : particles)
+    blue_centres += is_particle_blue(img.at(int(p.pixel.x()), int(p.pixel.y())));
+  EXPECT_GT(blue_centres, 0.95 * particles.size());
+
+  // And nowhere else.
+  int blue_outside = 0, blue_inside = 0, inside = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const bool m = mask[std::size_t(y) * kWidth + x];
+      const bool blue = is_particle_blue(img.at(x, y));
+      inside += m;
+      blue_inside += m && blue;
+      blue_outside += !m && blue;
+    }
+  EXPECT_EQ(blue_outside, 0);
+  EXPECT_GT(blue_inside, 0.5 * inside);
+
+  // The edges where the projection puts them.
+  const auto [fraction, tested] = edge_hits(img, orientation_from_wire(frame.orientation()),
+                                            box_size_from_wire(frame.box_size()), mask, camera);
+  EXPECT_GT(tested, 100);
+  EXPECT_GT(fraction, 0.95);
+  // The background stays the background in a corner.
+  const std::uint8_t* corner = img.at(3, 3);
+  EXPECT_NEAR(corner[0], kBackgroundColour[0] * 255, 3);
+  EXPECT_NEAR(corner[2], kBackgroundColour[2] * 255, 3);
+}
+
+TEST(ViewerScreenshot, TheCubeIsTurnedByTheFramesOrientation) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--set",
+                                    "rotation_speed=6", "--set", "time_step=0.02"});
+  {
+    zmq::context_t context;
+    net::CommandClient client(context, server.endpoints.cmd, 60000ms);
+    const auto r = client.step(8);
+    ASSERT_TRUE(r.ok()) << r.error;
+  }
+  // Frames after the steps carry the turned box.
+  v1::ParticleFrame frame;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        frame = fetch_frame(server.endpoints.pub);
+        return frame.frame() >= 8;
+      },
+      20s));
+  const Eigen::Quaternionf q = orientation_from_wire(frame.orientation());
+  const float angle = 2 * std::acos(std::min(1.0f, std::abs(q.w())));
+  // Far enough from a quarter turn that the turned cube cannot look like the upright one.
+  const float quarter = std::numbers::pi_v<float> / 2;
+  ASSERT_GT(std::abs(std::remainder(angle, quarter)), 0.2f) << "angle " << angle;
+
+  test::TempDir dir;
+  const Image img = screenshot(server.endpoints, dir);
+  ASSERT_EQ(img.width, kWidth);
+  const Camera camera;
+  const auto mask = particle_mask(project_particles(frame, camera));
+  const Eigen::Vector3f size = box_size_from_wire(frame.box_size());
+  const auto [turned, tested] = edge_hits(img, q, size, mask, camera);
+  const auto [upright, tested_upright] =
+      edge_hits(img, Eigen::Quaternionf::Identity(), size, mask, camera);
+  EXPECT_GT(tested, 50);
+  EXPECT_GT(turned, 0.95);
+  EXPECT_LT(upright, 0.5) << "the edges are where an unturned cube would be";
+}
+
+TEST(ViewerScreenshot, WithoutAServerItStillWritesThePictureAndSaysSo) {
+  test::TempDir dir;
+  const std::string png = (dir.path() / "none.png").string();
+  test::ChildProcess viewer(
+      SPH_VIEWER_BIN,
+      {"--pub", "ipc://" + (dir.path() / "pub").string(), "--cmd",
+       "ipc://" + (dir.path() / "cmd").string(), "--frames", "2", "--screenshot", png, "--wait",
+       "1", "--width", "320", "--height", "200"},
+      {{"SDL_VIDEODRIVER", "offscreen"}});
+  EXPECT_EQ(viewer.wait(30s), std::optional<int>(2)) << viewer.output();
+  EXPECT_NE(viewer.output().find("no particle frame arrived"), std::string::npos);
+  const Image img = load_png(png);
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 200);
+}
+
+TEST(ViewerCommandLine, HelpAndBadOptions) {
+  test::ChildProcess help(SPH_VIEWER_BIN, {"--help"});
+  EXPECT_EQ(help.wait(10s), std::optional<int>(0));
+  EXPECT_NE(help.output().find("--screenshot"), std::string::npos);
+
+  test::ChildProcess bad_name(SPH_VIEWER_BIN, {"--frames", "1", "--screenshot", "out.jpg"});
+  EXPECT_NE(bad_name.wait(10s), std::optional<int>(0));
+  EXPECT_NE(bad_name.output().find(".png"), std::string::npos) << bad_name.output();
+
+  test::ChildProcess both(SPH_VIEWER_BIN, {"--server", "localhost", "--pub", "tcp://a:1"});
+  EXPECT_NE(both.wait(10s), std::optional<int>(0));
+  EXPECT_NE(both.output().find("excludes"), std::string::npos) << both.output();
+}
+
+}  // namespace
+}  // namespace sph::viewer

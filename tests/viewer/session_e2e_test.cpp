@@ -1,0 +1,211 @@
+// The viewer's network session against a real sph-server, without a window: late joining,
+// subscriptions that follow the display toggles (the mesh only while shown), sliders that send
+// one set per drag and follow changes made elsewhere, pending values and Restart, pause, and
+// reconnecting to a server that went away and came back.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "client.h"
+#include "codec.h"
+#include "test_support.h"
+#include "topics.h"
+#include "viewer_session.h"
+
+namespace sph::viewer {
+namespace {
+
+using namespace std::chrono_literals;
+using test::eventually;
+
+SessionSettings settings_for(const test::ServerEndpoints& e) {
+  SessionSettings s;
+  s.pub_endpoint = e.pub;
+  s.cmd_endpoint = e.cmd;
+  return s;
+}
+
+double shown(const ViewerSession& session, const char* name) {
+  const auto& m = session.sliders();
+  return m.slider(m.index_of(name).value()).shown;
+}
+
+// A second client, as sphctl or another viewer would be.
+struct OtherClient {
+  explicit OtherClient(const std::string& cmd) : client(context, cmd, 5000ms) {}
+  zmq::context_t context;
+  net::CommandClient client;
+};
+
+TEST(ViewerTopics, FollowTheDisplayToggles) {
+  using S = std::set<std::string>;
+  EXPECT_EQ(viewer_topics(false, false), (S{"state", "particles/plain"}));
+  EXPECT_EQ(viewer_topics(true, false), (S{"state", "particles/plain", "mesh"}));
+  EXPECT_EQ(viewer_topics(false, true), (S{"state", "particles/speed"}));
+  EXPECT_EQ(viewer_topics(true, true), (S{"state", "particles/speed", "mesh"}));
+}
+
+TEST(ViewerSession, ConnectingUntilAServerAnswers) {
+  test::TempDir dir;
+  SessionSettings s;
+  s.pub_endpoint = "ipc://" + (dir.path() / "pub").string();
+  s.cmd_endpoint = "ipc://" + (dir.path() / "cmd").string();
+  ViewerSession session(s);
+  session.update();
+  EXPECT_EQ(session.connection(), ConnectionState::connecting);
+  EXPECT_EQ(session.particles(), nullptr);
+  EXPECT_TRUE(session.sliders().read_only());
+}
+
+TEST(ViewerSession, JoinsLateGetsStateAndFrames) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(eventually([&] { return session.particles() && session.sliders().has_state(); }, 15s,
+                         [&] { session.update(); }))
+      << server.process->output();
+  EXPECT_EQ(session.connection(), ConnectionState::connected);
+  EXPECT_GT(session.particles()->particle_count(), 0u);
+  EXPECT_TRUE(session.sliders().paused());
+  EXPECT_FALSE(session.sliders().read_only());
+  EXPECT_EQ(session.topics(), viewer_topics(false, false));
+}
+
+TEST(ViewerSession, MeshFramesArriveOnlyWhileTheMeshIsShown) {
+  auto server = test::start_server({"--scene", test::test_scene()});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 15s, [&] { session.update(); }));
+  // Not subscribed: no mesh comes, and the server builds none.
+  const auto watched = eventually([] { return false; }, 1500ms, [&] { session.update(); });
+  (void)watched;
+  EXPECT_EQ(session.mesh(), nullptr);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 0u);
+  EXPECT_EQ(session.particles()->stats().mesh_ms(), 0.0);
+
+  session.set_mesh_visible(true);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 1u);
+  ASSERT_TRUE(eventually([&] { return session.mesh() != nullptr; }, 20s, [&] { session.update(); }))
+      << "no mesh frame after subscribing";
+  EXPECT_GT(session.mesh()->triangle_count(), 0u);
+
+  session.set_mesh_visible(false);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 0u);
+  eventually([] { return false; }, 1000ms, [&] { session.update(); });
+  EXPECT_EQ(session.mesh(), nullptr);
+}
+
+TEST(ViewerSession, SpeedsOnlyWhenColouringBySpeed) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 15s, [&] { session.update(); }));
+  EXPECT_TRUE(session.particles()->speed().empty());
+  session.set_colour_by_speed(true);
+  ASSERT_TRUE(eventually([&] { return !session.particles()->speed().empty(); }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_EQ(session.particles()->speed().size(), session.particles()->particle_count() * 4u);
+}
+
+TEST(ViewerSession, ReleasedSliderSendsOneSetThatTheServerTakes) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  OtherClient other(server.endpoints.cmd);
+  const auto before = other.client.get_state();
+  ASSERT_TRUE(before.ok()) << before.error;
+
+  const std::size_t i = session.sliders().index_of("viscosity").value();
+  for (double v : {1.0, 1.5, 2.25}) session.sliders().edit(i, v);  // one drag
+  session.commit_slider(i);
+  ASSERT_TRUE(eventually([&] { return !session.sliders().slider(i).sent.has_value(); }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_EQ(session.last_command_error(), "");
+  const auto after = other.client.get_state();
+  ASSERT_TRUE(after.ok()) << after.error;
+  EXPECT_DOUBLE_EQ(net::find_parameter(after.state, "viscosity")->value(), 2.25);
+  // Exactly one change reached the server.
+  EXPECT_EQ(after.state.revision(), before.state.revision() + 1);
+}
+
+TEST(ViewerSession, SlidersFollowChangesMadeElsewhere) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  OtherClient other(server.endpoints.cmd);
+  ASSERT_TRUE(other.client.set({{"stiffness", 5000}, {"rotation_speed", -1.5}}).ok());
+  EXPECT_TRUE(eventually([&] { return shown(session, "stiffness") == 5000; }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_DOUBLE_EQ(shown(session, "rotation_speed"), -1.5);
+}
+
+TEST(ViewerSession, ParticleCountIsPendingUntilRestartWhichKeepsTheValues) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  auto& m = session.sliders();
+  const std::size_t n = m.index_of("particle_count").value();
+  const std::size_t visc = m.index_of("viscosity").value();
+  const double running = m.slider(n).value;
+  m.edit(visc, 3.0);
+  session.commit_slider(visc);
+  m.edit(n, 2000);
+  session.commit_slider(n);
+  ASSERT_TRUE(eventually([&] { return !m.slider(n).sent && !m.slider(visc).sent; }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_TRUE(m.slider(n).pending());
+  EXPECT_DOUBLE_EQ(m.slider(n).shown, 2000);
+  EXPECT_DOUBLE_EQ(m.slider(n).value, running);
+
+  session.restart();
+  ASSERT_TRUE(eventually([&] { return !m.slider(n).pending(); }, 20s, [&] { session.update(); }))
+      << session.last_command_error();
+  EXPECT_DOUBLE_EQ(m.slider(n).value, 2000);
+  EXPECT_DOUBLE_EQ(m.slider(visc).shown, 3.0);
+}
+
+TEST(ViewerSession, PauseKeyTogglesThroughCommands) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  ASSERT_TRUE(session.sliders().paused());
+  session.toggle_pause();
+  EXPECT_TRUE(
+      eventually([&] { return !session.sliders().paused(); }, 10s, [&] { session.update(); }));
+  session.toggle_pause();
+  EXPECT_TRUE(
+      eventually([&] { return session.sliders().paused(); }, 10s, [&] { session.update(); }));
+}
+
+TEST(ViewerSession, ReconnectsWhenTheServerComesBack) {
+  test::TempDir dir;
+  const std::string pub = "ipc://" + (dir.path() / "pub").string();
+  const std::string cmd = "ipc://" + (dir.path() / "cmd").string();
+  auto first = test::start_server({"--scene", test::test_scene(), "--paused"}, pub, cmd);
+  ViewerSession session(settings_for(first.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  EXPECT_EQ(session.connection(), ConnectionState::connected);
+
+  first.process->kill_now();
+  EXPECT_TRUE(eventually([&] { return session.connection() == ConnectionState::disconnected; }, 10s,
+                         [&] { session.update(); }));
+
+  // A new server on the same endpoints, with another viscosity and its revisions from zero.
+  auto second = test::start_server(
+      {"--scene", test::test_scene(), "--paused", "--set", "viscosity=4"}, pub, cmd);
+  EXPECT_TRUE(eventually(
+      [&] {
+        return session.connection() == ConnectionState::connected &&
+               shown(session, "viscosity") == 4.0;
+      },
+      15s, [&] { session.update(); }))
+      << "connection " << to_string(session.connection()) << ", viscosity "
+      << shown(session, "viscosity");
+}
+
+}  // namespace
+}  // namespace sph::viewer

@@ -1,0 +1,78 @@
+// Shared by the viewer's end-to-end tests: a real sph-server on ephemeral loopback ports (or on
+// given endpoints, to restart one in place), temporary folders, and a wait loop.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.h"
+
+namespace sph::test {
+
+struct RunningServer {
+  std::unique_ptr<ChildProcess> process;
+  ServerEndpoints endpoints;
+};
+
+// Starts sph-server with `args` on the given endpoints ("tcp://127.0.0.1:*" picks free ports)
+// and waits for its "listening" line.
+inline RunningServer start_server(const std::vector<std::string>& args,
+                                  const std::string& pub = "tcp://127.0.0.1:*",
+                                  const std::string& cmd = "tcp://127.0.0.1:*") {
+  std::vector<std::string> all{"--pub", pub, "--cmd", cmd};
+  all.insert(all.end(), args.begin(), args.end());
+  RunningServer s;
+  s.process = std::make_unique<ChildProcess>(SPH_SERVER_BIN, all);
+  const auto line = s.process->wait_for_line("listening", std::chrono::seconds(20));
+  const auto endpoints = line ? parse_listening_line(*line) : std::nullopt;
+  if (!endpoints)
+    throw std::runtime_error("sph-server did not come up; it printed:\n" + s.process->output());
+  s.endpoints = *endpoints;
+  return s;
+}
+
+// The test scene: a block of fluid in the lower half of a unit box.
+inline std::string test_scene() {
+  return std::string(SPH_VIEWER_TEST_DIR) + "/resting_block.json";
+}
+
+// Runs `step` until `done` holds or `timeout` passes; returns whether it held.
+inline bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                       const std::function<void()>& step = {}) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (step) step();
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (step) step();
+  return done();
+}
+
+// A fresh folder under the system's temporary folder, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "sph-viewer-test-XXXXXX");
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace sph::test
