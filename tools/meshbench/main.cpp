@@ -3,6 +3,8 @@
 //
 //   sph-meshbench [--particles 50000] [--settle 0.4] [--spacings 0.5,0.25] [--repeats 30]
 //                 [--threads 0,1]   (OpenMP threads per run; 0 = all)
+//                 [--snapshot FILE] (reuse the stepped positions saved there by an earlier run
+//                                    with the same --particles and --settle; saved when absent)
 //
 // The machine may be shared: the load average before and after is printed with the figures, and
 // CPU time per build is given beside wall time (CPU time is less sensitive to other processes).
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -39,6 +42,32 @@ double process_cpu_ms() {
   return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
 }
 
+// A snapshot file: particle count and settle time, then the packed positions.
+bool load_snapshot(const std::string& path, std::size_t n, double settle, std::vector<float>& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::uint64_t count = 0;
+  double time = 0;
+  in.read(reinterpret_cast<char*>(&count), sizeof count);
+  in.read(reinterpret_cast<char*>(&time), sizeof time);
+  if (!in || count != n || time != settle)
+    throw std::runtime_error("snapshot " + path + " was saved for another --particles or --settle");
+  out.resize(3 * n);
+  in.read(reinterpret_cast<char*>(out.data()), std::streamsize(out.size() * sizeof(float)));
+  if (!in) throw std::runtime_error("snapshot " + path + " is truncated");
+  return true;
+}
+
+void save_snapshot(const std::string& path, double settle, const std::vector<float>& positions) {
+  std::ofstream out(path, std::ios::binary);
+  const std::uint64_t count = positions.size() / 3;
+  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  out.write(reinterpret_cast<const char*>(&settle), sizeof settle);
+  out.write(reinterpret_cast<const char*>(positions.data()),
+            std::streamsize(positions.size() * sizeof(float)));
+  if (!out) throw std::runtime_error("cannot write snapshot " + path);
+}
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
@@ -64,6 +93,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", thread_counts, "OpenMP threads per run, 0 = all")
       ->delimiter(',')
       ->check(CLI::Range(0, 256));
+  std::string snapshot;
+  app.add_option("--snapshot", snapshot, "file to reuse (or save) the stepped positions");
   CLI11_PARSE(app, argc, argv);
   const int all_threads = omp_get_max_threads();
 
@@ -74,12 +105,20 @@ int main(int argc, char** argv) {
     std::printf("dam break: %zu particles, h = %.4f m, d = %.4f m, box %.2f x %.2f x %.2f m\n",
                 sim.particles().size(), sim.support_radius(), sim.spacing(), scene.box_size.x(),
                 scene.box_size.y(), scene.box_size.z());
-    const auto t0 = std::chrono::steady_clock::now();
-    while (sim.time() < settle) sim.step();
-    const double step_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("stepped to t = %.3f s in %llu steps (%.1f s wall)\n", sim.time(),
-                static_cast<unsigned long long>(sim.frame()), step_s);
+    std::vector<float> positions;
+    if (!snapshot.empty() && load_snapshot(snapshot, sim.particles().size(), settle, positions)) {
+      std::printf("positions at t = %.3f s read from %s\n", settle, snapshot.c_str());
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      while (sim.time() < settle) sim.step();
+      const double step_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("stepped to t = %.3f s in %llu steps (%.1f s wall)\n", sim.time(),
+                  static_cast<unsigned long long>(sim.frame()), step_s);
+      const float* p = sim.particles().position_data();
+      positions.assign(p, p + 3 * sim.particles().size());
+      if (!snapshot.empty()) save_snapshot(snapshot, settle, positions);
+    }
     std::printf("fluid volume n d^3 = %.4f m^3; load average before timing: %s\n",
                 double(sim.particles().size()) * std::pow(double(sim.spacing()), 3),
                 load_average().c_str());
@@ -95,8 +134,8 @@ int main(int argc, char** argv) {
         s.orientation = sim.orientation();
         sph::SurfaceMesher mesher;
         sph::SurfaceMesh mesh;
-        const float* p = sim.particles().position_data();
-        const std::size_t n = sim.particles().size();
+        const float* p = positions.data();
+        const std::size_t n = positions.size() / 3;
         mesher.build(p, n, s, mesh);  // warm-up: buffers grow to size once
         std::vector<double> wall, field, contour;
         const double cpu0 = process_cpu_ms();
