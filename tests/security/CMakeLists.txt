@@ -27,3 +27,16 @@ if(TARGET sph-soak)
                                    --clients 32 --particles 2000 --no-rate-check)
   set_tests_properties(soak_quick PROPERTIES TIMEOUT 180)
 endif()
+
+# The viewer's session core with keys (only when the viewer is built).
+if(TARGET sph_viewer_core AND TARGET sph-server)
+  add_executable(security_viewer_test viewer_keys_test.cpp
+                                      ${PROJECT_SOURCE_DIR}/tests/server/process.cpp)
+  target_include_directories(security_viewer_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                          ${PROJECT_SOURCE_DIR}/tests/server)
+  target_link_libraries(security_viewer_test PRIVATE sph_viewer_core GTest::gtest_main)
+  target_compile_definitions(security_viewer_test PRIVATE
+                             SPH_SERVER_BIN="$<TARGET_FILE:sph-server>")
+  add_dependencies(security_viewer_test sph-server)
+  gtest_discover_tests(security_viewer_test PROPERTIES TIMEOUT 60)
+endif()

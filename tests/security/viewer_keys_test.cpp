@@ -1,0 +1,81 @@
+// The viewer's network session (window-free core) against a CURVE sph-server: a steering key gets
+// live sliders; a watch-only key gets frames and read-only sliders, and stays read-only while the
+// published states (which go to every client alike) keep arriving.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "curve_keys.h"
+#include "process.h"
+#include "temp_dir.h"
+#include "viewer_session.h"
+
+namespace sph::test {
+namespace {
+
+using namespace std::chrono_literals;
+using viewer::SessionSettings;
+using viewer::ViewerSession;
+
+class ViewerWithKeys : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto& d = dir_.path();
+    net::write_key_pair(net::generate_key_pair(), d, "server");
+    for (const char* role : {"steer", "watch"}) {
+      net::write_key_pair(net::generate_key_pair(), d / role, role);
+      std::filesystem::rename(d / role / (std::string(role) + ".key_secret"),
+                              d / (std::string(role) + ".key_secret"));
+    }
+    server_ = std::make_unique<ServerProcess>(
+        SPH_SERVER_BIN,
+        std::vector<std::string>{"--threads", "1", "--set", "particle_count=300", "--curve-secret",
+                                 (d / "server.key_secret").string(), "--allow-steer",
+                                 (d / "steer").string(), "--allow-watch", (d / "watch").string()});
+  }
+
+  SessionSettings settings(const std::string& role) {
+    SessionSettings s;
+    s.pub_endpoint = server_->pub();
+    s.cmd_endpoint = server_->cmd();
+    s.security = net::ClientSecurity(net::ClientSecurityOptions{
+        (dir_.path() / (role + ".key_secret")).string(), (dir_.path() / "server.key").string()});
+    return s;
+  }
+
+  // Runs the session's update loop for `how_long`, as the viewer's frame loop would.
+  static void run(ViewerSession& session, std::chrono::milliseconds how_long) {
+    const auto until = std::chrono::steady_clock::now() + how_long;
+    while (std::chrono::steady_clock::now() < until) {
+      session.update();
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
+  TempDir dir_;
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(ViewerWithKeys, SteeringKeyGetsLiveSliders) {
+  ViewerSession session(settings("steer"));
+  run(session, 2000ms);
+  EXPECT_NE(session.particles(), nullptr);
+  EXPECT_FALSE(session.sliders().read_only());
+}
+
+TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
+  ViewerSession session(settings("watch"));
+  run(session, 2000ms);
+  ASSERT_NE(session.particles(), nullptr) << "a watch-only key must get frames";
+  EXPECT_TRUE(session.sliders().read_only());
+  // Someone with a steering key changes something: the published state reaches the watcher and
+  // must not make its sliders live.
+  zmq::context_t context;
+  net::CommandClient steer(context, server_->cmd(), 3000ms, settings("steer").security);
+  ASSERT_TRUE(steer.set({{"viscosity", 0.9}}).ok());
+  run(session, 1000ms);
+  EXPECT_TRUE(session.sliders().read_only());
+}
+
+}  // namespace
+}  // namespace sph::test
