@@ -20,15 +20,15 @@ std::ofstream open_csv(const std::string& path) {
 void write_results_csv(const std::string& path, const std::vector<CaseResult>& cases) {
   auto out = open_csv(path);
   out << "case,particles,requested_particles,dt_policy,fixed_dt_s,mean_dt_s,min_dt_s,sim_time_s,"
-         "wall_s,error_name,error,ok,non_finite,max_outside,max_density_error,guard_events,"
+         "wall_s,cpu_s,error_name,error,ok,non_finite,max_outside,max_density_error,guard_events,"
          "measures,note\n";
   for (const auto& c : cases) {
     const Health& h = c.health;
     out << c.case_name << ',' << c.particles << ',' << c.requested_particles << ','
         << to_string(c.policy) << ',' << c.fixed_dt << ',' << h.mean_dt() << ',' << h.min_dt << ','
-        << h.sim_time << ',' << h.wall_s << ",\"" << c.error_name << "\"," << c.error << ',' << c.ok
-        << ',' << h.non_finite << ',' << h.max_outside << ',' << h.max_density_error << ','
-        << h.guard_events << ",\"";
+        << h.sim_time << ',' << h.wall_s << ',' << h.cpu_s << ",\"" << c.error_name << "\","
+        << c.error << ',' << c.ok << ',' << h.non_finite << ',' << h.max_outside << ','
+        << h.max_density_error << ',' << h.guard_events << ",\"";
     for (std::size_t i = 0; i < c.measures.size(); ++i)
       out << (i ? ";" : "") << c.measures[i].first << '=' << c.measures[i].second;
     out << "\",\"" << c.note << "\"\n";
@@ -37,7 +37,7 @@ void write_results_csv(const std::string& path, const std::vector<CaseResult>& c
 
 void write_stability_csv(const std::string& path, const std::vector<StabilityResult>& rows) {
   auto out = open_csv(path);
-  out << "case,settings,must_be_stable,stable,particles,steps,substeps,sim_time_s,wall_s,"
+  out << "case,settings,must_be_stable,stable,particles,steps,substeps,sim_time_s,wall_s,cpu_s,"
          "min_dt_s,mean_dt_s,max_dt_s,non_finite,max_outside,max_outside_reported,"
          "max_density_error,late_density_error,density_bound,guard_events,max_speed,crashed,"
          "failure\n";
@@ -45,8 +45,8 @@ void write_stability_csv(const std::string& path, const std::vector<StabilityRes
     const Health& h = r.health;
     out << r.name << ",\"" << r.settings << "\"," << r.must_be_stable << ',' << r.stable() << ','
         << r.particles << ',' << h.steps << ',' << h.substeps << ',' << h.sim_time << ','
-        << h.wall_s << ',' << h.min_dt << ',' << h.mean_dt() << ',' << h.max_dt << ','
-        << h.non_finite << ',' << h.max_outside << ',' << h.max_outside_reported << ','
+        << h.wall_s << ',' << h.cpu_s << ',' << h.min_dt << ',' << h.mean_dt() << ',' << h.max_dt
+        << ',' << h.non_finite << ',' << h.max_outside << ',' << h.max_outside_reported << ','
         << h.max_density_error << ',' << h.late_density_error << ',' << r.density_bound << ','
         << h.guard_events << ',' << h.max_speed << ',' << r.crashed << ",\"" << r.failure << "\"\n";
   }

@@ -28,14 +28,14 @@ void validation_section(std::ostream& md, const Report& r) {
   for (const auto& line : r.setup) md << "- " << line << "\n";
   md << "\nOne row per run. `dt` is the fixed step, or for the adaptive policy the mean sub-step "
         "the stability limits chose. Wall time is the time spent inside `Simulation::step()`.\n\n";
-  md << "| case | particles | dt policy | dt (s) | simulated (s) | wall (s) | error | value | "
-        "guard events | remarks |\n|---|---:|---|---:|---:|---:|---|---:|---:|---|\n";
+  md << "| case | particles | dt policy | dt (s) | simulated (s) | wall (s) | CPU (s) | error | "
+        "value | guard events | remarks |\n|---|---:|---|---:|---:|---:|---:|---|---:|---:|---|\n";
   for (const auto& c : r.cases) {
     const double dt = c.policy == DtPolicy::fixed ? c.fixed_dt : c.health.mean_dt();
     md << "| " << c.case_name << " | " << c.particles << " | " << to_string(c.policy) << " | "
        << num(dt) << " | " << num(c.health.sim_time) << " | " << num(c.health.wall_s) << " | "
-       << c.error_name << " | " << num(c.error) << " | " << c.health.guard_events << " | "
-       << (c.ok ? "" : "FAILED ") << c.note << " |\n";
+       << num(c.health.cpu_s) << " | " << c.error_name << " | " << num(c.error) << " | "
+       << c.health.guard_events << " | " << (c.ok ? "" : "FAILED ") << c.note << " |\n";
   }
   md << "\n### Still water details\n\n| particles | dt policy | pressure RMS | interior RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
@@ -118,7 +118,8 @@ void stages_section(std::ostream& md, const Report& r) {
   md << "## What a scene leaves out\n\n"
         "Each shipped scene (scenes/*.json) as shipped and with every optional stage on (a "
         "feature the scene leaves off gets the table default: sigma 0.0728 N/m, mu 0.5 Pa s, "
-        "rotation 0.5 rad/s). Stages ran = the library's StepStats::stage_ran. Times are means "
+        "rotation 0.5 rad/s). Stages ran = the library's StepStats::stage_ran. The two variants "
+        "step in turn (so both see the same load from other jobs) and the times are medians "
         "over the timed steps after 2 warm-up steps. The surface mesh is the server's stage, "
         "built only while a viewer subscribes; its cost is one marching-cubes build of the final "
         "state, paid mesh_rate times per second of wall time, not per step.\n\n"
@@ -146,8 +147,12 @@ void write_markdown(const std::string& path, const Report& r) {
   md << "# SPH report: error against run time, stability, stages\n\n"
      << "Produced by `" << r.command << "` (" << (r.quick ? "quick" : "full") << " sweep), started "
      << r.started_utc << ", " << num(r.total_wall_s, 4)
-     << " s wall in total. The machine has 2 cores shared with other jobs, so wall times are "
-        "noisy (repeat runs differ by tens of percent).\n\n";
+     << " s wall in total. The machine has 2 cores shared with other jobs (1-minute load "
+        "average "
+     << num(r.load_start) << " at the start, " << num(r.load_end)
+     << " at the end), so wall times are noisy and can be several times what an idle machine "
+        "gives; the CPU seconds (all threads of this process inside the solver) are less "
+        "affected.\n\n";
   for (const auto& note : r.notes) md << "> " << note << "\n\n";
   if (!r.threshold_failures.empty()) {
     md << "**Threshold checks failed:**\n\n";

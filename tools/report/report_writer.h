@@ -22,6 +22,7 @@ struct Report {
   bool quick = false;
   std::string started_utc;
   double total_wall_s = 0;
+  double load_start = -1, load_end = -1;  // 1-minute load average of the machine
   std::vector<CaseResult> cases;
   std::vector<DamBreakRun> dam_break_runs;
   std::vector<StabilityResult> stability;

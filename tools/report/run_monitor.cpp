@@ -1,7 +1,10 @@
 #include "run_monitor.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 namespace sph::report {
 
@@ -35,6 +38,19 @@ int count_outside(const Simulation& sim) {
   return outside;
 }
 
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double one_minute = -1;
+  if (!(in >> one_minute)) return -1;
+  return one_minute;
+}
+
 RunMonitor::RunMonitor(Simulation& sim) : sim_(sim) {}
 
 void RunMonitor::check() {
@@ -46,13 +62,16 @@ void RunMonitor::check() {
   for (float rho : p.density)
     if (std::isfinite(rho)) worst = std::max(worst, (rho - rho0) / rho0);
   health_.max_density_error = std::max(health_.max_density_error, worst);
+  last_compression_ = worst;
   if (late_) health_.late_density_error = std::max(health_.late_density_error, worst);
 }
 
 const StepStats& RunMonitor::step() {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   const StepStats& s = sim_.step();
   health_.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  health_.cpu_s += process_cpu_seconds() - cpu_start;
   ++health_.steps;
   health_.substeps += s.substeps;
   health_.sim_time = sim_.time();
@@ -67,7 +86,15 @@ const StepStats& RunMonitor::step() {
   health_.max_outside_reported = std::max(health_.max_outside_reported, s.particles_outside);
   if (std::isfinite(s.max_speed)) health_.max_speed = std::max(health_.max_speed, s.max_speed);
   check();
+  step_compression_.push_back(last_compression_);
   return s;
+}
+
+double RunMonitor::max_compression_from(std::size_t first_step) const {
+  double worst = 0;
+  for (std::size_t i = first_step; i < step_compression_.size(); ++i)
+    worst = std::max(worst, step_compression_[i]);
+  return worst;
 }
 
 }  // namespace sph::report

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "simulation.h"
 
@@ -25,6 +26,8 @@ struct Health {
   std::uint64_t guard_events = 0;  // rolled-back sub-steps since restart
   double sim_time = 0;             // s
   double wall_s = 0;               // seconds spent inside Simulation::step()
+  double cpu_s = 0;                // process CPU seconds (all threads) inside step(): less
+                                   // sensitive than wall time to other jobs on the machine
   double max_speed = 0;            // m/s, largest seen
   double mean_dt() const { return substeps > 0 ? sim_time / substeps : 0.0; }
 };
@@ -39,17 +42,26 @@ class RunMonitor {
   // Marks the start of the "late" half used by Health::late_density_error.
   void start_late_phase() { late_ = true; }
   const Health& health() const { return health_; }
+  // Largest compression over the steps from `first_step` (0-based) on; 0 when there are none.
+  double max_compression_from(std::size_t first_step) const;
   Simulation& sim() { return sim_; }
 
  private:
   Simulation& sim_;
   Health health_;
   bool late_ = false;
+  std::vector<double> step_compression_;  // largest (rho - rho0)/rho0 after each step
+  double last_compression_ = 0;
 };
 
 // Particles outside the container, in the box frame; tolerance 1e-5 of the largest box edge so
 // that rounding in the rotation does not count.
 int count_outside(const Simulation& sim);
+
+// CPU seconds used by this process so far, all threads.
+double process_cpu_seconds();
+// The 1-minute load average of the machine (/proc/loadavg), or -1 when unknown.
+double load_average();
 bool any_non_finite(const Particles& p);
 
 }  // namespace sph::report

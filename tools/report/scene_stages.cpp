@@ -1,6 +1,7 @@
 #include "scene_stages.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <ostream>
@@ -14,47 +15,81 @@ namespace {
 
 constexpr int kWarmupSteps = 2;  // first steps allocate buffers; not timed
 
-StageTiming time_scene(const SceneDesc& scene, const std::string& variant, int steps) {
-  Simulation sim(scene);
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// One variant being timed: its simulation and every step's figures.
+struct Timed {
+  Simulation sim;
   StageTiming t;
-  t.scene = scene.name;
-  t.variant = variant;
-  t.particles = static_cast<int>(sim.particles().size());
-  t.steps = steps;
-  t.sigma = scene.params.surface_tension;
-  t.mu = scene.params.viscosity;
-  t.rotation = scene.params.rotation_speed;
-  for (int i = 0; i < kWarmupSteps; ++i) sim.step();
-  long substeps = 0;
-  double wall = 0;
-  for (int i = 0; i < steps; ++i) {
+  std::vector<double> step_ms, substep_ms, substeps;
+  std::array<std::vector<double>, kStageCount> stage_ms;
+
+  Timed(const SceneDesc& scene, const std::string& variant) : sim(scene) {
+    t.scene = scene.name;
+    t.variant = variant;
+    t.particles = static_cast<int>(sim.particles().size());
+    t.sigma = scene.params.surface_tension;
+    t.mu = scene.params.viscosity;
+    t.rotation = scene.params.rotation_speed;
+  }
+  void step(bool record) {
     const StepStats& s = sim.step();
-    wall += s.wall_ms;
-    substeps += s.substeps;
+    if (!record) return;
+    step_ms.push_back(s.wall_ms);
+    substeps.push_back(s.substeps);
+    substep_ms.push_back(s.substeps > 0 ? s.wall_ms / s.substeps : 0);
     for (int k = 0; k < kStageCount; ++k) {
       t.ran[k] = t.ran[k] || s.stage_ran[k];
-      t.stage_ms_per_step[k] += s.stage_ms[k] / steps;
+      stage_ms[k].push_back(s.stage_ms[k]);
     }
   }
-  t.ms_per_step = wall / steps;
-  t.substeps_per_step = static_cast<double>(substeps) / steps;
-  t.ms_per_substep = substeps > 0 ? wall / substeps : 0;
+  // Medians over the steps: one step slowed by another job on the machine does not count.
+  StageTiming finish() {
+    t.steps = static_cast<int>(step_ms.size());
+    t.ms_per_step = median(step_ms);
+    t.ms_per_substep = median(substep_ms);
+    t.substeps_per_step = median(substeps);
+    for (int k = 0; k < kStageCount; ++k) t.stage_ms_per_step[k] = median(stage_ms[k]);
+    t.mesh_ms = time_mesh();
+    return t;
+  }
+  // The server's mesh stage on the final state, best of three builds (the first allocates).
+  double time_mesh() {
+    SurfaceMeshSettings settings;
+    settings.support_radius = sim.support_radius();
+    settings.spacing = sim.spacing();
+    settings.grid_spacing =
+        static_cast<float>(sim.parameters().mesh_spacing) * sim.support_radius();
+    settings.box_size = sim.scene().box_size;
+    settings.orientation = sim.orientation();
+    SurfaceMesher mesher;
+    SurfaceMesh mesh;
+    double best = 1e300;
+    for (int i = 0; i < 3; ++i) {
+      const auto start = std::chrono::steady_clock::now();
+      mesher.build(sim.particles().position_data(), sim.particles().size(), settings, mesh);
+      best = std::min(
+          best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count());
+    }
+    return best;
+  }
+};
 
-  // The server's mesh stage, timed on the final state (second build: the first allocates).
-  SurfaceMeshSettings settings;
-  settings.support_radius = sim.support_radius();
-  settings.spacing = sim.spacing();
-  settings.grid_spacing = static_cast<float>(sim.parameters().mesh_spacing) * sim.support_radius();
-  settings.box_size = scene.box_size;
-  settings.orientation = sim.orientation();
-  SurfaceMesher mesher;
-  SurfaceMesh mesh;
-  mesher.build(sim.particles().position_data(), sim.particles().size(), settings, mesh);
-  const auto start = std::chrono::steady_clock::now();
-  mesher.build(sim.particles().position_data(), sim.particles().size(), settings, mesh);
-  t.mesh_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return t;
+// The two variants step in turn, so that both see the same load from other jobs.
+std::pair<StageTiming, StageTiming> time_pair(const SceneDesc& shipped, const SceneDesc& all_on,
+                                              int steps) {
+  Timed a(shipped, "as shipped"), b(all_on, "all stages on");
+  for (int i = 0; i < kWarmupSteps + steps; ++i) {
+    a.step(i >= kWarmupSteps);
+    b.step(i >= kWarmupSteps);
+  }
+  return {a.finish(), b.finish()};
 }
 
 }  // namespace
@@ -65,14 +100,13 @@ std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool
   for (const auto& entry : std::filesystem::directory_iterator(scene_dir))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  const int steps = quick ? 8 : 30;
+  const int steps = quick ? 5 : 30;
   const Parameters defaults{};
   std::vector<StageTiming> out;
   for (const auto& file : files) {
     SceneDesc scene = load_scene_file(file.string());
-    if (quick) scene.params.particle_count = std::min(scene.params.particle_count, 4000.0);
+    if (quick) scene.params.particle_count = std::min(scene.params.particle_count, 2000.0);
     progress << "  scene " << scene.name << " (" << file.filename().string() << ")\n" << std::flush;
-    out.push_back(time_scene(scene, "as shipped", steps));
     // Every optional stage on: a feature the scene leaves off gets the table's default (or, for
     // rotation whose default is 0, a slow 0.5 rad/s turn).
     SceneDesc all_on = scene;
@@ -80,7 +114,9 @@ std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool
     if (p.surface_tension == 0) p.surface_tension = defaults.surface_tension;
     if (p.viscosity == 0) p.viscosity = defaults.viscosity;
     if (p.rotation_speed == 0) p.rotation_speed = 0.5;
-    out.push_back(time_scene(all_on, "all stages on", steps));
+    auto [shipped, on] = time_pair(scene, all_on, steps);
+    out.push_back(shipped);
+    out.push_back(on);
   }
   return out;
 }

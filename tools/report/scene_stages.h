@@ -27,8 +27,8 @@ struct StageTiming {
   double mesh_ms = -1;  // one surface-mesh build on the final state, ms (-1: not measured)
 };
 
-// Loads each *.json in `scene_dir` (sorted by name) through the scene loader. quick: at most 4000
-// particles and 8 timed steps; otherwise the scene's own count and 30 steps.
+// Loads each *.json in `scene_dir` (sorted by name) through the scene loader. quick: at most 2000
+// particles and 5 timed steps; otherwise the scene's own count and 30 steps.
 std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool quick,
                                               std::ostream& progress);
 

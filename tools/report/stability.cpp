@@ -84,9 +84,9 @@ void put_two_at_one_position(Simulation& sim) {
 CaseSetup make_case(std::string_view name, bool quick) {
   CaseSetup c;
   Parameters& p = c.scene.params;
-  p.particle_count = quick ? 1500 : 4000;
-  c.steps = quick ? 25 : 250;  // 0.1 s or 1 s at the default 4 ms step
-  c.wall_budget_s = quick ? 15 : 90;
+  p.particle_count = quick ? 800 : 4000;
+  c.steps = quick ? 20 : 250;  // 0.08 s or 1 s at the default 4 ms step
+  c.wall_budget_s = quick ? 8 : 90;
   if (name == "default") {
     c.settings = "built-in dam break as it is";
   } else if (name == "stiff_x100_limits_on" || name == "stiff_x10000_limits_on") {
@@ -117,9 +117,11 @@ CaseSetup make_case(std::string_view name, bool quick) {
     c.settings = "rotation " + str(p.rotation_speed) + " rad/s (table max)";
   } else if (name == "one_cell") {
     c.prepare = squeeze_into_one_cell;
+    if (quick) c.steps = 50;  // the burst needs time to settle before the late half
     c.settings = "all particles start in a cube of edge h/2";
   } else if (name == "outside_box") {
     c.prepare = move_half_outside;
+    if (quick) c.steps = 50;  // particles put back onto the walls pile up; let them spread
     c.settings = "every 2nd particle starts outside the box";
   } else if (name == "single_particle") {
     p.particle_count = 1;
@@ -201,7 +203,6 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
   r.particles = static_cast<int>(sim.particles().size());
   RunMonitor run(sim);
   for (int s = 0; s < setup.steps; ++s) {
-    if (2 * s >= setup.steps) run.start_late_phase();
     run.step();
     if (run.health().wall_s > setup.wall_budget_s) {
       r.failure = "wall budget of " + std::to_string(setup.wall_budget_s) + " s reached after " +
@@ -210,6 +211,9 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
     }
   }
   r.health = run.health();
+  // "Late" = the second half of the steps actually taken (the wall budget may cut the run).
+  r.health.late_density_error =
+      run.max_compression_from(static_cast<std::size_t>(r.health.steps / 2));
   progress << "  " << name << ": " << (r.stable() ? "stable" : "NOT stable")
            << ", t = " << r.health.sim_time << " s, wall " << r.health.wall_s << " s\n"
            << std::flush;
@@ -260,7 +264,7 @@ std::string to_key_values(const StabilityResult& r) {
     << "\nlate_density_error=" << h.late_density_error << "\nmin_dt=" << h.min_dt
     << "\nmax_dt=" << h.max_dt << "\nsteps=" << h.steps << "\nsubsteps=" << h.substeps
     << "\nguard_events=" << h.guard_events << "\nsim_time=" << h.sim_time << "\nwall_s=" << h.wall_s
-    << "\nmax_speed=" << h.max_speed << "\n";
+    << "\ncpu_s=" << h.cpu_s << "\nmax_speed=" << h.max_speed << "\n";
   return s.str();
 }
 
@@ -308,6 +312,8 @@ StabilityResult from_key_values(std::string_view text) {
       h.sim_time = num();
     else if (key == "wall_s")
       h.wall_s = num();
+    else if (key == "cpu_s")
+      h.cpu_s = num();
     else if (key == "max_speed")
       h.max_speed = num();
   }

@@ -25,18 +25,22 @@ Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
   if (o.quick) {
+    // Small and short: the CI budget is 2 minutes for everything on a shared 2-core machine.
     StillWaterConfig s;
-    s.particles = 1000;
-    s.settle_time = 0.3;
+    s.particles = 500;
+    s.settle_time = 0.25;
+    s.measure_time = 0.05;
     plan.still.push_back(s);
     DamBreakConfig d;
-    d.particles = 2000;
+    d.particles = 1000;
     plan.dam.push_back(d);
     DropletConfig r;
-    r.particles = 1000;
+    r.particles = 500;
+    r.periods = 2.0;
     plan.drop.push_back(r);
-    plan.dt_stiffness = {1e3, 1e5};
-    plan.dt_steps = 200;
+    plan.dt_stiffness = {1e5};
+    plan.dt_particles = 600;
+    plan.dt_steps = 150;
   } else {
     for (int n : {1000, 4000, 16000})
       for (auto p : both) {
@@ -150,6 +154,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   report.command = o.command;
   report.quick = o.quick;
   report.started_utc = o.started_utc;
+  report.load_start = load_average();
   const std::filesystem::path out(o.out_dir);
 
   if (o.validation) {
@@ -198,6 +203,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   }
   report.plots = make_plots(o.out_dir, o.reference_csv, report);
   report.threshold_failures = check_thresholds(report, o.quick);
+  report.load_end = load_average();
   report.total_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_markdown((out / "report.md").string(), report);
