@@ -9,6 +9,8 @@
 #include <iostream>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+// Called once before the first input (libFuzzer's optional hook; replay_main.cpp calls it too).
+extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv);
 
 namespace sph::fuzz {
 
@@ -21,5 +23,9 @@ namespace sph::fuzz {
 inline void require(bool condition, const char* what) {
   if (!condition) violated(what);
 }
+
+// libprotobuf logs every string field with invalid UTF-8 it refuses to parse; at thousands of
+// inputs a second that drowns the fuzzer's own output. The refusal itself is what is tested.
+void silence_protobuf_logging();
 
 }  // namespace sph::fuzz

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: " << argv[0] << " CORPUS_DIR_OR_FILE...\n";
     return 2;
   }
+  LLVMFuzzerInitialize(&argc, &argv);
   const auto files = inputs(argc, argv);
   if (files.empty()) {
     std::cerr << "no corpus files found\n";

@@ -26,7 +26,8 @@ add_executable(fuzz_seed_writer ${_fuzz_dir}/seed_writer.cpp)
 target_link_libraries(fuzz_seed_writer PRIVATE sph_common)
 
 foreach(_t IN LISTS _fuzz_targets)
-  add_executable(${_t}_fuzz_replay ${_fuzz_dir}/${_t}_fuzz.cpp ${_fuzz_dir}/replay_main.cpp)
+  add_executable(${_t}_fuzz_replay ${_fuzz_dir}/${_t}_fuzz.cpp ${_fuzz_dir}/fuzz_init.cpp
+                                  ${_fuzz_dir}/replay_main.cpp)
   target_include_directories(${_t}_fuzz_replay PRIVATE ${_fuzz_dir})
   target_link_libraries(${_t}_fuzz_replay PRIVATE sph_server_core sph_common)
   # fuzz/regressions/<target>/ holds inputs that once crashed (after the fix), if any.
@@ -60,7 +61,7 @@ target_include_directories(
 target_link_libraries(sph_fuzz_code PUBLIC sph_proto sph_sim PkgConfig::ZMQ Threads::Threads)
 
 foreach(_t IN LISTS _fuzz_targets)
-  add_executable(${_t}_fuzzer ${_fuzz_dir}/${_t}_fuzz.cpp)
+  add_executable(${_t}_fuzzer ${_fuzz_dir}/${_t}_fuzz.cpp ${_fuzz_dir}/fuzz_init.cpp)
   target_include_directories(${_t}_fuzzer PRIVATE ${_fuzz_dir})
   target_compile_options(${_t}_fuzzer PRIVATE ${_fuzz_flags})
   target_link_libraries(${_t}_fuzzer PRIVATE sph_fuzz_code)
