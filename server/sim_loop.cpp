@@ -40,31 +40,69 @@ void SimLoop::run(const std::atomic<bool>& stop) {
   publish_state();
 
   while (!stop.load(std::memory_order_relaxed)) {
-    receive(false, Clock::now());
-    const bool stepping = !state_.paused || state_.steps_remaining > 0;
-    if (stepping) {
-      step_once();
-      if (config_.realtime) {
-        // Wait until the wall clock catches up with the simulated time; commands still get in.
-        const auto due =
-            pace_wall_ + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(state_.sim.time() - pace_sim_));
-        if (Clock::now() - due > std::chrono::milliseconds(250)) reset_pacing();  // cannot keep up
-        while (Clock::now() < due && !stop.load(std::memory_order_relaxed))
-          receive(true, std::min(due, next_wake()));
-      }
-    }
-    publish_due(Clock::now());
-    if (!stepping && !stop.load(std::memory_order_relaxed)) {
-      // Paused: sleep until a command arrives or a frame is due (frames keep going out so that
-      // viewers joining now see the fluid), at most 100 ms so that a stop is seen promptly.
-      receive(true, std::min(next_wake(), Clock::now() + std::chrono::milliseconds(100)));
+    try {
+      iterate(stop);
+    } catch (const std::exception& e) {
+      recover(e.what());
     }
   }
 }
 
+void SimLoop::iterate(const std::atomic<bool>& stop) {
+  receive(false, Clock::now());
+  const bool stepping = !state_.paused || state_.steps_remaining > 0;
+  if (stepping) {
+    step_once();
+    if (config_.realtime) {
+      // Wait until the wall clock catches up with the simulated time; commands still get in.
+      const auto due =
+          pace_wall_ + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(state_.sim.time() - pace_sim_));
+      if (Clock::now() - due > std::chrono::milliseconds(250)) reset_pacing();  // cannot keep up
+      while (Clock::now() < due && !stop.load(std::memory_order_relaxed))
+        receive(true, std::min(due, next_wake()));
+    }
+  }
+  update_step_rate(Clock::now());
+  publish_due(Clock::now());
+  if (!stepping && !stop.load(std::memory_order_relaxed)) {
+    // Paused: sleep until a command arrives or a frame is due (frames keep going out so that
+    // viewers joining now see the fluid), at most 100 ms so that a stop is seen promptly.
+    receive(true, std::min(next_wake(), Clock::now() + std::chrono::milliseconds(100)));
+  }
+}
+
+void SimLoop::recover(const std::string& what) {
+  // A step or a mesh build failed (out of memory, or a bug): keep the server up, stop stepping,
+  // and tell the clients; a restart or a smaller scene is the user's way on.
+  std::cerr << "sph-server: simulation stopped after an error: " << what << std::endl;
+  state_.paused = true;
+  state_.steps_remaining = 0;
+  if (state_.step_ticket) {
+    v1::Reply reply;
+    reply.set_protocol_version(net::kProtocolVersion);
+    reply.set_request_id(state_.step_request_id);
+    reply.set_code(v1::BAD_STATE);
+    reply.set_error(std::string("step failed: ") + what);
+    *reply.mutable_state() = make_state(state_);
+    send_reply(*state_.step_ticket, reply);
+    state_.step_ticket.reset();
+  }
+  ++state_.revision;
+  publish_state();
+}
+
 SimLoop::Clock::time_point SimLoop::next_wake() const {
   return (wants_ & tm::kWantMesh) ? std::min(next_frame_, next_mesh_) : next_frame_;
+}
+
+void SimLoop::update_step_rate(Clock::time_point now) {
+  // Steps per second over windows of at least a second (0 while paused).
+  const double window = std::chrono::duration<double>(now - rate_window_start_).count();
+  if (window < 1.0) return;
+  state_.steps_per_second = rate_window_steps_ / window;
+  rate_window_steps_ = 0;
+  rate_window_start_ = now;
 }
 
 void SimLoop::reset_pacing() {
@@ -116,8 +154,6 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
     send_reply(ticket, reply);
     return;
   }
-  const bool was_paused = state_.paused;
-  const std::uint64_t frame_before = state_.sim.frame();
   CommandOutcome outcome = server::handle_command(command, state_);
   if (outcome.deferred) {
     state_.step_ticket = ticket;
@@ -129,8 +165,8 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
   if (outcome.changed) publish_state();
   send_reply(ticket, outcome.reply);
   if (outcome.changed) {
-    // A rebuilt scene or a resumed run starts its real-time clock afresh.
-    if (state_.sim.frame() < frame_before || (was_paused && !state_.paused)) reset_pacing();
+    // A rebuilt scene, a resumed run or new values start the real-time clock afresh.
+    reset_pacing();
     // Frames reflect the change at once rather than at the next tick.
     next_frame_ = Clock::now();
   }
@@ -140,12 +176,6 @@ void SimLoop::step_once() {
   state_.sim.step();
   ++rate_window_steps_;
   const auto now = Clock::now();
-  const double window = std::chrono::duration<double>(now - rate_window_start_).count();
-  if (window >= 1.0) {
-    state_.steps_per_second = rate_window_steps_ / window;
-    rate_window_steps_ = 0;
-    rate_window_start_ = now;
-  }
   if (now - last_snapshot_ >= period_of(config_.publish_rate)) send_snapshot();
   if (state_.steps_remaining > 0 && --state_.steps_remaining == 0 && state_.step_ticket) {
     v1::Reply reply;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <string>
 #include <vector>
 #include <zmq.hpp>
 
@@ -24,6 +25,8 @@ class SimLoop {
  private:
   using Clock = std::chrono::steady_clock;
 
+  void iterate(const std::atomic<bool>& stop);  // one step (or one wait) and what is due after
+  void recover(const std::string& what);        // after an exception: pause and tell clients
   // Handles queued messages; waits up to `until` for the first one when `wait` is true.
   void receive(bool wait, Clock::time_point until);
   void handle(std::vector<zmq::message_t>& parts);
@@ -35,6 +38,7 @@ class SimLoop {
   void send_snapshot();  // the state for get_state, not published
   void send_reply(std::uint64_t ticket, const v1::Reply& reply);
   void reset_pacing();
+  void update_step_rate(Clock::time_point now);
   Clock::time_point next_wake() const;
 
   zmq::socket_t pair_;
