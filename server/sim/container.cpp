@@ -42,7 +42,8 @@ void enforce_container(const Container& box, Particles& ps) {
     if ((p.array().abs() <= lim.array()).all()) continue;
     // The wall at the particle moves with omega x r; collide with the velocity relative to it.
     const Eigen::Vector3f v = ps.velocity[i];
-    Eigen::Vector3f u = box_from_world * (moving ? Eigen::Vector3f(v - omega.cross(ps.position[i])) : v);
+    Eigen::Vector3f u =
+        box_from_world * (moving ? Eigen::Vector3f(v - omega.cross(ps.position[i])) : v);
     collide(p, u, lim, e);
     const Eigen::Vector3f x = world_from_box * p;
     ps.position[i] = x;
@@ -57,8 +58,8 @@ int count_outside(const Container& box, const Particles& ps) {
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
 #pragma omp parallel for reduction(+ : outside) schedule(static) if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = rotated ? Eigen::Vector3f(box_from_world * ps.position[i])
-                                      : ps.position[i];
+    const Eigen::Vector3f p =
+        rotated ? Eigen::Vector3f(box_from_world * ps.position[i]) : ps.position[i];
     // NaN compares false, so a non-finite position counts as outside.
     if (!(p.array().abs() <= box.half_size.array()).all()) ++outside;
   }

@@ -97,8 +97,9 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested) {
   if (out.position.empty()) {
     // The volumes are smaller than one lattice cell: one particle at the first volume's centre.
     const int nb = int(scene.blocks.size());
-    const Eigen::Vector3f c = nb > 0 ? Eigen::Vector3f(0.5f * (scene.blocks[0].min + scene.blocks[0].max))
-                                     : scene.spheres[0].centre;
+    const Eigen::Vector3f c =
+        nb > 0 ? Eigen::Vector3f(0.5f * (scene.blocks[0].min + scene.blocks[0].max))
+               : scene.spheres[0].centre;
     out.position.push_back(c);
     out.velocity.push_back(owner_velocity(scene, 0));
   }

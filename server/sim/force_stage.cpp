@@ -24,9 +24,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
                     {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(),
                      f.pressure_density.data(), f.vx.data(), f.vy.data(), f.vz.data()});
     else
-      buf.gather<5>(ctx.grid, c,
-                    {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(),
-                     f.pressure_density.data()});
+      buf.gather<5>(
+          ctx.grid, c,
+          {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(), f.pressure_density.data()});
     const float* cx = buf.field(0);
     const float* cy = buf.field(1);
     const float* cz = buf.field(2);

@@ -21,7 +21,9 @@ SceneDesc default_scene() {
 
 namespace {
 
-bool finite(const Eigen::Vector3f& v) { return v.allFinite(); }
+bool finite(const Eigen::Vector3f& v) {
+  return v.allFinite();
+}
 
 // Inside the box with a tolerance of a millionth of its size (scene files carry decimals).
 bool inside(const Eigen::Vector3f& p, const Eigen::Vector3f& half) {

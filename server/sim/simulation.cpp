@@ -29,22 +29,29 @@ constexpr int kMaxRetries = 16;
 
 void check_all(const Parameters& params) {
   for (const ParameterInfo& info : parameter_table())
-    if (auto err = check_parameter(info, params.*(info.field)))
-      throw std::invalid_argument(*err);
+    if (auto err = check_parameter(info, params.*(info.field))) throw std::invalid_argument(*err);
 }
 
 }  // namespace
 
 std::string_view to_string(Stage stage) {
   switch (stage) {
-    case Stage::neighbours: return "neighbours";
-    case Stage::density: return "density";
-    case Stage::colour_field: return "colour_field";
-    case Stage::forces: return "forces";
-    case Stage::viscosity: return "viscosity";
-    case Stage::integrate: return "integrate";
-    case Stage::boundary: return "boundary";
-    case Stage::count: break;
+    case Stage::neighbours:
+      return "neighbours";
+    case Stage::density:
+      return "density";
+    case Stage::colour_field:
+      return "colour_field";
+    case Stage::forces:
+      return "forces";
+    case Stage::viscosity:
+      return "viscosity";
+    case Stage::integrate:
+      return "integrate";
+    case Stage::boundary:
+      return "boundary";
+    case Stage::count:
+      break;
   }
   return "unknown";
 }
@@ -184,7 +191,9 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   s.guard_events = guard_events;
 }
 
-Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>()) { load(scene); }
+Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>()) {
+  load(scene);
+}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
@@ -204,8 +213,12 @@ void Simulation::set_parameters(const Parameters& params) {
     if (!info.needs_restart) impl_->active.*(info.field) = params.*(info.field);
 }
 
-const Parameters& Simulation::parameters() const { return impl_->requested; }
-void Simulation::restart() { impl_->rebuild(); }
+const Parameters& Simulation::parameters() const {
+  return impl_->requested;
+}
+void Simulation::restart() {
+  impl_->rebuild();
+}
 
 const StepStats& Simulation::step() {
   Impl& m = *impl_;
@@ -246,15 +259,35 @@ const StepStats& Simulation::step() {
   return m.stats;
 }
 
-const StepStats& Simulation::last_stats() const { return impl_->stats; }
-double Simulation::time() const { return impl_->time; }
-std::uint64_t Simulation::frame() const { return impl_->frame; }
-const Particles& Simulation::particles() const { return impl_->particles; }
-Particles& Simulation::particles_mutable() { return impl_->particles; }
-const SceneDesc& Simulation::scene() const { return impl_->scene; }
-Eigen::Quaternionf Simulation::orientation() const { return impl_->orientation(); }
-float Simulation::support_radius() const { return impl_->h; }
-float Simulation::spacing() const { return impl_->d; }
-float Simulation::particle_mass() const { return impl_->mass; }
+const StepStats& Simulation::last_stats() const {
+  return impl_->stats;
+}
+double Simulation::time() const {
+  return impl_->time;
+}
+std::uint64_t Simulation::frame() const {
+  return impl_->frame;
+}
+const Particles& Simulation::particles() const {
+  return impl_->particles;
+}
+Particles& Simulation::particles_mutable() {
+  return impl_->particles;
+}
+const SceneDesc& Simulation::scene() const {
+  return impl_->scene;
+}
+Eigen::Quaternionf Simulation::orientation() const {
+  return impl_->orientation();
+}
+float Simulation::support_radius() const {
+  return impl_->h;
+}
+float Simulation::spacing() const {
+  return impl_->d;
+}
+float Simulation::particle_mass() const {
+  return impl_->mass;
+}
 
 }  // namespace sph

@@ -20,8 +20,8 @@ struct StageContext {
   Particles& particles;
   FluidFields& fields;
   NeighbourGrid& grid;
-  std::vector<CandidateBuffer>& buffers;  // one per OpenMP thread
-  std::vector<std::uint32_t>& order;      // scratch for the sort permutation
+  std::vector<CandidateBuffer>& buffers;        // one per OpenMP thread
+  std::vector<std::uint32_t>& order;            // scratch for the sort permutation
   std::vector<Eigen::Vector3f>& surface_accel;  // colour-field output, m/s^2
   const Kernels& kernels;
   float mass;  // kg per particle
@@ -33,8 +33,9 @@ struct StageContext {
 // Neighbours: sort the particles by cell (Particles::reorder) and fill fields.x/y/z.
 void sort_by_cell(StageContext& ctx);
 
-// rho_i = m sum_j W_poly6(r_ij) (self included) + the walls' share (wall_boundary.h); p_i = k (rho_i - rho0), clamped to p >= 0 when
-// clamp_negative_pressure is on. Fills inv_density and pressure_density for the later gathers.
+// rho_i = m sum_j W_poly6(r_ij) (self included) + the walls' share (wall_boundary.h); p_i = k
+// (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is on. Fills inv_density and
+// pressure_density for the later gathers.
 void compute_density(StageContext& ctx);
 
 // Colour field c = sum_j m/rho_j W_poly6: n = grad c, and where |n| > surface_threshold the

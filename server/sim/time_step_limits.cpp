@@ -20,11 +20,10 @@ StabilityLimits stability_limits(const Parameters& params, double h, double max_
   const double nu = params.viscosity / params.rest_density;
   l.viscous = nu > 0 ? 0.125 * h * h / nu : inf;
   l.force = max_accel > 0 ? 0.25 * std::sqrt(h / max_accel) : inf;
-  l.surface_tension =
-      params.surface_tension > 0
-          ? 0.25 * std::sqrt(params.rest_density * h * h * h /
-                             (2 * std::numbers::pi * params.surface_tension))
-          : inf;
+  l.surface_tension = params.surface_tension > 0
+                          ? 0.25 * std::sqrt(params.rest_density * h * h * h /
+                                             (2 * std::numbers::pi * params.surface_tension))
+                          : inf;
   return l;
 }
 

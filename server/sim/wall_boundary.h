@@ -21,8 +21,8 @@
 namespace sph {
 
 struct WallTerms {
-  float density = 0;                           // kg/m^3
-  Eigen::Vector3f push{0, 0, 0};               // box frame; times p_i/rho_i^2 gives m/s^2
+  float density = 0;              // kg/m^3
+  Eigen::Vector3f push{0, 0, 0};  // box frame; times p_i/rho_i^2 gives m/s^2
 };
 
 class WallBoundary {

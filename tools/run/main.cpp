@@ -1,0 +1,47 @@
+// sph-run: steps the simulation without any network and prints its progress.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "simulation.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sph-run: step the SPH simulation and print its progress (no network)"};
+  long steps = 0;
+  double seconds = 0;
+  long particles = 0;
+  int every = 10;
+  app.add_option("--steps", steps, "number of steps (user time steps) to run")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seconds", seconds, "simulated seconds to run (default 2 when no --steps)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--particles", particles, "particle count (overrides the scene)")
+      ->check(CLI::Range(1L, 1'000'000L));
+  app.add_option("--every", every, "print one line every N steps")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    sph::SceneDesc scene = sph::default_scene();
+    if (particles > 0) scene.params.particle_count = double(particles);
+    sph::Simulation sim(scene);
+    if (steps == 0 && seconds == 0) seconds = 2;
+    std::printf("scene %s: %zu particles, d = %.4f m, h = %.4f m, m = %.4g kg\n",
+                scene.name.c_str(), sim.particles().size(), sim.spacing(), sim.support_radius(),
+                sim.particle_mass());
+    std::printf("%8s %9s %10s %4s %10s %10s %9s %9s %6s %5s\n", "frame", "time_s", "dt_s", "sub",
+                "rho_err", "rho_errmax", "vmax_m/s", "ms/step", "guard", "out");
+    for (long k = 0; (steps > 0 && k < steps) || (steps == 0 && sim.time() < seconds); ++k) {
+      const sph::StepStats& s = sim.step();
+      if (sim.frame() % every == 0)
+        std::printf("%8llu %9.4f %10.3g %4d %10.4f %10.4f %9.4f %9.2f %6llu %5d\n",
+                    (unsigned long long)sim.frame(), sim.time(), s.dt / s.substeps, s.substeps,
+                    s.density_error_mean, s.density_error_max, s.max_speed, s.wall_ms,
+                    (unsigned long long)s.guard_events, s.particles_outside);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sph-run: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
