@@ -4,7 +4,7 @@ add_executable(security_unit_test curve_keys_test.cpp exposure_policy_test.cpp
                                   zap_handler_test.cpp)
 target_include_directories(security_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(security_unit_test PRIVATE sph_common GTest::gtest_main)
-gtest_discover_tests(security_unit_test)
+gtest_discover_tests(security_unit_test TEST_PREFIX "security.")
 
 # End-to-end: the real sph-server and sphctl (the process helpers are the server tests' own).
 if(TARGET sph-server AND TARGET sphctl)
@@ -16,7 +16,7 @@ if(TARGET sph-server AND TARGET sphctl)
   target_compile_definitions(security_e2e_test PRIVATE SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
                                                        SPHCTL_BIN="$<TARGET_FILE:sphctl>")
   add_dependencies(security_e2e_test sph-server sphctl)
-  gtest_discover_tests(security_e2e_test PROPERTIES TIMEOUT 90)
+  gtest_discover_tests(security_e2e_test TEST_PREFIX "security." PROPERTIES TIMEOUT 90)
 endif()
 
 # A quick soak (about 45 s): 32 clients against a CURVE server, a quarter of them watch-only. The
@@ -38,5 +38,5 @@ if(TARGET sph_viewer_core AND TARGET sph-server)
   target_compile_definitions(security_viewer_test PRIVATE
                              SPH_SERVER_BIN="$<TARGET_FILE:sph-server>")
   add_dependencies(security_viewer_test sph-server)
-  gtest_discover_tests(security_viewer_test PROPERTIES TIMEOUT 60)
+  gtest_discover_tests(security_viewer_test TEST_PREFIX "security." PROPERTIES TIMEOUT 60)
 endif()
