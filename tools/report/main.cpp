@@ -69,6 +69,19 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", opt.case_timeout_s, "seconds before a stability case counts as hung")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--still-particles", opt.still_counts, "still-water particle counts (list)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
+  app.add_option("--dam-particles", opt.dam_counts, "dam-break particle counts (list)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
+  app.add_option("--droplet-particles", opt.drop_counts, "droplet particle counts (list)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
+  std::vector<std::string> policies;
+  app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"adaptive", "fixed"}));
   // Child modes (used by the report itself to isolate crashes and hangs).
   std::string child_case;
   FixedStepProbe probe{1000, 1e-3, 1000, 300};
@@ -83,6 +96,8 @@ int main(int argc, char** argv) {
   }
   CLI11_PARSE(app, argc, argv);
   if (!child_case.empty()) return run_child_mode(child_case, opt.quick, probe);
+  for (const auto& p : policies)
+    opt.policies.push_back(p == "fixed" ? DtPolicy::fixed : DtPolicy::adaptive);
 
   std::istringstream list(parts);
   for (std::string part; std::getline(list, part, ',');) {

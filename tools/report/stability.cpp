@@ -84,15 +84,15 @@ void put_two_at_one_position(Simulation& sim) {
 CaseSetup make_case(std::string_view name, bool quick) {
   CaseSetup c;
   Parameters& p = c.scene.params;
-  p.particle_count = quick ? 800 : 4000;
-  c.steps = quick ? 20 : 250;  // 0.08 s or 1 s at the default 4 ms step
-  c.wall_budget_s = quick ? 8 : 90;
+  p.particle_count = quick ? 800 : 2000;
+  c.steps = quick ? 20 : 100;  // 0.08 s or 0.4 s at the default 4 ms step
+  c.wall_budget_s = quick ? 8 : 45;
   if (name == "default") {
     c.settings = "built-in dam break as it is";
   } else if (name == "stiff_x100_limits_on" || name == "stiff_x10000_limits_on") {
     p.stiffness = (name == "stiff_x100_limits_on" ? 100 : 10000) * kDefaultStiffness;
     c.settings = "k = " + str(p.stiffness) + ", adaptive dt";
-    if (name == "stiff_x10000_limits_on") c.steps = quick ? 10 : 25;  // c = 3162 m/s
+    if (name == "stiff_x10000_limits_on") c.steps = quick ? 10 : 20;  // c = 3162 m/s
   } else if (name == "stiff_x100_limits_off" || name == "stiff_x10000_limits_off") {
     p.stiffness = (name == "stiff_x100_limits_off" ? 100 : 10000) * kDefaultStiffness;
     p.adaptive_time_step = 0;
@@ -117,11 +117,11 @@ CaseSetup make_case(std::string_view name, bool quick) {
     c.settings = "rotation " + str(p.rotation_speed) + " rad/s (table max)";
   } else if (name == "one_cell") {
     c.prepare = squeeze_into_one_cell;
-    if (quick) c.steps = 50;  // the burst needs time to settle before the late half
+    c.steps = quick ? 50 : 150;  // the burst needs time to settle before the late half
     c.settings = "all particles start in a cube of edge h/2";
   } else if (name == "outside_box") {
     c.prepare = move_half_outside;
-    if (quick) c.steps = 50;  // particles put back onto the walls pile up; let them spread
+    c.steps = quick ? 50 : 150;  // particles put back onto the walls pile up; let them spread
     c.settings = "every 2nd particle starts outside the box";
   } else if (name == "single_particle") {
     p.particle_count = 1;

@@ -1,5 +1,6 @@
 #include "sweep.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -63,6 +64,27 @@ Plan make_plan(const SweepOptions& o) {
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
     plan.dt_steps = 400;
   }
+  // Overrides from the command line: the same configuration, other counts or policies.
+  auto override = [&](auto& configs, const std::vector<int>& counts) {
+    if (counts.empty() && o.policies.empty()) return;
+    using Config = typename std::decay_t<decltype(configs)>::value_type;
+    const Config base = configs.empty() ? Config{} : configs.front();
+    std::vector<int> n = counts;
+    if (n.empty())
+      for (const auto& c : configs)
+        if (std::find(n.begin(), n.end(), c.particles) == n.end()) n.push_back(c.particles);
+    const std::vector<DtPolicy> pol = o.policies.empty() ? both : o.policies;
+    configs.clear();
+    for (int count : n)
+      for (auto policy : pol) {
+        Config c = base;
+        c.particles = count, c.policy = policy;
+        configs.push_back(c);
+      }
+  };
+  override(plan.still, o.still_counts);
+  override(plan.dam, o.dam_counts);
+  override(plan.drop, o.drop_counts);
   return plan;
 }
 

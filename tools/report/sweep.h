@@ -20,6 +20,9 @@ struct SweepOptions {
   std::string started_utc;
   std::string self;             // this executable, for the child-process cases
   double case_timeout_s = 300;  // a stability case running longer counts as hung
+  // Overrides of the plan's particle counts and policies (empty: the plan's own).
+  std::vector<int> still_counts, dam_counts, drop_counts;
+  std::vector<DtPolicy> policies;
 };
 
 Report run_report(const SweepOptions& options, std::ostream& progress);
