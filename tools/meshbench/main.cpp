@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <stdexcept>
@@ -119,6 +120,9 @@ int main(int argc, char** argv) {
       positions.assign(p, p + 3 * sim.particles().size());
       if (!snapshot.empty()) save_snapshot(snapshot, settle, positions);
     }
+    const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
+    std::printf("OMP_WAIT_POLICY=%s (passive keeps idle threads off a shared CPU)\n",
+                wait_policy ? wait_policy : "(unset: spin, then sleep)");
     std::printf("fluid volume n d^3 = %.4f m^3; load average before timing: %s\n",
                 double(sim.particles().size()) * std::pow(double(sim.spacing()), 3),
                 load_average().c_str());
