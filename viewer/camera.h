@@ -25,7 +25,7 @@ struct CameraSettings {
 struct CameraPose {
   Eigen::Vector3f target{0, 0, 0};  // m, world frame
   float yaw_deg = 0;
-  float pitch_deg = 12;
+  float pitch_deg = 20;
   float distance = 2.6f;  // m
 };
 

@@ -144,7 +144,12 @@ int run(const Options& o) {
   auto last_frame = started;
   std::optional<Clock::time_point> first_particles;
   int frames_rendered = 0, frames_counted = 0;
+  // Figures printed in --frames mode: frames drawn with particles on screen, the time they took
+  // without the frame cap's sleep, and the uploads.
+  int frames_with_particles = 0, uploads = 0;
+  double work_seconds = 0, upload_seconds = 0;
   bool dragging = false, quit = false;
+  ConnectionState connection = ConnectionState::connecting;
 
   while (!quit) {
     const auto now = Clock::now();
@@ -187,8 +192,12 @@ int run(const Options& o) {
     if (!ImGui::GetIO().WantCaptureKeyboard) move_camera(camera, seconds);
 
     session.update(now);
+    connection = session.connection(now);
     if (session.particle_generation() != uploaded_particles && session.particles()) {
+      const auto upload_start = Clock::now();
       renderer.upload_particles(*session.particles());
+      upload_seconds += std::chrono::duration<double>(Clock::now() - upload_start).count();
+      ++uploads;
       uploaded_particles = session.particle_generation();
       if (!first_particles) first_particles = now;
     }
@@ -214,7 +223,6 @@ int run(const Options& o) {
     ImGui_ImplSDL2_NewFrame();
     ImGui::NewFrame();
     if (!o.hide_ui) {
-      const ConnectionState connection = session.connection(now);
       draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection});
       draw_connection_banner(session, connection);
       toggles = draw_panel(session, toggles);
@@ -233,6 +241,10 @@ int run(const Options& o) {
       quit = true;
     }
     SDL_GL_SwapWindow(window.get());
+    if (first_particles) {
+      ++frames_with_particles;
+      work_seconds += std::chrono::duration<double>(Clock::now() - now).count();
+    }
 
     if (o.max_fps > 0) {
       const auto budget = std::chrono::duration<double>(1.0 / o.max_fps);
@@ -243,9 +255,15 @@ int run(const Options& o) {
 
   const double total = std::chrono::duration<double>(Clock::now() - started).count();
   if (o.frames > 0) {
-    std::printf("rendered %d frames in %.2f s (%.1f fps), %u particles, connection %s\n",
-                frames_rendered, total, frames_rendered / total, renderer.particle_count(),
-                std::string(to_string(session.connection())).c_str());
+    std::printf("rendered %d frames in %.2f s, %u particles, connection %s\n", frames_rendered,
+                total, renderer.particle_count(), std::string(to_string(connection)).c_str());
+    if (frames_with_particles > 0)
+      std::printf(
+          "with particles: %d frames, %.2f ms of work each (%.0f fps uncapped), "
+          "%d uploads of %.2f ms each\n",
+          frames_with_particles, 1e3 * work_seconds / frames_with_particles,
+          frames_with_particles / work_seconds, uploads,
+          uploads ? 1e3 * upload_seconds / uploads : 0.0);
     if (!o.screenshot.empty()) std::printf("wrote %s\n", o.screenshot.c_str());
     if (!first_particles) {
       std::fprintf(stderr, "sph-viewer: no particle frame arrived from %s within %.0f s\n",

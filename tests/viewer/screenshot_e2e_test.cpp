@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -194,8 +195,10 @@ TEST(ViewerScreenshot, ShowsTheCubesEdgesAndBlueParticlesWhereTheyAre) {
 }
 
 TEST(ViewerScreenshot, TheCubeIsTurnedByTheFramesOrientation) {
-  auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--set",
-                                    "rotation_speed=6", "--set", "time_step=0.02"});
+  // Few particles: the steps that turn the box then take little time.
+  auto server =
+      test::start_server({"--scene", test::test_scene(), "--paused", "--set", "rotation_speed=6",
+                          "--set", "time_step=0.02", "--set", "particle_count=500"});
   {
     zmq::context_t context;
     net::CommandClient client(context, server.endpoints.cmd, 60000ms);
@@ -228,6 +231,27 @@ TEST(ViewerScreenshot, TheCubeIsTurnedByTheFramesOrientation) {
   EXPECT_GT(tested, 50);
   EXPECT_GT(turned, 0.95);
   EXPECT_LT(upright, 0.5) << "the edges are where an unturned cube would be";
+}
+
+TEST(ViewerScreenshot, WorksUnderXvfbToo) {
+  const std::string xvfb_run = "/usr/bin/xvfb-run";
+  if (!std::filesystem::exists(xvfb_run)) GTEST_SKIP() << "xvfb-run is not installed";
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  test::TempDir dir;
+  const std::string png = (dir.path() / "xvfb.png").string();
+  test::ChildProcess viewer(
+      xvfb_run,
+      {"-a", SPH_VIEWER_BIN, "--pub", server.endpoints.pub, "--cmd", server.endpoints.cmd,
+       "--frames", "3", "--screenshot", png, "--hide-ui", "--width", std::to_string(kWidth),
+       "--height", std::to_string(kHeight)},
+      {{"SDL_VIDEODRIVER", "x11"}});
+  ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
+  const Image img = load_png(png);
+  ASSERT_EQ(img.width, kWidth);
+  int blue = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) blue += is_particle_blue(img.at(x, y));
+  EXPECT_GT(blue, 1000);
 }
 
 TEST(ViewerScreenshot, WithoutAServerItStillWritesThePictureAndSaysSo) {
