@@ -25,8 +25,11 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::string server = SPH_SERVER_BIN;
+  // A column at rest: every step costs the same, so the rate measures the server, not the flow
+  // (a dam break sub-steps more while it splashes, which would swamp the comparison).
+  std::string scene = std::string(SPH_SCENES_DIR) + "/still_water.json";
   double seconds = 120;          // chaos phase
-  double baseline_seconds = 15;  // one viewer only
+  double baseline_seconds = 15;  // one viewer only, before and again after the clients
   double warmup_seconds = 3;
   int clients = 32;
   int particles = 3000;
@@ -39,8 +42,9 @@ struct Options {
 };
 
 struct Samples {
-  std::vector<double> rates;                 // steps/s per one-second window
-  std::vector<std::pair<double, long>> rss;  // (seconds into the phase, kB)
+  std::vector<double> rates;                        // steps/s per one-second window
+  std::vector<std::pair<double, long>> rss;         // (seconds into the phase, kB)
+  double wall_seconds = 0, server_cpu_seconds = 0;  // over the phase
   double mean_rate() const {
     return rates.empty() ? 0 : std::accumulate(rates.begin(), rates.end(), 0.0) / rates.size();
   }
@@ -56,11 +60,14 @@ struct Samples {
 bool observe(sph::soak::StepRateMeter& meter, sph::soak::ServerChild& server, double seconds,
              Samples& out) {
   const auto start = Clock::now();
+  const double cpu_start = server.cpu_seconds();
   while (std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
     if (auto rate = meter.measure(1000ms)) out.rates.push_back(*rate);
     if (!server.alive()) return false;
     out.rss.emplace_back(std::chrono::duration<double>(Clock::now() - start).count(),
                          server.resident_kb());
+    out.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    out.server_cpu_seconds = server.cpu_seconds() - cpu_start;
   }
   return true;
 }
@@ -106,6 +113,14 @@ void print_rates(const char* label, const Samples& s) {
             << std::setprecision(1) << s.mean_rate() << " steps/s (windows: " << s.rates.size();
   if (!s.rates.empty()) std::cout << ", min " << *lo << ", max " << *hi;
   std::cout << ")\n";
+  // How much CPU the server got: on a shared machine a lower rate with a lower share is the
+  // machine's contention, not the server's; steps per CPU-second shows what the server did with it.
+  if (s.wall_seconds > 0 && s.server_cpu_seconds > 0)
+    std::cout << std::setw(28) << ""
+              << "server CPU " << std::setprecision(0)
+              << 100 * s.server_cpu_seconds / s.wall_seconds << "% of one core, "
+              << std::setprecision(1) << s.mean_rate() * s.wall_seconds / s.server_cpu_seconds
+              << " steps per server CPU-second\n";
 }
 
 }  // namespace
@@ -114,6 +129,7 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"sph-soak: bounded soak test of sph-server on loopback (see docs/remote.md)"};
   app.add_option("--server", o.server, "sph-server binary")->capture_default_str();
+  app.add_option("--scene", o.scene, "scene file for the server")->capture_default_str();
   app.add_option("--seconds", o.seconds, "length of the misbehaving-clients phase")
       ->check(CLI::Range(1.0, 86400.0))
       ->capture_default_str();
@@ -142,8 +158,9 @@ int main(int argc, char** argv) {
   try {
     WorkDir work;
     Keys keys;
-    std::vector<std::string> args{"--threads", std::to_string(o.threads), "--set",
-                                  "particle_count=" + std::to_string(o.particles)};
+    std::vector<std::string> args{"--scene",   o.scene,
+                                  "--threads", std::to_string(o.threads),
+                                  "--set",     "particle_count=" + std::to_string(o.particles)};
     if (o.curve) {
       keys = make_keys(work.path / "keys");
       args.insert(args.end(), keys.server_args.begin(), keys.server_args.end());
@@ -154,9 +171,9 @@ int main(int argc, char** argv) {
 
     zmq::context_t context(2);
     sph::soak::StepRateMeter meter(context, server.pub(), keys.steer);
-    Samples warmup, baseline, chaos;
+    Samples warmup, before, chaos, after;
     bool alive = observe(meter, server, o.warmup_seconds, warmup) &&
-                 observe(meter, server, o.baseline_seconds, baseline);
+                 observe(meter, server, o.baseline_seconds, before);
 
     std::atomic<bool> stop{false};
     std::vector<std::unique_ptr<sph::soak::ChaosClient>> clients;
@@ -174,6 +191,12 @@ int main(int argc, char** argv) {
     if (alive) alive = observe(meter, server, o.seconds, chaos);
     stop = true;
     for (auto& t : threads) t.join();
+    // One viewer again: the mean of before and after cancels a slow drift of the machine's load.
+    if (alive) alive = observe(meter, server, o.baseline_seconds, after);
+    Samples baseline = before;
+    baseline.rates.insert(baseline.rates.end(), after.rates.begin(), after.rates.end());
+    baseline.wall_seconds += after.wall_seconds;
+    baseline.server_cpu_seconds += after.server_cpu_seconds;
 
     sph::soak::Tally total;
     for (const auto& client : clients) total.merge(client->tally());
@@ -189,11 +212,13 @@ int main(int argc, char** argv) {
 
     std::cout << "\n--- sph-soak: " << o.clients << " clients for " << o.seconds << " s, "
               << o.particles << " particles, " << o.threads << " server thread(s) ---\n";
-    print_rates("step rate, one viewer:", baseline);
+    print_rates("one viewer, before:", before);
+    print_rates("one viewer, after:", after);
+    print_rates("one viewer, both:", baseline);
     print_rates("step rate, with clients:", chaos);
     std::cout << std::setprecision(3) << "rate ratio: " << ratio
               << (o.check_rate ? "" : " (not checked)") << "\n"
-              << "server RSS: baseline peak " << baseline.peak_rss(0, 1e9) / 1024
+              << "server RSS: baseline peak " << before.peak_rss(0, 1e9) / 1024
               << " MB, first half peak " << first_half / 1024 << " MB, second half peak "
               << second_half / 1024 << " MB (growth " << std::setprecision(1) << growth_mb
               << " MB)\n"

@@ -36,6 +36,8 @@ class ServerChild {
 
   // VmRSS from /proc/PID/status in kB; 0 when the process is gone.
   long resident_kb() const;
+  // User + system CPU time of the whole process so far, s (from /proc/PID/stat); 0 when gone.
+  double cpu_seconds() const;
   std::string log_text() const;
 
  private:
