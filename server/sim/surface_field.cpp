@@ -61,23 +61,23 @@ int SparseField::slot(int bx, int by, int bz) const {
 }
 
 void SparseField::prepare(const SurfaceGrid& grid, const float* positions, std::size_t n,
-                          const Eigen::Quaternionf& world_from_box, float support_radius,
+                          const Eigen::Quaternionf& world_from_box, float kernel_radius,
                           float spacing) {
   grid_ = grid;
-  reach_ = Eigen::Vector3f::Constant(support_radius).cwiseQuotient(grid.cell);
-  scale_ = grid.cell / support_radius;
+  reach_ = Eigen::Vector3f::Constant(kernel_radius).cwiseQuotient(grid.cell);
+  scale_ = grid.cell / kernel_radius;
   // d^3 * 315/(64 pi h^9) (h^2 - r^2)^3 = 315/(64 pi) (d/h)^3 (1 - r^2/h^2)^3.
-  const double ratio = double(spacing) / support_radius;
+  const double ratio = double(spacing) / kernel_radius;
   weight_ = float(315.0 / (64.0 * std::numbers::pi) * ratio * ratio * ratio);
 
-  make_splats(positions, n, world_from_box.conjugate(), support_radius);
+  make_splats(positions, n, world_from_box.conjugate(), kernel_radius);
   bin_splats();
 
   values_.resize(active_.size() * kFieldBlockNodes);
 }
 
 void SparseField::make_splats(const float* positions, std::size_t n,
-                              const Eigen::Quaternionf& box_from_world, float support_radius) {
+                              const Eigen::Quaternionf& box_from_world, float kernel_radius) {
   splats_.clear();
   const Eigen::Matrix3f rotation = box_from_world.toRotationMatrix();
   const Eigen::Array3f half = 0.5f * grid_.box_size.array();
@@ -91,15 +91,15 @@ void SparseField::make_splats(const float* positions, std::size_t n,
     }
     const Eigen::Array3f box = (rotation * world).array().max(-half).min(half);
     const Eigen::Array3f g = (box + half) / grid_.cell.array() + 0.5f;
-    // Per axis, the coordinate itself and its mirror images across the walls within h:
+    // Per axis, the coordinate itself and its mirror images across the walls within reach:
     // across the low wall (node coordinate 1/2) g -> 1 - g, across the high one g -> 2N + 1 - g.
     float choices[3][3];
     int count[3];
     for (int a = 0; a < 3; ++a) {
       count[a] = 0;
       choices[a][count[a]++] = g[a];
-      if ((g[a] - 0.5f) * grid_.cell[a] < support_radius) choices[a][count[a]++] = 1.0f - g[a];
-      if ((wall_high[a] - g[a]) * grid_.cell[a] < support_radius)
+      if ((g[a] - 0.5f) * grid_.cell[a] < kernel_radius) choices[a][count[a]++] = 1.0f - g[a];
+      if ((wall_high[a] - g[a]) * grid_.cell[a] < kernel_radius)
         choices[a][count[a]++] = 2.0f * wall_high[a] - g[a];
     }
     for (int z = 0; z < count[2]; ++z)

@@ -39,12 +39,14 @@ struct SurfaceGrid {
   }
 };
 
-// f(x) = sum_j d^3 W_poly6(|x - x_j|, h): the fluid's smoothed volume fraction. It is about 1
+// f(x) = sum_j d^3 W_poly6(|x - x_j|, r), r the kernel radius (h, or a multiple of it): the
+// fluid's smoothed volume fraction. It is about 1
 // inside a fluid at rest density (m = rho0 d^3 makes it rho / rho0) and falls to 1/2 where a flat
-// free surface is, by the kernel's symmetry. Particles within h of a wall are mirrored across it
-// (and across two or three walls near an edge or corner), as if the fluid went on behind the wall:
-// the field stays ~1 up to the wall, so a pool is flat right up to the walls and the closing face
-// along a wall lies on the wall (halfway between the last node inside and the padding node).
+// free surface is, by the kernel's symmetry. Particles within the kernel radius of a wall are
+// mirrored across it (and across two or three walls near an edge or corner), as if the fluid went
+// on behind the wall: the field stays ~1 up to the wall, so a pool is flat right up to the walls
+// and the closing face along a wall lies on the wall (halfway between the last node inside and the
+// padding node).
 class SparseField {
  public:
   // Prepares the field for n particles (packed x y z, world frame) in a box with orientation
@@ -53,7 +55,7 @@ class SparseField {
   // std::invalid_argument on a non-finite position. Reuses its buffers: allocates only when the
   // fluid needs more than ever before. The values are then made by sample(), once per slot.
   void prepare(const SurfaceGrid& grid, const float* positions, std::size_t n,
-               const Eigen::Quaternionf& world_from_box, float support_radius, float spacing);
+               const Eigen::Quaternionf& world_from_box, float kernel_radius, float spacing);
   // Sums the splats into one active block; distinct slots may be sampled concurrently.
   void sample(int slot);
 
@@ -72,13 +74,13 @@ class SparseField {
 
  private:
   void make_splats(const float* positions, std::size_t n, const Eigen::Quaternionf& box_from_world,
-                   float support_radius);
+                   float kernel_radius);
   void bin_splats();
 
   SurfaceGrid grid_;
-  Eigen::Vector3f reach_{0, 0, 0};  // h in node units per axis
-  Eigen::Vector3f scale_{0, 0, 0};  // cell / h per axis
-  float weight_ = 0;                // 315/(64 pi) (d/h)^3: d^3 W_poly6 = weight_ (1 - r^2/h^2)^3
+  Eigen::Vector3f reach_{0, 0, 0};  // kernel radius r in node units per axis
+  Eigen::Vector3f scale_{0, 0, 0};  // cell / r per axis
+  float weight_ = 0;                // 315/(64 pi) (d/r)^3: d^3 W_poly6 = weight_ (1 - x^2/r^2)^3
 
   std::vector<Eigen::Vector3f> splats_;    // particles and their mirror images, node coords
   std::vector<std::uint8_t> marked_;       // per block: near a particle

@@ -88,6 +88,9 @@ void check_settings(const SurfaceMeshSettings& s) {
   else if (!positive(s.iso_level))
     err << "surface mesh: iso level " << s.iso_level
         << " must be positive (the field is 0 outside the fluid, ~1 inside)";
+  else if (!(s.kernel_scale >= 0.5f && s.kernel_scale <= 4.0f))
+    err << "surface mesh: kernel scale " << s.kernel_scale
+        << " must be between 0.5 and 4 (the field's kernel radius in units of h)";
   else if (!s.orientation.coeffs().allFinite() || std::abs(s.orientation.norm() - 1.0f) > 1e-3f)
     err << "surface mesh: orientation " << s.orientation.coeffs().transpose()
         << " (x y z w) must be a unit quaternion";
@@ -130,7 +133,8 @@ void SurfaceMesher::build(const float* positions, std::size_t n,
   if (n == 0) return;
 
   const Eigen::Quaternionf orientation = settings.orientation.normalized();
-  ws.field.prepare(grid, positions, n, orientation, settings.support_radius, settings.spacing);
+  ws.field.prepare(grid, positions, n, orientation, settings.kernel_scale * settings.support_radius,
+                   settings.spacing);
 
   const int slots = int(ws.field.active_blocks().size());
   ws.scratch.resize(std::size_t(omp_get_max_threads()) * kExtNodes);

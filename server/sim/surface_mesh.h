@@ -34,6 +34,10 @@ struct SurfaceMeshSettings {
   // fraction: ~1 inside, 0 outside) equals this. 1/2 puts a flat free surface where the fluid
   // ends, half a particle spacing above the top layer of particles (tests/mesh checks it).
   float iso_level = 0.5f;
+  // Radius of the field's kernel in units of support_radius. 1 samples the fluid as the solver
+  // sees it; the iso-surface of disordered particles then carries bumps of about a particle
+  // spacing. 1.5 smooths them away at about 1.6 times the cost (sph-meshbench measures both).
+  float kernel_scale = 1.0f;
 };
 
 // What the last build did and where its time went (wall clock, ms).

@@ -138,6 +138,35 @@ TEST_P(PoolMesh, TopIsFlatAtTheFluidsHeight) {
 
 INSTANTIATE_TEST_SUITE_P(GridSpacingInH, PoolMesh, ::testing::Values(0.5f, 0.25f));
 
+// A wider field kernel (kernel_scale 1.5) smooths the surface; the iso level still puts a flat
+// top where the fluid ends, and a ball keeps its volume.
+TEST(SurfaceMesh, WiderKernelKeepsTheCalibration) {
+  const Eigen::Vector3f box(0.4f, 0.6f, 0.36f);
+  auto s = settings(0.5f, box);
+  s.kernel_scale = 1.5f;
+  const float height = -0.5f * box.y() + 12 * kSpacing;
+  const SurfaceMesh pool =
+      mesh_of(test::lattice_block(-0.5f * box, {box.x() / 2, height, box.z() / 2}, kSpacing), s);
+  EXPECT_EQ(topology_problem(pool, min_area(s)), "");
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < pool.vertex_count(); ++i) {
+    const Eigen::Vector3f p = mesh_vertex(pool, i);
+    if (mesh_normal(pool, i).y() < 0.5f || std::abs(p.x()) > 0.5f * box.x() - s.grid_spacing ||
+        std::abs(p.z()) > 0.5f * box.z() - s.grid_spacing)
+      continue;
+    ++top;
+    EXPECT_NEAR(p.y(), height, kH / 4);
+  }
+  EXPECT_GT(top, 50u);
+
+  s.box_size = {1, 1, 1};
+  const float r = 0.16f;
+  const SurfaceMesh ball = mesh_of(test::lattice_ball({0.01f, 0, 0}, r, kSpacing), s);
+  EXPECT_EQ(topology_problem(ball, min_area(s)), "");
+  const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_NEAR(enclosed_volume(ball), volume, 0.10 * volume);
+}
+
 // A block in the corner touching three walls: the mesh closes on the walls, its volume is the
 // block's, and the faces on a wall face out through it.
 TEST(SurfaceMesh, FluidTouchingWallsGivesAClosedMesh) {
@@ -254,6 +283,12 @@ TEST(SurfaceMesh, RefusesBadInputWithAMessage) {
   s = settings(0.5f);
   s.grid_spacing = 1e-5f;
   EXPECT_NE(message(s).find("coarser"), std::string::npos);
+  s = settings(0.5f);
+  s.kernel_scale = 0.1f;
+  EXPECT_NE(message(s).find("kernel scale"), std::string::npos);
+  s = settings(0.5f);
+  s.iso_level = 0;
+  EXPECT_NE(message(s).find("iso level"), std::string::npos);
   const std::vector<float> bad{0, std::numeric_limits<float>::infinity(), 0};
   EXPECT_NE(message(settings(0.5f), bad.data()).find("particle 0"), std::string::npos);
 }

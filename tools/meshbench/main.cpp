@@ -3,6 +3,7 @@
 //
 //   sph-meshbench [--particles 50000] [--settle 0.4] [--spacings 0.5,0.25] [--repeats 30]
 //                 [--threads 0,1]   (OpenMP threads per run; 0 = all)
+//                 [--kernel-scales 1] (field kernel radius in units of h, see surface_mesh.h)
 //                 [--snapshot FILE] (reuse the stepped positions saved there by an earlier run
 //                                    with the same --particles and --settle; saved when absent)
 //
@@ -94,6 +95,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", thread_counts, "OpenMP threads per run, 0 = all")
       ->delimiter(',')
       ->check(CLI::Range(0, 256));
+  std::vector<double> kernel_scales{1.0};
+  app.add_option("--kernel-scales", kernel_scales, "field kernel radii in units of h")
+      ->delimiter(',')
+      ->check(CLI::Range(0.5, 4.0));
   std::string snapshot;
   app.add_option("--snapshot", snapshot, "file to reuse (or save) the stepped positions");
   CLI11_PARSE(app, argc, argv);
@@ -127,53 +132,56 @@ int main(int argc, char** argv) {
                 double(sim.particles().size()) * std::pow(double(sim.spacing()), 3),
                 load_average().c_str());
 
-    for (int threads : thread_counts)
-      for (double spacing : spacings) {
-        omp_set_num_threads(threads > 0 ? threads : all_threads);
-        sph::SurfaceMeshSettings s;
-        s.support_radius = sim.support_radius();
-        s.spacing = sim.spacing();
-        s.grid_spacing = float(spacing) * sim.support_radius();
-        s.box_size = sim.scene().box_size;
-        s.orientation = sim.orientation();
-        sph::SurfaceMesher mesher;
-        sph::SurfaceMesh mesh;
-        const float* p = positions.data();
-        const std::size_t n = positions.size() / 3;
-        mesher.build(p, n, s, mesh);  // warm-up: buffers grow to size once
-        std::vector<double> wall, field, contour;
-        const double cpu0 = process_cpu_ms();
-        for (int r = 0; r < repeats; ++r) {
-          const auto a = std::chrono::steady_clock::now();
-          mesher.build(p, n, s, mesh);
-          wall.push_back(
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a)
-                  .count());
-          field.push_back(mesher.last_stats().field_ms);
-          contour.push_back(mesher.last_stats().contour_ms);
+    for (double kernel_scale : kernel_scales)
+      for (int threads : thread_counts)
+        for (double spacing : spacings) {
+          omp_set_num_threads(threads > 0 ? threads : all_threads);
+          sph::SurfaceMeshSettings s;
+          s.support_radius = sim.support_radius();
+          s.spacing = sim.spacing();
+          s.grid_spacing = float(spacing) * sim.support_radius();
+          s.box_size = sim.scene().box_size;
+          s.orientation = sim.orientation();
+          s.kernel_scale = float(kernel_scale);
+          sph::SurfaceMesher mesher;
+          sph::SurfaceMesh mesh;
+          const float* p = positions.data();
+          const std::size_t n = positions.size() / 3;
+          mesher.build(p, n, s, mesh);  // warm-up: buffers grow to size once
+          std::vector<double> wall, field, contour;
+          const double cpu0 = process_cpu_ms();
+          for (int r = 0; r < repeats; ++r) {
+            const auto a = std::chrono::steady_clock::now();
+            mesher.build(p, n, s, mesh);
+            wall.push_back(
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a)
+                    .count());
+            field.push_back(mesher.last_stats().field_ms);
+            contour.push_back(mesher.last_stats().contour_ms);
+          }
+          const double cpu_per_build = (process_cpu_ms() - cpu0) / repeats;
+          const std::size_t bytes = (mesh.vertices.size() + mesh.normals.size()) * sizeof(float) +
+                                    mesh.indices.size() * sizeof(std::uint32_t);
+          const std::string problem = sph::topology_problem(mesh, 0.0);
+          const sph::SurfaceMeshStats& st = mesher.last_stats();
+          std::printf(
+              "\ngrid spacing h*%.3g = %.4f m, kernel radius %.3g h, %d threads (%d builds)\n",
+              spacing, s.grid_spacing, kernel_scale, omp_get_max_threads(), repeats);
+          std::printf("  mesh time   median %.2f ms, min %.2f, p90 %.2f, max %.2f (wall)\n",
+                      percentile(wall, 0.5), percentile(wall, 0.0), percentile(wall, 0.9),
+                      percentile(wall, 1.0));
+          std::printf("  split       field %.2f ms + contour %.2f ms (medians)\n",
+                      percentile(field, 0.5), percentile(contour, 0.5));
+          std::printf("  cpu time    %.2f ms per build, all threads\n", cpu_per_build);
+          std::printf("  mesh        %zu triangles, %zu vertices, %zu bytes per frame (%.2f MB)\n",
+                      mesh.triangle_count(), mesh.vertex_count(), bytes, double(bytes) / 1e6);
+          std::printf(
+              "  sparse      %zu of %zu blocks sampled, %zu splats (particles + wall images)\n",
+              st.active_blocks, st.grid_blocks, st.splats);
+          std::printf("  topology    %s, enclosed volume %.4f m^3\n",
+                      problem.empty() ? "closed 2-manifold" : problem.c_str(),
+                      sph::enclosed_volume(mesh));
         }
-        const double cpu_per_build = (process_cpu_ms() - cpu0) / repeats;
-        const std::size_t bytes = (mesh.vertices.size() + mesh.normals.size()) * sizeof(float) +
-                                  mesh.indices.size() * sizeof(std::uint32_t);
-        const std::string problem = sph::topology_problem(mesh, 0.0);
-        const sph::SurfaceMeshStats& st = mesher.last_stats();
-        std::printf("\ngrid spacing h*%.3g = %.4f m, %d threads (%d builds)\n", spacing,
-                    s.grid_spacing, omp_get_max_threads(), repeats);
-        std::printf("  mesh time   median %.2f ms, min %.2f, p90 %.2f, max %.2f (wall)\n",
-                    percentile(wall, 0.5), percentile(wall, 0.0), percentile(wall, 0.9),
-                    percentile(wall, 1.0));
-        std::printf("  split       field %.2f ms + contour %.2f ms (medians)\n",
-                    percentile(field, 0.5), percentile(contour, 0.5));
-        std::printf("  cpu time    %.2f ms per build, all threads\n", cpu_per_build);
-        std::printf("  mesh        %zu triangles, %zu vertices, %zu bytes per frame (%.2f MB)\n",
-                    mesh.triangle_count(), mesh.vertex_count(), bytes, double(bytes) / 1e6);
-        std::printf(
-            "  sparse      %zu of %zu blocks sampled, %zu splats (particles + wall images)\n",
-            st.active_blocks, st.grid_blocks, st.splats);
-        std::printf("  topology    %s, enclosed volume %.4f m^3\n",
-                    problem.empty() ? "closed 2-manifold" : problem.c_str(),
-                    sph::enclosed_volume(mesh));
-      }
     std::printf("\nload average after timing: %s\n", load_average().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sph-meshbench: %s\n", e.what());
