@@ -1,5 +1,7 @@
 #include "surface_field.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -78,23 +80,15 @@ void SparseField::prepare(const SurfaceGrid& grid, const float* positions, std::
 
 void SparseField::make_splats(const float* positions, std::size_t n,
                               const Eigen::Quaternionf& box_from_world, float kernel_radius) {
-  splats_.clear();
   const Eigen::Matrix3f rotation = box_from_world.toRotationMatrix();
   const Eigen::Array3f half = 0.5f * grid_.box_size.array();
   const Eigen::Array3f wall_high = grid_.cells.cast<float>().array() + 0.5f;
-  for (std::size_t i = 0; i < n; ++i) {
+  // Per axis, the coordinate itself and its mirror images across the walls within reach: across
+  // the low wall (node coordinate 1/2) g -> 1 - g, across the high one g -> 2N + 1 - g.
+  const auto images = [&](std::size_t i, float(&choices)[3][3], int(&count)[3]) {
     const Eigen::Vector3f world = Eigen::Map<const Eigen::Vector3f>(positions + 3 * i);
-    if (!world.allFinite()) {
-      std::ostringstream err;
-      err << "surface mesh: particle " << i << " has a non-finite position " << world.transpose();
-      throw std::invalid_argument(err.str());
-    }
     const Eigen::Array3f box = (rotation * world).array().max(-half).min(half);
     const Eigen::Array3f g = (box + half) / grid_.cell.array() + 0.5f;
-    // Per axis, the coordinate itself and its mirror images across the walls within reach:
-    // across the low wall (node coordinate 1/2) g -> 1 - g, across the high one g -> 2N + 1 - g.
-    float choices[3][3];
-    int count[3];
     for (int a = 0; a < 3; ++a) {
       count[a] = 0;
       choices[a][count[a]++] = g[a];
@@ -102,22 +96,52 @@ void SparseField::make_splats(const float* positions, std::size_t n,
       if ((wall_high[a] - g[a]) * grid_.cell[a] < kernel_radius)
         choices[a][count[a]++] = 2.0f * wall_high[a] - g[a];
     }
-    for (int z = 0; z < count[2]; ++z)
-      for (int y = 0; y < count[1]; ++y)
-        for (int x = 0; x < count[0]; ++x)
-          splats_.emplace_back(choices[0][x], choices[1][y], choices[2][z]);
+    return count[0] * count[1] * count[2];
+  };
+
+  // Count, offsets, fill: the splats come out in particle order whatever the thread count.
+  splat_offset_.resize(n + 1);
+  const long count = long(n);
+  long first_bad = count;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (long i = 0; i < count; ++i) {
+    if (!Eigen::Map<const Eigen::Vector3f>(positions + 3 * i).allFinite()) {
+      first_bad = std::min(first_bad, i);
+      splat_offset_[i + 1] = 0;
+      continue;
+    }
+    float choices[3][3];
+    int counts[3];
+    splat_offset_[i + 1] = std::uint32_t(images(std::size_t(i), choices, counts));
+  }
+  if (first_bad < count) {
+    std::ostringstream err;
+    err << "surface mesh: particle " << first_bad << " has a non-finite position "
+        << Eigen::Map<const Eigen::Vector3f>(positions + 3 * first_bad).transpose();
+    throw std::invalid_argument(err.str());
+  }
+  splat_offset_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) splat_offset_[i + 1] += splat_offset_[i];
+  splats_.resize(splat_offset_[n]);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < count; ++i) {
+    float choices[3][3];
+    int counts[3];
+    images(std::size_t(i), choices, counts);
+    Eigen::Vector3f* out = splats_.data() + splat_offset_[i];
+    for (int z = 0; z < counts[2]; ++z)
+      for (int y = 0; y < counts[1]; ++y)
+        for (int x = 0; x < counts[0]; ++x) *out++ = {choices[0][x], choices[1][y], choices[2][z]};
   }
 }
 
 void SparseField::bin_splats() {
   const std::size_t blocks = grid_.block_count();
-  marked_.assign(blocks, 0);
-  list_start_.assign(blocks + 1, 0);
   const Eigen::Array3i first_node = Eigen::Array3i::Ones();
   const Eigen::Array3i last_node = grid_.cells.array();  // interior nodes 1 .. N
   const Eigen::Array3i last_any = grid_.nodes.array() - 1;
 
-  // Node range of a splat: interior nodes closer than h. Returns false when there is none.
+  // Node range of a splat: interior nodes closer than the kernel radius; false when none.
   const auto node_range = [&](const Eigen::Vector3f& g, Eigen::Array3i& lo, Eigen::Array3i& hi) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::max(first_node[a], int(std::ceil(g[a] - reach_[a])));
@@ -127,44 +151,68 @@ void SparseField::bin_splats() {
     return true;
   };
 
-  // Pass 1: count the splats each block receives, and mark the blocks holding a node within one
-  // node of a splat's range, so that every node with a value has its neighbours stored too
-  // (marching cubes reads the cell corners, central differences the neighbours).
-  Eigen::Array3i lo, hi;
-  for (const Eigen::Vector3f& g : splats_) {
-    if (!node_range(g, lo, hi)) continue;
-    const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
-    for (int bz = b0.z(); bz <= b1.z(); ++bz)
-      for (int by = b0.y(); by <= b1.y(); ++by)
-        for (int bx = b0.x(); bx <= b1.x(); ++bx) ++list_start_[grid_.block_index(bx, by, bz) + 1];
-    const Eigen::Array3i m0 = (lo - 1).max(0) / kFieldBlock;
-    const Eigen::Array3i m1 = (hi + 1).min(last_any) / kFieldBlock;
-    for (int bz = m0.z(); bz <= m1.z(); ++bz)
-      for (int by = m0.y(); by <= m1.y(); ++by)
-        for (int bx = m0.x(); bx <= m1.x(); ++bx) marked_[grid_.block_index(bx, by, bz)] = 1;
-  }
-  for (std::size_t b = 0; b < blocks; ++b) list_start_[b + 1] += list_start_[b];
-
-  // Pass 2: fill the lists, in splat order so that sums (and meshes) do not depend on threads.
-  list_.resize(list_start_[blocks]);
-  std::vector<std::uint32_t>& cursor = list_start_;  // advanced per block, then shifted back
-  for (std::uint32_t s = 0; s < splats_.size(); ++s) {
-    if (!node_range(splats_[s], lo, hi)) continue;
-    const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
-    for (int bz = b0.z(); bz <= b1.z(); ++bz)
-      for (int by = b0.y(); by <= b1.y(); ++by)
-        for (int bx = b0.x(); bx <= b1.x(); ++bx)
-          list_[cursor[grid_.block_index(bx, by, bz)]++] = s;
-  }
-  for (std::size_t b = blocks; b > 0; --b) list_start_[b] = list_start_[b - 1];
-  list_start_[0] = 0;
-
-  slot_.assign(blocks, -1);
-  active_.clear();
-  for (std::size_t b = 0; b < blocks; ++b) {
-    if (!marked_[b]) continue;
-    slot_[b] = int(active_.size());
-    active_.push_back(int(b));
+  // Each thread takes a contiguous range of splats and keeps its own per-block counts and marks;
+  // the lists are then laid out block by block, thread by thread, which is splat order: the
+  // field's sums, and so the mesh, do not depend on the thread count.
+  const int max_threads = omp_get_max_threads();
+  thread_counts_.assign(std::size_t(max_threads) * blocks, 0);
+  thread_marks_.assign(std::size_t(max_threads) * blocks, 0);
+  list_start_.resize(blocks + 1);
+  slot_.resize(blocks);
+  const std::size_t total = splats_.size();
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const std::size_t s0 = total * t / threads, s1 = total * (t + 1) / threads;
+    std::uint32_t* counts = thread_counts_.data() + std::size_t(t) * blocks;
+    std::uint8_t* marks = thread_marks_.data() + std::size_t(t) * blocks;
+    Eigen::Array3i lo, hi;
+    // Pass 1: count the splats each block receives, and mark the blocks holding a node within
+    // one node of a splat's range, so that every node with a value has its neighbours stored too
+    // (marching cubes reads the cell corners, central differences the neighbours).
+    for (std::size_t s = s0; s < s1; ++s) {
+      if (!node_range(splats_[s], lo, hi)) continue;
+      const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
+      for (int bz = b0.z(); bz <= b1.z(); ++bz)
+        for (int by = b0.y(); by <= b1.y(); ++by)
+          for (int bx = b0.x(); bx <= b1.x(); ++bx) ++counts[grid_.block_index(bx, by, bz)];
+      const Eigen::Array3i m0 = (lo - 1).max(0) / kFieldBlock;
+      const Eigen::Array3i m1 = (hi + 1).min(last_any) / kFieldBlock;
+      for (int bz = m0.z(); bz <= m1.z(); ++bz)
+        for (int by = m0.y(); by <= m1.y(); ++by)
+          for (int bx = m0.x(); bx <= m1.x(); ++bx) marks[grid_.block_index(bx, by, bz)] = 1;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      // Counts become each thread's first position in each block's list.
+      std::uint32_t running = 0;
+      active_.clear();
+      for (std::size_t b = 0; b < blocks; ++b) {
+        list_start_[b] = running;
+        bool marked = false;
+        for (int u = 0; u < threads; ++u) {
+          std::uint32_t& c = thread_counts_[std::size_t(u) * blocks + b];
+          const std::uint32_t here = c;
+          c = running;
+          running += here;
+          marked = marked || thread_marks_[std::size_t(u) * blocks + b];
+        }
+        slot_[b] = marked ? int(active_.size()) : -1;
+        if (marked) active_.push_back(int(b));
+      }
+      list_start_[blocks] = running;
+      list_.resize(running);
+    }
+    // Pass 2: each thread writes its splats at its positions.
+    for (std::size_t s = s0; s < s1; ++s) {
+      if (!node_range(splats_[s], lo, hi)) continue;
+      const Eigen::Array3i b0 = lo / kFieldBlock, b1 = hi / kFieldBlock;
+      for (int bz = b0.z(); bz <= b1.z(); ++bz)
+        for (int by = b0.y(); by <= b1.y(); ++by)
+          for (int bx = b0.x(); bx <= b1.x(); ++bx)
+            list_[counts[grid_.block_index(bx, by, bz)]++] = std::uint32_t(s);
+    }
   }
 }
 

@@ -82,13 +82,15 @@ class SparseField {
   Eigen::Vector3f scale_{0, 0, 0};  // cell / r per axis
   float weight_ = 0;                // 315/(64 pi) (d/r)^3: d^3 W_poly6 = weight_ (1 - x^2/r^2)^3
 
-  std::vector<Eigen::Vector3f> splats_;    // particles and their mirror images, node coords
-  std::vector<std::uint8_t> marked_;       // per block: near a particle
-  std::vector<std::uint32_t> list_start_;  // per block + 1: start of its splat list
-  std::vector<std::uint32_t> list_;        // splat indices, grouped by the block they touch
-  std::vector<int> slot_;                  // per block
-  std::vector<int> active_;                // active block indices
-  std::vector<float> values_;              // per active slot, kFieldBlockNodes each
+  std::vector<Eigen::Vector3f> splats_;       // particles and their mirror images, node coords
+  std::vector<std::uint32_t> splat_offset_;   // per particle + 1: its first splat
+  std::vector<std::uint32_t> thread_counts_;  // per thread and block: splats, then positions
+  std::vector<std::uint8_t> thread_marks_;    // per thread and block: near a particle
+  std::vector<std::uint32_t> list_start_;     // per block + 1: start of its splat list
+  std::vector<std::uint32_t> list_;           // splat indices, grouped by the block they touch
+  std::vector<int> slot_;                     // per block
+  std::vector<int> active_;                   // active block indices
+  std::vector<float> values_;                 // per active slot, kFieldBlockNodes each
 };
 
 }  // namespace sph
