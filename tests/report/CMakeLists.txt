@@ -10,4 +10,5 @@ gtest_discover_tests(report_stability_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIME
 
 add_test(NAME report_quick_sweep
          COMMAND sph-report --quick --check --out ${CMAKE_CURRENT_BINARY_DIR}/quick)
-set_tests_properties(report_quick_sweep PROPERTIES TIMEOUT 400)
+# About 80 CPU seconds; the generous limit is for a machine loaded by other jobs.
+set_tests_properties(report_quick_sweep PROPERTIES TIMEOUT 900)

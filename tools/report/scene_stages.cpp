@@ -100,7 +100,7 @@ std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool
   for (const auto& entry : std::filesystem::directory_iterator(scene_dir))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  const int steps = quick ? 5 : 30;
+  const int steps = quick ? 5 : 20;
   const Parameters defaults{};
   std::vector<StageTiming> out;
   for (const auto& file : files) {

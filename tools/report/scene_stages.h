@@ -28,7 +28,7 @@ struct StageTiming {
 };
 
 // Loads each *.json in `scene_dir` (sorted by name) through the scene loader. quick: at most 2000
-// particles and 5 timed steps; otherwise the scene's own count and 30 steps.
+// particles and 5 timed steps; otherwise the scene's own count and 20 steps.
 std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool quick,
                                               std::ostream& progress);
 

@@ -144,10 +144,14 @@ CaseSetup make_case(std::string_view name, bool quick) {
     c.settings =
         "fewest particles (particle_count = " + str(p.particle_count) + "), two at one position";
   } else if (name == "largest_count") {
+    // A million particles: two steps of 0.2 ms (a couple of sub-steps each) show that it runs
+    // and stays sane; at the default 4 ms each step would take ~40 sub-steps.
     p.particle_count = table_max("particle_count");
-    c.steps = 3;
+    p.time_step = 2e-4;
+    c.steps = 2;
     c.cpu_budget_s = 240;
-    c.settings = "particle_count = " + str(p.particle_count) + " (table max), 3 steps";
+    c.settings = "particle_count = " + str(p.particle_count) + " (table max), 2 steps of " +
+                 str(p.time_step) + " s";
   } else {
     throw std::invalid_argument("unknown stability case '" + std::string(name) + "'");
   }

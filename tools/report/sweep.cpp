@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <sstream>
 
@@ -22,47 +23,52 @@ struct Plan {
   int dt_steps = 300;
 };
 
+// Adds one configuration per (count, policy): adaptive at every count, fixed at the first
+// `fixed_counts` of them (the fixed step costs about as much as the adaptive one, so it is
+// swept at the cheaper counts only).
+template <class Config>
+void add_runs(std::vector<Config>& out, const Config& base, std::initializer_list<int> counts,
+              std::size_t fixed_counts) {
+  std::size_t k = 0;
+  for (int n : counts) {
+    Config c = base;
+    c.particles = n;
+    c.policy = DtPolicy::adaptive;
+    out.push_back(c);
+    if (k++ < fixed_counts) {
+      c.policy = DtPolicy::fixed;
+      out.push_back(c);
+    }
+  }
+}
+
+// Costs (CPU seconds on this machine with the library of the day): the dam break to T = 8 at
+// 1000 particles about 25 s, growing as N^(4/3) (more particles, and smaller steps as h shrinks).
 Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
+  StillWaterConfig still;
+  DamBreakConfig dam;
+  DropletConfig drop;
   if (o.quick) {
-    // Small and short: the CI budget is 2 minutes for everything on a shared 2-core machine.
-    StillWaterConfig s;
-    s.particles = 500;
-    s.settle_time = 0.25;
-    s.measure_time = 0.05;
-    plan.still.push_back(s);
-    DamBreakConfig d;
-    d.particles = 1000;
-    plan.dam.push_back(d);
-    DropletConfig r;
-    r.particles = 500;
-    r.periods = 2.0;
-    plan.drop.push_back(r);
+    // Small and short: the CI budget is 2 minutes for everything on the shared 2-core machine.
+    still.settle_time = 0.25;
+    still.measure_time = 0.05;
+    drop.periods = 2.0;
+    add_runs(plan.still, still, {500}, 0);
+    add_runs(plan.dam, dam, {600}, 0);
+    add_runs(plan.drop, drop, {300}, 0);
     plan.dt_stiffness = {1e5};
     plan.dt_particles = 600;
     plan.dt_steps = 150;
   } else {
-    for (int n : {1000, 4000, 16000})
-      for (auto p : both) {
-        StillWaterConfig c;
-        c.particles = n, c.policy = p;
-        plan.still.push_back(c);
-      }
-    for (int n : {2000, 4000, 8000, 16000, 32000})
-      for (auto p : both) {
-        DamBreakConfig c;
-        c.particles = n, c.policy = p;
-        plan.dam.push_back(c);
-      }
-    for (int n : {1000, 4000, 16000})
-      for (auto p : both) {
-        DropletConfig c;
-        c.particles = n, c.policy = p;
-        plan.drop.push_back(c);
-      }
+    still.settle_time = 0.4;
+    drop.periods = 2.5;
+    add_runs(plan.still, still, {500, 1000, 2000}, 2);
+    add_runs(plan.dam, dam, {1000, 2000, 4000}, 2);
+    add_runs(plan.drop, drop, {500, 1000, 2000}, 1);
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
-    plan.dt_steps = 400;
+    plan.dt_steps = 300;
   }
   // Overrides from the command line: the same configuration, other counts or policies.
   auto override = [&](auto& configs, const std::vector<int>& counts) {
@@ -146,11 +152,13 @@ StabilityResult run_isolated(const SweepOptions& o, std::vector<std::string> arg
   return r;
 }
 
-void run_validation(const SweepOptions& o, const Plan& plan, Report& report,
-                    std::ostream& progress) {
+// `saved` runs after every case, so that an interrupted sweep leaves what it measured.
+void run_validation(const SweepOptions& o, const Plan& plan, Report& report, std::ostream& progress,
+                    const std::function<void()>& saved) {
   for (const auto& c : plan.still) {
     progress << "still water, " << c.particles << " particles, " << to_string(c.policy) << "\n";
     report.cases.push_back(run_still_water(c, progress));
+    saved();
   }
   for (auto c : plan.dam) {
     const std::string file = "dambreak_" + std::to_string(c.particles) +
@@ -160,10 +168,12 @@ void run_validation(const SweepOptions& o, const Plan& plan, Report& report,
     progress << "dam break, " << c.particles << " particles, " << to_string(c.policy) << "\n";
     report.cases.push_back(run_dam_break(c, progress));
     report.dam_break_runs.push_back({c.particles, c.policy, file});
+    saved();
   }
   for (const auto& c : plan.drop) {
     progress << "droplet, " << c.particles << " particles, " << to_string(c.policy) << "\n";
     report.cases.push_back(run_droplet(c, progress));
+    saved();
   }
 }
 
@@ -178,11 +188,21 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   report.started_utc = o.started_utc;
   report.load_start = load_average();
   const std::filesystem::path out(o.out_dir);
+  // The Markdown report is rewritten after every part (and every validation run), so an
+  // interrupted run still leaves a readable report of what it measured.
+  auto save_markdown = [&] {
+    report.load_end = load_average();
+    report.total_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_markdown((out / "report.md").string(), report);
+  };
 
   if (o.validation) {
     report.setup = setup_lines(plan);
-    run_validation(o, plan, report, progress);
-    write_results_csv((out / "results.csv").string(), report.cases);
+    run_validation(o, plan, report, progress, [&] {
+      write_results_csv((out / "results.csv").string(), report.cases);
+      save_markdown();
+    });
   }
   if (o.stability) {
     progress << "stability suite\n";
@@ -196,6 +216,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
       report.stability.push_back(r);
     }
     write_stability_csv((out / "stability.csv").string(), report.stability);
+    save_markdown();
   }
   if (o.dt_study) {
     progress << "largest stable fixed dt against stiffness\n";
@@ -217,6 +238,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
       report.dt_limits.push_back(
           find_largest_stable_dt(k, plan.dt_particles, plan.dt_steps, runner, progress));
     write_dt_limits_csv((out / "dt_limits.csv").string(), report.dt_limits);
+    save_markdown();
   }
   if (o.scenes) {
     progress << "what each scene leaves out (" << o.scene_dir << ")\n";
@@ -225,10 +247,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   }
   report.plots = make_plots(o.out_dir, o.reference_csv, report);
   report.threshold_failures = check_thresholds(report, o.quick);
-  report.load_end = load_average();
-  report.total_wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_markdown((out / "report.md").string(), report);
+  save_markdown();
   return report;
 }
 
