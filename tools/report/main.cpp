@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
+  std::vector<std::string> notes;
+  app.add_option("--note", notes, "a line for the report's head (e.g. the commit built)");
   // Child modes (used by the report itself to isolate crashes and hangs).
   std::string child_case;
   FixedStepProbe probe{1000, 1e-3, 1000, 300};
@@ -121,6 +123,7 @@ int main(int argc, char** argv) {
   opt.command = command.str();
   opt.started_utc = utc_now();
   opt.self = self_executable();
+  opt.notes = notes;
 
   try {
     std::filesystem::create_directories(opt.out_dir);

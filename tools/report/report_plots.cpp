@@ -61,7 +61,7 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
   const std::string gnuplot = find_in_path("gnuplot");
   std::ofstream gp(dir / "plots.gp");
   gp << "# Written by sph-report; run `gnuplot plots.gp` in this directory to redraw.\n"
-        "set terminal pngcairo size 1500,480 font ',10'\nset grid\nset key top right font ',8'\n"
+        "set terminal pngcairo noenhanced size 1500,480 font ',10'\nset grid\nset key top right font ',8'\n"
         "set output 'error_vs_wall.png'\nset multiplot layout 1,3\n"
         "set logscale xy\nset xlabel 'wall time (s)'\n";
   error_panel(gp, dir, report, "dam_break", "dam break: front vs Martin & Moyce", "RMS of Z = x/a");
@@ -72,17 +72,22 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
   std::vector<std::string> made{"error_vs_wall.png"};
 
   if (!report.dam_break_runs.empty()) {
-    gp << "set terminal pngcairo size 900,560 font ',10'\nset output 'dambreak_front.png'\n"
+    // The measurements next to the figure, so that plots.gp redraws it from this directory.
+    const Reference ref = read_reference_csv(reference_csv);
+    std::ofstream data(dir / "plotdata_martin_moyce.dat");
+    data << "# T,Z of Martin & Moyce (1952), from " << reference_csv << "\n";
+    for (std::size_t i = 0; i < ref.t.size(); ++i) data << ref.t[i] << ',' << ref.z[i] << '\n';
+    gp << "set terminal pngcairo noenhanced size 900,560 font ',10'\nset output 'dambreak_front.png'\n"
           "set title 'dam break front Z(T), T = t sqrt(2g/a)'\nset xlabel 'T'\n"
-          "set ylabel 'Z = x / a'\nset key top left\nset datafile separator ','\n"
-          "set xrange [0:8]\nplot '"
-       << std::filesystem::absolute(reference_csv).string()
-       << "' skip 8 u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952'";
+          "set ylabel 'Z = x / a'\nset key top left\nset xrange [0:8]\n"
+          "set datafile separator ','\n"
+          "plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' "
+          "t 'Martin & Moyce 1952'";
     for (const auto& run : report.dam_break_runs)
       gp << ", '" << run.series_file << "' skip 1 u 1:2 w l lw 2 "
          << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
          << to_string(run.policy) << "'";
-    gp << "\nset datafile separator whitespace\nunset xrange\n";
+    gp << "\nunset xrange\nset datafile separator whitespace\n";
     made.push_back("dambreak_front.png");
   }
   if (!report.dt_limits.empty()) {
@@ -90,7 +95,7 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
     data << "# k cfl_dt largest_stable\n";
     for (const auto& d : report.dt_limits)
       data << d.stiffness << ' ' << d.cfl_dt << ' ' << d.largest_stable << '\n';
-    gp << "set terminal pngcairo size 700,500 font ',10'\nset output 'dt_limits.png'\n"
+    gp << "set terminal pngcairo noenhanced size 700,500 font ',10'\nset output 'dt_limits.png'\n"
           "set title 'largest stable fixed dt'\nset logscale xy\nset xlabel 'k (m^2/s^2)'\n"
           "set ylabel 'dt (s)'\nset key top right\n"
           "plot 'plotdata_dt_limits.dat' u 1:3 w lp pt 7 t 'largest stable (measured)', "

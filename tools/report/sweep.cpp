@@ -187,6 +187,7 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   report.quick = o.quick;
   report.started_utc = o.started_utc;
   report.load_start = load_average();
+  report.notes = o.notes;
   const std::filesystem::path out(o.out_dir);
   // The Markdown report is rewritten after every part (and every validation run), so an
   // interrupted run still leaves a readable report of what it measured.

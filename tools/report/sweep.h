@@ -18,8 +18,9 @@ struct SweepOptions {
   std::string scene_dir;
   std::string command;
   std::string started_utc;
-  std::string self;             // this executable, for the child-process cases
-  double case_timeout_s = 300;  // a stability case running longer counts as hung
+  std::string self;                // this executable, for the child-process cases
+  std::vector<std::string> notes;  // --note lines for the report's head
+  double case_timeout_s = 300;     // a stability case running longer counts as hung
   // Overrides of the plan's particle counts and policies (empty: the plan's own).
   std::vector<int> still_counts, dam_counts, drop_counts;
   std::vector<DtPolicy> policies;
