@@ -1,5 +1,6 @@
 #include "scene_loader.h"
 
+#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
@@ -117,12 +118,36 @@ SceneDesc scene_from_message(const v1::Scene& m) {
 }
 
 SceneDesc scene_from_json(std::string_view json) {
+  // Two passes: the JSON is read into a generic Struct first so that parameter values can be
+  // checked by name (protobuf's own message for a map value names only its index) and so that
+  // switches may be written as true/false; the normalised text is then read into the schema.
+  google::protobuf::Struct root;
+  const google::protobuf::StringPiece text(json.data(), json.size());
+  if (auto status = google::protobuf::util::JsonStringToMessage(text, &root); !status.ok())
+    throw SceneError("scene JSON does not parse: " + std::string(status.message()));
+  if (auto it = root.mutable_fields()->find("parameters"); it != root.mutable_fields()->end()) {
+    if (!it->second.has_struct_value())
+      throw SceneError("parameters: expected an object of name: number pairs");
+    for (auto& [name, value] : *it->second.mutable_struct_value()->mutable_fields()) {
+      if (value.kind_case() == google::protobuf::Value::kBoolValue) {
+        value.set_number_value(value.bool_value() ? 1.0 : 0.0);
+      } else if (value.kind_case() != google::protobuf::Value::kNumberValue) {
+        throw SceneError("parameters." + name + ": expected a number" +
+                         (value.kind_case() == google::protobuf::Value::kStringValue
+                              ? ", got the string \"" + value.string_value() + "\""
+                              : std::string(", got another JSON type")));
+      }
+    }
+  }
+  std::string normalised;
+  (void)google::protobuf::util::MessageToJsonString(root, &normalised);
+
   v1::Scene message;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
-  const auto status = google::protobuf::util::JsonStringToMessage(
-      google::protobuf::StringPiece(json.data(), json.size()), &message, options);
-  if (!status.ok()) throw SceneError("scene JSON does not parse: " + std::string(status.message()));
+  if (auto status = google::protobuf::util::JsonStringToMessage(normalised, &message, options);
+      !status.ok())
+    throw SceneError("scene JSON does not fit the scene schema: " + std::string(status.message()));
   return scene_from_message(message);
 }
 

@@ -46,6 +46,11 @@ TEST(SceneFiles, ParametersAndDefaults) {
   EXPECT_FLOAT_EQ(scene.rotation_axis.z(), 1.0f);
 }
 
+TEST(SceneFiles, SwitchesMayBeWrittenAsBooleans) {
+  auto scene = sph::scene_from_json(scene_with(R"("parameters": {"adaptive_time_step": false})"));
+  EXPECT_DOUBLE_EQ(scene.params.adaptive_time_step, 0.0);
+}
+
 TEST(SceneFiles, UnknownFieldIsNamed) {
   EXPECT_NE(error_of(scene_with(R"("colour": "blue")")).find("colour"), std::string::npos);
 }
@@ -58,7 +63,7 @@ TEST(SceneFiles, UnknownParameterIsNamed) {
 
 TEST(SceneFiles, WrongTypeIsNamed) {
   auto error = error_of(scene_with(R"("parameters": {"viscosity": "thick"})"));
-  EXPECT_NE(error.find("viscosity"), std::string::npos) << error;
+  EXPECT_NE(error.find("parameters.viscosity: expected a number"), std::string::npos) << error;
   error = error_of(R"({"name": 5, "blocks": []})");
   EXPECT_NE(error.find("name"), std::string::npos) << error;
 }
@@ -69,6 +74,8 @@ TEST(SceneFiles, OutOfRangeNamesFieldAndRange) {
   EXPECT_NE(error.find("[0, 1]"), std::string::npos) << error;
   error = error_of(scene_with(R"("parameters": {"adaptive_time_step": 0.5})"));
   EXPECT_NE(error.find("0 or 1"), std::string::npos) << error;
+  error = error_of(scene_with(R"("parameters": [1, 2])"));
+  EXPECT_NE(error.find("parameters: expected an object"), std::string::npos) << error;
 }
 
 TEST(SceneFiles, GeometryErrors) {
