@@ -37,6 +37,12 @@ void validation_section(std::ostream& md, const Report& r) {
        << num(c.health.cpu_s) << " | " << c.error_name << " | " << num(c.error) << " | "
        << c.health.guard_events << " | " << (c.ok ? "" : "FAILED ") << c.note << " |\n";
   }
+  md << "\nFor scale (quoted from issue 6, not measured here): on this machine and this dam break "
+        "(depth a, wall particles, water viscosity) a widely used C++ SPH library's "
+        "incompressible solver reaches a front RMS of about 0.15 at 16k particles in 12 s and 0.10 "
+        "at 65k in 85 s; its weakly compressible solver 0.24-0.34 in 0.5-48 s. This solver is "
+        "weakly compressible with box walls (no wall particles, free slip along the walls), which "
+        "lets the front run ahead of the data; see the dam-break rows above for where it stands.\n";
   md << "\n### Still water details\n\n| particles | dt policy | pressure RMS | interior RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
         "|---:|---|---:|---:|---:|---:|---:|---:|\n";

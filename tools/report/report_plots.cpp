@@ -61,7 +61,8 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
   const std::string gnuplot = find_in_path("gnuplot");
   std::ofstream gp(dir / "plots.gp");
   gp << "# Written by sph-report; run `gnuplot plots.gp` in this directory to redraw.\n"
-        "set terminal pngcairo noenhanced size 1500,480 font ',10'\nset grid\nset key top right font ',8'\n"
+        "set terminal pngcairo noenhanced size 1500,480 font ',10'\nset grid\nset key top right "
+        "font ',8'\n"
         "set output 'error_vs_wall.png'\nset multiplot layout 1,3\n"
         "set logscale xy\nset xlabel 'wall time (s)'\n";
   error_panel(gp, dir, report, "dam_break", "dam break: front vs Martin & Moyce", "RMS of Z = x/a");
@@ -77,7 +78,8 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
     std::ofstream data(dir / "plotdata_martin_moyce.dat");
     data << "# T,Z of Martin & Moyce (1952), from " << reference_csv << "\n";
     for (std::size_t i = 0; i < ref.t.size(); ++i) data << ref.t[i] << ',' << ref.z[i] << '\n';
-    gp << "set terminal pngcairo noenhanced size 900,560 font ',10'\nset output 'dambreak_front.png'\n"
+    gp << "set terminal pngcairo noenhanced size 900,560 font ',10'\nset output "
+          "'dambreak_front.png'\n"
           "set title 'dam break front Z(T), T = t sqrt(2g/a)'\nset xlabel 'T'\n"
           "set ylabel 'Z = x / a'\nset key top left\nset xrange [0:8]\n"
           "set datafile separator ','\n"
