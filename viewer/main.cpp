@@ -223,7 +223,9 @@ int run(const Options& o) {
     ImGui_ImplSDL2_NewFrame();
     ImGui::NewFrame();
     if (!o.hide_ui) {
-      draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection});
+      // The cube's centre is the world origin, so the eye is already relative to it.
+      draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection,
+                         session.colour_by_speed() ? renderer.speed_scale() : 0.0f});
       draw_connection_banner(session, connection);
       toggles = draw_panel(session, toggles);
     }

@@ -20,6 +20,7 @@ struct HudInputs {
   float fps = 0;
   Eigen::Vector3f camera_from_centre = Eigen::Vector3f::Zero();  // m
   ConnectionState connection = ConnectionState::connecting;
+  float speed_scale = 0;  // m/s drawn white when colouring by speed, 0 when not colouring
 };
 
 void draw_hud(const ViewerSession& session, const HudInputs& inputs);

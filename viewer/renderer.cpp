@@ -1,6 +1,8 @@
 #include "renderer.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "frame_geometry.h"
@@ -84,7 +86,10 @@ void Renderer::upload_particles(const sph::v1::ParticleFrame& frame) {
   has_speed_ = !frame.speed().empty();
   if (has_speed_) upload(GL_ARRAY_BUFFER, speeds_, frame.speed());
   particle_radius_m_ = frame.particle_radius();
-  frame_max_speed_ = static_cast<float>(frame.stats().max_speed());
+  // Follows a rising maximum at once and a falling one slowly (a few seconds at 30 frames/s),
+  // so that one fast splash does not make the colours flicker from frame to frame.
+  const float frame_max = static_cast<float>(frame.stats().max_speed());
+  if (std::isfinite(frame_max)) speed_scale_m_s_ = std::max(frame_max, 0.98f * speed_scale_m_s_);
   box_orientation_ = orientation_from_wire(frame.orientation());
   box_size_ = box_size_from_wire(frame.box_size());
 }
@@ -125,7 +130,7 @@ void Renderer::draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view
   glUniformMatrix4fv(particle_view_projection_, 1, GL_FALSE, view_projection.data());
   glUniform1f(particle_radius_, particle_radius_m_);
   glUniform1f(particle_pixel_scale_, s.projection(1, 1) * static_cast<float>(s.viewport_height));
-  const float hottest = s.speed_scale > 0 ? s.speed_scale : frame_max_speed_;
+  const float hottest = s.speed_scale > 0 ? s.speed_scale : speed_scale_m_s_;
   glUniform1f(particle_speed_scale_, has_speed_ && hottest > 0 ? 1.0f / hottest : 0.0f);
   glBindVertexArray(particle_vao_.get());
   // Without a speed array the attribute reads the constant 0: plain blue.

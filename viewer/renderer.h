@@ -38,6 +38,8 @@ class Renderer {
   void draw(const DrawSettings& settings);
 
   std::uint32_t particle_count() const { return particle_count_; }
+  // The speed drawn as white when colouring by speed and DrawSettings::speed_scale is 0, m/s.
+  float speed_scale() const { return speed_scale_m_s_; }
 
  private:
   void draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection);
@@ -52,7 +54,7 @@ class Renderer {
   std::uint32_t particle_count_ = 0;
   bool has_speed_ = false;
   float particle_radius_m_ = 0;
-  float frame_max_speed_ = 0;
+  float speed_scale_m_s_ = 0;
 
   GlProgram mesh_program_;
   GLint mesh_view_projection_, mesh_light_;

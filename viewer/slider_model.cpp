@@ -35,14 +35,18 @@ std::optional<std::size_t> SliderModel::index_of(const std::string& parameter) c
   return std::nullopt;
 }
 
-bool SliderModel::apply_state(const sph::v1::State& state) {
-  if (has_state_ && state.revision() < revision_) return false;
-  take(state);
+bool SliderModel::apply_state(const sph::v1::State& state, StateSource source) {
+  if (has_state_ && state.revision() < revision_) {
+    // Stale values, but a reply still tells this client's role.
+    if (source == StateSource::reply) may_steer_ = state.may_steer();
+    return false;
+  }
+  take(state, source);
   return true;
 }
 
-void SliderModel::reset_state(const sph::v1::State& state) {
-  take(state);
+void SliderModel::reset_state(const sph::v1::State& state, StateSource source) {
+  take(state, source);
 }
 
 void SliderModel::set_replied(const std::string& parameter, bool ok, const std::string& error,
@@ -53,13 +57,13 @@ void SliderModel::set_replied(const std::string& parameter, bool ok, const std::
   }
   // A refused set leaves the server unchanged, so its state puts the slider back; an accepted one
   // carries the new value (or pending value) and makes it the shown one.
-  if (state && state->parameters_size() > 0) apply_state(*state);
+  if (state && state->parameters_size() > 0) apply_state(*state, StateSource::reply);
   for (auto& s : sliders_) refresh_shown(s);
 }
 
-void SliderModel::take(const sph::v1::State& state) {
+void SliderModel::take(const sph::v1::State& state, StateSource source) {
   has_state_ = true;
-  may_steer_ = state.may_steer();
+  if (source == StateSource::reply) may_steer_ = state.may_steer();
   paused_ = state.paused();
   revision_ = state.revision();
   for (auto& s : sliders_) {

@@ -53,6 +53,10 @@ struct SetRequest {
   double value;
 };
 
+// Where a state came from. Only a reply speaks for this client: the published state goes to every
+// client alike, so its may_steer says nothing about us (a watch-only key must stay read-only).
+enum class StateSource { reply, published };
+
 class SliderModel {
  public:
   explicit SliderModel(std::vector<SliderSpec> specs = seed_sliders());
@@ -60,10 +64,10 @@ class SliderModel {
   // Applies a state from the state topic or a reply. States older than the last one applied are
   // stale (the clone pattern: a reply can overtake a published state or fall behind one) and
   // ignored; returns whether it was applied.
-  bool apply_state(const sph::v1::State& state);
+  bool apply_state(const sph::v1::State& state, StateSource source = StateSource::reply);
   // Takes a state whatever its revision: the first one from a server after (re)connecting, since
   // a restarted server counts its revisions from zero again.
-  void reset_state(const sph::v1::State& state);
+  void reset_state(const sph::v1::State& state, StateSource source = StateSource::reply);
   // The reply to a set command we sent for `parameter` arrived (ok, or refused with `error`).
   // On refusal the slider goes back to the server's value (the reply's state) and keeps the
   // server's message to show. A timeout without reply passes no state.
@@ -81,20 +85,20 @@ class SliderModel {
   const std::vector<Slider>& sliders() const { return sliders_; }
   const Slider& slider(std::size_t i) const { return sliders_.at(i); }
   std::optional<std::size_t> index_of(const std::string& parameter) const;
-  // No state yet, or the server says this client may only watch.
+  // No state yet, no reply yet, or the server says this client may only watch.
   bool read_only() const { return !has_state_ || !may_steer_; }
   bool has_state() const { return has_state_; }
   std::uint64_t revision() const { return revision_; }
   bool paused() const { return paused_; }
 
  private:
-  void take(const sph::v1::State& state);
+  void take(const sph::v1::State& state, StateSource source);
   void refresh_shown(Slider& s) const;
   double allowed_value(const Slider& s, double value) const;
 
   std::vector<Slider> sliders_;
   bool has_state_ = false;
-  bool may_steer_ = false;
+  bool may_steer_ = false;  // from the last reply; false until one came
   bool paused_ = false;
   std::uint64_t revision_ = 0;
 };

@@ -118,21 +118,19 @@ void ViewerSession::take_published(Clock::time_point now) {
     ask_state();
 }
 
-void ViewerSession::take_state(const sph::v1::State& received, bool from_reply) {
-  // may_steer is per client: take it from replies only, keep it for published states.
-  if (from_reply) may_steer_ = received.may_steer();
-  sph::v1::State state = received;
-  state.set_may_steer(may_steer_);
+void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
+  // may_steer is per client: the slider model takes it from replies only (StateSource).
   // The state topic of one server is in order, so a revision going backwards there means a new
   // server; a reply may be overtaken by a published state and is then simply stale.
   const bool backwards = sliders_.has_state() && state.revision() < sliders_.revision();
+  const StateSource source = from_reply ? StateSource::reply : StateSource::published;
   if (fresh_connection_ && from_reply) {
-    sliders_.reset_state(state);
+    sliders_.reset_state(state, source);
     fresh_connection_ = false;
   } else if (backwards && !from_reply) {
-    sliders_.reset_state(state);
+    sliders_.reset_state(state, source);
   } else {
-    sliders_.apply_state(state);
+    sliders_.apply_state(state, source);
   }
 }
 

@@ -112,9 +112,6 @@ class ViewerSession {
   Clock::time_point last_asked_{};
   // The next state taken is the first from a (possibly new) server: take it whatever its revision.
   bool fresh_connection_ = true;
-  // Whether this viewer may steer: only a reply to it says so (published states go to every
-  // client alike); false until the first reply, so a watch-only viewer never shows live sliders.
-  bool may_steer_ = false;
 };
 
 }  // namespace sph::viewer

@@ -227,6 +227,23 @@ TEST(SliderModel, WatchOnlyClientsCannotSteer) {
   EXPECT_FALSE(m.commit(visc).has_value());
 }
 
+TEST(SliderModel, OnlyRepliesDecideWhetherThisClientMaySteer) {
+  SliderModel m;
+  // Published states go to every client; one saying "may steer" does not unlock the panel.
+  Parameters p;
+  p.viscosity = 1.5;
+  m.apply_state(make_state(1, p), StateSource::published);
+  EXPECT_DOUBLE_EQ(m.slider(index(m, "viscosity")).shown, 1.5);
+  EXPECT_TRUE(m.read_only());
+  m.apply_state(make_state(1, p, /*may_steer=*/false), StateSource::reply);
+  EXPECT_TRUE(m.read_only());
+  m.apply_state(make_state(2, p, /*may_steer=*/true), StateSource::published);
+  EXPECT_TRUE(m.read_only());
+  // A (stale) reply that says we may steer does.
+  m.apply_state(make_state(1, p, /*may_steer=*/true), StateSource::reply);
+  EXPECT_FALSE(m.read_only());
+}
+
 TEST(SliderModel, WideRangesUseALogarithmicScale) {
   SliderModel m;
   m.apply_state(make_state(1));
