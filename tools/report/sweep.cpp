@@ -64,11 +64,11 @@ Plan make_plan(const SweepOptions& o) {
   } else {
     still.settle_time = 0.4;
     drop.periods = 2.5;
-    add_runs(plan.still, still, {500, 1000, 2000}, 2);
-    add_runs(plan.dam, dam, {1000, 2000, 4000}, 2);
-    add_runs(plan.drop, drop, {500, 1000, 2000}, 1);
+    add_runs(plan.still, still, {500, 1000, 2000}, 1);
+    add_runs(plan.dam, dam, {1000, 2000, 4000}, 1);
+    add_runs(plan.drop, drop, {500, 1000}, 1);
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
-    plan.dt_steps = 300;
+    plan.dt_steps = 200;
   }
   // Overrides from the command line: the same configuration, other counts or policies.
   auto override = [&](auto& configs, const std::vector<int>& counts) {
