@@ -24,7 +24,8 @@ add_executable(sph-viewer
   gl_program.cpp
   renderer.cpp
   panel.cpp
-  screenshot.cpp)
+  screenshot.cpp
+  sdl_window.cpp)
 # Core-profile entry points are called directly (Linux GL libraries export them).
 target_compile_definitions(sph-viewer PRIVATE GL_GLEXT_PROTOTYPES=1)
 target_link_libraries(sph-viewer PRIVATE sph_viewer_core SDL2::SDL2 ${_sph_gl} PkgConfig::IMGUI

@@ -19,6 +19,7 @@
 #include "panel.h"
 #include "renderer.h"
 #include "screenshot.h"
+#include "sdl_window.h"
 #include "security_cli.h"
 #include "topics.h"
 #include "viewer_session.h"
@@ -52,65 +53,6 @@ std::string on_host(const std::string& host, std::string_view default_endpoint) 
   return "tcp://" + host + d.substr(d.rfind(':'));
 }
 
-// Owns SDL, the window, the GL context and ImGui, and releases them in reverse order.
-class Window {
- public:
-  Window(const Options& o) {
-    if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
-      throw std::runtime_error(std::string("SDL_Init failed: ") + SDL_GetError() +
-                               " (no display? try SDL_VIDEODRIVER=offscreen or xvfb-run)");
-    SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
-    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 3);
-    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 3);
-    SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
-    SDL_GL_SetAttribute(SDL_GL_DEPTH_SIZE, 24);
-    Uint32 flags = SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI;
-    if (o.fullscreen) flags |= SDL_WINDOW_FULLSCREEN_DESKTOP;
-    window_ = SDL_CreateWindow("SPH fluid viewer", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED,
-                               o.width, o.height, flags);
-    if (!window_) fail("SDL_CreateWindow");
-    context_ = SDL_GL_CreateContext(window_);
-    if (!context_) fail("SDL_GL_CreateContext (OpenGL 3.3 core)");
-    SDL_GL_MakeCurrent(window_, context_);
-    // Vsync where there is a display; the frame cap covers the rest.
-    SDL_GL_SetSwapInterval(1);
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini files left in the working folder
-    ImGui::StyleColorsDark();
-    ImGui_ImplSDL2_InitForOpenGL(window_, context_);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-  }
-  ~Window() {
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplSDL2_Shutdown();
-    ImGui::DestroyContext();
-    if (context_) SDL_GL_DeleteContext(context_);
-    if (window_) SDL_DestroyWindow(window_);
-    SDL_Quit();
-  }
-  Window(const Window&) = delete;
-  Window& operator=(const Window&) = delete;
-
-  SDL_Window* get() const { return window_; }
-  void drawable_size(int& w, int& h) const { SDL_GL_GetDrawableSize(window_, &w, &h); }
-  void toggle_fullscreen() {
-    const bool full = SDL_GetWindowFlags(window_) & SDL_WINDOW_FULLSCREEN_DESKTOP;
-    SDL_SetWindowFullscreen(window_, full ? 0 : SDL_WINDOW_FULLSCREEN_DESKTOP);
-  }
-
- private:
-  [[noreturn]] void fail(const char* what) {
-    const std::string message = std::string(what) + " failed: " + SDL_GetError();
-    if (context_) SDL_GL_DeleteContext(context_);
-    if (window_) SDL_DestroyWindow(window_);
-    SDL_Quit();
-    throw std::runtime_error(message);
-  }
-  SDL_Window* window_ = nullptr;
-  SDL_GLContext context_ = nullptr;
-};
-
 // Keys held down move the camera smoothly: arrows in the horizontal plane, q/e down and up.
 void move_camera(Camera& camera, float seconds) {
   const Uint8* keys = SDL_GetKeyboardState(nullptr);
@@ -135,7 +77,7 @@ int run(const Options& o) {
   session.set_mesh_visible(toggles.show_mesh);
   session.set_colour_by_speed(toggles.colour_by_speed);
 
-  Window window(o);
+  Window window({o.width, o.height, o.fullscreen});
   Renderer renderer;
   Camera camera({}, o.pose);
   std::uint64_t uploaded_particles = 0, uploaded_mesh = 0;
@@ -286,7 +228,17 @@ int main(int argc, char** argv) {
       "surface mesh, F6 full screen, Space or P pause/resume, Esc quits."};
   auto* server = app.add_option("--server", o.server,
                                 "host of an sph-server on the default ports (5570 publish, "
-                                "5571 commands)");
+                                "5571 commands)")
+                     ->check(
+                         [](const std::string& host) {
+                           // A full endpoint belongs in --pub/--cmd, not here.
+                           const bool plain =
+                               !host.empty() && host.find_first_of(":/ ") == std::string::npos;
+                           return plain ? std::string()
+                                        : "a host name or address without scheme or port "
+                                          "(use --pub and --cmd for full endpoints)";
+                         },
+                         "HOST");
   auto* pub =
       app.add_option("--pub", o.pub, "publish endpoint of the server")->capture_default_str();
   auto* cmd =
