@@ -42,6 +42,7 @@ struct Options {
   bool hide_ui = false;
   bool mesh = false;
   bool colour_by_speed = false;
+  bool no_particles = false;
   sph::net::ClientSecurityOptions security;  // --curve-key / --server-key
   double max_fps = 60;
   CameraPose pose;
@@ -73,7 +74,7 @@ int run(const Options& o) {
   net.security = sph::net::ClientSecurity(o.security);  // KeyError names the bad file
   ViewerSession session(net);
   DisplayToggles toggles{
-      .show_particles = true, .show_mesh = o.mesh, .colour_by_speed = o.colour_by_speed};
+      .show_particles = !o.no_particles, .show_mesh = o.mesh, .colour_by_speed = o.colour_by_speed};
   session.set_mesh_visible(toggles.show_mesh);
   session.set_colour_by_speed(toggles.colour_by_speed);
 
@@ -177,9 +178,11 @@ int run(const Options& o) {
     session.set_colour_by_speed(toggles.colour_by_speed);
 
     ++frames_rendered;
-    // In screenshot mode frames count once particles are on screen, or once waiting is over.
+    // In screenshot mode frames count once particles (and the mesh, when shown) are on screen,
+    // or once waiting is over.
     const bool waited_out = std::chrono::duration<double>(now - started).count() > o.wait_seconds;
-    if (o.frames > 0 && (first_particles || waited_out)) ++frames_counted;
+    const bool on_screen = first_particles && (!session.mesh_visible() || uploaded_mesh != 0);
+    if (o.frames > 0 && (on_screen || waited_out)) ++frames_counted;
     if (o.frames > 0 && frames_counted >= o.frames) {
       if (!o.screenshot.empty()) write_screenshot(o.screenshot, w, h);
       quit = true;
@@ -211,6 +214,11 @@ int run(const Options& o) {
     if (!o.screenshot.empty()) std::printf("wrote %s\n", o.screenshot.c_str());
     if (!first_particles) {
       std::fprintf(stderr, "sph-viewer: no particle frame arrived from %s within %.0f s\n",
+                   net.pub_endpoint.c_str(), o.wait_seconds);
+      return 2;
+    }
+    if (session.mesh_visible() && uploaded_mesh == 0) {
+      std::fprintf(stderr, "sph-viewer: no mesh frame arrived from %s within %.0f s\n",
                    net.pub_endpoint.c_str(), o.wait_seconds);
       return 2;
     }
@@ -270,6 +278,8 @@ int main(int argc, char** argv) {
   app.add_flag("--hide-ui", o.hide_ui, "draw no HUD and panel (clean pictures for tests)");
   app.add_flag("--mesh", o.mesh, "start with the surface mesh shown (Tab toggles)");
   app.add_flag("--colour-by-speed", o.colour_by_speed, "colour particles by speed");
+  app.add_flag("--no-particles", o.no_particles,
+               "start with the particles hidden (with --mesh: the surface alone)");
   app.add_option("--max-fps", o.max_fps, "frame rate cap, 0 for none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -71,13 +71,24 @@ v1::ParticleFrame fetch_frame(const std::string& pub) {
 }
 
 // Runs the viewer to a screenshot with its default camera and no UI.
-Image screenshot(const test::ServerEndpoints& e, const test::TempDir& dir) {
+Image screenshot(const test::ServerEndpoints& e, const test::TempDir& dir,
+                 const std::vector<std::string>& extra = {}) {
   const std::string png = (dir.path() / "shot.png").string();
-  test::ChildProcess viewer(
-      SPH_VIEWER_BIN,
-      {"--pub", e.pub, "--cmd", e.cmd, "--frames", "5", "--screenshot", png, "--hide-ui", "--width",
-       std::to_string(kWidth), "--height", std::to_string(kHeight)},
-      {{"SDL_VIDEODRIVER", "offscreen"}});
+  std::vector<std::string> args{"--pub",
+                                e.pub,
+                                "--cmd",
+                                e.cmd,
+                                "--frames",
+                                "5",
+                                "--screenshot",
+                                png,
+                                "--hide-ui",
+                                "--width",
+                                std::to_string(kWidth),
+                                "--height",
+                                std::to_string(kHeight)};
+  args.insert(args.end(), extra.begin(), extra.end());
+  test::ChildProcess viewer(SPH_VIEWER_BIN, args, {{"SDL_VIDEODRIVER", "offscreen"}});
   const auto code = viewer.wait(60s);
   EXPECT_EQ(code, std::optional<int>(0)) << viewer.output();
   return load_png(png);
@@ -102,11 +113,12 @@ std::vector<Projected> project_particles(const v1::ParticleFrame& f, const Camer
   return out;
 }
 
-// Pixels that some particle's sprite may cover: each disc plus a pixel and a half for rounding.
-std::vector<bool> particle_mask(const std::vector<Projected>& particles) {
+// Pixels that some particle's sprite may cover: each disc plus a pixel and a half for rounding,
+// its radius scaled by `grow` first.
+std::vector<bool> particle_mask(const std::vector<Projected>& particles, float grow = 1) {
   std::vector<bool> mask(std::size_t(kWidth) * kHeight, false);
   for (const auto& p : particles) {
-    const float r = std::max(p.diameter, 1.0f) / 2 + 1.5f;
+    const float r = grow * std::max(p.diameter, 1.0f) / 2 + 1.5f;
     for (int y = int(p.pixel.y() - r); y <= int(p.pixel.y() + r) + 1; ++y)
       for (int x = int(p.pixel.x() - r); x <= int(p.pixel.x() + r) + 1; ++x) {
         if (x < 0 || y < 0 || x >= kWidth || y >= kHeight) continue;
@@ -192,6 +204,37 @@ TEST(ViewerScreenshot, ShowsTheCubesEdgesAndBlueParticlesWhereTheyAre) {
   const std::uint8_t* corner = img.at(3, 3);
   EXPECT_NEAR(corner[0], kBackgroundColour[0] * 255, 3);
   EXPECT_NEAR(corner[2], kBackgroundColour[2] * 255, 3);
+}
+
+TEST(ViewerScreenshot, TheSurfaceMeshIsDrawnOverTheFluidOnlyWhenSwitchedOn) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  const v1::ParticleFrame frame = fetch_frame(server.endpoints.pub);
+  const Camera camera;
+  const auto particles = project_particles(frame, camera);
+  test::TempDir dir;
+
+  // Particles hidden and no mesh: nothing blue at all.
+  const Image empty = screenshot(server.endpoints, dir, {"--no-particles"});
+  ASSERT_EQ(empty.width, kWidth);
+  int blue_empty = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) blue_empty += is_particle_blue(empty.at(x, y));
+  EXPECT_EQ(blue_empty, 0);
+
+  // The mesh alone: the fluid's surface covers the particles' centres, and stays within a few
+  // particle radii of them (the iso-surface lies about a radius outside the outer centres).
+  const Image mesh = screenshot(server.endpoints, dir, {"--no-particles", "--mesh"});
+  ASSERT_EQ(mesh.width, kWidth);
+  int covered = 0;
+  for (const auto& p : particles)
+    covered += is_particle_blue(mesh.at(int(p.pixel.x()), int(p.pixel.y())));
+  EXPECT_GT(covered, 0.95 * particles.size());
+  const auto near_fluid = particle_mask(particles, 6.0f);
+  int blue_far = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      blue_far += !near_fluid[std::size_t(y) * kWidth + x] && is_particle_blue(mesh.at(x, y));
+  EXPECT_EQ(blue_far, 0);
 }
 
 TEST(ViewerScreenshot, TheCubeIsTurnedByTheFramesOrientation) {
