@@ -76,7 +76,8 @@ TEST_F(CommandHandler, ParticleCountBeyondTheLimitIsAResourceError) {
 
 TEST_F(CommandHandler, RestartAppliesPendingCountAndKeepsOtherValues) {
   ASSERT_TRUE(handle_command(set({{"particle_count", 600}, {"viscosity", 1.5}}), state).reply.ok());
-  const auto* pending = net::find_parameter(make_state(state), "particle_count");
+  const v1::State pending_state = make_state(state);
+  const auto* pending = net::find_parameter(pending_state, "particle_count");
   ASSERT_TRUE(pending && pending->has_pending());
   EXPECT_EQ(pending->pending_value(), 600);
   const std::size_t before = state.sim.particles().size();

@@ -118,13 +118,13 @@ TEST(ServerCommands, PauseStepTenResumeMoveFramesAndTime) {
 
 // Sends raw bytes from a DEALER and returns the parsed reply.
 std::optional<v1::Reply> raw_request(zmq::context_t& ctx, const std::string& endpoint,
-                                     const std::string& bytes) {
+                                     const std::string& bytes, Millis timeout = Millis(3000)) {
   zmq::socket_t dealer(ctx, zmq::socket_type::dealer);
   dealer.set(zmq::sockopt::linger, 0);
   dealer.connect(endpoint);
   dealer.send(zmq::buffer(bytes));
   zmq::pollitem_t item{dealer.handle(), 0, ZMQ_POLLIN, 0};
-  zmq::poll(&item, 1, Millis(3000));
+  zmq::poll(&item, 1, timeout);
   if (!(item.revents & ZMQ_POLLIN)) return std::nullopt;
   zmq::message_t msg;
   (void)dealer.recv(msg);
@@ -212,6 +212,17 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
     return m.particles() && m.particles()->frame() > f1->particles()->frame();
   }));
+}
+
+TEST(ServerCommands, OversizedMessageIsDroppedAndTheServerCarriesOn) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  // Beyond the command socket's 16 MiB limit: ZeroMQ drops the connection before it costs memory.
+  EXPECT_FALSE(raw_request(ctx, server.cmd(), std::string(17u << 20, 'x'), Millis(1000)));
+  net::CommandClient client(ctx, server.cmd());
+  const auto r = client.get_state();
+  EXPECT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.state.revision(), 1u);
 }
 
 TEST(ServerCommands, NoServerIsReportedAfterTheTimeoutAndTheClientRecovers) {

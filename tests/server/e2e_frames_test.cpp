@@ -90,7 +90,9 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
   EXPECT_GT(during, 0.5 * before) << "before " << before << " steps/s, during " << during;
   // Its queue is bounded: the server's memory does not grow with the frames it cannot deliver
   // (2.5 s at 100 Hz of 36 kB frames would be 9 MB per topic).
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's quarantine holds freed memory: RSS means little
   EXPECT_LT(rss_after - rss_before, 8 * 1024) << "kB";
+#endif
 }
 
 TEST(ServerFrames, SpeedIsSentOnlyOnItsTopic) {
