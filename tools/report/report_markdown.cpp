@@ -78,6 +78,22 @@ void validation_section(std::ostream& md, const Report& r) {
   for (const auto& plot : r.plots) md << "![" << plot << "](" << plot << ")\n\n";
 }
 
+// What a reader needs beside the numbers: why a run stopped, and what the guard did.
+std::string remarks(const StabilityResult& s) {
+  std::string out = s.failure;
+  if (s.health.guard_events > 0) {
+    if (!out.empty()) out += "; ";
+    out += "the step broke down " + std::to_string(s.health.guard_events) +
+           " times and the guard rolled it back (halving dt)";
+  }
+  if (s.requested_time > 0 && s.health.sim_time < 0.99 * s.requested_time) {
+    if (!out.empty()) out += "; ";
+    out += "simulated " + num(s.health.sim_time) + " s of the " + num(s.requested_time) +
+           " s its steps asked for (the library caps the sub-steps per step)";
+  }
+  return out;
+}
+
 void stability_section(std::ostream& md, const Report& r) {
   md << "## Stability on stiff and extreme cases\n\n"
         "Base: the built-in dam break (1 m cube) with the settings listed. Stable = no non-finite "
@@ -97,7 +113,7 @@ void stability_section(std::ostream& md, const Report& r) {
        << num(h.mean_dt()) << " | " << num(h.max_density_error) << " | "
        << num(h.late_density_error) << " (" << num(s.density_bound) << ") | " << h.guard_events
        << " | " << yes_no(h.non_finite) << " | " << std::max(h.max_outside, h.max_outside_reported)
-       << " | " << s.failure << " |\n";
+       << " | " << remarks(s) << " |\n";
   }
   if (!r.dt_limits.empty()) {
     md << "\n### Largest stable fixed step against stiffness\n\n"

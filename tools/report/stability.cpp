@@ -221,6 +221,7 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
     }
   }
   r.health = run.health();
+  r.requested_time = static_cast<double>(r.health.steps) * p.time_step;
   // "Late" = the second half of the steps actually taken (the CPU budget may cut the run).
   r.health.late_density_error =
       run.max_compression_from(static_cast<std::size_t>(r.health.steps / 2));
@@ -268,8 +269,8 @@ std::string to_key_values(const StabilityResult& r) {
   const Health& h = r.health;
   s << "name=" << r.name << "\nparticles=" << r.particles << "\ncrashed=" << r.crashed
     << "\nfailure=" << r.failure << "\ndensity_bound=" << r.density_bound
-    << "\nnon_finite=" << h.non_finite << "\nmax_outside=" << h.max_outside
-    << "\nmax_outside_reported=" << h.max_outside_reported
+    << "\nrequested_time=" << r.requested_time << "\nnon_finite=" << h.non_finite
+    << "\nmax_outside=" << h.max_outside << "\nmax_outside_reported=" << h.max_outside_reported
     << "\nmax_density_error=" << h.max_density_error
     << "\nlate_density_error=" << h.late_density_error << "\nmin_dt=" << h.min_dt
     << "\nmax_dt=" << h.max_dt << "\nsteps=" << h.steps << "\nsubsteps=" << h.substeps
@@ -298,6 +299,8 @@ StabilityResult from_key_values(std::string_view text) {
       r.failure = value;
     else if (key == "density_bound")
       r.density_bound = num();
+    else if (key == "requested_time")
+      r.requested_time = num();
     else if (key == "non_finite")
       h.non_finite = value == "1";
     else if (key == "max_outside")

@@ -27,9 +27,10 @@ struct StabilityResult {
   bool must_be_stable = true;
   Health health;
   int particles = 0;
-  bool crashed = false;      // the case's process died, threw or hung
-  std::string failure;       // what happened then
-  double density_bound = 0;  // the bound the late density error was held to
+  bool crashed = false;       // the case's process died, threw or hung
+  std::string failure;        // what happened then
+  double density_bound = 0;   // the bound the late density error was held to
+  double requested_time = 0;  // steps taken x time_step: what the user steps asked for, s
   bool stable() const;
 };
 
