@@ -119,9 +119,9 @@ void ViewerSession::take_published(Clock::time_point now) {
 }
 
 void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
-  // may_steer is per client: the slider model takes it from replies only (StateSource).
   // The state topic of one server is in order, so a revision going backwards there means a new
-  // server; a reply may be overtaken by a published state and is then simply stale.
+  // server; a reply may be overtaken by a published state and is then simply stale. may_steer is
+  // per client: the slider model takes it from replies only (StateSource).
   const bool backwards = sliders_.has_state() && state.revision() < sliders_.revision();
   const StateSource source = from_reply ? StateSource::reply : StateSource::published;
   if (fresh_connection_ && from_reply) {
@@ -143,8 +143,10 @@ void ViewerSession::take_replies(Clock::time_point now) {
       sliders_.set_replied(done.parameter, r.ok(), r.error, answered ? &r.state : nullptr);
     else if (answered)
       take_state(r.state, true);
-    // A heartbeat that times out says nothing new; a user's command that fails is shown.
-    if (done.purpose != CommandPurpose::get_state) last_command_error_ = r.ok() ? "" : r.error;
+    // A heartbeat that times out says nothing new; a failed set shows beside its slider; any
+    // other command of the user's that fails is shown under the panel's buttons.
+    if (done.purpose != CommandPurpose::get_state && done.purpose != CommandPurpose::set)
+      last_command_error_ = r.ok() ? "" : r.error;
   }
 }
 

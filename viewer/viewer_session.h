@@ -81,7 +81,8 @@ class ViewerSession {
   std::uint64_t particle_generation() const { return particle_generation_; }
   const sph::v1::MeshFrame* mesh() const { return mesh_ ? &*mesh_ : nullptr; }
   std::uint64_t mesh_generation() const { return mesh_generation_; }
-  // The last refusal or failure of a command, for the panel; empty when the last one succeeded.
+  // The last refusal or failure of a restart or pause command, for the panel; empty when the last
+  // one succeeded (a refused set is kept by its slider, Slider::error).
   const std::string& last_command_error() const { return last_command_error_; }
   std::uint64_t dropped_messages() const { return subscriber_.dropped(); }
   const SessionSettings& settings() const { return settings_; }

@@ -120,12 +120,31 @@ TEST(ViewerSession, ReleasedSliderSendsOneSetThatTheServerTakes) {
   session.commit_slider(i);
   ASSERT_TRUE(eventually([&] { return !session.sliders().slider(i).sent.has_value(); }, 10s,
                          [&] { session.update(); }));
-  EXPECT_EQ(session.last_command_error(), "");
+  EXPECT_EQ(session.sliders().slider(i).error, "");
   const auto after = other.client.get_state();
   ASSERT_TRUE(after.ok()) << after.error;
   EXPECT_DOUBLE_EQ(net::find_parameter(after.state, "viscosity")->value(), 2.25);
   // Exactly one change reached the server.
   EXPECT_EQ(after.state.revision(), before.state.revision() + 1);
+}
+
+TEST(ViewerSession, RefusedSetPutsTheSliderBackAndShowsWhy) {
+  // The table allows a million particles; this server's memory limit does not.
+  auto server =
+      test::start_server({"--scene", test::test_scene(), "--paused", "--max-particles", "5000"});
+  ViewerSession session(settings_for(server.endpoints));
+  ASSERT_TRUE(
+      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  const std::size_t n = session.sliders().index_of("particle_count").value();
+  const double before = session.sliders().slider(n).shown;
+  session.sliders().edit(n, 200000);
+  session.commit_slider(n);
+  ASSERT_TRUE(eventually([&] { return !session.sliders().slider(n).sent.has_value(); }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_DOUBLE_EQ(session.sliders().slider(n).shown, before);
+  EXPECT_FALSE(session.sliders().slider(n).pending());
+  EXPECT_NE(session.sliders().slider(n).error.find("particle"), std::string::npos)
+      << session.sliders().slider(n).error;
 }
 
 TEST(ViewerSession, SlidersFollowChangesMadeElsewhere) {
