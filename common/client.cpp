@@ -50,7 +50,7 @@ CommandResult CommandClient::send(v1::Command command) {
   const auto no_reply = [&] {
     result.status = CommandStatus::no_server;
     result.error = "no reply from " + endpoint_ + " within " + std::to_string(timeout_.count()) +
-                   " ms (is sph-server running there?)";
+                   " ms (no sph-server there, or it is busy with a long step: allow more time)";
     open_socket();
     return result;
   };

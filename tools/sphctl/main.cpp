@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
       "3 no server (no reply or no frames within --timeout)."};
   app.require_subcommand(1);
   std::string cmd_ep{sph::net::kDefaultCmdEndpoint}, pub_ep{sph::net::kDefaultPubEndpoint};
-  double timeout_s = 3.0;
+  // Commands other than get are applied between two steps: a large scene's step takes seconds.
+  double timeout_s = 10.0;
   app.add_option("--cmd", cmd_ep, "command endpoint of the server")->capture_default_str();
   app.add_option("--pub", pub_ep, "publish endpoint of the server (watch)")->capture_default_str();
   app.add_option("--timeout", timeout_s, "seconds to wait for a reply or a frame")
