@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <span>
 #include <vector>
 
 #include "neighbour_grid.h"
@@ -29,30 +30,37 @@ class CandidateBuffer {
  public:
   static constexpr int kMaxFields = 8;
 
-  // Copies the given source arrays over the neighbour ranges of cell c; field(k) then holds
-  // source k's values for all size() candidates.
+  // Copies the given source arrays over the neighbour ranges of cell c, first of the fluid (on
+  // grid's own cells), then of the wall ghosts (binned on the same cells by ghost_starts);
+  // field(k) then holds source k's values for all size() candidates.
   template <std::size_t N>
-  void gather(const NeighbourGrid& grid, int c, const std::array<const float*, N>& sources) {
+  void gather(const NeighbourGrid& grid, int c, const std::array<const float*, N>& fluid,
+              std::span<const std::uint32_t> ghost_starts,
+              const std::array<const float*, N>& ghost) {
     static_assert(N <= kMaxFields);
-    std::array<IndexRange, 9> ranges;
-    const int nr = grid.neighbour_ranges(c, ranges);
+    std::array<IndexRange, 9> fluid_ranges, ghost_ranges;
+    const int nf = grid.neighbour_ranges(c, fluid_ranges);
+    const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost_ranges);
     std::size_t total = 0;
-    for (int r = 0; r < nr; ++r) total += ranges[r].end - ranges[r].begin;
+    for (int r = 0; r < nf; ++r) total += fluid_ranges[r].end - fluid_ranges[r].begin;
+    for (int r = 0; r < ng; ++r) total += ghost_ranges[r].end - ghost_ranges[r].begin;
     size_ = total;
     for (std::size_t k = 0; k < N; ++k) {
       if (fields_[k].size() < total) fields_[k].resize(std::max(total, 2 * fields_[k].size()));
       float* dst = fields_[k].data();
-      for (int r = 0; r < nr; ++r) {
-        const std::size_t len = ranges[r].end - ranges[r].begin;
-        std::memcpy(dst, sources[k] + ranges[r].begin, len * sizeof(float));
-        dst += len;
-      }
+      for (int r = 0; r < nf; ++r) dst = copy(dst, fluid[k], fluid_ranges[r]);
+      for (int r = 0; r < ng; ++r) dst = copy(dst, ghost[k], ghost_ranges[r]);
     }
   }
   const float* field(int k) const { return fields_[k].data(); }
   std::size_t size() const { return size_; }
 
  private:
+  static float* copy(float* dst, const float* src, IndexRange r) {
+    const std::size_t len = r.end - r.begin;
+    std::memcpy(dst, src + r.begin, len * sizeof(float));
+    return dst + len;
+  }
   std::array<std::vector<float>, kMaxFields> fields_;
   std::size_t size_ = 0;
 };

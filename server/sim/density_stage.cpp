@@ -15,6 +15,7 @@ void sort_by_cell(StageContext& ctx) {
     f.y[i] = ps.position[i].y();
     f.z[i] = ps.position[i].z();
   }
+  ctx.ghosts.build(ps, ctx.box, ctx.kernels.poly6.h, ctx.grid);
 }
 
 void compute_density(StageContext& ctx) {
@@ -25,10 +26,10 @@ void compute_density(StageContext& ctx) {
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
   const bool clamp = ctx.params.clamp_negative_pressure != 0;
-  const Eigen::Matrix3f box_from_world = ctx.box.orientation.toRotationMatrix().transpose();
-  const Eigen::Vector3f half = ctx.box.half_size;
+  const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()});
+    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()}, ctx.ghosts.cell_start,
+                  {g.x.data(), g.y.data(), g.z.data()});
     const float* cx = buf.field(0);
     const float* cy = buf.field(1);
     const float* cz = buf.field(2);
@@ -43,9 +44,7 @@ void compute_density(StageContext& ctx) {
         const float t = h2 - r2;
         sum += r2 < h2 ? t * t * t : 0.0f;
       }
-      float rho = scale * sum;  // > 0: the particle itself always counts
-      const Eigen::Vector3f pb = box_from_world * Eigen::Vector3f(xi, yi, zi);
-      rho += ctx.walls.evaluate(pb, half).density;
+      const float rho = scale * sum;  // > 0: the particle itself always counts
       float p = k * (rho - rho0);
       if (clamp && p < 0) p = 0;
       ps.density[i] = rho;
@@ -54,6 +53,7 @@ void compute_density(StageContext& ctx) {
       f.pressure_density[i] = p / rho;
     }
   });
+  ctx.ghosts.copy_from_sources(f);
 }
 
 }  // namespace sph

@@ -41,16 +41,20 @@ void for_each_lattice_point(const SceneDesc& scene, float d, F&& visit) {
     lo = lo.cwiseMin(s.centre - Eigen::Vector3f::Constant(s.radius));
     hi = hi.cwiseMax(s.centre + Eigen::Vector3f::Constant(s.radius));
   }
+  // The lattice is centred in the box: the slack L - n d of each axis is split between its two
+  // walls, so the outer layers sit between d/2 and d from the walls on both sides.
   Eigen::Vector3i i0, i1;
+  Eigen::Vector3f start;
   for (int a = 0; a < 3; ++a) {
     const int cells = std::max(1, int(std::floor(scene.box_size[a] / d)));
-    i0[a] = std::clamp(int(std::ceil((lo[a] + half[a]) / d - 0.5f)), 0, cells - 1);
-    i1[a] = std::clamp(int(std::floor((hi[a] + half[a]) / d - 0.5f)), 0, cells - 1);
+    start[a] = -half[a] + 0.5f * (scene.box_size[a] - float(cells) * d) + 0.5f * d;
+    i0[a] = std::clamp(int(std::ceil((lo[a] - start[a]) / d)), 0, cells - 1);
+    i1[a] = std::clamp(int(std::floor((hi[a] - start[a]) / d)), 0, cells - 1);
   }
   for (int k = i0.z(); k <= i1.z(); ++k)
     for (int j = i0.y(); j <= i1.y(); ++j)
       for (int i = i0.x(); i <= i1.x(); ++i) {
-        const Eigen::Vector3f p = -half + d * Eigen::Vector3f(i + 0.5f, j + 0.5f, k + 0.5f);
+        const Eigen::Vector3f p = start + d * Eigen::Vector3f(float(i), float(j), float(k));
         const int who = owner(scene, p);
         if (who >= 0) visit(p, who);
       }

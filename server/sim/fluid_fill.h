@@ -20,9 +20,9 @@ struct FluidLattice {
 // Sum of the blocks' and spheres' volumes, m^3 (overlaps counted twice; only used for d).
 double fluid_volume(const SceneDesc& scene);
 
-// Fills the volumes on the lattice x = -box/2 + (i + 1/2) d, one lattice for the whole box, so
-// overlapping volumes share points and the outermost points sit d/2 from the walls. d starts at
-// cbrt(volume / requested) and is refined a few times so the count lands near `requested`; the
+// Fills the volumes on one cubic lattice of spacing d for the whole box, centred in it, so
+// overlapping volumes share points and the outermost points sit d/2 to d from the walls. d starts
+// at cbrt(volume / requested) and is refined a few times so the count lands near `requested`; the
 // actual count is whatever the lattice holds (at least one particle).
 FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
 

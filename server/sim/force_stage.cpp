@@ -15,18 +15,21 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
-  const Eigen::Matrix3f world_from_box = ctx.box.orientation.toRotationMatrix();
-  const Eigen::Matrix3f box_from_world = world_from_box.transpose();
-  const Eigen::Vector3f half = ctx.box.half_size;
+  const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
     if constexpr (kViscosity)
       buf.gather<8>(ctx.grid, c,
                     {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(),
-                     f.pressure_density.data(), f.vx.data(), f.vy.data(), f.vz.data()});
+                     f.pressure_density.data(), f.vx.data(), f.vy.data(), f.vz.data()},
+                    ctx.ghosts.cell_start,
+                    {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data(),
+                     g.pressure_density.data(), g.vx.data(), g.vy.data(), g.vz.data()});
     else
       buf.gather<5>(
           ctx.grid, c,
-          {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(), f.pressure_density.data()});
+          {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(), f.pressure_density.data()},
+          ctx.ghosts.cell_start,
+          {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data(), g.pressure_density.data()});
     const float* cx = buf.field(0);
     const float* cy = buf.field(1);
     const float* cz = buf.field(2);
@@ -69,11 +72,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
       }
       Eigen::Vector3f force_density = pressure_scale * Eigen::Vector3f(px, py, pz);
       if constexpr (kViscosity) force_density += viscosity_scale * Eigen::Vector3f(vx, vy, vz);
-      const float inv_rho = f.inv_density[i];
-      Eigen::Vector3f a = inv_rho * force_density + gravity;
-      // The walls push with m p_i/rho_i^2 F(s) along their inward normals.
-      const Eigen::Vector3f pb = box_from_world * Eigen::Vector3f(xi, yi, zi);
-      a += (pi * inv_rho * inv_rho) * (world_from_box * ctx.walls.evaluate(pb, half).push);
+      Eigen::Vector3f a = f.inv_density[i] * force_density + gravity;
       if (with_surface_tension) a += ctx.surface_accel[i];
       ps.accel[i] = a;
     }

@@ -84,14 +84,23 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
   }
 }
 
-int NeighbourGrid::neighbour_ranges(int c, std::array<IndexRange, 9>& out) const {
+std::uint32_t NeighbourGrid::cell_of(const Eigen::Vector3f& p) const {
+  const Eigen::Vector3f q = (p - origin_) / cell_size_;
+  const int cx = std::clamp(int(std::floor(q.x())), 0, dims_.x() - 1);
+  const int cy = std::clamp(int(std::floor(q.y())), 0, dims_.y() - 1);
+  const int cz = std::clamp(int(std::floor(q.z())), 0, dims_.z() - 1);
+  return std::uint32_t((cz * dims_.y() + cy) * dims_.x() + cx);
+}
+
+int NeighbourGrid::neighbour_ranges(int c, std::span<const std::uint32_t> starts,
+                                    std::array<IndexRange, 9>& out) const {
   const Eigen::Vector3i p = cell_coords(c);
   const int x0 = std::max(p.x() - 1, 0), x1 = std::min(p.x() + 1, dims_.x() - 1);
   int count = 0;
   for (int z = std::max(p.z() - 1, 0); z <= std::min(p.z() + 1, dims_.z() - 1); ++z)
     for (int y = std::max(p.y() - 1, 0); y <= std::min(p.y() + 1, dims_.y() - 1); ++y) {
       const int row = (z * dims_.y() + y) * dims_.x();
-      const IndexRange r{cell_start_[row + x0], cell_start_[row + x1 + 1]};
+      const IndexRange r{starts[row + x0], starts[row + x1 + 1]};
       if (r.end > r.begin) out[count++] = r;
     }
   return count;

@@ -36,7 +36,16 @@ class NeighbourGrid {
   }
 
   // The (up to 9) particle ranges covering the 27 cells around c; returns how many.
-  int neighbour_ranges(int c, std::array<IndexRange, 9>& out) const;
+  int neighbour_ranges(int c, std::array<IndexRange, 9>& out) const {
+    return neighbour_ranges(c, cell_start_, out);
+  }
+  // The same over another point set binned on this grid (cell_of, counting_sort below), such as
+  // the wall ghosts: starts holds cell_count() + 1 prefix offsets.
+  int neighbour_ranges(int c, std::span<const std::uint32_t> starts,
+                       std::array<IndexRange, 9>& out) const;
+  // The cell holding p; points outside the grid go to the nearest edge cell (cells are >= h,
+  // so a point less than h outside still meets all its neighbours in the 27 cells around).
+  std::uint32_t cell_of(const Eigen::Vector3f& p) const;
 
  private:
   Eigen::Vector3f origin_{0, 0, 0};

@@ -16,10 +16,12 @@ enum class ParamKind { real, integer, boolean };
 // All values are held as double so that one table can describe them; integer and boolean
 // parameters are checked to be whole numbers (booleans 0 or 1).
 struct Parameters {
-  double particle_count = 20000;       // requested number of particles (restart)
-  double time_step = 0.004;            // s, largest step allowed; the limits may sub-step it
-  double rotation_speed = 0.0;         // rad/s about the box's rotation axis
-  double viscosity = 0.5;              // mu, Pa s
+  double particle_count = 20000;  // requested number of particles (restart)
+  double time_step = 0.004;       // s, largest step allowed; the limits may sub-step it
+  double rotation_speed = 0.0;    // rad/s about the box's rotation axis
+  // mu, Pa s. Far above water (1e-3): at h ~ 5 cm this SPH needs it to damp the acoustic noise
+  // of p = k (rho - rho0); below ~3 Pa s a column at rest starts to boil (see tests/sim).
+  double viscosity = 5.0;
   double stiffness = 1000.0;           // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
   double rest_density = 1000.0;        // rho0, kg/m^3 (restart)
   double surface_tension = 0.0728;     // sigma, N/m

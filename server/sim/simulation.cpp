@@ -13,7 +13,7 @@
 #include "integrate_stage.h"
 #include "stages.h"
 #include "time_step_limits.h"
-#include "wall_boundary.h"
+#include "wall_ghosts.h"
 
 namespace sph {
 namespace {
@@ -68,7 +68,7 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> order;
   std::vector<Eigen::Vector3f> surface_accel;
   Kernels kernels{1.0f};
-  WallBoundary walls;
+  WallGhosts ghosts;
   float h = 0, d = 0, mass = 0;
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
@@ -90,7 +90,6 @@ void Simulation::Impl::rebuild() {
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   mass = calibrated_mass(float(active.rest_density), d, kernels.poly6);
-  walls = WallBoundary(d, mass, kernels);
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
   particles.velocity = std::move(lattice.velocity);
@@ -135,7 +134,7 @@ void Simulation::Impl::sanitize_input() {
 double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
   StageContext ctx{particles, fields, grid,   buffers, order, surface_accel,
-                   kernels,   mass,   active, box,     walls};
+                   kernels,   mass,   active, box,     ghosts};
   const bool surface_tension = active.surface_tension > 0;
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {

@@ -12,7 +12,7 @@
 #include "neighbour_grid.h"
 #include "parameters.h"
 #include "particles.h"
-#include "wall_boundary.h"
+#include "wall_ghosts.h"
 
 namespace sph {
 
@@ -27,13 +27,14 @@ struct StageContext {
   float mass;  // kg per particle
   const Parameters& params;
   const Container& box;
-  const WallBoundary& walls;
+  WallGhosts& ghosts;
 };
 
-// Neighbours: sort the particles by cell (Particles::reorder) and fill fields.x/y/z.
+// Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the
+// wall ghosts (wall_ghosts.h).
 void sort_by_cell(StageContext& ctx);
 
-// rho_i = m sum_j W_poly6(r_ij) (self included) + the walls' share (wall_boundary.h); p_i = k
+// rho_i = m sum_j W_poly6(r_ij) (self and wall ghosts included); p_i = k
 // (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is on. Fills inv_density and
 // pressure_density for the later gathers.
 void compute_density(StageContext& ctx);
@@ -45,7 +46,7 @@ void compute_surface_tension(StageContext& ctx);
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
 //   f_pressure  = -sum_j m (p_i + p_j)/(2 rho_j) grad W_spiky(r_ij)
 //   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
-// plus the walls' pressure push (wall_boundary.h).
+// with the wall ghosts among the j.
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.
 void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension);
 

@@ -5,6 +5,7 @@ namespace sph {
 void compute_surface_tension(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
   ctx.surface_accel.resize(ps.size());
   const float h2 = ctx.kernels.poly6.h2;
   const float grad_scale = ctx.mass * ctx.kernels.poly6.gradient_coef;
@@ -12,7 +13,11 @@ void compute_surface_tension(StageContext& ctx) {
   const float sigma = float(ctx.params.surface_tension);
   const float threshold = float(ctx.params.surface_threshold);
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    buf.gather<4>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data()});
+    // The ghosts make the walls wet: the colour field runs on through them, so no surface force
+    // pulls the fluid off a wall.
+    buf.gather<4>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data()},
+                  ctx.ghosts.cell_start,
+                  {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data()});
     const float* cx = buf.field(0);
     const float* cy = buf.field(1);
     const float* cz = buf.field(2);

@@ -1,0 +1,40 @@
+// The container walls as seen by the SPH sums: mirror ghosts. Without them a particle near a wall
+// misses part of its kernel support: its density comes out 30-40% low, its pressure is clamped
+// to zero, and the fluid is squeezed into the wall plane, where the collision's position clamp
+// pumps energy into it (a column at rest explodes within a second). Every particle within h of
+// a wall gets a mirror image behind it (behind two or three walls near an edge or a corner: one
+// image per non-empty subset of the near walls), with its density and pressure and its velocity
+// mirrored relative to the wall (free slip). The fluid plus its images is a symmetric fluid, so
+// the walls add no force the fluid itself would not make (Libersky et al. 1993; Colagrossi &
+// Landrini 2003 use the same mirrored ghosts), and a fluid at rest on the lattice with d/2
+// between its outer layer and the walls sees exactly the neighbours an interior particle sees.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "candidates.h"
+#include "container.h"
+#include "neighbour_grid.h"
+#include "particles.h"
+
+namespace sph {
+
+struct WallGhosts {
+  std::vector<std::uint32_t> source;      // the real particle each ghost mirrors
+  std::vector<std::uint32_t> cell_start;  // on the fluid's grid: cell_count() + 1 offsets
+  FluidFields fields;                     // ghost attributes in cell order
+  std::size_t size() const { return source.size(); }
+
+  // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
+  // Fills positions and velocities; density and pressure follow with copy_from_sources.
+  void build(const Particles& particles, const Container& box, float h, const NeighbourGrid& grid);
+  // After the density stage: every ghost takes its source's 1/rho and p/rho.
+  void copy_from_sources(const FluidFields& fluid);
+
+ private:
+  std::vector<Eigen::Vector3f> scratch_position_, scratch_velocity_;
+  std::vector<std::uint32_t> scratch_source_, scratch_cell_;
+};
+
+}  // namespace sph
