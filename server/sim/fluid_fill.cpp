@@ -29,8 +29,19 @@ Eigen::Vector3f owner_velocity(const SceneDesc& scene, int k) {
 }
 
 // Visits every lattice point inside the box and inside the bounding box of the fluid.
+// Per-axis spacing: the box edge divided into a whole number of cells of about d, so the lattice
+// fits the box and its outer layers sit exactly d/2 from every wall (what the mirror ghosts
+// continue exactly). The spacings differ from d by at most a half cell over the edge.
+Eigen::Vector3f lattice_spacing(const SceneDesc& scene, float d) {
+  Eigen::Vector3f out;
+  for (int a = 0; a < 3; ++a)
+    out[a] = scene.box_size[a] / std::max(1.0f, std::round(scene.box_size[a] / d));
+  return out;
+}
+
 template <class F>
-void for_each_lattice_point(const SceneDesc& scene, float d, F&& visit) {
+void for_each_lattice_point(const SceneDesc& scene, float d0, F&& visit) {
+  const Eigen::Vector3f d = lattice_spacing(scene, d0);
   const Eigen::Vector3f half = 0.5f * scene.box_size;
   Eigen::Vector3f lo = half, hi = -half;
   for (const auto& b : scene.blocks) {
@@ -41,20 +52,17 @@ void for_each_lattice_point(const SceneDesc& scene, float d, F&& visit) {
     lo = lo.cwiseMin(s.centre - Eigen::Vector3f::Constant(s.radius));
     hi = hi.cwiseMax(s.centre + Eigen::Vector3f::Constant(s.radius));
   }
-  // The lattice is centred in the box: the slack L - n d of each axis is split between its two
-  // walls, so the outer layers sit between d/2 and d from the walls on both sides.
   Eigen::Vector3i i0, i1;
-  Eigen::Vector3f start;
   for (int a = 0; a < 3; ++a) {
-    const int cells = std::max(1, int(std::floor(scene.box_size[a] / d)));
-    start[a] = -half[a] + 0.5f * (scene.box_size[a] - float(cells) * d) + 0.5f * d;
-    i0[a] = std::clamp(int(std::ceil((lo[a] - start[a]) / d)), 0, cells - 1);
-    i1[a] = std::clamp(int(std::floor((hi[a] - start[a]) / d)), 0, cells - 1);
+    const int cells = int(std::round(scene.box_size[a] / d[a]));
+    i0[a] = std::clamp(int(std::ceil((lo[a] + half[a]) / d[a] - 0.5f)), 0, cells - 1);
+    i1[a] = std::clamp(int(std::floor((hi[a] + half[a]) / d[a] - 0.5f)), 0, cells - 1);
   }
   for (int k = i0.z(); k <= i1.z(); ++k)
     for (int j = i0.y(); j <= i1.y(); ++j)
       for (int i = i0.x(); i <= i1.x(); ++i) {
-        const Eigen::Vector3f p = start + d * Eigen::Vector3f(float(i), float(j), float(k));
+        const Eigen::Vector3f p =
+            -half + d.cwiseProduct(Eigen::Vector3f(i + 0.5f, j + 0.5f, k + 0.5f));
         const int who = owner(scene, p);
         if (who >= 0) visit(p, who);
       }
@@ -93,7 +101,8 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested) {
     d *= float(std::cbrt(double(n) / double(requested)));
   }
   FluidLattice out;
-  out.spacing = best_d;
+  out.cell = lattice_spacing(scene, best_d);
+  out.spacing = float(std::cbrt(double(out.cell.prod())));
   for_each_lattice_point(scene, best_d, [&](const Eigen::Vector3f& p, int who) {
     out.position.push_back(p);
     out.velocity.push_back(owner_velocity(scene, who));
@@ -110,15 +119,15 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested) {
   return out;
 }
 
-float calibrated_mass(float rest_density, float spacing, const Poly6Kernel& poly6) {
-  const int reach = int(std::ceil(poly6.h / spacing));
+float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const Poly6Kernel& poly6) {
+  const Eigen::Vector3i reach =
+      (Eigen::Vector3f::Constant(poly6.h).cwiseQuotient(cell)).array().ceil().cast<int>();
   double sum = 0;
-  for (int k = -reach; k <= reach; ++k)
-    for (int j = -reach; j <= reach; ++j)
-      for (int i = -reach; i <= reach; ++i) {
-        const float r2 = spacing * spacing * float(i * i + j * j + k * k);
-        sum += poly6.value(r2);
-      }
+  for (int k = -reach.z(); k <= reach.z(); ++k)
+    for (int j = -reach.y(); j <= reach.y(); ++j)
+      for (int i = -reach.x(); i <= reach.x(); ++i)
+        sum += poly6.value(
+            cell.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k))).squaredNorm());
   return float(rest_density / sum);
 }
 

@@ -12,7 +12,8 @@
 namespace sph {
 
 struct FluidLattice {
-  float spacing = 0;  // d, m
+  float spacing = 0;              // d = cbrt(dx dy dz), m
+  Eigen::Vector3f cell{0, 0, 0};  // the lattice's spacing per axis, m
   std::vector<Eigen::Vector3f> position;
   std::vector<Eigen::Vector3f> velocity;
 };
@@ -20,15 +21,16 @@ struct FluidLattice {
 // Sum of the blocks' and spheres' volumes, m^3 (overlaps counted twice; only used for d).
 double fluid_volume(const SceneDesc& scene);
 
-// Fills the volumes on one cubic lattice of spacing d for the whole box, centred in it, so
-// overlapping volumes share points and the outermost points sit d/2 to d from the walls. d starts
+// Fills the volumes on one lattice for the whole box, with a whole number of cells of about d
+// along each edge, so overlapping volumes share points and the outermost points sit half a cell
+// from the walls. d starts
 // at cbrt(volume / requested) and is refined a few times so the count lands near `requested`; the
 // actual count is whatever the lattice holds (at least one particle).
 FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
 
-// m = rho0 / sum_j W_poly6(|x_j|) over an infinite lattice of spacing d, the particle itself
+// m = rho0 / sum_j W_poly6(|x_j|) over an infinite lattice of these spacings, the particle itself
 // included, so that the density summation gives exactly rho0 inside a fluid at rest.
 // (m = rho0 d^3 would give about 1.01 rho0 at h = 2d.)
-float calibrated_mass(float rest_density, float spacing, const Poly6Kernel& poly6);
+float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const Poly6Kernel& poly6);
 
 }  // namespace sph

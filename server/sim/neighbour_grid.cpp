@@ -41,7 +41,7 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
   origin_ = lo;
   for (int a = 0; a < 3; ++a) dims_[a] = int(std::floor(double(extent[a]) / s)) + 1;
   const int cells = dims_.prod();
-  const float inv = float(1.0 / s);
+  inv_cell_size_ = float(1.0 / s);
 
   // Counting sort: each thread histograms its static share of particles, the offsets are laid
   // out cell-major then thread-minor, and each thread scatters its share. The result is stable
@@ -57,11 +57,7 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
     const std::ptrdiff_t b = n * t / nt, e = n * (t + 1) / nt;
     std::uint32_t* counts = thread_offsets_.data() + std::size_t(t) * cells;
     for (std::ptrdiff_t i = b; i < e; ++i) {
-      const Eigen::Vector3f q = (positions[i] - origin_) * inv;
-      const int cx = std::clamp(int(q.x()), 0, dims_.x() - 1);
-      const int cy = std::clamp(int(q.y()), 0, dims_.y() - 1);
-      const int cz = std::clamp(int(q.z()), 0, dims_.z() - 1);
-      const std::uint32_t c = std::uint32_t((cz * dims_.y() + cy) * dims_.x() + cx);
+      const std::uint32_t c = cell_of(positions[i]);
       cell_of_[i] = c;
       ++counts[c];
     }
@@ -85,7 +81,7 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
 }
 
 std::uint32_t NeighbourGrid::cell_of(const Eigen::Vector3f& p) const {
-  const Eigen::Vector3f q = (p - origin_) / cell_size_;
+  const Eigen::Vector3f q = (p - origin_) * inv_cell_size_;
   const int cx = std::clamp(int(std::floor(q.x())), 0, dims_.x() - 1);
   const int cy = std::clamp(int(std::floor(q.y())), 0, dims_.y() - 1);
   const int cz = std::clamp(int(std::floor(q.z())), 0, dims_.z() - 1);

@@ -50,7 +50,7 @@ class NeighbourGrid {
  private:
   Eigen::Vector3f origin_{0, 0, 0};
   Eigen::Vector3i dims_{1, 1, 1};
-  float cell_size_ = 1;
+  float cell_size_ = 1, inv_cell_size_ = 1;
   std::vector<std::uint32_t> cell_start_{0, 0};  // cell_count() + 1 prefix offsets
   std::vector<std::uint32_t> cell_of_;           // per particle, input order
   std::vector<std::uint32_t> thread_offsets_;    // threads x cells, for the parallel scatter

@@ -1,0 +1,246 @@
+// Behaviour of the whole solver: conservation, rest, stability, stages, extreme inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "fluid_fill.h"
+#include "simulation.h"
+
+namespace sph {
+namespace {
+
+SceneDesc column(double particles) {
+  SceneDesc s = default_scene();
+  s.name = "still_water";
+  s.box_size = {0.4f, 1, 0.4f};
+  s.blocks = {FluidBlock{{-0.2f, -0.5f, -0.2f}, {0.2f, 0.1f, 0.2f}, {0, 0, 0}}};
+  s.params.particle_count = particles;
+  return s;
+}
+
+bool all_finite(const Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() || !p.accel[i].allFinite() ||
+        !std::isfinite(p.density[i]) || !std::isfinite(p.pressure[i]))
+      return false;
+  return true;
+}
+
+TEST(Solver, MassIsCalibratedSoTheInteriorHasRestDensity) {
+  // A block filling the box exactly on the lattice, no gravity: every particle (walls included,
+  // through the mirror ghosts) sums to rho0.
+  SceneDesc s = column(2592);  // 12 x 18 x 12 at d = 1/30 m
+  s.params.gravity = 0;
+  Simulation sim(s);
+  ASSERT_EQ(sim.particles().size(), 2592u);
+  sim.step();
+  double worst = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    if (sim.particles().position[i].y() < 0.1f - 2 * sim.support_radius())  // below the surface
+      worst = std::max(worst, std::abs(sim.particles().density[i] - 1000.0) / 1000.0);
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(sim.last_stats().max_speed, 1e-3);  // at rest and it stays there (rounding only)
+  // m = rho0 d^3 would be about 1% off at h = 2d.
+  EXPECT_NE(sim.particle_mass(), float(1000 * std::pow(sim.spacing(), 3)));
+}
+
+TEST(Solver, PairForcesConserveMomentum) {
+  SceneDesc s = default_scene();
+  s.box_size = {4, 4, 4};  // walls far from the fluid
+  s.blocks = {FluidBlock{{-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, {0, 0, 0}}};
+  s.params.particle_count = 3000;
+  s.params.gravity = 0;
+  s.params.surface_tension = 0;
+  s.params.clamp_negative_pressure = 0;  // pulls as well as pushes
+  s.params.time_step = 1e-5;
+  Simulation sim(s);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1);
+  Particles& p = sim.particles_mutable();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position[i] += 0.3f * sim.spacing() * Eigen::Vector3f(u(rng), u(rng), u(rng));
+    p.velocity[i] = Eigen::Vector3f(u(rng), u(rng), u(rng));
+  }
+  sim.step();
+  Eigen::Vector3d total(0, 0, 0);
+  double scale = 0;
+  for (const auto& a : sim.particles().accel) {
+    total += a.cast<double>();
+    scale += a.norm();
+  }
+  ASSERT_GT(scale, 0);
+  EXPECT_LT(total.norm(), 1e-5 * scale);
+}
+
+TEST(Solver, ColumnAtRestStaysAtRestWithHydrostaticPressure) {
+  Simulation sim(column(2592));
+  const float d = sim.spacing();
+  const double y0 = -0.5 + 4 * d;  // a slab a few layers above the floor
+  double pressure_sum = 0, hydrostatic_sum = 0;
+  while (sim.time() < 1.0) {
+    const StepStats& st = sim.step();
+    ASSERT_EQ(st.particles_outside, 0);
+    if (sim.time() < 0.5) continue;
+    // The pressure is noisy (WCSPH); average the slab over the second half second.
+    double top = -1, p = 0;
+    int n = 0;
+    for (const auto& x : sim.particles().position) top = std::max(top, double(x.y()));
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      if (std::abs(sim.particles().position[i].y() - y0) < d) {
+        p += sim.particles().pressure[i];
+        ++n;
+      }
+    ASSERT_GT(n, 0);
+    pressure_sum += p / n;
+    hydrostatic_sum += 1000 * 9.81 * (top + 0.5 * d - y0);
+  }
+  EXPECT_LT(sim.last_stats().max_speed, 0.5) << "spurious speed after 1 s";
+  // Muller's symmetric pressure force -sum_j m (p_i + p_j)/(2 rho_j) grad W tends, deep inside a
+  // fluid, to -grad(p)/2 (sum_j m/rho_j p_i grad W vanishes there), so holding the column up
+  // takes twice rho0 g (H - y); the time average measures 2.1 here.
+  EXPECT_GT(pressure_sum, 1.4 * hydrostatic_sum);
+  EXPECT_LT(pressure_sum, 2.6 * hydrostatic_sum);
+  std::printf("slab pressure / rho0 g (H - y) = %.2f\n", pressure_sum / hydrostatic_sum);
+}
+
+void run_dam_break(double rotation_speed) {
+  SceneDesc s = default_scene();
+  s.params.particle_count = 2000;
+  s.params.rotation_speed = rotation_speed;
+  Simulation sim(s);
+  while (sim.time() < 2.0) {
+    const StepStats& st = sim.step();
+    ASSERT_EQ(st.particles_outside, 0) << "t = " << sim.time();
+    ASSERT_TRUE(std::isfinite(st.kinetic_energy));
+  }
+  EXPECT_TRUE(all_finite(sim.particles()));
+  EXPECT_LT(sim.last_stats().max_speed, 20.0);
+  // Independent check of containment in the box frame.
+  const Eigen::Matrix3f box_from_world = sim.orientation().toRotationMatrix().transpose();
+  for (const auto& x : sim.particles().position)
+    ASSERT_TRUE(((box_from_world * x).array().abs() <= 0.5f).all());
+}
+
+TEST(Solver, DamBreakTwoSecondsInAFixedCube) {
+  run_dam_break(0);
+}
+TEST(Solver, DamBreakTwoSecondsInAFastRotatingCube) {
+  run_dam_break(6.0);
+}
+
+TEST(Solver, StagesTheSceneDoesNotNeedAreNotRun) {
+  SceneDesc s = default_scene();
+  s.params.particle_count = 1000;
+  s.params.surface_tension = 0;
+  s.params.viscosity = 0;
+  Simulation sim(s);
+  const StepStats& a = sim.step();
+  EXPECT_FALSE(a.stage_ran[int(Stage::colour_field)]);
+  EXPECT_FALSE(a.stage_ran[int(Stage::viscosity)]);
+  EXPECT_EQ(a.stage_ms[int(Stage::colour_field)], 0.0);
+  EXPECT_TRUE(a.stage_ran[int(Stage::neighbours)]);
+  EXPECT_TRUE(a.stage_ran[int(Stage::density)]);
+  EXPECT_TRUE(a.stage_ran[int(Stage::forces)]);
+  EXPECT_TRUE(a.stage_ran[int(Stage::integrate)]);
+  EXPECT_TRUE(a.stage_ran[int(Stage::boundary)]);
+  Parameters p = sim.parameters();
+  p.surface_tension = 0.0728;
+  p.viscosity = 1;
+  sim.set_parameters(p);
+  const StepStats& b = sim.step();
+  EXPECT_TRUE(b.stage_ran[int(Stage::colour_field)]);
+  EXPECT_TRUE(b.stage_ran[int(Stage::viscosity)]);
+  EXPECT_GT(b.stage_ms[int(Stage::colour_field)], 0.0);
+}
+
+TEST(Solver, TimeStepObeysTheStabilityLimits) {
+  SceneDesc s = default_scene();
+  s.params.particle_count = 1000;
+  s.params.stiffness = 1e5;  // c = 316 m/s
+  Simulation sim(s);
+  const StepStats& st = sim.step();
+  const double cfl = 0.25 * sim.support_radius() / std::sqrt(1e5);
+  EXPECT_LE(st.dt / st.substeps, cfl * 1.0001);
+  EXPECT_GT(st.substeps, 1);
+  Parameters p = sim.parameters();
+  p.adaptive_time_step = 0;
+  sim.set_parameters(p);
+  const StepStats& fixed = sim.step();
+  EXPECT_EQ(fixed.substeps, 1);  // the seed's fixed step (the guard may still split it)
+}
+
+TEST(Solver, RestartValuesWaitForRestart) {
+  SceneDesc s = default_scene();
+  s.params.particle_count = 1000;
+  Simulation sim(s);
+  const std::size_t before = sim.particles().size();
+  Parameters p = sim.parameters();
+  p.particle_count = 3000;
+  p.stiffness = 2000;
+  sim.set_parameters(p);
+  EXPECT_EQ(sim.particles().size(), before);
+  EXPECT_EQ(sim.parameters().particle_count, 3000);
+  sim.restart();
+  EXPECT_NEAR(double(sim.particles().size()), 3000, 300);
+  EXPECT_EQ(sim.parameters().stiffness, 2000);
+  p.stiffness = -1;
+  EXPECT_THROW(sim.set_parameters(p), std::invalid_argument);
+}
+
+TEST(Solver, ExtremeInputsNeitherCrashNorLeakNonFiniteValues) {
+  SceneDesc s = default_scene();
+  s.params.particle_count = 1;
+  {
+    Simulation one(s);
+    EXPECT_EQ(one.particles().size(), 1u);
+    for (int k = 0; k < 20; ++k) one.step();
+    EXPECT_TRUE(all_finite(one.particles()));
+  }
+  s.params.particle_count = 800;
+  Simulation sim(s);
+  Particles& p = sim.particles_mutable();
+  p.position[1] = p.position[0];  // two at one position
+  for (std::size_t i = 2; i < 50; ++i) p.position[i] = {0.01f, 0.01f, 0.01f};  // one cell
+  p.position[60] = {3, 0, 0};                                                  // outside the box
+  p.velocity[61] = {NAN, 0, 0};                                                // non-finite input
+  Parameters q = sim.parameters();
+  q.gravity = 500;  // x50
+  q.stiffness = 1e7;
+  q.time_step = 0.02;
+  sim.set_parameters(q);
+  for (int k = 0; k < 3; ++k) {
+    const StepStats& st = sim.step();
+    EXPECT_EQ(st.particles_outside, 0);
+    EXPECT_TRUE(all_finite(sim.particles()));
+  }
+  q.adaptive_time_step = 0;  // the seed's fixed step blows up: the guard must catch it
+  sim.set_parameters(q);
+  for (int k = 0; k < 3; ++k) {
+    const StepStats& st = sim.step();
+    EXPECT_EQ(st.particles_outside, 0);
+    EXPECT_TRUE(all_finite(sim.particles()));
+  }
+  EXPECT_GT(sim.last_stats().guard_events, 0u);
+}
+
+TEST(Solver, InvalidScenesAreRefusedWithAMessage) {
+  SceneDesc s = default_scene();
+  s.blocks[0].max.x() = 0.9f;
+  try {
+    Simulation sim(s);
+    FAIL() << "accepted a block outside the box";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("blocks[0]"), std::string::npos) << e.what();
+  }
+  s = default_scene();
+  s.blocks.clear();
+  EXPECT_THROW(Simulation{s}, std::invalid_argument);
+  s = default_scene();
+  s.params.viscosity = -3;
+  EXPECT_THROW(Simulation{s}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sph

@@ -1,0 +1,106 @@
+// sph-bench: runs the dam break (pressure, viscosity, gravity; surface tension only when asked)
+// for a fixed number of steps at 10k, 50k and 100k particles and prints particle-steps per
+// second and the time per stage. Figures are wall-clock on a possibly shared machine: run it
+// with OMP_NUM_THREADS set and report the load alongside.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <vector>
+
+#include "simulation.h"
+
+namespace {
+
+struct Result {
+  std::size_t particles = 0;
+  int steps = 0;
+  long substeps = 0;
+  double seconds = 0;
+  std::array<double, sph::kStageCount> stage_ms{};
+};
+
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return l;
+}
+
+Result run(long particles, int steps, int warmup, bool surface_tension) {
+  sph::SceneDesc scene = sph::default_scene();
+  scene.params.particle_count = double(particles);
+  scene.params.surface_tension = surface_tension ? 0.0728 : 0.0;
+  sph::Simulation sim(scene);
+  for (int k = 0; k < warmup; ++k) sim.step();  // let the column start to fall
+  Result r;
+  r.particles = sim.particles().size();
+  r.steps = steps;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    const sph::StepStats& s = sim.step();
+    r.substeps += s.substeps;
+    for (int i = 0; i < sph::kStageCount; ++i) r.stage_ms[i] += s.stage_ms[i];
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sph-bench: SPH dam-break throughput (particle-steps/s) and time per stage"};
+  std::vector<long> sizes{10000, 50000, 100000};
+  long particles = 0;
+  int steps = 5, warmup = 2;
+  bool json = false, surface_tension = false;
+  app.add_option("--particles", particles, "run one size only")->check(CLI::Range(1L, 1000000L));
+  app.add_option("--steps", steps, "user time steps per run (each is several sub-steps)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--warmup", warmup, "steps before timing")->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", json, "one JSON object per run");
+  app.add_flag("--surface-tension", surface_tension, "include the colour-field stage");
+  CLI11_PARSE(app, argc, argv);
+  if (particles > 0) sizes = {particles};
+
+  try {
+    if (!json)
+      std::printf("dam break, h = 2 d, %d threads, load average %.2f\n", omp_get_max_threads(),
+                  load_average());
+    for (long n : sizes) {
+      const Result r = run(n, steps, warmup, surface_tension);
+      // A particle-step is one particle advanced by one sub-step (one pass of the pipeline).
+      const double rate = double(r.particles) * double(r.substeps) / r.seconds;
+      const double per = 1.0 / double(r.substeps);
+      auto ms = [&](sph::Stage s) { return r.stage_ms[int(s)] * per; };
+      const double forces = ms(sph::Stage::colour_field) + ms(sph::Stage::forces);
+      if (json) {
+        std::printf(
+            "{\"particles\": %zu, \"steps\": %d, \"substeps\": %ld, \"seconds\": %.4f, "
+            "\"particle_steps_per_s\": %.0f, \"threads\": %d, \"load_average\": %.2f, "
+            "\"ms_per_substep\": {\"neighbours\": %.3f, \"density\": %.3f, \"colour_field\": "
+            "%.3f, \"forces\": %.3f, \"integrate\": %.3f, \"boundary\": %.3f}}\n",
+            r.particles, r.steps, r.substeps, r.seconds, rate, omp_get_max_threads(),
+            load_average(), ms(sph::Stage::neighbours), ms(sph::Stage::density),
+            ms(sph::Stage::colour_field), ms(sph::Stage::forces), ms(sph::Stage::integrate),
+            ms(sph::Stage::boundary));
+      } else {
+        std::printf(
+            "%7zu particles  %4ld sub-steps  %8.3f s  %11.0f particle-steps/s   ms per "
+            "sub-step: neighbours %.2f  density %.2f  forces %.2f  integrate %.2f  boundary "
+            "%.2f\n",
+            r.particles, r.substeps, r.seconds, rate, ms(sph::Stage::neighbours),
+            ms(sph::Stage::density), forces, ms(sph::Stage::integrate), ms(sph::Stage::boundary));
+      }
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sph-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
