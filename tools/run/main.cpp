@@ -4,6 +4,7 @@
 #include <exception>
 #include <string>
 
+#include "scene_loader.h"
 #include "simulation.h"
 
 int main(int argc, char** argv) {
@@ -12,23 +13,29 @@ int main(int argc, char** argv) {
   double seconds = 0;
   long particles = 0;
   int every = 10;
+  std::string scene_file;
   app.add_option("--steps", steps, "number of steps (user time steps) to run")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "simulated seconds to run (default 2 when no --steps)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--particles", particles, "particle count (overrides the scene)")
       ->check(CLI::Range(1L, 1'000'000L));
+  app.add_option("--scene", scene_file, "scene file (JSON); default: the built-in dam break")
+      ->check(CLI::ExistingFile);
   app.add_option("--every", every, "print one line every N steps")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    sph::SceneDesc scene = sph::default_scene();
+    sph::SceneDesc scene =
+        scene_file.empty() ? sph::default_scene() : sph::load_scene_file(scene_file);
     if (particles > 0) scene.params.particle_count = double(particles);
     sph::Simulation sim(scene);
     if (steps == 0 && seconds == 0) seconds = 2;
     std::printf("scene %s: %zu particles, d = %.4f m, h = %.4f m, m = %.4g kg\n",
                 scene.name.c_str(), sim.particles().size(), sim.spacing(), sim.support_radius(),
                 sim.particle_mass());
+    std::printf("stages: %s%s\n", scene.params.viscosity > 0 ? "viscosity " : "",
+                scene.params.surface_tension > 0 ? "surface-tension" : "");
     std::printf("%8s %9s %10s %4s %10s %10s %9s %9s %6s %5s\n", "frame", "time_s", "dt_s", "sub",
                 "rho_err", "rho_errmax", "vmax_m/s", "ms/step", "guard", "out");
     for (long k = 0; (steps > 0 && k < steps) || (steps == 0 && sim.time() < seconds); ++k) {
