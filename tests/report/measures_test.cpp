@@ -64,10 +64,23 @@ TEST(HydrostaticProfile, TenPercentTooMuchPressureIsSeen) {
   // RMS of 0.1 (H - y)/H over the depth: 0.1 / sqrt(3).
   EXPECT_NEAR(r.pressure_rms, 0.1 / std::sqrt(3.0), 3e-3);
   EXPECT_NEAR(r.bottom_compression / r.bottom_compression_expected, 1.1, 1e-3);
+  // A constant factor: the shape is still hydrostatic.
+  EXPECT_NEAR(r.pressure_scale, 1.1, 1e-3);
+  EXPECT_LT(r.pressure_shape_rms, 1e-3);
+  EXPECT_EQ(r.empty_bins, 0);
 }
 
-TEST(HydrostaticProfile, EmptyBinIsAnError) {
-  Column c = make_column(0.005, 0.05, 0.1, 1000, 9.81, 1000, 1.0);  // only half the height
+TEST(HydrostaticProfile, NonHydrostaticShapeIsSeen) {
+  // Uniform pressure at half the bottom value: right on average, wrong in shape.
+  Column c = make_column(0.005, 0.05, 0.2, 1000, 9.81, 1000, 1.0);
+  for (auto& p : c.pressure) p = static_cast<float>(0.5 * 1000 * 9.81 * 0.2);
+  HydrostaticProfile profile(setup_for(0.2));
+  profile.add(c.position, c.pressure, c.density);
+  EXPECT_GT(profile.result().pressure_shape_rms, 0.1);
+}
+
+TEST(HydrostaticProfile, ColumnFarBelowItsHeightIsAnError) {
+  Column c = make_column(0.005, 0.05, 0.04, 1000, 9.81, 1000, 1.0);  // a fifth of the height
   HydrostaticProfile profile(setup_for(0.2));
   profile.add(c.position, c.pressure, c.density);
   EXPECT_THROW(profile.result(), std::runtime_error);

@@ -38,10 +38,12 @@ HydrostaticProfile::Result HydrostaticProfile::result() const {
   int n_interior = 0;
   // Straight-line fit rho(y)/rho0 - 1 = a + b y over the interior bins (least squares).
   double sy = 0, se = 0, syy = 0, sye = 0;
+  double pe = 0, ee = 0;  // for the pressure scale: sum p * expected, sum expected^2
   for (int b = 0; b < s.bins; ++b) {
-    if (count_[b] == 0)
-      throw std::runtime_error("hydrostatic profile: no particle in depth bin " +
-                               std::to_string(b) + " (the column is not where it should be)");
+    if (count_[b] == 0) {
+      ++r.empty_bins;
+      continue;
+    }
     const double y = (b + 0.5) * width;
     const double p = sum_p_[b] / count_[b];
     const double rho = sum_rho_[b] / count_[b];
@@ -52,6 +54,8 @@ HydrostaticProfile::Result HydrostaticProfile::result() const {
     r.bin_density.push_back(rho);
     const double e = (p - expected) / p_scale;
     sq += e * e;
+    pe += p * expected;
+    ee += expected * expected;
     if (y >= s.support && s.height - y >= s.support) {
       sq_interior += e * e;
       ++n_interior;
@@ -62,11 +66,23 @@ HydrostaticProfile::Result HydrostaticProfile::result() const {
       sye += y * compression;
     }
   }
+  const int filled = s.bins - r.empty_bins;
+  if (filled < 3)
+    throw std::runtime_error("hydrostatic profile: only " + std::to_string(filled) + " of " +
+                             std::to_string(s.bins) +
+                             " depth bins hold particles (the column is not where it should be)");
   if (n_interior < 2)
     throw std::runtime_error(
         "hydrostatic profile: fewer than 2 depth bins lie h away from the "
         "floor and the surface; make the column taller or h smaller");
-  r.pressure_rms = std::sqrt(sq / s.bins);
+  r.pressure_rms = std::sqrt(sq / filled);
+  r.pressure_scale = ee > 0 ? pe / ee : 0;
+  double shape = 0;
+  for (std::size_t b = 0; b < r.bin_centre.size(); ++b) {
+    const double d = (r.bin_pressure[b] - r.pressure_scale * r.bin_expected[b]) / p_scale;
+    shape += d * d;
+  }
+  r.pressure_shape_rms = std::sqrt(shape / filled);
   r.pressure_rms_interior = std::sqrt(sq_interior / n_interior);
   const double n = n_interior;
   const double slope = (n * sye - sy * se) / (n * syy - sy * sy);

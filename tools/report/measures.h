@@ -37,13 +37,19 @@ class HydrostaticProfile {
     // bins lack half their kernel support), and what hydrostatics predicts: g H / k.
     double bottom_compression = 0;
     double bottom_compression_expected = 0;
+    // The least-squares factor s in p_measured ~ s rho0 g (H - y), and the RMS left after it
+    // (relative to rho0 g H): a solver whose pressure gradient is off by a constant factor has a
+    // hydrostatic shape with s != 1.
+    double pressure_scale = 0;
+    double pressure_shape_rms = 0;
+    int empty_bins = 0;                // bins without a particle (left out of every sum)
     std::vector<double> bin_centre;    // m above the floor
     std::vector<double> bin_pressure;  // Pa, mean
     std::vector<double> bin_expected;  // Pa
     std::vector<double> bin_density;   // kg/m^3, mean
   };
-  // Throws std::runtime_error when a bin received no particle (the column is not where the setup
-  // says it is).
+  // Throws std::runtime_error when fewer than three bins, or fewer than two interior bins,
+  // received a particle (the column is not where the setup says it is).
   Result result() const;
 
  private:

@@ -43,14 +43,22 @@ void validation_section(std::ostream& md, const Report& r) {
         "at 65k in 85 s; its weakly compressible solver 0.24-0.34 in 0.5-48 s. This solver is "
         "weakly compressible with box walls (no wall particles, free slip along the walls), which "
         "lets the front run ahead of the data; see the dam-break rows above for where it stands.\n";
-  md << "\n### Still water details\n\n| particles | dt policy | pressure RMS | interior RMS | "
+  md << "\n### Still water details\n\nH is the fill height the particles represent at rest "
+        "density (N m / (rho0 W^2)). scale = least-squares factor s in p ~ s rho0 g (H - y); "
+        "shape RMS = what is left after it. Mueller's symmetrised pressure force (p_i + p_j) / "
+        "(2 rho_j) gives half the pressure gradient in the continuum limit, so the equilibrium "
+        "pressure is about twice hydrostatic (s ~ 2) and so is the compression.\n\n"
+        "| particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
-        "|---:|---|---:|---:|---:|---:|---:|---:|\n";
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "still_water") continue;
-    md << "| " << c.particles << " | " << to_string(c.policy) << " | " << num(c.error) << " | "
-       << num(c.measure("pressure_rms_interior")) << " | " << num(c.measure("bottom_compression"))
-       << " | " << num(c.measure("bottom_compression_expected")) << " | "
+    md << "| " << c.particles << " | " << to_string(c.policy) << " | "
+       << num(c.measure("fill_height")) << " | " << num(c.error) << " | "
+       << num(c.measure("pressure_rms_interior")) << " | " << num(c.measure("pressure_scale"))
+       << " | " << num(c.measure("pressure_shape_rms")) << " | "
+       << num(c.measure("bottom_compression")) << " | "
+       << num(c.measure("bottom_compression_expected")) << " | "
        << num(c.measure("max_speed_settled")) << " | " << num(c.measure("rms_speed_settled"))
        << " |\n";
   }

@@ -54,13 +54,16 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
   run.check();
   HydrostaticSetup setup;
   setup.floor_y = floor_y;
-  setup.height = config.height;
+  // The fill height the particles represent at rest density: N m / (rho0 W^2). The library's
+  // lattice need not fill the block exactly, and the particles spread over the whole floor.
+  setup.height = static_cast<double>(out.particles) * sim.particle_mass() /
+                 (params.rest_density * config.width * config.width);
   setup.rest_density = params.rest_density;
   setup.gravity = params.gravity;
   setup.stiffness = params.stiffness;
   setup.support = sim.support_radius();
   // About two particle layers per bin at least, and at most 16 bins.
-  setup.bins = std::clamp(static_cast<int>(config.height / (2 * sim.spacing())), 4, 16);
+  setup.bins = std::clamp(static_cast<int>(setup.height / (2 * sim.spacing())), 4, 16);
   HydrostaticProfile profile(setup);
 
   const double end = config.settle_time + config.measure_time;
@@ -100,9 +103,13 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
   try {
     const auto r = profile.result();
     out.error = r.pressure_rms;
-    const double sqrt_gh = std::sqrt(params.gravity * config.height);
+    const double sqrt_gh = std::sqrt(params.gravity * setup.height);
     out.measures = {
+        {"fill_height", setup.height},
         {"pressure_rms_interior", r.pressure_rms_interior},
+        {"pressure_scale", r.pressure_scale},
+        {"pressure_shape_rms", r.pressure_shape_rms},
+        {"empty_bins", r.empty_bins},
         {"bottom_compression", r.bottom_compression},
         {"bottom_compression_expected", r.bottom_compression_expected},
         {"bottom_compression_rel_error",
