@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--every", every, "print one line every N steps")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows up at once, even through a pipe
 
   try {
     sph::SceneDesc scene =
