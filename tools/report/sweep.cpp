@@ -42,8 +42,9 @@ void add_runs(std::vector<Config>& out, const Config& base, std::initializer_lis
   }
 }
 
-// Costs (CPU seconds on this machine with the library of the day): the dam break to T = 8 at
-// 4000 particles about 14 s, growing as N^(4/3) (more particles, and smaller steps as h shrinks).
+// Costs (CPU seconds on this machine with the library of commit 4ba2e10, one thread below 20k
+// particles): the dam break to T = 8 at 1000 particles about 65 s, growing as N^(4/3) (more
+// particles, and smaller steps as h shrinks). Larger counts: --dam-particles.
 Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
@@ -64,9 +65,9 @@ Plan make_plan(const SweepOptions& o) {
   } else {
     still.settle_time = 0.4;
     drop.periods = 2.5;
-    add_runs(plan.still, still, {500, 1000, 2000, 4000}, 2);
-    add_runs(plan.dam, dam, {1000, 2000, 4000, 8000, 16000}, 3);
-    add_runs(plan.drop, drop, {500, 1000, 2000, 4000}, 2);
+    add_runs(plan.still, still, {500, 1000, 2000}, 2);
+    add_runs(plan.dam, dam, {1000, 2000}, 1);
+    add_runs(plan.drop, drop, {500, 1000}, 1);
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
     plan.dt_steps = 200;
   }
