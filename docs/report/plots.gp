@@ -1,0 +1,44 @@
+# Written by sph-report; run `gnuplot plots.gp` in this directory to redraw.
+set terminal pngcairo noenhanced size 1500,480 font ',10'
+set grid
+set key top right font ',8'
+set output 'error_vs_wall.png'
+set multiplot layout 1,3
+set logscale xy
+set xlabel 'wall time (s)'
+set title 'dam break: front vs Martin & Moyce'
+set ylabel 'RMS of Z = x/a'
+plot 'plotdata_dam_break_adaptive.dat' u 1:2 w lp pt 7 lc rgb '#1f77b4' t 'adaptive dt', 'plotdata_dam_break_adaptive.dat' u 1:2:3 w labels offset 0,1 font ',8' notitle, 'plotdata_dam_break_fixed.dat' u 1:2 w lp pt 5 lc rgb '#d62728' t 'fixed dt = 0.25 h/c', '-' u 1:2 w p pt 6 ps 1.5 lc rgb '#2ca02c' t 'other library, incompressible (quoted)', '-' u 1:2 w p pt 4 ps 1.5 lc rgb '#9467bd' t 'other library, WCSPH range (quoted)'
+12 0.15
+85 0.10
+e
+0.5 0.34
+48 0.24
+e
+set title 'still water: hydrostatic pressure'
+set ylabel 'RMS(p - rho0 g (H-y)) / (rho0 g H)'
+plot 'plotdata_still_water_adaptive.dat' u 1:2 w lp pt 7 lc rgb '#1f77b4' t 'adaptive dt', 'plotdata_still_water_adaptive.dat' u 1:2:3 w labels offset 0,1 font ',8' notitle, 'plotdata_still_water_fixed.dat' u 1:2 w lp pt 5 lc rgb '#d62728' t 'fixed dt = 0.25 h/c'
+set title 'droplet: l = 2 frequency'
+set ylabel '|omega/omega_th - 1|'
+plot 'plotdata_droplet_adaptive.dat' u 1:2 w lp pt 7 lc rgb '#1f77b4' t 'adaptive dt', 'plotdata_droplet_adaptive.dat' u 1:2:3 w labels offset 0,1 font ',8' notitle, 'plotdata_droplet_fixed.dat' u 1:2 w lp pt 5 lc rgb '#d62728' t 'fixed dt = 0.25 h/c'
+unset multiplot
+unset logscale
+set terminal pngcairo noenhanced size 900,560 font ',10'
+set output 'dambreak_front.png'
+set title 'dam break front Z(T), T = t sqrt(2g/a)'
+set xlabel 'T'
+set ylabel 'Z = x / a'
+set key top left
+set xrange [0:8]
+set datafile separator ','
+plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952', 'dambreak_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'dambreak_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'dambreak_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive'
+unset xrange
+set datafile separator whitespace
+set terminal pngcairo noenhanced size 700,500 font ',10'
+set output 'dt_limits.png'
+set title 'largest stable fixed dt'
+set logscale xy
+set xlabel 'k (m^2/s^2)'
+set ylabel 'dt (s)'
+set key top right
+plot 'plotdata_dt_limits.dat' u 1:3 w lp pt 7 t 'largest stable (measured)', 'plotdata_dt_limits.dat' u 1:2 w l dt 2 t 'CFL 0.25 h / sqrt(k)'
