@@ -42,9 +42,9 @@ void add_runs(std::vector<Config>& out, const Config& base, std::initializer_lis
   }
 }
 
-// Costs (CPU seconds on this machine with the library of commit 4ba2e10, one thread below 20k
-// particles): the dam break to T = 8 at 1000 particles about 65 s, growing as N^(4/3) (more
-// particles, and smaller steps as h shrinks). Larger counts: --dam-particles.
+// Costs on this shared machine with the library of commit 4ba2e10 (one thread below 20k
+// particles): the dam break to T = 8 at 1000 particles took 3-30 CPU s depending on the load, at
+// 8000 about 100 s; it grows as N^(4/3). Larger counts: --dam-particles.
 Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
