@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/temp_dir.h"
 #include "security_cli.h"
-#include "temp_dir.h"
 
 namespace sph::net {
 namespace {

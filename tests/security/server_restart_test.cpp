@@ -8,9 +8,9 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/temp_dir.h"
 #include "client.h"
 #include "process.h"
-#include "temp_dir.h"
 #include "topics.h"
 
 namespace sph::test {

@@ -7,11 +7,11 @@
 
 #include <thread>
 
+#include "../support/temp_dir.h"
 #include "client.h"
 #include "codec.h"
 #include "curve_keys.h"
 #include "process.h"
-#include "temp_dir.h"
 #include "topics.h"
 
 namespace sph::test {

@@ -5,9 +5,9 @@
 
 #include <thread>
 
+#include "../support/temp_dir.h"
 #include "curve_keys.h"
 #include "process.h"
-#include "temp_dir.h"
 #include "viewer_session.h"
 
 namespace sph::test {

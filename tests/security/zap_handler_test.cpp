@@ -7,8 +7,8 @@
 #include <thread>
 #include <zmq_addon.hpp>
 
+#include "../support/temp_dir.h"
 #include "security.h"
-#include "temp_dir.h"
 
 namespace sph::net {
 namespace {

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/temp_dir.h"
 #include "child_process.h"
 
 namespace sph::test {
@@ -54,25 +55,5 @@ inline bool eventually(const std::function<bool()>& done, std::chrono::milliseco
   if (step) step();
   return done();
 }
-
-// A fresh folder under the system's temporary folder, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "sph-viewer-test-XXXXXX");
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 }  // namespace sph::test

@@ -1,4 +1,5 @@
-// A fresh temporary folder for one test, removed with everything in it at the end.
+// A fresh temporary folder for one test, removed with everything in it at the end. Shared by
+// the test suites (header only; included by relative path).
 #pragma once
 
 #include <cstdlib>
@@ -11,7 +12,7 @@ namespace sph::test {
 class TempDir {
  public:
   TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "sph-security-XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "sph-test-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
     path_ = pattern;
   }
