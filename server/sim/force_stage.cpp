@@ -10,8 +10,13 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const float h = ctx.kernels.spiky.h, h2 = ctx.kernels.spiky.h2;
-  // -m grad W_spiky coefficient with the 1/2 of the symmetric pressure term folded in.
-  const float pressure_scale = -0.5f * ctx.mass * ctx.kernels.spiky.gradient_coef;
+  // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W_ij, i.e. the pair term
+  // -m_i m_j (p_i + p_j)/(rho_i rho_j) grad W_ij: antisymmetric, so momentum is conserved.
+  // Muller et al. 2003 halve it, (p_i + p_j)/(2 rho_j), but the p_i part sums to
+  // p_i sum_j V_j grad W ~ p_i grad 1 = 0 inside the fluid, so their form tends to grad p / 2 and a
+  // column at rest then carries twice the hydrostatic pressure (measured 2.1-2.35 before this
+  // change, tests/sim/solver_test.cpp). Without the 1/2 it tends to grad p.
+  const float pressure_scale = -ctx.mass * ctx.kernels.spiky.gradient_coef;
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);

@@ -44,7 +44,7 @@ void compute_density(StageContext& ctx);
 void compute_surface_tension(StageContext& ctx);
 
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
-//   f_pressure  = -sum_j m (p_i + p_j)/(2 rho_j) grad W_spiky(r_ij)
+//   f_pressure  = -sum_j m (p_i + p_j)/rho_j grad W_spiky(r_ij)  (tends to -grad p; see force_stage)
 //   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
 // with the wall ghosts among the j.
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.

@@ -97,11 +97,11 @@ TEST(Solver, ColumnAtRestStaysAtRestWithHydrostaticPressure) {
     hydrostatic_sum += 1000 * 9.81 * (top + 0.5 * d - y0);
   }
   EXPECT_LT(sim.last_stats().max_speed, 0.5) << "spurious speed after 1 s";
-  // Muller's symmetric pressure force -sum_j m (p_i + p_j)/(2 rho_j) grad W tends, deep inside a
-  // fluid, to -grad(p)/2 (sum_j m/rho_j p_i grad W vanishes there), so holding the column up
-  // takes twice rho0 g (H - y); the time average measures 2.1 here.
-  EXPECT_GT(pressure_sum, 1.4 * hydrostatic_sum);
-  EXPECT_LT(pressure_sum, 2.6 * hydrostatic_sum);
+  // The pressure force -sum_j m (p_i + p_j)/rho_j grad W tends to -grad p, so the slab carries
+  // rho0 g (H - y). Muller's form with (p_i + p_j)/(2 rho_j) tends to -grad(p)/2 and measured
+  // 2.1 here; this catches that factor coming back. Measured now: 1.08.
+  EXPECT_GT(pressure_sum, 0.85 * hydrostatic_sum);
+  EXPECT_LT(pressure_sum, 1.25 * hydrostatic_sum);
   std::printf("slab pressure / rho0 g (H - y) = %.2f\n", pressure_sum / hydrostatic_sum);
 }
 

@@ -45,9 +45,9 @@ void validation_section(std::ostream& md, const Report& r) {
         "lets the front run ahead of the data; see the dam-break rows above for where it stands.\n";
   md << "\n### Still water details\n\nH is the fill height the particles represent at rest "
         "density (N m / (rho0 W^2)). scale = least-squares factor s in p ~ s rho0 g (H - y); "
-        "shape RMS = what is left after it. Mueller's symmetrised pressure force (p_i + p_j) / "
-        "(2 rho_j) gives half the pressure gradient in the continuum limit, so the equilibrium "
-        "pressure is about twice hydrostatic (s ~ 2) and so is the compression.\n\n"
+        "shape RMS = what is left after it. The pressure force sum m (p_i + p_j) / rho_j grad W "
+        "tends to grad p, so s should be near 1; Mueller's (p_i + p_j) / (2 rho_j) tends to half "
+        "of it and gave s = 2.1-2.35 (before commit \"Pressure force tends to grad p\").\n\n"
         "| particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
         "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -22,15 +22,14 @@ struct Limits {
 };
 
 // The same limits for every resolution: the coarsest run of a sweep has to meet them too.
-// The still-water pressure is held to its hydrostatic shape and to a factor s within [0.5, 2.5]:
-// Mueller's symmetrisation -sum m (p_i + p_j)/(2 rho_j) grad W gives half the pressure gradient
-// in the continuum limit (sum_j V_j p_j grad W ~ grad p, sum_j V_j p_i grad W ~ 0), so a
-// column in equilibrium carries about twice the hydrostatic pressure (measured: s ~ 2.2). The
-// report prints the error against the true profile as it is.
+// The still-water pressure is held to its hydrostatic shape and to a factor s within [0.8, 1.25]
+// of rho0 g (H - y). The pressure force -sum m (p_i + p_j)/rho_j grad W tends to -grad p; Mueller's
+// (p_i + p_j)/(2 rho_j), used before, tends to -grad(p)/2 and gave s = 2.1-2.35, which this window
+// catches.
 constexpr Limits kLimits{
     .still_shape_rms = 0.1,  // wall layers lack part of their kernel: a few % of rho0 g H
-    .still_scale_min = 0.5,
-    .still_scale_max = 2.5,
+    .still_scale_min = 0.8,
+    .still_scale_max = 1.25,
     // Settled speeds of a few cm/s in a 0.2 m column: 0.04-0.12 sqrt(gH) measured over runs and
     // thread counts; a column that does not stay at rest reaches 1-5 sqrt(gH).
     .still_speed = 0.2,
