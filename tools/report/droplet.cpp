@@ -3,10 +3,12 @@
 // v = A (-x, -y, 2 z) (divergence-free). Its shape then oscillates at omega^2 = 8 sigma/(rho R^3).
 // The shape is tracked by the quadrupole moment of the particle cloud, and omega by a
 // least-squares sinusoid fit.
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <ostream>
+#include <string>
 
 #include "validation.h"
 
@@ -42,10 +44,26 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   const double omega_th = droplet_omega(config.surface_tension, rho0, config.radius);
   const double period = 2 * std::numbers::pi / omega_th;
 
+  // The lattice ball has a staircase surface, and at rest the surface forces pull its outer layer
+  // (below rho0, so p = 0 there) inwards: released as it is, that collapse gives the drop far more
+  // kinetic energy than the mode and scatters it. So the drop first relaxes at rest with a strong
+  // viscosity, then the velocities are replaced by the pure l = 2 mode.
+  Particles& p = sim.particles_mutable();
+  const auto relax_start = std::chrono::steady_clock::now();
+  if (config.relax_periods > 0) {
+    Parameters relax = sim.parameters();
+    relax.viscosity = config.relax_viscosity;
+    relax.time_step = period / 40;
+    sim.set_parameters(relax);
+    while (sim.time() < config.relax_periods * period) sim.step();
+  }
+  const double relax_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - relax_start).count();
+  out.measures.push_back({"relax_time", sim.time()});
+  out.measures.push_back({"relax_wall_s", relax_wall});
   // The surface moves radially by v_r = 2 A R P2(cos theta); its displacement amplitude over R is
   // 2 A / omega, so A = amplitude * omega / 2.
   const float A = static_cast<float>(0.5 * config.amplitude * omega_th);
-  Particles& p = sim.particles_mutable();
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   for (const auto& x : p.position) centre += x;
   centre /= static_cast<float>(p.size());
@@ -53,8 +71,18 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
     const Eigen::Vector3f d = p.position[i] - centre;
     p.velocity[i] = A * Eigen::Vector3f(-d.x(), -d.y(), 2 * d.z());
   }
+  const double t0 = sim.time();
+  // Kinetic energy left by the relaxation against the mode's: well above 1 means the drop boils
+  // (particle-scale motion) and the shape signal is mostly noise.
+  double mode_ke = 0;
+  for (const auto& v : p.velocity) mode_ke += 0.5 * sim.particle_mass() * v.squaredNorm();
+  const double relaxed_ke = sim.last_stats().kinetic_energy;
+  out.measures.push_back({"relaxed_ke_over_mode_ke", mode_ke > 0 ? relaxed_ke / mode_ke : 0.0});
+  double ke_sum = 0;
+  int ke_samples = 0;
 
   Parameters params = sim.parameters();
+  params.viscosity = config.viscosity;
   const double c = std::sqrt(params.stiffness);
   if (config.policy == DtPolicy::fixed) {
     out.fixed_dt = 0.25 * sim.support_radius() / c;  // CFL prediction
@@ -68,24 +96,30 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   RunMonitor run(sim);
   run.check();
   std::vector<double> t{0.0}, q{quadrupole_deformation(p.position)};
-  const double end = config.periods * period;
-  double next_report = period / 2;
+  const double end = t0 + config.periods * period;
+  double next_report = t0 + period / 2;
   while (sim.time() < end - 1e-12) {
     run.step();
     if (run.health().non_finite) break;
-    t.push_back(sim.time());
+    t.push_back(sim.time() - t0);
     q.push_back(quadrupole_deformation(sim.particles().position));
-    if (sim.time() >= end / 2) run.start_late_phase();
+    ke_sum += sim.last_stats().kinetic_energy;
+    ++ke_samples;
+    if (sim.time() - t0 >= 0.5 * (end - t0)) run.start_late_phase();
     if (sim.time() >= next_report) {
       progress << "  droplet " << out.particles << " " << to_string(config.policy)
-               << ": t = " << sim.time() / period << " periods, wall " << run.health().wall_s
+               << ": t = " << (sim.time() - t0) / period << " periods, wall " << run.health().wall_s
                << " s\n"
                << std::flush;
       next_report += period / 2;
     }
   }
   out.health = run.health();
-  out.measures = {{"omega_theory", omega_th}, {"h", sim.support_radius()}};
+  out.health.wall_s += relax_wall;  // the run's cost includes its preparation
+  out.measures.push_back(
+      {"run_ke_over_mode_ke", mode_ke > 0 && ke_samples > 0 ? ke_sum / ke_samples / mode_ke : 0.0});
+  out.measures.push_back({"omega_theory", omega_th});
+  out.measures.push_back({"h", sim.support_radius()});
   if (out.health.non_finite || t.size() < 8) {
     out.ok = false;
     out.note = "non-finite value or too few samples";
@@ -100,6 +134,9 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   out.measures.push_back({"fit_r_squared", fit.r_squared});
   out.measures.push_back({"deformation_amplitude", fit.amplitude});
   if (fit.r_squared < 0.5) out.note = "poor sinusoid fit (R^2 < 0.5): frequency unreliable";
+  if (out.measure("run_ke_over_mode_ke") > 10)
+    out.note += std::string(out.note.empty() ? "" : "; ") +
+                "kinetic energy over 10x the mode's: the drop boils";
   if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
   return out;
 }

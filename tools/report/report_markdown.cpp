@@ -75,12 +75,15 @@ void validation_section(std::ostream& md, const Report& r) {
     }
   }
   md << "\n### Droplet details\n\n| particles | dt policy | omega measured (rad/s) | omega theory "
-        "| relative error | fit R^2 |\n|---:|---|---:|---:|---:|---:|\n";
+        "| relative error | fit R^2 | KE after relaxing / mode KE | mean KE in run / mode KE "
+        "|\n|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "droplet") continue;
     md << "| " << c.particles << " | " << to_string(c.policy) << " | "
        << num(c.measure("omega_measured")) << " | " << num(c.measure("omega_theory")) << " | "
-       << num(c.error) << " | " << num(c.measure("fit_r_squared")) << " |\n";
+       << num(c.error) << " | " << num(c.measure("fit_r_squared")) << " | "
+       << num(c.measure("relaxed_ke_over_mode_ke")) << " | "
+       << num(c.measure("run_ke_over_mode_ke")) << " |\n";
   }
   md << "\n";
   for (const auto& plot : r.plots) md << "![" << plot << "](" << plot << ")\n\n";

@@ -126,8 +126,10 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     const auto& c = plan.drop.front();
     s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
       << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness
-      << ", no gravity, box 6R; initial velocity A (-x, -y, 2z) (the l = 2 potential) with a "
-         "deformation amplitude of "
+      << ", no gravity, box 6R; first " << c.relax_periods
+      << " periods at rest with mu = " << c.relax_viscosity
+      << " Pa s (the lattice ball's surface settles), then velocity A (-x, -y, 2z) (the l = 2 "
+         "potential) with a deformation amplitude of "
       << c.amplitude << " R; run for " << c.periods
       << " theoretical periods; omega from a least-squares sinusoid fit of the quadrupole "
          "moment sum(2z^2 - x^2 - y^2)/sum(r^2).";

@@ -34,10 +34,10 @@ constexpr Limits kLimits{
     // thread counts; a column that does not stay at rest reaches 1-5 sqrt(gH).
     .still_speed = 0.2,
     .dam_front_rms = 1.0,  // free-slip box walls run ahead of the data by ~0.5 a
-    // KNOWN DEFECT, not a target: the library of commit 4ba2e10 (wall ghosts, per-axis fill)
-    // gives omega 36-70% below 8 sigma/(rho R^3) at 500-1000 particles, where fb809fc gave 1-6%.
-    // The gate catches a droplet with no working surface tension (no oscillation, error ~1) and
-    // anything worse than today; the report prints the error as it is. Restore 0.35 once fixed.
+    // KNOWN DEFECT, not a target: with Muller's colour-field force a drop of 500-2000 particles
+    // boils (mean kinetic energy 100-1500x the l = 2 mode's, shown in the report), so its
+    // frequency error (0.1-0.7) is mostly noise. The gate catches a droplet with no working
+    // surface tension (no oscillation, error ~1); restore 0.35 once the drop holds still.
     .droplet_rel_error = 0.8,
 };
 

@@ -71,8 +71,10 @@ struct DropletConfig {
   double surface_tension = 0.0728;  // sigma, N/m (water)
   double viscosity = 1e-3;          // mu, Pa s: damping rate 5 nu / R^2 is far below omega
   double stiffness = 10.0;          // k: c = 3.2 m/s, far above the oscillation's speeds
-  double amplitude = 0.1;  // initial l = 2 deformation rate, as a fraction of R per 1/omega
-  double periods = 3.0;    // simulated time in periods of the theoretical frequency
+  double amplitude = 0.1;        // initial l = 2 deformation rate, as a fraction of R per 1/omega
+  double periods = 3.0;          // simulated time in periods of the theoretical frequency
+  double relax_periods = 1.5;    // at rest with relax_viscosity first (see droplet.cpp)
+  double relax_viscosity = 0.1;  // Pa s
 };
 CaseResult run_droplet(const DropletConfig& config, std::ostream& progress);
 
