@@ -10,6 +10,7 @@
 #include <map>
 
 #include "codec.h"
+#include "protobuf_log.h"
 #include "scene_loader.h"
 #include "security_cli.h"
 #include "server.h"
@@ -41,6 +42,7 @@ std::map<std::string, double> parse_overrides(const std::vector<std::string>& it
 }  // namespace
 
 int main(int argc, char** argv) {
+  sph::server::install_protobuf_log_limiter();
   sph::server::ServerConfig config;
   std::string scene_path;
   std::vector<std::string> overrides;
