@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "stages.h"
 
 namespace sph {
@@ -21,8 +23,10 @@ void sort_by_cell(StageContext& ctx) {
 void compute_density(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
-  const float h2 = ctx.kernels.poly6.h2;
-  const float scale = ctx.mass * ctx.kernels.poly6.value_coef;
+  const DensityKernel& w = ctx.kernels.density;
+  const float h2 = w.h2, core2 = w.core2, core = w.core;
+  const float core_base = w.tc * w.tc * w.tc, core_rise = 6 * w.core_slope;
+  const float scale = ctx.mass * w.value_coef;
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
   const bool clamp = ctx.params.clamp_negative_pressure != 0;
@@ -42,7 +46,8 @@ void compute_density(StageContext& ctx) {
         const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
         const float r2 = dx * dx + dy * dy + dz * dz;
         const float t = h2 - r2;
-        sum += r2 < h2 ? t * t * t : 0.0f;
+        const float inner = core_base + core_rise * (core - std::sqrt(r2));  // inside r*
+        sum += r2 < h2 ? (r2 >= core2 ? t * t * t : inner) : 0.0f;
       }
       const float rho = scale * sum;  // > 0: the particle itself always counts
       float p = k * (rho - rho0);

@@ -28,9 +28,9 @@ double fluid_volume(const SceneDesc& scene);
 // actual count is whatever the lattice holds (at least one particle).
 FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
 
-// m = rho0 / sum_j W_poly6(|x_j|) over an infinite lattice of these spacings, the particle itself
-// included, so that the density summation gives exactly rho0 inside a fluid at rest.
-// (m = rho0 d^3 would give about 1.01 rho0 at h = 2d.)
-float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const Poly6Kernel& poly6);
+// m = rho0 / sum_j W(|x_j|) (the density kernel) over an infinite lattice of these spacings, the
+// particle itself included, so that the density summation gives exactly rho0 inside a fluid at
+// rest. (m = rho0 d^3 would give about 1.01 rho0 at h = 2d.)
+float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const DensityKernel& kernel);
 
 }  // namespace sph

@@ -9,14 +9,23 @@ template <bool kViscosity>
 void force_loop(StageContext& ctx, bool with_surface_tension) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
-  const float h = ctx.kernels.spiky.h, h2 = ctx.kernels.spiky.h2;
-  // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W_ij, i.e. the pair term
+  const float h = ctx.kernels.viscosity.h, h2 = h * h;  // all kernels share h
+  // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W_poly6(r_ij), i.e. the pair term
   // -m_i m_j (p_i + p_j)/(rho_i rho_j) grad W_ij: antisymmetric, so momentum is conserved.
-  // Muller et al. 2003 halve it, (p_i + p_j)/(2 rho_j), but the p_i part sums to
-  // p_i sum_j V_j grad W ~ p_i grad 1 = 0 inside the fluid, so their form tends to grad p / 2 and a
-  // column at rest then carries twice the hydrostatic pressure (measured 2.1-2.35 before this
-  // change, tests/sim/solver_test.cpp). Without the 1/2 it tends to grad p.
-  const float pressure_scale = -ctx.mass * ctx.kernels.spiky.gradient_coef;
+  // Two departures from Muller et al. 2003, both measured (tests/sim, sph-report):
+  // - Their (p_i + p_j)/(2 rho_j) tends to grad(p)/2 (the p_i part sums to
+  //   p_i sum_j V_j grad W ~ p_i grad 1 = 0 inside the fluid), so a column at rest carried twice
+  //   the hydrostatic pressure (2.1-2.35x); without the 1/2 it tends to grad p (1.08x).
+  // - Their spiky gradient is not the gradient of the poly6 density sum, so the pressure force
+  //   does no work against a potential and a compressed fluid gains energy: with mu = 1e-3 Pa s a
+  //   column at rest went to 16 m/s within 0.3 s, and dam-break fronts ran further ahead the finer
+  //   the resolution. With the gradient of the density's own kernel the energy (kinetic,
+  //   gravitational and p dV work) is kept (tests/sim: Solver.InviscidColumnKeepsItsEnergy).
+  // The kernel is the density's (kernels.h: DensityKernel): poly6 outside r* = h/sqrt(5), a
+  // constant |grad W| inside, so particles closer than r* still push apart.
+  const DensityKernel& w = ctx.kernels.density;
+  const float pressure_scale = -ctx.mass * w.gradient_coef;
+  const float core2 = w.core2, core_peak = w.core_slope;
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
@@ -55,10 +64,12 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
         for (std::size_t j = 0; j < m; ++j) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
           const float r2 = dx * dx + dy * dy + dz * dz;
-          const bool near = (r2 < h2) & (r2 > 0.0f);  // r = 0: spiky direction undefined
+          const bool near = r2 < h2;
           const float r = std::sqrt(r2);
-          const float t = h - r;
-          const float wp = near ? (pi * c_inv_rho[j] + c_p_rho[j]) * t * t / r : 0.0f;
+          const float q = h2 - r2;  // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
+          const float shape = r2 > core2 ? q * q : (r2 > 0.0f ? core_peak / r : 0.0f);
+          const float t = h - r;  // lap W_visc ~ (h - r)
+          const float wp = near ? (pi * c_inv_rho[j] + c_p_rho[j]) * shape : 0.0f;
           const float wv = near ? t * c_inv_rho[j] : 0.0f;
           px += wp * dx, py += wp * dy, pz += wp * dz;
           vx += wv * (cvx[j] - vxi), vy += wv * (cvy[j] - vyi), vz += wv * (cvz[j] - vzi);
@@ -68,10 +79,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
         for (std::size_t j = 0; j < m; ++j) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
           const float r2 = dx * dx + dy * dy + dz * dz;
-          const bool near = (r2 < h2) & (r2 > 0.0f);
-          const float r = std::sqrt(r2);
-          const float t = h - r;
-          const float wp = near ? (pi * c_inv_rho[j] + c_p_rho[j]) * t * t / r : 0.0f;
+          const float q = h2 - r2;
+          const float shape = r2 > core2 ? q * q : (r2 > 0.0f ? core_peak / std::sqrt(r2) : 0.0f);
+          const float wp = r2 < h2 ? (pi * c_inv_rho[j] + c_p_rho[j]) * shape : 0.0f;
           px += wp * dx, py += wp * dy, pz += wp * dz;
         }
       }

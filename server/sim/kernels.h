@@ -10,7 +10,7 @@
 
 namespace sph {
 
-// W_poly6(r) = 315/(64 pi h^9) (h^2 - r^2)^3, used for density and the colour field.
+// W_poly6(r) = 315/(64 pi h^9) (h^2 - r^2)^3: the colour field, and outside r* the density.
 struct Poly6Kernel {
   float h = 0, h2 = 0;
   float value_coef = 0;      // 315/(64 pi h^9)
@@ -40,6 +40,50 @@ struct Poly6Kernel {
   float laplacian(float r2) const {
     if (r2 >= h2) return 0;
     return laplacian_coef * (h2 - r2) * (3 * h2 - 7 * r2);
+  }
+};
+
+// The density kernel: W_poly6 outside r* = h/sqrt(5), where |grad W_poly6| peaks, and inside it
+// the straight line that continues W_poly6 with that peak slope (a cusp at r = 0). Its gradient is
+// the pressure force's kernel (force_stage.cpp): the same kernel for density and pressure keeps
+// the fluid's energy, and the constant |grad| inside r* (the remedy of Thomas & Couchman 1992 for
+// the cubic spline) keeps close particles apart, where grad W_poly6 would vanish at r = 0.
+// Identical to W_poly6 for every neighbour of a lattice at spacing h/2 (r >= h/2 > r*); only the
+// particle's own term changes, which the mass calibration absorbs.
+struct DensityKernel {
+  float h = 0, h2 = 0;
+  float core2 = 0, core = 0;  // r*^2 = h^2/5, r*
+  float tc = 0;               // h^2 - r*^2
+  float value_coef = 0;       // 315/(64 pi h^9), as poly6
+  float gradient_coef = 0;    // -945/(32 pi h^9), as poly6
+  float core_slope = 0;       // (h^2 - r*^2)^2 r*: |grad W| / |gradient_coef| inside r*
+
+  explicit DensityKernel(float support) : h(support), h2(support * support) {
+    const Poly6Kernel poly6(support);
+    value_coef = poly6.value_coef;
+    gradient_coef = poly6.gradient_coef;
+    core2 = h2 / 5;
+    core = std::sqrt(core2);
+    tc = h2 - core2;
+    core_slope = tc * tc * core;
+  }
+  // The sum's term without value_coef, from r^2 (r only needed inside r*).
+  float shape(float r2) const {
+    if (r2 >= h2) return 0;
+    if (r2 >= core2) {
+      const float t = h2 - r2;
+      return t * t * t;
+    }
+    return tc * tc * tc + 6 * core_slope * (core - std::sqrt(r2));
+  }
+  float value(float r2) const { return value_coef * shape(r2); }
+  // grad W: gradient_coef (h^2 - r^2)^2 r_vec outside r*, gradient_coef core_slope r_vec/r inside.
+  Eigen::Vector3f gradient(const Eigen::Vector3f& r) const {
+    const float r2 = r.squaredNorm();
+    if (r2 >= h2 || r2 == 0) return Eigen::Vector3f::Zero();
+    const float t = h2 - r2;
+    const float s = r2 >= core2 ? t * t : core_slope / std::sqrt(r2);
+    return gradient_coef * s * r;
   }
 };
 
@@ -74,10 +118,12 @@ struct ViscosityKernel {
 };
 
 struct Kernels {
-  Poly6Kernel poly6;
+  Poly6Kernel poly6;      // colour field
+  DensityKernel density;  // density and pressure
   SpikyKernel spiky;
   ViscosityKernel viscosity;
-  explicit Kernels(float support) : poly6(support), spiky(support), viscosity(support) {}
+  explicit Kernels(float support)
+      : poly6(support), density(support), spiky(support), viscosity(support) {}
 };
 
 }  // namespace sph

@@ -20,7 +20,8 @@ struct Parameters {
   double time_step = 0.004;       // s, largest step allowed; the limits may sub-step it
   double rotation_speed = 0.0;    // rad/s about the box's rotation axis
   // mu, Pa s. Far above water (1e-3): at h ~ 5 cm this SPH needs it to damp the acoustic noise
-  // of p = k (rho - rho0); below ~3 Pa s a column at rest starts to boil (see tests/sim).
+  // of p = k (rho - rho0) within a second or so (a column at rest: 0.95 m/s after 1 s at 0.5 Pa s,
+  // tests/sim). At 1e-3 that noise stays (energy is kept, not added: tests/sim).
   double viscosity = 5.0;
   double stiffness = 1000.0;           // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
   double rest_density = 1000.0;        // rho0, kg/m^3 (restart)

@@ -89,7 +89,7 @@ void Simulation::Impl::rebuild() {
   d = lattice.spacing;
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
-  mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.poly6);
+  mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
   particles.velocity = std::move(lattice.velocity);

@@ -34,9 +34,9 @@ struct StageContext {
 // wall ghosts (wall_ghosts.h).
 void sort_by_cell(StageContext& ctx);
 
-// rho_i = m sum_j W_poly6(r_ij) (self and wall ghosts included); p_i = k
-// (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is on. Fills inv_density and
-// pressure_density for the later gathers.
+// rho_i = m sum_j W(r_ij) (kernels.h: DensityKernel, poly6 with a cusp inside h/sqrt(5)) (self and
+// wall ghosts included); p_i = k (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is
+// on. Fills inv_density and pressure_density for the later gathers.
 void compute_density(StageContext& ctx);
 
 // Colour field c = sum_j m/rho_j W_poly6: n = grad c, and where |n| > surface_threshold the
@@ -44,7 +44,7 @@ void compute_density(StageContext& ctx);
 void compute_surface_tension(StageContext& ctx);
 
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
-//   f_pressure  = -sum_j m (p_i + p_j)/rho_j grad W_spiky(r_ij)  (tends to -grad p; see force_stage)
+//   f_pressure  = -sum_j m (p_i + p_j)/rho_j grad W(r_ij), W the density kernel (force_stage.cpp)
 //   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
 // with the wall ghosts among the j.
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.

@@ -120,5 +120,32 @@ TEST(Kernels, SpikyGradientMatchesFiniteDifferencesAndIsFiniteNearZero) {
   EXPECT_EQ(s.gradient(Eigen::Vector3f::Zero()).norm(), 0.0f);
 }
 
+TEST(Kernels, DensityKernelIsPoly6OutsideTheCoreAndItsGradientIsItsSlope) {
+  const float h = 0.02f;
+  const Poly6Kernel p6(h);
+  const DensityKernel w(h);
+  EXPECT_NEAR(w.core, h / std::sqrt(5.0f), 1e-7f);
+  // Poly6 outside r* (every neighbour of a lattice at h/2), larger inside (the cusp).
+  for (float r : {0.5f * h, 0.7f * h, 0.99f * h})
+    EXPECT_FLOAT_EQ(w.value(r * r), p6.value(r * r)) << r;
+  EXPECT_GT(w.value(0), p6.value(0));
+  // Continuous at r*, and the gradient is the slope of the value on both sides of it.
+  const float below = w.core * (1 - 1e-4f), above = w.core * (1 + 1e-4f);
+  EXPECT_NEAR(w.value(below * below), w.value(above * above), 1e-3f * w.value(w.core2));
+  for (float r : {0.1f * h, 0.3f * h, 0.6f * h, 0.9f * h}) {
+    const float e = 1e-3f * h;
+    const float slope = (w.value((r + e) * (r + e)) - w.value((r - e) * (r - e))) / (2 * e);
+    const Eigen::Vector3f g = w.gradient(Eigen::Vector3f(r, 0, 0));
+    EXPECT_NEAR(g.x(), slope, 2e-3f * std::abs(slope)) << r;
+    EXPECT_EQ(g.y(), 0.0f);
+  }
+  // Inside r* the gradient's magnitude is constant (close particles keep pushing apart); at r = 0
+  // it is zero by symmetry, not NaN.
+  EXPECT_NEAR(w.gradient(Eigen::Vector3f(0.05f * h, 0, 0)).norm(),
+              w.gradient(Eigen::Vector3f(0.4f * h, 0, 0)).norm(),
+              1e-4f * w.gradient(Eigen::Vector3f(0.4f * h, 0, 0)).norm());
+  EXPECT_EQ(w.gradient(Eigen::Vector3f::Zero()).norm(), 0.0f);
+}
+
 }  // namespace
 }  // namespace sph

@@ -99,10 +99,50 @@ TEST(Solver, ColumnAtRestStaysAtRestWithHydrostaticPressure) {
   EXPECT_LT(sim.last_stats().max_speed, 0.5) << "spurious speed after 1 s";
   // The pressure force -sum_j m (p_i + p_j)/rho_j grad W tends to -grad p, so the slab carries
   // rho0 g (H - y). Muller's form with (p_i + p_j)/(2 rho_j) tends to -grad(p)/2 and measured
-  // 2.1 here; this catches that factor coming back. Measured now: 1.08.
+  // 2.1 here; this catches that factor coming back. Measured now: 0.99.
   EXPECT_GT(pressure_sum, 0.85 * hydrostatic_sum);
   EXPECT_LT(pressure_sum, 1.25 * hydrostatic_sum);
   std::printf("slab pressure / rho0 g (H - y) = %.2f\n", pressure_sum / hydrostatic_sum);
+}
+
+// Total energy of the fluid: kinetic + gravitational + the work p dV stored by p = k (rho - rho0)
+// (clamped at 0): e(rho) = k (ln(rho/rho0) + rho0/rho - 1) per unit mass for rho > rho0.
+double total_energy(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  const Parameters& q = sim.parameters();
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rho = p.density[i], r0 = q.rest_density;
+    const double internal = rho > r0 ? q.stiffness * (std::log(rho / r0) + r0 / rho - 1) : 0.0;
+    e += 0.5 * p.velocity[i].squaredNorm() + q.gravity * p.position[i].y() + internal;
+  }
+  return e * sim.particle_mass();
+}
+
+TEST(Solver, InviscidColumnKeepsItsEnergy) {
+  // No viscosity: nothing may add energy. With Muller's spiky pressure gradient on the poly6
+  // density the pressure force is not the gradient of the energy, and this column went from rest
+  // to 16 m/s within 0.3 s (energy +36 J against M g H = 3.9 J); with the
+  // density kernel's own gradient the energy changes by about 0.1% of M g H over the second.
+  SceneDesc s = column(2000);
+  s.box_size = {0.1f, 0.3f, 0.1f};
+  s.blocks = {FluidBlock{{-0.05f, -0.15f, -0.05f}, {0.05f, 0.05f, 0.05f}, {0, 0, 0}}};
+  s.params.viscosity = 0;
+  s.params.surface_tension = 0;
+  s.params.time_step = 0.01;
+  Simulation sim(s);
+  sim.step();
+  const double e0 = total_energy(sim);
+  const double scale = sim.particle_mass() * double(sim.particles().size()) * 9.81 * 0.2;  // M g H
+  double worst = 0;
+  while (sim.time() < 1.0) {
+    sim.step();
+    worst = std::max(worst, std::abs(total_energy(sim) - e0));
+  }
+  std::printf("largest energy change / (M g H) = %.4f, max speed %.3f m/s\n", worst / scale,
+              sim.last_stats().max_speed);
+  EXPECT_LT(worst, 0.05 * scale);
+  EXPECT_LT(sim.last_stats().max_speed, 2.0);
 }
 
 void run_dam_break(double rotation_speed) {

@@ -53,7 +53,7 @@ Plan make_plan(const SweepOptions& o) {
   DropletConfig drop;
   if (o.quick) {
     // Small and short: the CI budget is 2 minutes for everything on the shared 2-core machine.
-    still.settle_time = 0.25;
+    still.settle_time = 0.4;  // 0.25 s caught the start's sloshing (0.17 sqrt(gH) at 468)
     still.measure_time = 0.05;
     drop.periods = 2.0;
     add_runs(plan.still, still, {500}, 0);
