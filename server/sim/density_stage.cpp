@@ -26,6 +26,12 @@ void compute_density(StageContext& ctx) {
   const DensityKernel& w = ctx.kernels.density;
   const float h2 = w.h2, core2 = w.core2, core = w.core;
   const float core_base = w.tc * w.tc * w.tc, core_rise = 6 * w.core_slope;
+  // The cusp's shape minus poly6's, inside r*.
+  auto core_correction = [&](float r2) {
+    const float t = h2 - r2;
+    return w.shape(r2) - t * t * t;
+  };
+  const float self_correction = core_correction(0.0f);
   const float scale = ctx.mass * w.value_coef;
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
@@ -40,14 +46,31 @@ void compute_density(StageContext& ctx) {
     const std::size_t m = buf.size();
     for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
       const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float sum = 0;
-#pragma omp simd reduction(+ : sum)
+      // Poly6 for every pair in the vector loop; the cusp inside r* (DensityKernel) as a
+      // correction afterwards. The particle itself is always inside, at a known correction; other
+      // pairs that close are rare (none at rest, where the spacing is h/2 > r*), so the second pass
+      // runs only when the first saw one (the square root costs: 3.1 ms -> 6.3 ms per sub-step at
+      // 51k particles when every pair took it).
+      float sum = 0, close = 0;
+#pragma omp simd reduction(+ : sum, close)
       for (std::size_t j = 0; j < m; ++j) {
         const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
         const float r2 = dx * dx + dy * dy + dz * dz;
         const float t = h2 - r2;
-        const float inner = core_base + core_rise * (core - std::sqrt(r2));  // inside r*
-        sum += r2 < h2 ? (r2 >= core2 ? t * t * t : inner) : 0.0f;
+        sum += r2 < h2 ? t * t * t : 0.0f;
+        close += r2 < core2 ? 1.0f : 0.0f;
+      }
+      if (close > 1.5f) {  // besides the particle itself
+#pragma omp simd reduction(+ : sum)
+        for (std::size_t j = 0; j < m; ++j) {
+          const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          const float t = h2 - r2;
+          const float cusp = core_base + core_rise * (core - std::sqrt(r2));
+          sum += r2 < core2 ? cusp - t * t * t : 0.0f;
+        }
+      } else {
+        sum += self_correction;
       }
       const float rho = scale * sum;  // > 0: the particle itself always counts
       float p = k * (rho - rho0);

@@ -26,6 +26,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   const DensityKernel& w = ctx.kernels.density;
   const float pressure_scale = -ctx.mass * w.gradient_coef;
   const float core2 = w.core2, core_peak = w.core_slope;
+  const float tiny = 1e-12f * h2;  // keeps 1/r finite in lanes that are masked off
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
@@ -58,30 +59,45 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
       const float pi = ps.pressure[i];
       float px = 0, py = 0, pz = 0;  // pressure sums
       float vx = 0, vy = 0, vz = 0;  // viscosity sums
+      float close = 0;               // pairs inside r* (not the particle itself)
       if constexpr (kViscosity) {
         const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
-#pragma omp simd reduction(+ : px, py, pz, vx, vy, vz)
+#pragma omp simd reduction(+ : px, py, pz, vx, vy, vz, close)
         for (std::size_t j = 0; j < m; ++j) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
           const float r2 = dx * dx + dy * dy + dz * dz;
           const bool near = r2 < h2;
-          const float r = std::sqrt(r2);
-          const float q = h2 - r2;  // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
-          const float shape = r2 > core2 ? q * q : (r2 > 0.0f ? core_peak / r : 0.0f);
-          const float t = h - r;  // lap W_visc ~ (h - r)
-          const float wp = near ? (pi * c_inv_rho[j] + c_p_rho[j]) * shape : 0.0f;
+          const float q = h2 - r2;            // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
+          const float t = h - std::sqrt(r2);  // lap W_visc ~ (h - r)
+          const float wp = near ? (pi * c_inv_rho[j] + c_p_rho[j]) * q * q : 0.0f;
           const float wv = near ? t * c_inv_rho[j] : 0.0f;
+          close += (r2 < core2) & (r2 > 0.0f) ? 1.0f : 0.0f;
           px += wp * dx, py += wp * dy, pz += wp * dz;
           vx += wv * (cvx[j] - vxi), vy += wv * (cvy[j] - vyi), vz += wv * (cvz[j] - vzi);
         }
       } else {
+#pragma omp simd reduction(+ : px, py, pz, close)
+        for (std::size_t j = 0; j < m; ++j) {
+          const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          const float q = h2 - r2;
+          const float wp = r2 < h2 ? (pi * c_inv_rho[j] + c_p_rho[j]) * q * q : 0.0f;
+          close += (r2 < core2) & (r2 > 0.0f) ? 1.0f : 0.0f;
+          px += wp * dx, py += wp * dy, pz += wp * dz;
+        }
+      }
+      if (close > 0.5f) {
+        // The vector loop took poly6's gradient; inside r* the kernel's is core_peak r_vec / r.
+        // A second pass only for particles with such a neighbour (forces 12.7 -> 6.8 ms per
+        // sub-step at 51k particles against taking the core in every pair).
 #pragma omp simd reduction(+ : px, py, pz)
         for (std::size_t j = 0; j < m; ++j) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
           const float r2 = dx * dx + dy * dy + dz * dz;
           const float q = h2 - r2;
-          const float shape = r2 > core2 ? q * q : (r2 > 0.0f ? core_peak / std::sqrt(r2) : 0.0f);
-          const float wp = r2 < h2 ? (pi * c_inv_rho[j] + c_p_rho[j]) * shape : 0.0f;
+          const float extra = core_peak / std::sqrt(r2 + tiny) - q * q;
+          const float wp =
+              (r2 < core2) & (r2 > 0.0f) ? (pi * c_inv_rho[j] + c_p_rho[j]) * extra : 0.0f;
           px += wp * dx, py += wp * dy, pz += wp * dz;
         }
       }
