@@ -31,7 +31,7 @@ set ylabel 'Z = x / a'
 set key top left
 set xrange [0:8]
 set datafile separator ','
-plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952', 'dambreak_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'dambreak_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'dambreak_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'dambreak_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed', 'dambreak_4000.csv' skip 1 u 1:2 w l lw 2 t '4000 adaptive', 'dambreak_4000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '4000 fixed', 'dambreak_8000.csv' skip 1 u 1:2 w l lw 2 t '8000 adaptive', 'dambreak_8000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '8000 fixed'
+plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952', 'dambreak_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'dambreak_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'dambreak_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'dambreak_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed', 'dambreak_4000.csv' skip 1 u 1:2 w l lw 2 t '4000 adaptive', 'dambreak_4000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '4000 fixed', 'dambreak_8000.csv' skip 1 u 1:2 w l lw 2 t '8000 adaptive', 'dambreak_8000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '8000 fixed', 'dambreak_16000.csv' skip 1 u 1:2 w l lw 2 t '16000 adaptive', 'dambreak_16000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '16000 fixed'
 unset xrange
 set datafile separator whitespace
 set terminal pngcairo noenhanced size 700,500 font ',10'
