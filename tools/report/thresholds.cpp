@@ -33,7 +33,9 @@ constexpr Limits kLimits{
     // Settled speeds of a few cm/s in a 0.2 m column: 0.04-0.12 sqrt(gH) measured over runs and
     // thread counts; a column that does not stay at rest reaches 1-5 sqrt(gH).
     .still_speed = 0.2,
-    .dam_front_rms = 1.0,  // free-slip box walls run ahead of the data by ~0.5 a
+    // Measured 0.23-0.34 from 600 to 16k particles (0.33-0.79, growing with resolution, before the
+    // pressure force used the density kernel's gradient).
+    .dam_front_rms = 0.5,
     // KNOWN DEFECT, not a target: with Muller's colour-field force a drop of 500-2000 particles
     // boils (mean kinetic energy 100-1500x the l = 2 mode's, shown in the report), so its
     // frequency error (0.1-0.7) is mostly noise. The gate catches a droplet with no working
