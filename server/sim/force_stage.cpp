@@ -15,7 +15,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   // Two departures from Muller et al. 2003, both measured (tests/sim, sph-report):
   // - Their (p_i + p_j)/(2 rho_j) tends to grad(p)/2 (the p_i part sums to
   //   p_i sum_j V_j grad W ~ p_i grad 1 = 0 inside the fluid), so a column at rest carried twice
-  //   the hydrostatic pressure (2.1-2.35x); without the 1/2 it tends to grad p (1.08x).
+  //   the hydrostatic pressure (2.1-2.35x); without the 1/2 it tends to grad p (0.99-1.08x).
   // - Their spiky gradient is not the gradient of the poly6 density sum, so the pressure force
   //   does no work against a potential and a compressed fluid gains energy: with mu = 1e-3 Pa s a
   //   column at rest went to 16 m/s within 0.3 s, and dam-break fronts ran further ahead the finer
