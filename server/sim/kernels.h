@@ -87,8 +87,10 @@ struct DensityKernel {
   }
 };
 
-// grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, used for pressure. Its direction is undefined
-// at r = 0, so that pair contributes nothing (two coincident particles push each other nowhere).
+// grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, Muller's pressure kernel. The solver no longer
+// uses it (it is not the gradient of the density kernel; see force_stage.cpp); it stays for the
+// kernel tests and comparisons. Its direction is undefined at r = 0, so that pair contributes
+// nothing (two coincident particles push each other nowhere).
 struct SpikyKernel {
   float h = 0, h2 = 0;
   float gradient_coef = 0;  // -45/(pi h^6)
