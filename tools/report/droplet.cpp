@@ -5,9 +5,11 @@
 // least-squares sinusoid fit.
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 
 #include "validation.h"
@@ -95,7 +97,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
 
   RunMonitor run(sim);
   run.check();
-  std::vector<double> t{0.0}, q{quadrupole_deformation(p.position)};
+  std::vector<double> t{0.0}, q{quadrupole_deformation(p.position)}, ke{1.0};
   const double end = t0 + config.periods * period;
   double next_report = t0 + period / 2;
   while (sim.time() < end - 1e-12) {
@@ -105,6 +107,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
     q.push_back(quadrupole_deformation(sim.particles().position));
     ke_sum += sim.last_stats().kinetic_energy;
     ++ke_samples;
+    ke.push_back(mode_ke > 0 ? sim.last_stats().kinetic_energy / mode_ke : 0.0);
     if (sim.time() - t0 >= 0.5 * (end - t0)) run.start_late_phase();
     if (sim.time() >= next_report) {
       progress << "  droplet " << out.particles << " " << to_string(config.policy)
@@ -113,6 +116,13 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
                << std::flush;
       next_report += period / 2;
     }
+  }
+  if (!config.series_csv.empty()) {
+    std::ofstream csv(config.series_csv);
+    if (!csv) throw std::runtime_error("cannot write " + config.series_csv);
+    csv << "t_over_T,q,ke_over_mode_ke\n";
+    for (std::size_t i = 0; i < t.size(); ++i)
+      csv << t[i] / period << ',' << q[i] << ',' << ke[i] << '\n';
   }
   out.health = run.health();
   out.health.wall_s += relax_wall;  // the run's cost includes its preparation

@@ -92,6 +92,33 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
     gp << "\nunset xrange\nset datafile separator whitespace\n";
     made.push_back("dambreak_front.png");
   }
+  if (!report.droplet_runs.empty()) {
+    // The shape signal the frequency is fitted to, and the kinetic energy against the mode's:
+    // a drop that boils shows it here at a glance.
+    gp << "set terminal pngcairo noenhanced size 1200,480 font ',10'\nset output "
+          "'droplet_shape.png'\nset multiplot layout 1,2\nset datafile separator ','\n"
+          "set key top right font ',8'\nset xlabel 't / T_theory'\n"
+          "set title 'droplet: quadrupole q(t) (a clean l = 2 mode is a sinusoid of period 1)'\n"
+          "set ylabel 'q = sum(2z^2 - x^2 - y^2) / sum(r^2)'\nplot ";
+    std::string sep;
+    for (const auto& run : report.droplet_runs) {
+      gp << sep << "'" << run.series_file << "' skip 1 u 1:2 w l lw 2 "
+         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
+         << to_string(run.policy) << "'";
+      sep = ", ";
+    }
+    gp << "\nset title 'droplet: kinetic energy / the l = 2 mode''s'\nset logscale y\n"
+          "set ylabel 'E_kin / E_mode'\nplot ";
+    sep.clear();
+    for (const auto& run : report.droplet_runs) {
+      gp << sep << "'" << run.series_file << "' skip 1 u 1:3 w l lw 2 "
+         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
+         << to_string(run.policy) << "'";
+      sep = ", ";
+    }
+    gp << "\nunset logscale\nunset multiplot\nset datafile separator whitespace\n";
+    made.push_back("droplet_shape.png");
+  }
   if (!report.dt_limits.empty()) {
     std::ofstream data(dir / "plotdata_dt_limits.dat");
     data << "# k cfl_dt largest_stable\n";

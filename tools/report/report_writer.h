@@ -11,7 +11,8 @@
 
 namespace sph::report {
 
-struct DamBreakRun {
+// A validation run whose time series went to a CSV file (dam break: T,Z,H; droplet: t/T, q, ...).
+struct SeriesRun {
   int particles = 0;
   DtPolicy policy = DtPolicy::adaptive;
   std::string series_file;  // file name inside the output directory
@@ -24,7 +25,8 @@ struct Report {
   double total_wall_s = 0;
   double load_start = -1, load_end = -1;  // 1-minute load average of the machine
   std::vector<CaseResult> cases;
-  std::vector<DamBreakRun> dam_break_runs;
+  std::vector<SeriesRun> dam_break_runs;
+  std::vector<SeriesRun> droplet_runs;
   std::vector<StabilityResult> stability;
   std::vector<DtLimitRow> dt_limits;
   int dt_probe_particles = 0, dt_probe_steps = 0;

@@ -173,9 +173,13 @@ void run_validation(const SweepOptions& o, const Plan& plan, Report& report, std
     report.dam_break_runs.push_back({c.particles, c.policy, file});
     saved();
   }
-  for (const auto& c : plan.drop) {
+  for (auto c : plan.drop) {
+    const std::string file = "droplet_" + std::to_string(c.particles) +
+                             (c.policy == DtPolicy::fixed ? "_fixed" : "") + ".csv";
+    c.series_csv = (std::filesystem::path(o.out_dir) / file).string();
     progress << "droplet, " << c.particles << " particles, " << to_string(c.policy) << "\n";
     report.cases.push_back(run_droplet(c, progress));
+    report.droplet_runs.push_back({c.particles, c.policy, file});
     saved();
   }
 }

@@ -75,6 +75,7 @@ struct DropletConfig {
   double periods = 3.0;          // simulated time in periods of the theoretical frequency
   double relax_periods = 1.5;    // at rest with relax_viscosity first (see droplet.cpp)
   double relax_viscosity = 0.1;  // Pa s
+  std::string series_csv;        // where to write t/T, q, kinetic energy / mode's ("" for nowhere)
 };
 CaseResult run_droplet(const DropletConfig& config, std::ostream& progress);
 
