@@ -34,6 +34,22 @@ set datafile separator ','
 plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' t 'Martin & Moyce 1952', 'dambreak_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'dambreak_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'dambreak_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'dambreak_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed', 'dambreak_4000.csv' skip 1 u 1:2 w l lw 2 t '4000 adaptive', 'dambreak_4000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '4000 fixed', 'dambreak_8000.csv' skip 1 u 1:2 w l lw 2 t '8000 adaptive', 'dambreak_8000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '8000 fixed', 'dambreak_16000.csv' skip 1 u 1:2 w l lw 2 t '16000 adaptive', 'dambreak_16000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '16000 fixed'
 unset xrange
 set datafile separator whitespace
+set terminal pngcairo noenhanced size 1200,480 font ',10'
+set output 'droplet_shape.png'
+set multiplot layout 1,2
+set datafile separator ','
+set key top right font ',8'
+set xlabel 't / T_theory'
+set title 'droplet: quadrupole q(t) (a clean l = 2 mode is a sinusoid of period 1)'
+set ylabel 'q = sum(2z^2 - x^2 - y^2) / sum(r^2)'
+plot 'droplet_500.csv' skip 1 u 1:2 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed'
+set title 'droplet: kinetic energy / the l = 2 mode''s'
+set logscale y
+set ylabel 'E_kin / E_mode'
+plot 'droplet_500.csv' skip 1 u 1:3 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:3 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:3 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '2000 fixed'
+unset logscale
+unset multiplot
+set datafile separator whitespace
 set terminal pngcairo noenhanced size 700,500 font ',10'
 set output 'dt_limits.png'
 set title 'largest stable fixed dt'
