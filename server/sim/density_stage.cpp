@@ -24,14 +24,8 @@ void compute_density(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const DensityKernel& w = ctx.kernels.density;
-  const float h2 = w.h2, core2 = w.core2, core = w.core;
-  const float core_base = w.tc * w.tc * w.tc, core_rise = 6 * w.core_slope;
-  // The cusp's shape minus poly6's, inside r*.
-  auto core_correction = [&](float r2) {
-    const float t = h2 - r2;
-    return w.shape(r2) - t * t * t;
-  };
-  const float self_correction = core_correction(0.0f);
+  const float h2 = w.h2, core2 = w.core2;
+  const float self_correction = w.cusp(0.0f) - h2 * h2 * h2;  // the particle's own term, r = 0
   const float scale = ctx.mass * w.value_coef;
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
@@ -66,8 +60,7 @@ void compute_density(StageContext& ctx) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
           const float r2 = dx * dx + dy * dy + dz * dz;
           const float t = h2 - r2;
-          const float cusp = core_base + core_rise * (core - std::sqrt(r2));
-          sum += r2 < core2 ? cusp - t * t * t : 0.0f;
+          sum += r2 < core2 ? w.cusp(std::sqrt(r2)) - t * t * t : 0.0f;
         }
       } else {
         sum += self_correction;

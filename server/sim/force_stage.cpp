@@ -10,7 +10,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const float h = ctx.kernels.viscosity.h, h2 = h * h;  // all kernels share h
-  // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W_poly6(r_ij), i.e. the pair term
+  // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W(r_ij), i.e. the pair term
   // -m_i m_j (p_i + p_j)/(rho_i rho_j) grad W_ij: antisymmetric, so momentum is conserved.
   // Two departures from Muller et al. 2003, both measured (tests/sim, sph-report):
   // - Their (p_i + p_j)/(2 rho_j) tends to grad(p)/2 (the p_i part sums to

@@ -67,6 +67,8 @@ struct DensityKernel {
     tc = h2 - core2;
     core_slope = tc * tc * core;
   }
+  // The straight line inside r*, from r (branch-free, for the density loop's second pass).
+  float cusp(float r) const { return tc * tc * tc + 6 * core_slope * (core - r); }
   // The sum's term without value_coef, from r^2 (r only needed inside r*).
   float shape(float r2) const {
     if (r2 >= h2) return 0;
@@ -74,7 +76,7 @@ struct DensityKernel {
       const float t = h2 - r2;
       return t * t * t;
     }
-    return tc * tc * tc + 6 * core_slope * (core - std::sqrt(r2));
+    return cusp(std::sqrt(r2));
   }
   float value(float r2) const { return value_coef * shape(r2); }
   // grad W: gradient_coef (h^2 - r^2)^2 r_vec outside r*, gradient_coef core_slope r_vec/r inside.

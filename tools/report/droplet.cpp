@@ -80,8 +80,6 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   for (const auto& v : p.velocity) mode_ke += 0.5 * sim.particle_mass() * v.squaredNorm();
   const double relaxed_ke = sim.last_stats().kinetic_energy;
   out.measures.push_back({"relaxed_ke_over_mode_ke", mode_ke > 0 ? relaxed_ke / mode_ke : 0.0});
-  double ke_sum = 0;
-  int ke_samples = 0;
 
   Parameters params = sim.parameters();
   params.viscosity = config.viscosity;
@@ -105,8 +103,6 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
     if (run.health().non_finite) break;
     t.push_back(sim.time() - t0);
     q.push_back(quadrupole_deformation(sim.particles().position));
-    ke_sum += sim.last_stats().kinetic_energy;
-    ++ke_samples;
     ke.push_back(mode_ke > 0 ? sim.last_stats().kinetic_energy / mode_ke : 0.0);
     if (sim.time() - t0 >= 0.5 * (end - t0)) run.start_late_phase();
     if (sim.time() >= next_report) {
@@ -126,8 +122,9 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   }
   out.health = run.health();
   out.health.wall_s += relax_wall;  // the run's cost includes its preparation
-  out.measures.push_back(
-      {"run_ke_over_mode_ke", mode_ke > 0 && ke_samples > 0 ? ke_sum / ke_samples / mode_ke : 0.0});
+  double ke_mean = 0;               // over the samples after the start (ke[0] = 1 by definition)
+  for (std::size_t i = 1; i < ke.size(); ++i) ke_mean += ke[i] / double(ke.size() - 1);
+  out.measures.push_back({"run_ke_over_mode_ke", ke_mean});
   out.measures.push_back({"omega_theory", omega_th});
   out.measures.push_back({"h", sim.support_radius()});
   if (out.health.non_finite || t.size() < 8) {

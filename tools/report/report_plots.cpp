@@ -24,6 +24,18 @@ std::string find_in_path(const std::string& program) {
 }
 
 // wall error particles, one file per case and policy.
+// One gnuplot curve per run: column `column` of its series CSV against column 1; `lead` goes before
+// the first (", " when the plot command already names a curve).
+void series_curves(std::ostream& gp, const std::vector<SeriesRun>& runs, int column,
+                   std::string lead) {
+  for (const auto& run : runs) {
+    gp << lead << "'" << run.series_file << "' skip 1 u 1:" << column << " w l lw 2 "
+       << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
+       << to_string(run.policy) << "'";
+    lead = ", ";
+  }
+}
+
 std::string write_case_data(const std::filesystem::path& dir, const std::vector<CaseResult>& cases,
                             const std::string& name, DtPolicy policy) {
   const std::string file = "plotdata_" + name + "_" + to_string(policy) + ".dat";
@@ -85,10 +97,7 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
           "set datafile separator ','\n"
           "plot 'plotdata_martin_moyce.dat' u 1:2 w p pt 7 ps 1.3 lc rgb 'black' "
           "t 'Martin & Moyce 1952'";
-    for (const auto& run : report.dam_break_runs)
-      gp << ", '" << run.series_file << "' skip 1 u 1:2 w l lw 2 "
-         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
-         << to_string(run.policy) << "'";
+    series_curves(gp, report.dam_break_runs, 2, ", ");
     gp << "\nunset xrange\nset datafile separator whitespace\n";
     made.push_back("dambreak_front.png");
   }
@@ -100,22 +109,10 @@ std::vector<std::string> make_plots(const std::string& dir_name, const std::stri
           "set key top right font ',8'\nset xlabel 't / T_theory'\n"
           "set title 'droplet: quadrupole q(t) (a clean l = 2 mode is a sinusoid of period 1)'\n"
           "set ylabel 'q = sum(2z^2 - x^2 - y^2) / sum(r^2)'\nplot ";
-    std::string sep;
-    for (const auto& run : report.droplet_runs) {
-      gp << sep << "'" << run.series_file << "' skip 1 u 1:2 w l lw 2 "
-         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
-         << to_string(run.policy) << "'";
-      sep = ", ";
-    }
+    series_curves(gp, report.droplet_runs, 2, "");
     gp << "\nset title 'droplet: kinetic energy / the l = 2 mode''s'\nset logscale y\n"
           "set ylabel 'E_kin / E_mode'\nplot ";
-    sep.clear();
-    for (const auto& run : report.droplet_runs) {
-      gp << sep << "'" << run.series_file << "' skip 1 u 1:3 w l lw 2 "
-         << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
-         << to_string(run.policy) << "'";
-      sep = ", ";
-    }
+    series_curves(gp, report.droplet_runs, 3, "");
     gp << "\nunset logscale\nunset multiplot\nset datafile separator whitespace\n";
     made.push_back("droplet_shape.png");
   }
