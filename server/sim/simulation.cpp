@@ -12,6 +12,7 @@
 #include "fluid_fill.h"
 #include "integrate_stage.h"
 #include "stages.h"
+#include "surface_calibration.h"
 #include "time_step_limits.h"
 #include "wall_ghosts.h"
 
@@ -69,7 +70,9 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3f> surface_accel;
   Kernels kernels{1.0f};
   WallGhosts ghosts;
+  SurfaceFields surface;
   float h = 0, d = 0, mass = 0;
+  float surface_weight = 1;
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
   StepStats stats;
@@ -90,6 +93,7 @@ void Simulation::Impl::rebuild() {
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
+  surface_weight = calibrate_surface_weight(kernels, d, mass, active);
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
   particles.velocity = std::move(lattice.velocity);
@@ -133,8 +137,8 @@ void Simulation::Impl::sanitize_input() {
 // (the caller rolls back). cap bounds the dt; remaining is what is left of the user's step.
 double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
-  StageContext ctx{particles, fields, grid,   buffers, order, surface_accel,
-                   kernels,   mass,   active, box,     ghosts};
+  StageContext ctx{particles, fields, grid, buffers, order,   surface_accel,  kernels,
+                   mass,      active, box,  ghosts,  surface, surface_weight};
   const bool surface_tension = active.surface_tension > 0;
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {

@@ -16,6 +16,17 @@
 
 namespace sph {
 
+// The colour field's per-particle values, in grid order (surface_tension_stage.cpp).
+struct SurfaceFields {
+  std::vector<float> nx, ny, nz;  // n_hat, the unit colour gradient (zero off the surface layer)
+  std::vector<float> length;      // |n| = |grad c|, 1/m
+  std::vector<float> layer;       // s in [0, 1]: how much the particle is in the surface layer
+  std::vector<float> kappa;       // curvature estimate, 1/m
+  void resize(std::size_t n) {
+    for (auto* v : {&nx, &ny, &nz, &length, &layer, &kappa}) v->resize(n);
+  }
+};
+
 struct StageContext {
   Particles& particles;
   FluidFields& fields;
@@ -28,6 +39,8 @@ struct StageContext {
   const Parameters& params;
   const Container& box;
   WallGhosts& ghosts;
+  SurfaceFields& surface;
+  float surface_weight;  // the surface force's weight for the missing gas side (surface_calibration.h)
 };
 
 // Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the
@@ -39,8 +52,12 @@ void sort_by_cell(StageContext& ctx);
 // on. Fills inv_density and pressure_density for the later gathers.
 void compute_density(StageContext& ctx);
 
-// Colour field c = sum_j m/rho_j W_poly6: n = grad c, and where |n| > surface_threshold the
-// surface force density f = -sigma lap(c) n/|n|; stores a = f/rho_i in surface_accel.
+// Continuum surface force on the colour field c = sum_j (m/rho0) W_poly6: n = grad c; in the
+// outermost layer (|n| h above ~0.3-0.8, and |n| > surface_threshold) kappa = -div(n/|n|), and
+// f = w sigma kappa n with w = surface_weight. Stores a = f/rho_i in surface_accel.
+// Müller et al. 2003 use -sigma lap(c) n/|n| instead; in a one-phase fluid lap(c) changes sign
+// inside the surface layer, so that force pushes the outermost particles outwards and a small drop
+// boils (the l = 2 droplet of sph-report: kinetic energy 600-2000 times its mode's).
 void compute_surface_tension(StageContext& ctx);
 
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with

@@ -1,48 +1,145 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "stages.h"
 
 namespace sph {
+
+namespace {
+
+// The surface layer, in units of |n| h: a flat lattice face has |n| h = 1.07 in its outermost layer
+// and 0.002 in the next (support ratio 2), so the ramp takes the outermost layer and leaves the
+// bulk, whose |n| is only the noise of the particle arrangement.
+constexpr float kLayerLow = 0.3f, kLayerHigh = 0.8f;
+
+inline float layer_ramp(float len_h) {
+  const float t = std::clamp((len_h - kLayerLow) / (kLayerHigh - kLayerLow), 0.0f, 1.0f);
+  return t * t * (3 - 2 * t);
+}
+
+}  // namespace
 
 void compute_surface_tension(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
-  ctx.surface_accel.resize(ps.size());
-  const float h2 = ctx.kernels.poly6.h2;
-  const float grad_scale = ctx.mass * ctx.kernels.poly6.gradient_coef;
-  const float lap_scale = ctx.mass * ctx.kernels.poly6.laplacian_coef;
-  const float sigma = float(ctx.params.surface_tension);
+  SurfaceFields& sf = ctx.surface;
+  const std::size_t n_particles = ps.size();
+  ctx.surface_accel.resize(n_particles);
+  sf.resize(n_particles);
+  const Poly6Kernel& k = ctx.kernels.poly6;
+  const float h = k.h, h2 = k.h2;
+  // V = m/rho0 for every particle: with m/rho_j the thin outer layer's large volumes would make c
+  // exceed 1 just beneath it, and n there would point out of the fluid.
+  const float grad_scale = ctx.mass / float(ctx.params.rest_density) * k.gradient_coef;
   const float threshold = float(ctx.params.surface_threshold);
+
+  // Pass 1: n_i = grad c = sum_j V grad W_ij over fluid and ghosts (the ghosts make the walls wet:
+  // the colour field runs on through them, so no surface force pulls the fluid off a wall), its
+  // length and the layer weight s_i.
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    // The ghosts make the walls wet: the colour field runs on through them, so no surface force
-    // pulls the fluid off a wall.
-    buf.gather<4>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data()},
-                  ctx.ghosts.cell_start,
-                  {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data()});
+    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()}, ctx.ghosts.cell_start,
+                  {g.x.data(), g.y.data(), g.z.data()});
     const float* cx = buf.field(0);
     const float* cy = buf.field(1);
     const float* cz = buf.field(2);
-    const float* c_inv_rho = buf.field(3);
     const std::size_t m = buf.size();
     for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
       const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float nx = 0, ny = 0, nz = 0, lap = 0;
-      // The self pair is kept: grad W(0) = 0, and lap W(0) belongs to the colour field's
-      // Laplacian as in the sum over all j.
-#pragma omp simd reduction(+ : nx, ny, nz, lap)
+      float nx = 0, ny = 0, nz = 0;
+#pragma omp simd reduction(+ : nx, ny, nz)
       for (std::size_t j = 0; j < m; ++j) {
         const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
         const float r2 = dx * dx + dy * dy + dz * dz;
         const float t = h2 - r2;
-        const float vol = r2 < h2 ? c_inv_rho[j] : 0.0f;  // m/rho_j, m folded into the scales
-        const float wg = vol * t * t;
+        const float wg = r2 < h2 ? t * t : 0.0f;
         nx += wg * dx, ny += wg * dy, nz += wg * dz;
-        lap += vol * t * (3 * h2 - 7 * r2);
       }
       const Eigen::Vector3f n = grad_scale * Eigen::Vector3f(nx, ny, nz);
       const float len = n.norm();
-      Eigen::Vector3f a = Eigen::Vector3f::Zero();
-      if (len > threshold) a = (-sigma * lap_scale * lap / len * f.inv_density[i]) * n;
-      ctx.surface_accel[i] = a;
+      const float s = len > threshold ? layer_ramp(len * h) : 0.0f;
+      const Eigen::Vector3f unit = s > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::Zero();
+      sf.nx[i] = unit.x(), sf.ny[i] = unit.y(), sf.nz[i] = unit.z();
+      sf.length[i] = len;
+      sf.layer[i] = s;
+    }
+  });
+
+  // Pass 2: kappa_i = -div n_hat over the surface neighbours (weights s_j), renormalised over the
+  // neighbours that are there (Morris 2000), in the tangent plane:
+  //   div_s n_hat = 2 sum_j V (n_j - n_i) . grad W_ij / (-sum_j V (x_ij . grad W_ij)_tangential).
+  // V and the gradient coefficient cancel; n_hat points into the fluid, so a ball has kappa > 0.
+  // Fluid neighbours only: the ghosts carry no normals, and the renormalisation covers the wall
+  // side as it covers the gas side.
+  const float kappa_max = 2.0f / h;  // a radius of curvature below h/2 is not resolved
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    buf.gather<7>(ctx.grid, c,
+                  {f.x.data(), f.y.data(), f.z.data(), sf.nx.data(), sf.ny.data(), sf.nz.data(),
+                   sf.layer.data()},
+                  {}, {});
+    const float* cx = buf.field(0);
+    const float* cy = buf.field(1);
+    const float* cz = buf.field(2);
+    const float* cnx = buf.field(3);
+    const float* cny = buf.field(4);
+    const float* cnz = buf.field(5);
+    const float* cs = buf.field(6);
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      if (sf.layer[i] == 0) {
+        sf.kappa[i] = 0;
+        continue;
+      }
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      const float nxi = sf.nx[i], nyi = sf.ny[i], nzi = sf.nz[i];
+      float num = 0, den = 0;
+#pragma omp simd reduction(+ : num, den)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float t = h2 - r2;
+        const float w = r2 < h2 ? cs[j] * t * t : 0.0f;
+        const float normal_part = nxi * dx + nyi * dy + nzi * dz;
+        num += w * ((cnx[j] - nxi) * dx + (cny[j] - nyi) * dy + (cnz[j] - nzi) * dz);
+        den += w * (r2 - normal_part * normal_part);
+      }
+      sf.kappa[i] = den > 0 ? std::clamp(2 * num / den, -kappa_max, kappa_max) : 0.0f;
+    }
+  });
+
+  // Pass 3: kappa smoothed over the surface neighbours (the single-particle estimate is noisy),
+  // then the continuum surface force f = w sigma kappa s n (Brackbill, Kothe & Zemach 1992), with
+  // w = ctx.surface_weight for the missing gas side (surface_calibration.h).
+  const float sigma_w = float(ctx.params.surface_tension) * ctx.surface_weight;
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    buf.gather<5>(ctx.grid, c,
+                  {f.x.data(), f.y.data(), f.z.data(), sf.kappa.data(), sf.layer.data()}, {}, {});
+    const float* cx = buf.field(0);
+    const float* cy = buf.field(1);
+    const float* cz = buf.field(2);
+    const float* ck = buf.field(3);
+    const float* cs = buf.field(4);
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      if (sf.layer[i] == 0) {
+        ctx.surface_accel[i].setZero();
+        continue;
+      }
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      float num = 0, den = 0;
+#pragma omp simd reduction(+ : num, den)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float t = h2 - r2;
+        const float w = r2 < h2 ? cs[j] * t * t * t : 0.0f;
+        num += w * ck[j];
+        den += w;
+      }
+      const float kappa = den > 0 ? num / den : 0.0f;
+      const float scale = sigma_w * kappa * sf.layer[i] * sf.length[i] * f.inv_density[i];
+      ctx.surface_accel[i] = scale * Eigen::Vector3f(sf.nx[i], sf.ny[i], sf.nz[i]);
     }
   });
 }

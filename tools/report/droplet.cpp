@@ -39,6 +39,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   scene.params.surface_tension = config.surface_tension;
   scene.params.viscosity = config.viscosity;
   scene.params.stiffness = config.stiffness;
+  scene.params.support_ratio = config.support_ratio;
 
   Simulation sim(scene);
   out.particles = static_cast<int>(sim.particles().size());
@@ -79,6 +80,16 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   double mode_ke = 0;
   for (const auto& v : p.velocity) mode_ke += 0.5 * sim.particle_mass() * v.squaredNorm();
   const double relaxed_ke = sim.last_stats().kinetic_energy;
+  // Young-Laplace: the relaxed drop's inner half (r < R/2, away from the surface layer) should
+  // carry p = 2 sigma / R.
+  {
+    double p_sum = 0;
+    int inner = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if ((p.position[i] - centre).norm() < 0.5 * config.radius) p_sum += p.pressure[i], ++inner;
+    const double laplace = 2 * config.surface_tension / config.radius;
+    out.measures.push_back({"laplace_pressure_ratio", inner > 0 ? p_sum / inner / laplace : 0.0});
+  }
   out.measures.push_back({"relaxed_ke_over_mode_ke", mode_ke > 0 ? relaxed_ke / mode_ke : 0.0});
 
   Parameters params = sim.parameters();

@@ -71,6 +71,10 @@ struct DropletConfig {
   double surface_tension = 0.0728;  // sigma, N/m (water)
   double viscosity = 1e-3;          // mu, Pa s: damping rate 5 nu / R^2 is far below omega
   double stiffness = 10.0;          // k: c = 3.2 m/s, far above the oscillation's speeds
+  // h / spacing. The curvature of a drop only a few h across needs more neighbours than the
+  // solver's default 2: at 2 the surface force's noise heats the drop (kinetic energy 30-110 times
+  // the mode's at 2000 particles), at 3 it stays within a few times.
+  double support_ratio = 3.0;
   double amplitude = 0.1;        // initial l = 2 deformation rate, as a fraction of R per 1/omega
   double periods = 3.0;          // simulated time in periods of the theoretical frequency
   double relax_periods = 1.5;    // at rest with relax_viscosity first (see droplet.cpp)
