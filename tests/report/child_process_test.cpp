@@ -74,5 +74,24 @@ TEST(Thresholds, FailedRunsAndWrongStagesAreCaught) {
   EXPECT_NE(failures[1].find("colour-field"), std::string::npos) << failures[1];
 }
 
+TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
+  // Müller's colour-field force at 2000 particles: the fit can land near omega_th by chance, but
+  // the kinetic energy is ~1000x the mode's and the inner pressure 3.6x 2 sigma/R.
+  Report report;
+  CaseResult drop;
+  drop.case_name = "droplet";
+  drop.particles = 2007;
+  drop.error = 0.06;
+  drop.measures = {{"run_ke_over_mode_ke", 1143.0}, {"laplace_pressure_ratio", 3.6}};
+  report.cases.push_back(drop);
+  auto failures = check_thresholds(report, true);
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_NE(failures[0].find("boils"), std::string::npos) << failures[0];
+  EXPECT_NE(failures[1].find("2 sigma/R"), std::string::npos) << failures[1];
+  // The continuum surface force's run passes.
+  report.cases[0].measures = {{"run_ke_over_mode_ke", 1.45}, {"laplace_pressure_ratio", 1.10}};
+  EXPECT_TRUE(check_thresholds(report, true).empty());
+}
+
 }  // namespace
 }  // namespace sph::report

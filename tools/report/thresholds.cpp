@@ -19,6 +19,8 @@ struct Limits {
   double still_speed;                       // max settled speed / sqrt(g H)
   double dam_front_rms;                     // in units of a
   double droplet_rel_error;                 // |omega / omega_th - 1|
+  double droplet_ke_ratio;                  // mean kinetic energy over the l = 2 mode's
+  double droplet_laplace_min, droplet_laplace_max;  // inner pressure over 2 sigma / R
 };
 
 // The same limits for every resolution: the coarsest run of a sweep has to meet them too.
@@ -36,11 +38,14 @@ constexpr Limits kLimits{
     // Measured 0.23-0.34 from 600 to 16k particles (0.33-0.79, growing with resolution, before the
     // pressure force used the density kernel's gradient).
     .dam_front_rms = 0.5,
-    // KNOWN DEFECT, not a target: with Muller's colour-field force a drop of 500-2000 particles
-    // boils (mean kinetic energy 100-1500x the l = 2 mode's, shown in the report), so its
-    // frequency error (0.1-0.7) is mostly noise. The gate catches a droplet with no working
-    // surface tension (no oscillation, error ~1); restore 0.35 once the drop holds still.
-    .droplet_rel_error = 0.8,
+    // Continuum surface force, support ratio 3: 0.14 at the quick run's 461 particles (a drop
+    // only 3.2 h across), 0.03-0.08 at 1000-4000. No surface tension gives no oscillation (~1).
+    .droplet_rel_error = 0.3,
+    // Measured 1.5-3.7. With Müller's colour-field force the drop boiled: 580-2200.
+    .droplet_ke_ratio = 10,
+    // Measured 1.10-1.21 at 1000-4000 particles, 1.67 at 461. Müller's force gave 3.6-5.4.
+    .droplet_laplace_min = 0.7,
+    .droplet_laplace_max = 2.0,
 };
 
 void expect(std::vector<std::string>& failures, bool ok, const std::string& what) {
@@ -87,6 +92,14 @@ std::vector<std::string> check_thresholds(const Report& report, bool /*quick*/) 
     } else if (c.case_name == "droplet") {
       expect(f, c.error < lim.droplet_rel_error,
              label(c) + ": frequency error " + fmt(c.error) + " >= " + fmt(lim.droplet_rel_error));
+      const double ke = c.measure("run_ke_over_mode_ke");
+      expect(f, ke < lim.droplet_ke_ratio,
+             label(c) + ": kinetic energy " + fmt(ke) + " x the mode's >= " +
+                 fmt(lim.droplet_ke_ratio) + " (the drop boils)");
+      const double lp = c.measure("laplace_pressure_ratio");
+      expect(f, lp > lim.droplet_laplace_min && lp < lim.droplet_laplace_max,
+             label(c) + ": inner pressure " + fmt(lp) + " x 2 sigma/R outside [" +
+                 fmt(lim.droplet_laplace_min) + ", " + fmt(lim.droplet_laplace_max) + "]");
     }
   }
   for (const auto& s : report.stability)
