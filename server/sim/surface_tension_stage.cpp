@@ -13,6 +13,13 @@ namespace {
 // bulk, whose |n| is only the noise of the particle arrangement.
 constexpr float kLayerLow = 0.3f, kLayerHigh = 0.8f;
 
+// Whether any particle of cell c is in the surface layer (the bulk's cells skip passes 2 and 3).
+bool cell_on_surface(const NeighbourGrid& grid, const std::vector<float>& layer, int c) {
+  for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i)
+    if (layer[i] > 0) return true;
+  return false;
+}
+
 inline float layer_ramp(float len_h) {
   const float t = std::clamp((len_h - kLayerLow) / (kLayerHigh - kLayerLow), 0.0f, 1.0f);
   return t * t * (3 - 2 * t);
@@ -74,6 +81,10 @@ void compute_surface_tension(StageContext& ctx) {
   // side as it covers the gas side.
   const float kappa_max = 2.0f / h;  // a radius of curvature below h/2 is not resolved
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    if (!cell_on_surface(ctx.grid, sf.layer, c)) {
+      for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) sf.kappa[i] = 0;
+      return;
+    }
     buf.gather<7>(ctx.grid, c,
                   {f.x.data(), f.y.data(), f.z.data(), sf.nx.data(), sf.ny.data(), sf.nz.data(),
                    sf.layer.data()},
@@ -113,6 +124,11 @@ void compute_surface_tension(StageContext& ctx) {
   // w = ctx.surface_weight for the missing gas side (surface_calibration.h).
   const float sigma_w = float(ctx.params.surface_tension) * ctx.surface_weight;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    if (!cell_on_surface(ctx.grid, sf.layer, c)) {
+      for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i)
+        ctx.surface_accel[i].setZero();
+      return;
+    }
     buf.gather<5>(ctx.grid, c,
                   {f.x.data(), f.y.data(), f.z.data(), sf.kappa.data(), sf.layer.data()}, {}, {});
     const float* cx = buf.field(0);
