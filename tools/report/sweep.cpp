@@ -126,13 +126,18 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     const auto& c = plan.drop.front();
     s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
       << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness
-      << ", no gravity, box 6R; first " << c.relax_periods
+      << ", h = " << c.support_ratio
+      << " d (support ratio; the solver's default is 2), no gravity, box 6R; first "
+      << c.relax_periods
       << " periods at rest with mu = " << c.relax_viscosity
       << " Pa s (the lattice ball's surface settles), then velocity A (-x, -y, 2z) (the l = 2 "
          "potential) with a deformation amplitude of "
       << c.amplitude << " R; run for " << c.periods
       << " theoretical periods; omega from a least-squares sinusoid fit of the quadrupole "
-         "moment sum(2z^2 - x^2 - y^2)/sum(r^2).";
+         "moment sum(2z^2 - x^2 - y^2)/sum(r^2). Also listed: the relaxed drop's mean pressure "
+         "within R/2 of its centre over the Young-Laplace 2 sigma/R (laplace_pressure_ratio), and "
+         "its kinetic energy over the mode's, after relaxing and as the mean over the run (well "
+         "above 1: the drop boils).";
     lines.push_back(s.str());
   }
   lines.push_back(
