@@ -42,11 +42,11 @@ set key top right font ',8'
 set xlabel 't / T_theory'
 set title 'droplet: quadrupole q(t) (a clean l = 2 mode is a sinusoid of period 1)'
 set ylabel 'q = sum(2z^2 - x^2 - y^2) / sum(r^2)'
-plot 'droplet_500.csv' skip 1 u 1:2 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed'
+plot 'droplet_500.csv' skip 1 u 1:2 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:2 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:2 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '2000 fixed', 'droplet_4000.csv' skip 1 u 1:2 w l lw 2 t '4000 adaptive', 'droplet_4000_fixed.csv' skip 1 u 1:2 w l lw 2 dt 2 t '4000 fixed'
 set title 'droplet: kinetic energy / the l = 2 mode''s'
 set logscale y
 set ylabel 'E_kin / E_mode'
-plot 'droplet_500.csv' skip 1 u 1:3 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:3 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:3 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '2000 fixed'
+plot 'droplet_500.csv' skip 1 u 1:3 w l lw 2 t '500 adaptive', 'droplet_500_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '500 fixed', 'droplet_1000.csv' skip 1 u 1:3 w l lw 2 t '1000 adaptive', 'droplet_1000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '1000 fixed', 'droplet_2000.csv' skip 1 u 1:3 w l lw 2 t '2000 adaptive', 'droplet_2000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '2000 fixed', 'droplet_4000.csv' skip 1 u 1:3 w l lw 2 t '4000 adaptive', 'droplet_4000_fixed.csv' skip 1 u 1:3 w l lw 2 dt 2 t '4000 fixed'
 unset logscale
 unset multiplot
 set datafile separator whitespace
