@@ -1,6 +1,6 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <numbers>
 
 #include "stages.h"
 
@@ -13,11 +13,25 @@ namespace {
 // bulk, whose |n| is only the noise of the particle arrangement.
 constexpr float kLayerLow = 0.3f, kLayerHigh = 0.8f;
 
-// Whether any particle of cell c is in the surface layer (the bulk's cells skip passes 2 and 3).
-bool cell_on_surface(const NeighbourGrid& grid, const std::vector<float>& layer, int c) {
-  for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i)
-    if (layer[i] > 0) return true;
-  return false;
+// Passes 2 and 3: on_layer(buf, i) for every particle i in the surface layer, with buf holding the
+// given fields of its cell's neighbourhood (fluid only: the ghosts carry no normals), and
+// off_layer(i) for every other particle. Cells without a surface particle skip the gather.
+template <std::size_t N, class Off, class On>
+void for_each_layer_particle(StageContext& ctx, const std::array<const float*, N>& fields,
+                             Off&& off_layer, On&& on_layer) {
+  const std::vector<float>& layer = ctx.surface.layer;
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    const std::uint32_t begin = ctx.grid.cell_begin(c), end = ctx.grid.cell_end(c);
+    bool any = false;
+    for (std::uint32_t i = begin; i < end && !any; ++i) any = layer[i] > 0;
+    if (any) buf.gather<N>(ctx.grid, c, fields, {}, {});
+    for (std::uint32_t i = begin; i < end; ++i) {
+      if (layer[i] > 0)
+        on_layer(buf, i);
+      else
+        off_layer(i);
+    }
+  });
 }
 
 inline float layer_ramp(float len_h) {
@@ -80,84 +94,65 @@ void compute_surface_tension(StageContext& ctx) {
   // Fluid neighbours only: the ghosts carry no normals, and the renormalisation covers the wall
   // side as it covers the gas side.
   const float kappa_max = 2.0f / h;  // a radius of curvature below h/2 is not resolved
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    if (!cell_on_surface(ctx.grid, sf.layer, c)) {
-      for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) sf.kappa[i] = 0;
-      return;
-    }
-    buf.gather<7>(ctx.grid, c,
-                  {f.x.data(), f.y.data(), f.z.data(), sf.nx.data(), sf.ny.data(), sf.nz.data(),
-                   sf.layer.data()},
-                  {}, {});
-    const float* cx = buf.field(0);
-    const float* cy = buf.field(1);
-    const float* cz = buf.field(2);
-    const float* cnx = buf.field(3);
-    const float* cny = buf.field(4);
-    const float* cnz = buf.field(5);
-    const float* cs = buf.field(6);
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      if (sf.layer[i] == 0) {
-        sf.kappa[i] = 0;
-        continue;
-      }
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      const float nxi = sf.nx[i], nyi = sf.ny[i], nzi = sf.nz[i];
-      float num = 0, den = 0;
+  for_each_layer_particle<7>(
+      ctx,
+      {f.x.data(), f.y.data(), f.z.data(), sf.nx.data(), sf.ny.data(), sf.nz.data(),
+       sf.layer.data()},
+      [&](std::uint32_t i) { sf.kappa[i] = 0; },
+      [&](const CandidateBuffer& buf, std::uint32_t i) {
+        const float* cx = buf.field(0);
+        const float* cy = buf.field(1);
+        const float* cz = buf.field(2);
+        const float* cnx = buf.field(3);
+        const float* cny = buf.field(4);
+        const float* cnz = buf.field(5);
+        const float* cs = buf.field(6);
+        const std::size_t m = buf.size();
+        const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+        const float nxi = sf.nx[i], nyi = sf.ny[i], nzi = sf.nz[i];
+        float num = 0, den = 0;
 #pragma omp simd reduction(+ : num, den)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float t = h2 - r2;
-        const float w = r2 < h2 ? cs[j] * t * t : 0.0f;
-        const float normal_part = nxi * dx + nyi * dy + nzi * dz;
-        num += w * ((cnx[j] - nxi) * dx + (cny[j] - nyi) * dy + (cnz[j] - nzi) * dz);
-        den += w * (r2 - normal_part * normal_part);
-      }
-      sf.kappa[i] = den > 0 ? std::clamp(2 * num / den, -kappa_max, kappa_max) : 0.0f;
-    }
-  });
+        for (std::size_t j = 0; j < m; ++j) {
+          const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          const float t = h2 - r2;
+          const float w = r2 < h2 ? cs[j] * t * t : 0.0f;
+          const float normal_part = nxi * dx + nyi * dy + nzi * dz;
+          num += w * ((cnx[j] - nxi) * dx + (cny[j] - nyi) * dy + (cnz[j] - nzi) * dz);
+          den += w * (r2 - normal_part * normal_part);
+        }
+        sf.kappa[i] = den > 0 ? std::clamp(2 * num / den, -kappa_max, kappa_max) : 0.0f;
+      });
 
   // Pass 3: kappa smoothed over the surface neighbours (the single-particle estimate is noisy),
   // then the continuum surface force f = w sigma kappa s n (Brackbill, Kothe & Zemach 1992), with
   // w = ctx.surface_weight for the missing gas side (surface_calibration.h).
   const float sigma_w = float(ctx.params.surface_tension) * ctx.surface_weight;
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    if (!cell_on_surface(ctx.grid, sf.layer, c)) {
-      for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i)
-        ctx.surface_accel[i].setZero();
-      return;
-    }
-    buf.gather<5>(ctx.grid, c,
-                  {f.x.data(), f.y.data(), f.z.data(), sf.kappa.data(), sf.layer.data()}, {}, {});
-    const float* cx = buf.field(0);
-    const float* cy = buf.field(1);
-    const float* cz = buf.field(2);
-    const float* ck = buf.field(3);
-    const float* cs = buf.field(4);
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      if (sf.layer[i] == 0) {
-        ctx.surface_accel[i].setZero();
-        continue;
-      }
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float num = 0, den = 0;
+  for_each_layer_particle<5>(
+      ctx, {f.x.data(), f.y.data(), f.z.data(), sf.kappa.data(), sf.layer.data()},
+      [&](std::uint32_t i) { ctx.surface_accel[i].setZero(); },
+      [&](const CandidateBuffer& buf, std::uint32_t i) {
+        const float* cx = buf.field(0);
+        const float* cy = buf.field(1);
+        const float* cz = buf.field(2);
+        const float* ck = buf.field(3);
+        const float* cs = buf.field(4);
+        const std::size_t m = buf.size();
+        const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+        float num = 0, den = 0;
 #pragma omp simd reduction(+ : num, den)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float t = h2 - r2;
-        const float w = r2 < h2 ? cs[j] * t * t * t : 0.0f;
-        num += w * ck[j];
-        den += w;
-      }
-      const float kappa = den > 0 ? num / den : 0.0f;
-      const float scale = sigma_w * kappa * sf.layer[i] * sf.length[i] * f.inv_density[i];
-      ctx.surface_accel[i] = scale * Eigen::Vector3f(sf.nx[i], sf.ny[i], sf.nz[i]);
-    }
-  });
+        for (std::size_t j = 0; j < m; ++j) {
+          const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          const float t = h2 - r2;
+          const float w = r2 < h2 ? cs[j] * t * t * t : 0.0f;
+          num += w * ck[j];
+          den += w;
+        }
+        const float kappa = den > 0 ? num / den : 0.0f;
+        const float scale = sigma_w * kappa * sf.layer[i] * sf.length[i] * f.inv_density[i];
+        ctx.surface_accel[i] = scale * Eigen::Vector3f(sf.nx[i], sf.ny[i], sf.nz[i]);
+      });
 }
 
 }  // namespace sph
