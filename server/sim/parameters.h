@@ -26,7 +26,8 @@ struct Parameters {
   double stiffness = 1000.0;           // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
   double rest_density = 1000.0;        // rho0, kg/m^3 (restart)
   double surface_tension = 0.0728;     // sigma, N/m
-  double surface_threshold = 7.065;    // |grad c| below which no surface force acts, 1/m
+  double surface_threshold = 0.0;  // |grad c| below which no surface force acts, 1/m (0: the layer
+                                   // ramp alone picks the surface, surface_tension_stage.cpp)
   double gravity = 9.81;               // m/s^2, along -y in the world frame
   double restitution = 0.3;            // normal velocity kept at a wall, 0..1
   double adaptive_time_step = 1;       // 1: obey the stability limits; 0: the seed's fixed step

@@ -70,9 +70,10 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3f> surface_accel;
   Kernels kernels{1.0f};
   WallGhosts ghosts;
-  SurfaceFields surface;
+  SurfaceFields surface_fields;
+  SurfaceCalibration surface;
+  bool surface_ready = false;
   float h = 0, d = 0, mass = 0;
-  float surface_weight = 1;
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
   StepStats stats;
@@ -93,7 +94,8 @@ void Simulation::Impl::rebuild() {
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
-  surface_weight = calibrate_surface_weight(kernels, d, mass, active);
+  surface = SurfaceCalibration{};
+  surface_ready = false;  // measured by the first sub-step with sigma > 0
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
   particles.velocity = std::move(lattice.velocity);
@@ -137,9 +139,14 @@ void Simulation::Impl::sanitize_input() {
 // (the caller rolls back). cap bounds the dt; remaining is what is left of the user's step.
 double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
-  StageContext ctx{particles, fields, grid, buffers, order,   surface_accel,  kernels,
-                   mass,      active, box,  ghosts,  surface, surface_weight};
   const bool surface_tension = active.surface_tension > 0;
+  if (surface_tension && !surface_ready) {
+    surface = sph::surface_calibration(active.support_ratio);
+    surface_ready = true;
+  }
+  StageContext ctx{particles, fields, grid,   buffers,        order,          surface_accel,
+                   kernels,   mass,   active, box,            ghosts,         surface_fields,
+                   surface.weight,    surface.layer_length_h};
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {
     const auto t0 = Clock::now();
@@ -283,6 +290,10 @@ const SceneDesc& Simulation::scene() const {
 Eigen::Quaternionf Simulation::orientation() const {
   return impl_->orientation();
 }
+SurfaceCalibration Simulation::surface_calibration() const {
+  return sph::surface_calibration(impl_->active.support_ratio);
+}
+
 float Simulation::support_radius() const {
   return impl_->h;
 }

@@ -40,7 +40,8 @@ struct StageContext {
   const Container& box;
   WallGhosts& ghosts;
   SurfaceFields& surface;
-  float surface_weight;  // the surface force's weight for the missing gas side (surface_calibration.h)
+  float surface_weight;        // weight for the missing gas side (surface_calibration.h)
+  float surface_layer_length;  // |n| h of a flat face's outer layer (surface_calibration.h)
 };
 
 // Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the
@@ -53,11 +54,12 @@ void sort_by_cell(StageContext& ctx);
 void compute_density(StageContext& ctx);
 
 // Continuum surface force on the colour field c = sum_j (m/rho0) W_poly6: n = grad c; in the
-// outermost layer (|n| h above ~0.3-0.8, and |n| > surface_threshold) kappa = -div(n/|n|), and
-// f = w sigma kappa n with w = surface_weight. Stores a = f/rho_i in surface_accel.
+// outermost layer (|n| h between 0.3 and 0.8 of a flat face's, ramped; and |n| >
+// surface_threshold) kappa = -div(n/|n|), and f = w sigma kappa n with w = surface_weight.
+// Stores a = f/rho_i in surface_accel.
 // Müller et al. 2003 use -sigma lap(c) n/|n| instead; in a one-phase fluid lap(c) changes sign
 // inside the surface layer, so that force pushes the outermost particles outwards and a small drop
-// boils (the l = 2 droplet of sph-report: kinetic energy 600-2000 times its mode's).
+// boils (the l = 2 droplet of sph-report: kinetic energy 580-2200 times its mode's).
 void compute_surface_tension(StageContext& ctx);
 
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with

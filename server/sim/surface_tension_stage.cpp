@@ -8,9 +8,10 @@ namespace sph {
 
 namespace {
 
-// The surface layer, in units of |n| h: a flat lattice face has |n| h = 1.07 in its outermost layer
-// and 0.002 in the next (support ratio 2), so the ramp takes the outermost layer and leaves the
-// bulk, whose |n| is only the noise of the particle arrangement.
+// The surface layer, in units of a flat face's outermost |n| h (surface_calibration.h). At support
+// ratio 2 and 3 the next layer in has 0 and 0.32 of it, so the ramp takes the outermost layer and
+// leaves the bulk, whose |n| is only the noise of the particle arrangement; at 4 the second layer
+// (0.57) takes part too, and the calibrated weight accounts for it.
 constexpr float kLayerLow = 0.3f, kLayerHigh = 0.8f;
 
 // Passes 2 and 3: on_layer(buf, i) for every particle i in the surface layer, with buf holding the
@@ -34,8 +35,8 @@ void for_each_layer_particle(StageContext& ctx, const std::array<const float*, N
   });
 }
 
-inline float layer_ramp(float len_h) {
-  const float t = std::clamp((len_h - kLayerLow) / (kLayerHigh - kLayerLow), 0.0f, 1.0f);
+inline float layer_ramp(float relative) {
+  const float t = std::clamp((relative - kLayerLow) / (kLayerHigh - kLayerLow), 0.0f, 1.0f);
   return t * t * (3 - 2 * t);
 }
 
@@ -55,6 +56,7 @@ void compute_surface_tension(StageContext& ctx) {
   // exceed 1 just beneath it, and n there would point out of the fluid.
   const float grad_scale = ctx.mass / float(ctx.params.rest_density) * k.gradient_coef;
   const float threshold = float(ctx.params.surface_threshold);
+  const float layer_scale = h / ctx.surface_layer_length;
 
   // Pass 1: n_i = grad c = sum_j V grad W_ij over fluid and ghosts (the ghosts make the walls wet:
   // the colour field runs on through them, so no surface force pulls the fluid off a wall), its
@@ -79,7 +81,7 @@ void compute_surface_tension(StageContext& ctx) {
       }
       const Eigen::Vector3f n = grad_scale * Eigen::Vector3f(nx, ny, nz);
       const float len = n.norm();
-      const float s = len > threshold ? layer_ramp(len * h) : 0.0f;
+      const float s = len > threshold ? layer_ramp(len * layer_scale) : 0.0f;
       const Eigen::Vector3f unit = s > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::Zero();
       sf.nx[i] = unit.x(), sf.ny[i] = unit.y(), sf.nz[i] = unit.z();
       sf.length[i] = len;

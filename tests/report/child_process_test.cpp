@@ -82,15 +82,35 @@ TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
   drop.case_name = "droplet";
   drop.particles = 2007;
   drop.error = 0.06;
-  drop.measures = {{"run_ke_over_mode_ke", 1143.0}, {"laplace_pressure_ratio", 3.6}};
+  drop.measures = {{"run_ke_over_mode_ke", 1143.0},
+                   {"run_ke_max_over_mode_ke", 2100.0},
+                   {"laplace_pressure_ratio", 3.6}};
   report.cases.push_back(drop);
   auto failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 2u);
+  ASSERT_EQ(failures.size(), 3u);
   EXPECT_NE(failures[0].find("boils"), std::string::npos) << failures[0];
-  EXPECT_NE(failures[1].find("2 sigma/R"), std::string::npos) << failures[1];
-  // The continuum surface force's run passes.
-  report.cases[0].measures = {{"run_ke_over_mode_ke", 1.45}, {"laplace_pressure_ratio", 1.10}};
+  EXPECT_NE(failures[1].find("heats up"), std::string::npos) << failures[1];
+  EXPECT_NE(failures[2].find("2 sigma/R"), std::string::npos) << failures[2];
+  // The continuum surface force's run passes; a drop that heats up late fails on its largest
+  // kinetic energy though its mean is fine; too weak a force fails on the pressure.
+  report.cases[0].measures = {{"run_ke_over_mode_ke", 1.45},
+                              {"run_ke_max_over_mode_ke", 2.6},
+                              {"laplace_pressure_ratio", 1.10}};
   EXPECT_TRUE(check_thresholds(report, true).empty());
+  report.cases[0].measures[1].second = 40;
+  failures = check_thresholds(report, true);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_NE(failures[0].find("heats up"), std::string::npos) << failures[0];
+  report.cases[0].measures[1].second = 2.6;
+  report.cases[0].measures[2].second = 0.5;
+  failures = check_thresholds(report, true);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_NE(failures[0].find("2 sigma/R"), std::string::npos) << failures[0];
+  report.cases[0].measures[2].second = 1.10;
+  report.cases[0].error = 0.5;  // frequency far off
+  failures = check_thresholds(report, true);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_NE(failures[0].find("frequency error"), std::string::npos) << failures[0];
 }
 
 }  // namespace

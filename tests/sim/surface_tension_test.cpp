@@ -2,7 +2,10 @@
 // drop that stays at rest (the force neither heats it nor tears its surface).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
 #include "simulation.h"
 
@@ -47,7 +50,7 @@ double rms_speed(const Simulation& sim) {
 
 TEST(SurfaceTension, RelaxedDropCarriesTheYoungLaplacePressure) {
   // p_inside = 2 sigma / R = 14.6 Pa. The force's weight is calibrated on a lattice ball of radius
-  // 4 h at its first step; this drop is 2.1-2.6 h across and checked after relaxing.
+  // 4 h at rest; this drop has R = 3.1 h (ratio 2) or 2.1 h (ratio 3) and is checked after relaxing.
   for (double ratio : {2.0, 3.0}) {
     Simulation sim(drop(1000, ratio));
     while (sim.time() < 0.3) sim.step();
@@ -62,13 +65,13 @@ TEST(SurfaceTension, RelaxedDropCarriesTheYoungLaplacePressure) {
 
 TEST(SurfaceTension, DropAtRestStaysAtRestAtLowViscosity) {
   // Müller et al.'s -sigma lap(c) n/|n| pushes the outermost particles outwards: this drop then
-  // boils at 0.1-0.3 m/s within a period. The continuum surface force keeps it near rest.
+  // boils, at 0.41 m/s within a period. The continuum surface force keeps it near rest.
   Simulation sim(drop(1000, 3.0));
   while (sim.time() < 0.3) sim.step();
   Parameters p = sim.parameters();
   p.viscosity = 1e-3;  // water
   sim.set_parameters(p);
-  const double period = 2 * M_PI / std::sqrt(8 * kSigma / (1000 * kRadius * kRadius * kRadius));
+  const double period = 2 * std::numbers::pi / std::sqrt(8 * kSigma / (1000 * kRadius * kRadius * kRadius));
   const double end = sim.time() + period;
   double worst = 0;
   while (sim.time() < end) {
@@ -79,6 +82,22 @@ TEST(SurfaceTension, DropAtRestStaysAtRestAtLowViscosity) {
   // Measured 0.0046 m/s (Müller's force: 0.41 m/s). For scale, the l = 2 mode at 10% deformation
   // moves the surface at about 0.012 m/s.
   EXPECT_LT(worst, 0.01);
+}
+
+TEST(SurfaceTension, CalibrationHoldsOverTheSupportRatiosAllowed) {
+  // The outer layer's |n| h of a flat face, and a weight that makes up for the missing gas side.
+  // Measured: 0.32, 1.00, 1.12, 1.17 and w = 1.89, 1.46, 1.62, 1.62 at ratios 1.2, 2, 3, 4.
+  // (The relaxed-drop pressure holds at 2 and 3, tested above. At 1.2 a 1000-particle drop carries
+  // 4.8 times 2 sigma/R, and at 4, where it is only 1.5 h in radius, 2.1 times.)
+  for (double ratio : {1.2, 2.0, 3.0, 4.0}) {
+    const SurfaceCalibration c = surface_calibration(ratio);
+    std::printf("support ratio %.1f: outer layer |n| h = %.3f, weight %.3f\n", ratio,
+                c.layer_length_h, c.weight);
+    EXPECT_GT(c.layer_length_h, 0.2f) << ratio;
+    EXPECT_LT(c.layer_length_h, 1.5f) << ratio;
+    EXPECT_GT(c.weight, 1.0f) << ratio;
+    EXPECT_LT(c.weight, 10.0f) << ratio;
+  }
 }
 
 }  // namespace

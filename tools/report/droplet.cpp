@@ -3,6 +3,7 @@
 // v = A (-x, -y, 2 z) (divergence-free). Its shape then oscillates at omega^2 = 8 sigma/(rho R^3).
 // The shape is tracked by the quadrupole moment of the particle cloud, and omega by a
 // least-squares sinusoid fit.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -136,6 +137,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   double ke_mean = 0;               // over the samples after the start (ke[0] = 1 by definition)
   for (std::size_t i = 1; i < ke.size(); ++i) ke_mean += ke[i] / double(ke.size() - 1);
   out.measures.push_back({"run_ke_over_mode_ke", ke_mean});
+  out.measures.push_back({"run_ke_max_over_mode_ke", *std::max_element(ke.begin(), ke.end())});
   out.measures.push_back({"omega_theory", omega_th});
   out.measures.push_back({"h", sim.support_radius()});
   if (out.health.non_finite || t.size() < 8) {

@@ -20,6 +20,7 @@ struct Limits {
   double dam_front_rms;                     // in units of a
   double droplet_rel_error;                 // |omega / omega_th - 1|
   double droplet_ke_ratio;                  // mean kinetic energy over the l = 2 mode's
+  double droplet_ke_max_ratio;              // and its largest value in the run
   double droplet_laplace_min, droplet_laplace_max;  // inner pressure over 2 sigma / R
 };
 
@@ -39,13 +40,17 @@ constexpr Limits kLimits{
     // pressure force used the density kernel's gradient).
     .dam_front_rms = 0.5,
     // Continuum surface force, support ratio 3: 0.14 at the quick run's 461 particles (a drop
-    // only 3.2 h across), 0.03-0.08 at 1000-4000. No surface tension gives no oscillation (~1).
+    // only 3.2 h across), 0.02-0.10 at 1000-4000. No surface tension gives no oscillation (~1).
     .droplet_rel_error = 0.3,
-    // Measured 1.5-3.7. With Müller's colour-field force the drop boiled: 580-2200.
+    // Mean 1.4-2.9, largest 2.6-7.8 (it creeps up at 1000 and 4000 particles). With Müller's
+    // colour-field force the drop boiled: 580-2200.
     .droplet_ke_ratio = 10,
-    // Measured 1.10-1.21 at 1000-4000 particles, 1.67 at 461. Müller's force gave 3.6-5.4.
+    .droplet_ke_max_ratio = 20,
+    // Measured 1.1-1.2 at 1000-4000 particles, 1.67-1.87 at the quick run's 461 (R = 1.6 h).
+    // Müller's force gave 3.6-5.4. (The mean takes p >= 0 as clamped; inside the drop p ~ 15 Pa,
+    // so few are.)
     .droplet_laplace_min = 0.7,
-    .droplet_laplace_max = 2.0,
+    .droplet_laplace_max = 2.5,
 };
 
 void expect(std::vector<std::string>& failures, bool ok, const std::string& what) {
@@ -96,6 +101,10 @@ std::vector<std::string> check_thresholds(const Report& report, bool /*quick*/) 
       expect(f, ke < lim.droplet_ke_ratio,
              label(c) + ": kinetic energy " + fmt(ke) + " x the mode's >= " +
                  fmt(lim.droplet_ke_ratio) + " (the drop boils)");
+      const double ke_max = c.measure("run_ke_max_over_mode_ke");
+      expect(f, ke_max < lim.droplet_ke_max_ratio,
+             label(c) + ": kinetic energy reached " + fmt(ke_max) + " x the mode's >= " +
+                 fmt(lim.droplet_ke_max_ratio) + " (the drop heats up)");
       const double lp = c.measure("laplace_pressure_ratio");
       expect(f, lp > lim.droplet_laplace_min && lp < lim.droplet_laplace_max,
              label(c) + ": inner pressure " + fmt(lp) + " x 2 sigma/R outside [" +
