@@ -36,7 +36,8 @@ struct Poly6Kernel {
     const float t = h2 - r2;
     return gradient_coef * t * t * r;
   }
-  // lap W = -945/(32 pi h^9) (h^2 - r^2)(3 h^2 - 7 r^2).
+  // lap W = -945/(32 pi h^9) (h^2 - r^2)(3 h^2 - 7 r^2): Müller's surface force used it; the
+  // solver no longer does (surface_tension_stage.cpp), it stays for the kernel tests.
   float laplacian(float r2) const {
     if (r2 >= h2) return 0;
     return laplacian_coef * (h2 - r2) * (3 * h2 - 7 * r2);
