@@ -23,14 +23,14 @@ struct Parameters {
   // of p = k (rho - rho0) within a second or so (a column at rest: 0.95 m/s after 1 s at 0.5 Pa s,
   // tests/sim). At 1e-3 that noise stays (energy is kept, not added: tests/sim).
   double viscosity = 5.0;
-  double stiffness = 1000.0;           // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
-  double rest_density = 1000.0;        // rho0, kg/m^3 (restart)
-  double surface_tension = 0.0728;     // sigma, N/m
-  double surface_threshold = 0.0;  // |grad c| below which no surface force acts, 1/m (0: the layer
-                                   // ramp alone picks the surface, surface_tension_stage.cpp)
-  double gravity = 9.81;               // m/s^2, along -y in the world frame
-  double restitution = 0.3;            // normal velocity kept at a wall, 0..1
-  double adaptive_time_step = 1;       // 1: obey the stability limits; 0: the seed's fixed step
+  double stiffness = 1000.0;        // k in p = k (rho - rho0), m^2/s^2 (c = sqrt(k))
+  double rest_density = 1000.0;     // rho0, kg/m^3 (restart)
+  double surface_tension = 0.0728;  // sigma, N/m
+  double surface_threshold = 0.0;   // |grad c| below which no surface force acts, 1/m (0: the layer
+                                    // ramp alone picks the surface, surface_tension_stage.cpp)
+  double gravity = 9.81;            // m/s^2, along -y in the world frame
+  double restitution = 0.3;         // normal velocity kept at a wall, 0..1
+  double adaptive_time_step = 1;    // 1: obey the stability limits; 0: the seed's fixed step
   double clamp_negative_pressure = 1;  // 1: p >= 0 (no tensile pull at the free surface)
   double support_ratio = 2.0;          // h / particle spacing (restart)
   double mesh_spacing = 0.5;           // surface mesh grid spacing, in units of h

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "container.h"
@@ -71,8 +72,7 @@ struct Simulation::Impl {
   Kernels kernels{1.0f};
   WallGhosts ghosts;
   SurfaceFields surface_fields;
-  SurfaceCalibration surface;
-  bool surface_ready = false;
+  std::optional<SurfaceCalibration> surface;  // measured by the first sub-step with sigma > 0
   float h = 0, d = 0, mass = 0;
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
@@ -94,8 +94,7 @@ void Simulation::Impl::rebuild() {
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
-  surface = SurfaceCalibration{};
-  surface_ready = false;  // measured by the first sub-step with sigma > 0
+  surface.reset();
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
   particles.velocity = std::move(lattice.velocity);
@@ -140,13 +139,11 @@ void Simulation::Impl::sanitize_input() {
 double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
-  if (surface_tension && !surface_ready) {
-    surface = sph::surface_calibration(active.support_ratio);
-    surface_ready = true;
-  }
-  StageContext ctx{particles, fields, grid,   buffers,        order,          surface_accel,
-                   kernels,   mass,   active, box,            ghosts,         surface_fields,
-                   surface.weight,    surface.layer_length_h};
+  if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
+  const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
+  StageContext ctx{
+      particles, fields, grid, buffers, order,          surface_accel,    kernels,
+      mass,      active, box,  ghosts,  surface_fields, constants.weight, constants.layer_length_h};
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {
     const auto t0 = Clock::now();
@@ -290,10 +287,6 @@ const SceneDesc& Simulation::scene() const {
 Eigen::Quaternionf Simulation::orientation() const {
   return impl_->orientation();
 }
-SurfaceCalibration Simulation::surface_calibration() const {
-  return sph::surface_calibration(impl_->active.support_ratio);
-}
-
 float Simulation::support_radius() const {
   return impl_->h;
 }

@@ -12,7 +12,6 @@
 #include "parameters.h"
 #include "particles.h"
 #include "scene.h"
-#include "surface_calibration.h"
 
 namespace sph {
 
@@ -73,7 +72,6 @@ class Simulation {
 
   Eigen::Quaternionf orientation() const;  // of the box, world from box frame
   float support_radius() const;            // h, m
-  SurfaceCalibration surface_calibration() const;  // the surface force's constants (measured once)
   float spacing() const;                   // initial lattice spacing d, m
   float particle_mass() const;             // kg
 

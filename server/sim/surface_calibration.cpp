@@ -42,8 +42,8 @@ SurfaceCalibration measure(double support_ratio) {
   p.support_ratio = support_ratio;
   p.surface_tension = 1;
   p.surface_threshold = 0;
-  const float mass = calibrated_mass(float(p.rest_density), Eigen::Vector3f::Constant(spacing),
-                                     kernels.density);
+  const float mass =
+      calibrated_mass(float(p.rest_density), Eigen::Vector3f::Constant(spacing), kernels.density);
   SurfaceCalibration out;
   out.layer_length_h = flat_layer_length_h(kernels.poly6, spacing, mass / float(p.rest_density));
 
@@ -69,15 +69,16 @@ SurfaceCalibration measure(double support_ratio) {
   std::vector<Eigen::Vector3f> accel;
   WallGhosts ghosts;
   SurfaceFields surface;
-  StageContext ctx{particles, fields, grid,    buffers, order,          accel, kernels,
-                   mass,      p,      box,     ghosts,  surface,        1.0f,  out.layer_length_h};
+  StageContext ctx{particles, fields, grid, buffers, order,   accel, kernels,
+                   mass,      p,      box,  ghosts,  surface, 1.0f,  out.layer_length_h};
   sort_by_cell(ctx);
   compute_density(ctx);
   compute_surface_tension(ctx);
 
   // The ball's radius from its volume: N particles of d^3 each.
   const double n = double(particles.size());
-  const double r_eq = std::cbrt(3 * n * double(spacing) * spacing * spacing / (4 * std::numbers::pi));
+  const double r_eq =
+      std::cbrt(3 * n * double(spacing) * spacing * spacing / (4 * std::numbers::pi));
   double inward = 0;  // sum of m a . (-x_hat), sigma = 1
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const Eigen::Vector3f& x = particles.position[i];
@@ -86,8 +87,10 @@ SurfaceCalibration measure(double support_ratio) {
   }
   const double wanted = 2 / r_eq * 4 * std::numbers::pi * r_eq * r_eq;  // (2 sigma / R) area
   if (!(inward > 0) || !std::isfinite(wanted / inward))
-    throw std::runtime_error("surface calibration: the lattice ball's surface force does not point "
-                             "inwards at support ratio " + std::to_string(support_ratio));
+    throw std::runtime_error(
+        "surface calibration: the lattice ball's surface force does not point "
+        "inwards at support ratio " +
+        std::to_string(support_ratio));
   out.weight = float(wanted / inward);
   return out;
 }

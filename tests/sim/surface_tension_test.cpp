@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "simulation.h"
+#include "surface_calibration.h"
 
 namespace sph {
 namespace {
@@ -50,7 +51,8 @@ double rms_speed(const Simulation& sim) {
 
 TEST(SurfaceTension, RelaxedDropCarriesTheYoungLaplacePressure) {
   // p_inside = 2 sigma / R = 14.6 Pa. The force's weight is calibrated on a lattice ball of radius
-  // 4 h at rest; this drop has R = 3.1 h (ratio 2) or 2.1 h (ratio 3) and is checked after relaxing.
+  // 4 h at rest; this drop has R = 3.1 h (ratio 2) or 2.1 h (ratio 3) and is checked after
+  // relaxing.
   for (double ratio : {2.0, 3.0}) {
     Simulation sim(drop(1000, ratio));
     while (sim.time() < 0.3) sim.step();
@@ -71,7 +73,8 @@ TEST(SurfaceTension, DropAtRestStaysAtRestAtLowViscosity) {
   Parameters p = sim.parameters();
   p.viscosity = 1e-3;  // water
   sim.set_parameters(p);
-  const double period = 2 * std::numbers::pi / std::sqrt(8 * kSigma / (1000 * kRadius * kRadius * kRadius));
+  const double period =
+      2 * std::numbers::pi / std::sqrt(8 * kSigma / (1000 * kRadius * kRadius * kRadius));
   const double end = sim.time() + period;
   double worst = 0;
   while (sim.time() < end) {

@@ -125,11 +125,9 @@ std::vector<std::string> setup_lines(const Plan& plan) {
   if (!plan.drop.empty()) {
     const auto& c = plan.drop.front();
     s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
-      << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness
-      << ", h = " << c.support_ratio
+      << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness << ", h = " << c.support_ratio
       << " d (support ratio; the solver's default is 2), no gravity, box 6R; first "
-      << c.relax_periods
-      << " periods at rest with mu = " << c.relax_viscosity
+      << c.relax_periods << " periods at rest with mu = " << c.relax_viscosity
       << " Pa s (the lattice ball's surface settles), then velocity A (-x, -y, 2z) (the l = 2 "
          "potential) with a deformation amplitude of "
       << c.amplitude << " R; run for " << c.periods

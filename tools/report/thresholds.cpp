@@ -99,12 +99,12 @@ std::vector<std::string> check_thresholds(const Report& report, bool /*quick*/) 
              label(c) + ": frequency error " + fmt(c.error) + " >= " + fmt(lim.droplet_rel_error));
       const double ke = c.measure("run_ke_over_mode_ke");
       expect(f, ke < lim.droplet_ke_ratio,
-             label(c) + ": kinetic energy " + fmt(ke) + " x the mode's >= " +
-                 fmt(lim.droplet_ke_ratio) + " (the drop boils)");
+             label(c) + ": kinetic energy " + fmt(ke) +
+                 " x the mode's >= " + fmt(lim.droplet_ke_ratio) + " (the drop boils)");
       const double ke_max = c.measure("run_ke_max_over_mode_ke");
       expect(f, ke_max < lim.droplet_ke_max_ratio,
-             label(c) + ": kinetic energy reached " + fmt(ke_max) + " x the mode's >= " +
-                 fmt(lim.droplet_ke_max_ratio) + " (the drop heats up)");
+             label(c) + ": kinetic energy reached " + fmt(ke_max) +
+                 " x the mode's >= " + fmt(lim.droplet_ke_max_ratio) + " (the drop heats up)");
       const double lp = c.measure("laplace_pressure_ratio");
       expect(f, lp > lim.droplet_laplace_min && lp < lim.droplet_laplace_max,
              label(c) + ": inner pressure " + fmt(lp) + " x 2 sigma/R outside [" +
