@@ -11,10 +11,10 @@
 #include <string_view>
 #include <vector>
 
-#include "parameters.h"
-#include "simulation.h"
+#include "sph/parameters.h"
+#include "sph/simulation.h"
 #include "sph.pb.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph::net {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "scene.h"
+#include "sph/scene.h"
 
 namespace sph {
 namespace v1 {

@@ -13,7 +13,7 @@
 
 #include "command_handler.h"
 #include "fuzz_target.h"
-#include "scene.h"
+#include "sph/scene.h"
 #include "topics.h"
 
 namespace {

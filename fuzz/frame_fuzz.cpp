@@ -9,7 +9,7 @@
 
 #include "codec.h"
 #include "fuzz_target.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "sim_state.h"
 #include "sph.pb.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph::server {
 

@@ -12,7 +12,7 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "scene.h"
+#include "sph/scene.h"
 #include "server_config.h"
 
 namespace sph::net {

@@ -12,7 +12,7 @@
 
 #include "server_config.h"
 #include "sim_state.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph::server {
 

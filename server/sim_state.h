@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "simulation.h"
+#include "sph/simulation.h"
 #include "sph.pb.h"
 
 namespace sph::server {

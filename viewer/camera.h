@@ -1,5 +1,5 @@
 // The viewer's camera: an orbit camera around a target point (the cube's centre at start), with
-// the seed's key moves (arrows and q/e translate it) and today's mouse orbit and wheel zoom.
+// the original program's key moves (arrows and q/e translate it) and today's mouse orbit and wheel zoom.
 // Pure maths on Eigen types, no window, so tests can compute where things land on screen.
 #pragma once
 

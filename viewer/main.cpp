@@ -1,4 +1,4 @@
-// sph-viewer: connects to an sph-server, draws the fluid, and holds the seed's sliders and HUD.
+// sph-viewer: connects to an sph-server, draws the fluid, and holds the original program's sliders and HUD.
 // The lifecycle follows Dear ImGui's SDL2 + OpenGL3 example: init SDL, GL, ImGui; per frame poll
 // events, take network input, build the UI, draw, swap; shut down in reverse order.
 #include <SDL.h>

@@ -1,6 +1,6 @@
-// The Dear ImGui windows: the seed's HUD (FPS, "Stopwatch", particle count, camera position
+// The Dear ImGui windows: the original program's HUD (FPS, "Stopwatch", particle count, camera position
 // relative to the cube's centre, plus simulated time, dt, density error and connection state) and
-// the seed's panel (six sliders, Restart, pause, display toggles). Called between ImGui::NewFrame
+// the original program's panel (six sliders, Restart, pause, display toggles). Called between ImGui::NewFrame
 // and ImGui::Render; all decisions about values live in SliderModel / ViewerSession.
 #pragma once
 

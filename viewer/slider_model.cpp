@@ -5,7 +5,7 @@
 
 namespace sph::viewer {
 
-std::vector<SliderSpec> seed_sliders() {
+std::vector<SliderSpec> default_sliders() {
   return {{"viscosity", "Viscosity"},
           {"stiffness", "Stiffness"},
           {"surface_tension", "Surface tension"},

@@ -1,4 +1,4 @@
-// The seed's panel as a model without a window: six sliders whose ranges and values come from the
+// The original program's panel as a model without a window: six sliders whose ranges and values come from the
 // server's State, so the viewer can never send an out-of-range value, and which follow changes
 // made elsewhere (another viewer, sphctl) through the state topic.
 //
@@ -22,8 +22,8 @@ struct SliderSpec {
   std::string label;
 };
 
-// viscosity, stiffness, surface tension, Particles, Timestep, Rotation Speed: the seed's order.
-std::vector<SliderSpec> seed_sliders();
+// viscosity, stiffness, surface tension, Particles, Timestep, Rotation Speed: the original program's order.
+std::vector<SliderSpec> default_sliders();
 
 struct Slider {
   SliderSpec spec;
@@ -59,7 +59,7 @@ enum class StateSource { reply, published };
 
 class SliderModel {
  public:
-  explicit SliderModel(std::vector<SliderSpec> specs = seed_sliders());
+  explicit SliderModel(std::vector<SliderSpec> specs = default_sliders());
 
   // Applies a state from the state topic or a reply. States older than the last one applied are
   // stale (the clone pattern: a reply can overtake a published state or fall behind one) and

@@ -3,7 +3,7 @@
 // worker, the slider model, the latest frames and the connection state. The render loop calls
 // update() once a frame; tests drive the same class against a real sph-server.
 //
-// Late joining follows the clone pattern (DESIGN.md): subscribe first, then ask for the state.
+// Late joining follows the clone pattern (docs/design.md): subscribe first, then ask for the state.
 // Reconnecting needs no new sockets (ZeroMQ reconnects and re-sends the subscriptions); the
 // session notices silence, asks for the state until a server answers, and takes the first answer
 // as the new truth (a restarted server counts its revisions from zero).

@@ -26,18 +26,34 @@ struct FluidFields {
   }
 };
 
+// One source array of a gather: the fluid's values and, where wall ghosts take part, the ghosts'.
+struct Column {
+  const float* fluid = nullptr;
+  const float* ghost = nullptr;
+};
+
+// The column `member` of the fluid and of its wall ghosts.
+inline Column column(const FluidFields& fluid, const FluidFields& ghosts,
+                     std::vector<float> FluidFields::*member) {
+  return {(fluid.*member).data(), (ghosts.*member).data()};
+}
+
+// A gather's result: one pointer per requested column, in the order the columns were given, each
+// to size() contiguous candidate values. Callers bind them by name in the same statement:
+//   const auto [cx, cy, cz] = buf.gather(grid, c, ghost_starts, std::array{cx_col, cy_col, cz_col});
+template <std::size_t N>
+using Gathered = std::array<const float*, N>;
+
 class CandidateBuffer {
  public:
-  static constexpr int kMaxFields = 8;
+  static constexpr std::size_t kMaxColumns = 8;
 
-  // Copies the given source arrays over the neighbour ranges of cell c, first of the fluid (on
-  // grid's own cells), then of the wall ghosts (binned on the same cells by ghost_starts);
-  // field(k) then holds source k's values for all size() candidates.
+  // Copies the given columns over the neighbour ranges of cell c, first of the fluid (on grid's
+  // own cells), then of the wall ghosts (binned on the same cells by ghost_starts; empty: none).
   template <std::size_t N>
-  void gather(const NeighbourGrid& grid, int c, const std::array<const float*, N>& fluid,
-              std::span<const std::uint32_t> ghost_starts,
-              const std::array<const float*, N>& ghost) {
-    static_assert(N <= kMaxFields);
+  Gathered<N> gather(const NeighbourGrid& grid, int c, std::span<const std::uint32_t> ghost_starts,
+                     const std::array<Column, N>& columns) {
+    static_assert(N <= kMaxColumns);
     std::array<IndexRange, 9> fluid_ranges, ghost_ranges;
     const int nf = grid.neighbour_ranges(c, fluid_ranges);
     const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost_ranges);
@@ -45,14 +61,16 @@ class CandidateBuffer {
     for (int r = 0; r < nf; ++r) total += fluid_ranges[r].end - fluid_ranges[r].begin;
     for (int r = 0; r < ng; ++r) total += ghost_ranges[r].end - ghost_ranges[r].begin;
     size_ = total;
+    Gathered<N> out{};
     for (std::size_t k = 0; k < N; ++k) {
-      if (fields_[k].size() < total) fields_[k].resize(std::max(total, 2 * fields_[k].size()));
-      float* dst = fields_[k].data();
-      for (int r = 0; r < nf; ++r) dst = copy(dst, fluid[k], fluid_ranges[r]);
-      for (int r = 0; r < ng; ++r) dst = copy(dst, ghost[k], ghost_ranges[r]);
+      if (columns_[k].size() < total) columns_[k].resize(std::max(total, 2 * columns_[k].size()));
+      float* dst = columns_[k].data();
+      for (int r = 0; r < nf; ++r) dst = copy(dst, columns[k].fluid, fluid_ranges[r]);
+      for (int r = 0; r < ng; ++r) dst = copy(dst, columns[k].ghost, ghost_ranges[r]);
+      out[k] = columns_[k].data();
     }
+    return out;
   }
-  const float* field(int k) const { return fields_[k].data(); }
   std::size_t size() const { return size_; }
 
  private:
@@ -61,7 +79,7 @@ class CandidateBuffer {
     std::memcpy(dst, src + r.begin, len * sizeof(float));
     return dst + len;
   }
-  std::array<std::vector<float>, kMaxFields> fields_;
+  std::array<std::vector<float>, kMaxColumns> columns_;
   std::size_t size_ = 0;
 };
 

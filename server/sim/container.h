@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "particles.h"
+#include "sph/particles.h"
 
 namespace sph {
 

@@ -32,19 +32,17 @@ void compute_density(StageContext& ctx) {
   const bool clamp = ctx.params.clamp_negative_pressure != 0;
   const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()}, ctx.ghosts.cell_start,
-                  {g.x.data(), g.y.data(), g.z.data()});
-    const float* cx = buf.field(0);
-    const float* cy = buf.field(1);
-    const float* cz = buf.field(2);
+    const auto [cx, cy, cz] =
+        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
+                              column(f, g, &FluidFields::z)});
     const std::size_t m = buf.size();
     for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
       const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
       // Poly6 for every pair in the vector loop; the cusp inside r* (DensityKernel) as a
       // correction afterwards. The particle itself is always inside, at a known correction; other
       // pairs that close are rare (none at rest, where the spacing is h/2 > r*), so the second pass
-      // runs only when the first saw one (the square root costs: 3.1 ms -> 6.3 ms per sub-step at
-      // 51k particles when every pair took it).
+      // with its square root runs only when the first saw one (docs/design.md, "Pair loops").
       float sum = 0, close = 0;
 #pragma omp simd reduction(+ : sum, close)
       for (std::size_t j = 0; j < m; ++j) {

@@ -100,6 +100,11 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested) {
     if (err == 0 || n == 0) break;
     d *= float(std::cbrt(double(n) / double(requested)));
   }
+  // A request for two or more must not give a lone particle (it would feel no pair force): at
+  // the smallest counts the closest lattice can have 1 point where 2 were asked for, so the
+  // lattice is refined until it holds at least two.
+  if (requested >= 2)
+    for (int iter = 0; iter < 32 && count_points(scene, best_d) < 2; ++iter) best_d *= 0.9f;
   FluidLattice out;
   out.cell = lattice_spacing(scene, best_d);
   out.spacing = float(std::cbrt(double(out.cell.prod())));

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "kernels.h"
-#include "scene.h"
+#include "sph/scene.h"
 
 namespace sph {
 

@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "stages.h"
 
 namespace sph {
@@ -12,15 +14,12 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   const float h = ctx.kernels.viscosity.h, h2 = h * h;  // all kernels share h
   // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W(r_ij), i.e. the pair term
   // -m_i m_j (p_i + p_j)/(rho_i rho_j) grad W_ij: antisymmetric, so momentum is conserved.
-  // Two departures from Muller et al. 2003, both measured (tests/sim, sph-report):
-  // - Their (p_i + p_j)/(2 rho_j) tends to grad(p)/2 (the p_i part sums to
-  //   p_i sum_j V_j grad W ~ p_i grad 1 = 0 inside the fluid), so a column at rest carried twice
-  //   the hydrostatic pressure (2.1-2.35x); without the 1/2 it tends to grad p (0.99-1.08x).
-  // - Their spiky gradient is not the gradient of the poly6 density sum, so the pressure force
-  //   does no work against a potential and a compressed fluid gains energy: with mu = 1e-3 Pa s a
-  //   column at rest went to 16 m/s within 0.3 s, and dam-break fronts ran further ahead the finer
-  //   the resolution. With the gradient of the density's own kernel the energy (kinetic,
-  //   gravitational and p dV work) is kept (tests/sim: Solver.InviscidColumnKeepsItsEnergy).
+  // Two departures from Muller et al. 2003 (docs/design.md, "Numerics", with the measurements):
+  // - no 1/2 in (p_i + p_j)/2: their form tends to grad(p)/2 (the p_i part sums to
+  //   p_i grad 1 = 0 inside the fluid); guarded by tests/sim (hydrostatic column);
+  // - the gradient of the density's own kernel, not the spiky kernel's: then the pressure force
+  //   is the gradient of the energy the density sum defines, and an inviscid fluid keeps its
+  //   energy (tests/sim: Solver.InviscidColumnKeepsItsEnergy).
   // The kernel is the density's (kernels.h: DensityKernel): poly6 outside r* = h/sqrt(5), a
   // constant |grad W| inside, so particles closer than r* still push apart.
   const DensityKernel& w = ctx.kernels.density;
@@ -32,27 +31,24 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
   const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    if constexpr (kViscosity)
-      buf.gather<8>(ctx.grid, c,
-                    {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(),
-                     f.pressure_density.data(), f.vx.data(), f.vy.data(), f.vz.data()},
-                    ctx.ghosts.cell_start,
-                    {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data(),
-                     g.pressure_density.data(), g.vx.data(), g.vy.data(), g.vz.data()});
-    else
-      buf.gather<5>(
-          ctx.grid, c,
-          {f.x.data(), f.y.data(), f.z.data(), f.inv_density.data(), f.pressure_density.data()},
-          ctx.ghosts.cell_start,
-          {g.x.data(), g.y.data(), g.z.data(), g.inv_density.data(), g.pressure_density.data()});
-    const float* cx = buf.field(0);
-    const float* cy = buf.field(1);
-    const float* cz = buf.field(2);
-    const float* c_inv_rho = buf.field(3);
-    const float* c_p_rho = buf.field(4);
-    const float* cvx = buf.field(5);
-    const float* cvy = buf.field(6);
-    const float* cvz = buf.field(7);
+    using F = FluidFields;
+    auto col = [&](std::vector<float> F::*member) { return column(f, g, member); };
+    // The viscosity-free variant gathers only the five columns it reads; its velocity slots are
+    // never touched.
+    Gathered<8> cols{};
+    if constexpr (kViscosity) {
+      cols = buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                        std::array{col(&F::x), col(&F::y), col(&F::z), col(&F::inv_density),
+                                   col(&F::pressure_density), col(&F::vx), col(&F::vy),
+                                   col(&F::vz)});
+    } else {
+      const Gathered<5> five = buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                                          std::array{col(&F::x), col(&F::y), col(&F::z),
+                                                     col(&F::inv_density),
+                                                     col(&F::pressure_density)});
+      std::copy(five.begin(), five.end(), cols.begin());
+    }
+    const auto [cx, cy, cz, c_inv_rho, c_p_rho, cvx, cvy, cvz] = cols;
     const std::size_t m = buf.size();
     for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
       const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
@@ -88,8 +84,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
       }
       if (close > 0.5f) {
         // The vector loop took poly6's gradient; inside r* the kernel's is core_peak r_vec / r.
-        // A second pass only for particles with such a neighbour (forces 12.7 -> 6.8 ms per
-        // sub-step at 51k particles against taking the core in every pair).
+        // A second pass only for particles with such a neighbour (docs/design.md, "Pair loops").
 #pragma omp simd reduction(+ : px, py, pz)
         for (std::size_t j = 0; j < m; ++j) {
           const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];

@@ -1,7 +1,7 @@
 // Time integration: symplectic Euler (v then x), with the checks the solver's guard needs.
 #pragma once
 
-#include "particles.h"
+#include "sph/particles.h"
 
 namespace sph {
 

@@ -1,4 +1,4 @@
-#include "parameters.h"
+#include "sph/parameters.h"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "particles.h"
+#include "sph/particles.h"
 
 #include <stdexcept>
 #include <string>

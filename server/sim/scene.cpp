@@ -1,4 +1,4 @@
-#include "scene.h"
+#include "sph/scene.h"
 
 #include <cmath>
 #include <sstream>

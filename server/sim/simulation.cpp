@@ -1,4 +1,4 @@
-#include "simulation.h"
+#include "sph/simulation.h"
 
 #include <omp.h>
 
@@ -14,13 +14,20 @@
 #include "integrate_stage.h"
 #include "stages.h"
 #include "surface_calibration.h"
-#include "time_step_limits.h"
+#include "sph/time_step_limits.h"
 #include "wall_ghosts.h"
 
 namespace sph {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// What one sub-step did: the dt it took, and whether the guard accepted the result (a rejected
+// sub-step is rolled back by the caller and retried with half the dt).
+struct SubstepResult {
+  double dt = 0;
+  bool accepted = false;
+};
 
 // A step of the user's time_step is split into at most this many sub-steps; when the stability
 // limits ask for more (stiffness 1e7, say) the step advances less simulated time instead of
@@ -46,8 +53,6 @@ std::string_view to_string(Stage stage) {
       return "colour_field";
     case Stage::forces:
       return "forces";
-    case Stage::viscosity:
-      return "viscosity";
     case Stage::integrate:
       return "integrate";
     case Stage::boundary:
@@ -82,7 +87,7 @@ struct Simulation::Impl {
   Container container() const;
   Eigen::Quaternionf orientation() const;
   void sanitize_input();
-  double substep(double cap, double remaining, StepStats& s);
+  SubstepResult substep(double cap, double remaining, StepStats& s);
   void finish_stats(StepStats& s) const;
 };
 
@@ -134,16 +139,26 @@ void Simulation::Impl::sanitize_input() {
   enforce_container(container(), particles);
 }
 
-// One sub-step: the pipeline. Returns the dt taken, or -dt when the guard rejects the result
-// (the caller rolls back). cap bounds the dt; remaining is what is left of the user's step.
-double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
+// One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.
+SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
   if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
   const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
-  StageContext ctx{
-      particles, fields, grid, buffers, order,          surface_accel,    kernels,
-      mass,      active, box,  ghosts,  surface_fields, constants.weight, constants.layer_length_h};
+  StageContext ctx{.particles = particles,
+                   .fields = fields,
+                   .grid = grid,
+                   .buffers = buffers,
+                   .order = order,
+                   .surface_accel = surface_accel,
+                   .kernels = kernels,
+                   .mass = mass,
+                   .params = active,
+                   .box = box,
+                   .ghosts = ghosts,
+                   .surface = surface_fields,
+                   .surface_weight = constants.weight,
+                   .surface_layer_length = constants.layer_length_h};
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {
     const auto t0 = Clock::now();
@@ -156,25 +171,22 @@ double Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   timed(Stage::density, [&] { compute_density(ctx); });
   if (surface_tension) timed(Stage::colour_field, [&] { compute_surface_tension(ctx); });
   timed(Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
-  // Viscosity is summed inside the forces loop (one gather serves both); its time is part of
-  // forces. The flag shows whether it ran.
-  if (viscosity) s.stage_ran[int(Stage::viscosity)] = true;
 
-  double dt = std::min(cap, remaining);
-  bool ok = true;
+  SubstepResult result{.dt = std::min(cap, remaining), .accepted = true};
   timed(Stage::integrate, [&] {
     if (active.adaptive_time_step != 0) {
       const MotionBounds mb = motion_bounds(particles);
       const double limit = stability_limits(active, h, mb.max_speed, mb.max_accel).smallest();
       // Equal sub-steps: ceil(remaining / limit) of them, rather than a sliver at the end.
-      if (limit < dt) dt = std::min(cap, remaining / std::ceil(remaining / limit));
+      if (limit < result.dt)
+        result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
     }
-    ok = integrate(particles, float(dt), 0.5f * scene.box_size.minCoeff());
+    result.accepted = integrate(particles, float(result.dt), 0.5f * scene.box_size.minCoeff());
   });
-  if (!ok) return -dt;
-  angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
+  if (!result.accepted) return result;
+  angle = std::fmod(angle + active.rotation_speed * result.dt, 2 * std::numbers::pi);
   timed(Stage::boundary, [&] { enforce_container(container(), particles); });  // new angle
-  return dt;
+  return result;
 }
 
 void Simulation::Impl::finish_stats(StepStats& s) const {
@@ -239,24 +251,22 @@ const StepStats& Simulation::step() {
   double remaining = target;
   while (remaining > 1e-9 * target && s.substeps < kMaxSubsteps) {
     m.backup = m.particles;
-    double cap = remaining;
-    double dt = m.substep(cap, remaining, s);
-    for (int retry = 0; dt < 0 && retry < kMaxRetries; ++retry) {
+    SubstepResult r = m.substep(remaining, remaining, s);
+    for (int retry = 0; !r.accepted && retry < kMaxRetries; ++retry) {
       // Guard: roll back and retry with half the dt that failed.
       ++m.guard_events;
       m.particles = m.backup;
-      cap = -dt / 2;
-      dt = m.substep(cap, remaining, s);
+      r = m.substep(r.dt / 2, remaining, s);
     }
-    if (dt < 0) {
+    if (!r.accepted) {
       // Even tiny steps fail: keep the last good state and give up this step's remaining time.
       ++m.guard_events;
       m.particles = m.backup;
       break;
     }
-    remaining -= dt;
-    m.time += dt;
-    s.dt += dt;
+    remaining -= r.dt;
+    m.time += r.dt;
+    s.dt += r.dt;
     ++s.substeps;
   }
   ++m.frame;

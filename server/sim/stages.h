@@ -10,8 +10,8 @@
 #include "container.h"
 #include "kernels.h"
 #include "neighbour_grid.h"
-#include "parameters.h"
-#include "particles.h"
+#include "sph/parameters.h"
+#include "sph/particles.h"
 #include "wall_ghosts.h"
 
 namespace sph {

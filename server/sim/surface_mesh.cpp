@@ -7,7 +7,7 @@
 //   3. triangles: from the case table (marching_cubes_tables.h), by looking up edge ids, also
 //      those owned by the neighbouring blocks.
 // A node owns the three edges from it towards +x, +y and +z.
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 #include <omp.h>
 

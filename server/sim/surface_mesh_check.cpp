@@ -1,4 +1,4 @@
-#include "surface_mesh_check.h"
+#include "sph/surface_mesh_check.h"
 
 #include <cmath>
 #include <cstdint>

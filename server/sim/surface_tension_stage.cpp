@@ -14,21 +14,25 @@ namespace {
 // (0.57) takes part too, and the calibrated weight accounts for it.
 constexpr float kLayerLow = 0.3f, kLayerHigh = 0.8f;
 
-// Passes 2 and 3: on_layer(buf, i) for every particle i in the surface layer, with buf holding the
-// given fields of its cell's neighbourhood (fluid only: the ghosts carry no normals), and
+// Passes 2 and 3: on_layer(columns, m, i) for every particle i in the surface layer, with the m
+// gathered values of the given columns over its cell's neighbourhood (fluid only: the ghosts carry no normals), and
 // off_layer(i) for every other particle. Cells without a surface particle skip the gather.
 template <std::size_t N, class Off, class On>
-void for_each_layer_particle(StageContext& ctx, const std::array<const float*, N>& fields,
+void for_each_layer_particle(StageContext& ctx, const std::array<Column, N>& columns,
                              Off&& off_layer, On&& on_layer) {
   const std::vector<float>& layer = ctx.surface.layer;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
     const std::uint32_t begin = ctx.grid.cell_begin(c), end = ctx.grid.cell_end(c);
     bool any = false;
     for (std::uint32_t i = begin; i < end && !any; ++i) any = layer[i] > 0;
-    if (any) buf.gather<N>(ctx.grid, c, fields, {}, {});
+    if (!any) {
+      for (std::uint32_t i = begin; i < end; ++i) off_layer(i);
+      return;
+    }
+    const Gathered<N> gathered = buf.gather(ctx.grid, c, {}, columns);
     for (std::uint32_t i = begin; i < end; ++i) {
       if (layer[i] > 0)
-        on_layer(buf, i);
+        on_layer(gathered, buf.size(), i);
       else
         off_layer(i);
     }
@@ -62,11 +66,10 @@ void compute_surface_tension(StageContext& ctx) {
   // the colour field runs on through them, so no surface force pulls the fluid off a wall), its
   // length and the layer weight s_i.
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    buf.gather<3>(ctx.grid, c, {f.x.data(), f.y.data(), f.z.data()}, ctx.ghosts.cell_start,
-                  {g.x.data(), g.y.data(), g.z.data()});
-    const float* cx = buf.field(0);
-    const float* cy = buf.field(1);
-    const float* cz = buf.field(2);
+    const auto [cx, cy, cz] =
+        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
+                              column(f, g, &FluidFields::z)});
     const std::size_t m = buf.size();
     for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
       const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
@@ -96,20 +99,13 @@ void compute_surface_tension(StageContext& ctx) {
   // Fluid neighbours only: the ghosts carry no normals, and the renormalisation covers the wall
   // side as it covers the gas side.
   const float kappa_max = 2.0f / h;  // a radius of curvature below h/2 is not resolved
-  for_each_layer_particle<7>(
+  for_each_layer_particle(
       ctx,
-      {f.x.data(), f.y.data(), f.z.data(), sf.nx.data(), sf.ny.data(), sf.nz.data(),
-       sf.layer.data()},
+      std::array{Column{f.x.data()}, Column{f.y.data()}, Column{f.z.data()}, Column{sf.nx.data()},
+                 Column{sf.ny.data()}, Column{sf.nz.data()}, Column{sf.layer.data()}},
       [&](std::uint32_t i) { sf.kappa[i] = 0; },
-      [&](const CandidateBuffer& buf, std::uint32_t i) {
-        const float* cx = buf.field(0);
-        const float* cy = buf.field(1);
-        const float* cz = buf.field(2);
-        const float* cnx = buf.field(3);
-        const float* cny = buf.field(4);
-        const float* cnz = buf.field(5);
-        const float* cs = buf.field(6);
-        const std::size_t m = buf.size();
+      [&](const Gathered<7>& cols, std::size_t m, std::uint32_t i) {
+        const auto [cx, cy, cz, cnx, cny, cnz, cs] = cols;
         const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
         const float nxi = sf.nx[i], nyi = sf.ny[i], nzi = sf.nz[i];
         float num = 0, den = 0;
@@ -130,16 +126,13 @@ void compute_surface_tension(StageContext& ctx) {
   // then the continuum surface force f = w sigma kappa s n (Brackbill, Kothe & Zemach 1992), with
   // w = ctx.surface_weight for the missing gas side (surface_calibration.h).
   const float sigma_w = float(ctx.params.surface_tension) * ctx.surface_weight;
-  for_each_layer_particle<5>(
-      ctx, {f.x.data(), f.y.data(), f.z.data(), sf.kappa.data(), sf.layer.data()},
+  for_each_layer_particle(
+      ctx,
+      std::array{Column{f.x.data()}, Column{f.y.data()}, Column{f.z.data()},
+                 Column{sf.kappa.data()}, Column{sf.layer.data()}},
       [&](std::uint32_t i) { ctx.surface_accel[i].setZero(); },
-      [&](const CandidateBuffer& buf, std::uint32_t i) {
-        const float* cx = buf.field(0);
-        const float* cy = buf.field(1);
-        const float* cz = buf.field(2);
-        const float* ck = buf.field(3);
-        const float* cs = buf.field(4);
-        const std::size_t m = buf.size();
+      [&](const Gathered<5>& cols, std::size_t m, std::uint32_t i) {
+        const auto [cx, cy, cz, ck, cs] = cols;
         const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
         float num = 0, den = 0;
 #pragma omp simd reduction(+ : num, den)

@@ -1,4 +1,4 @@
-#include "time_step_limits.h"
+#include "sph/time_step_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +25,10 @@ StabilityLimits stability_limits(const Parameters& params, double h, double max_
                                              (2 * std::numbers::pi * params.surface_tension))
                           : inf;
   return l;
+}
+
+double fixed_time_step(const Parameters& params, double h) {
+  return stability_limits(params, h, 0.0, 0.0).sound;
 }
 
 }  // namespace sph

@@ -16,7 +16,7 @@
 #include "candidates.h"
 #include "container.h"
 #include "neighbour_grid.h"
-#include "particles.h"
+#include "sph/particles.h"
 
 namespace sph {
 

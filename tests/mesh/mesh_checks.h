@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "surface_mesh.h"
-#include "surface_mesh_check.h"
+#include "sph/surface_mesh.h"
+#include "sph/surface_mesh_check.h"
 
 namespace sph::test {
 

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "mesh_checks.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};

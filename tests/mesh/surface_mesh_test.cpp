@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "mesh_checks.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph {
 namespace {

@@ -66,7 +66,6 @@ TEST(Thresholds, FailedRunsAndWrongStagesAreCaught) {
   t.sigma = 0;
   t.ran[static_cast<int>(Stage::colour_field)] = true;  // ran although sigma = 0
   t.mu = 0.5;
-  t.ran[static_cast<int>(Stage::viscosity)] = true;
   report.stages.push_back(t);
   const auto failures = check_thresholds(report, true);
   ASSERT_EQ(failures.size(), 2u);

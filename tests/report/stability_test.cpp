@@ -1,5 +1,5 @@
 // Quick versions of the stability suite against the real solver: every case that must hold is
-// stable (no non-finite value, nobody outside, bounded compression), and the seed's fixed step
+// stable (no non-finite value, nobody outside, bounded compression), and the original program's fixed step
 // breaks far above the CFL prediction (16 times) but not below it (half).
 #include <gtest/gtest.h>
 

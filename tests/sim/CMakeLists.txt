@@ -1,5 +1,5 @@
 # Unit and behaviour tests of the simulation library (small particle counts: the suite stays quick).
 file(GLOB SPH_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sph_sim_tests ${SPH_SIM_TEST_SOURCES})
-target_link_libraries(sph_sim_tests PRIVATE sph_sim GTest::gtest_main)
+target_link_libraries(sph_sim_tests PRIVATE sph_sim_internals GTest::gtest_main)
 gtest_discover_tests(sph_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -6,7 +6,7 @@
 #include <random>
 #include <set>
 
-#include "particles.h"
+#include "sph/particles.h"
 
 namespace sph {
 namespace {

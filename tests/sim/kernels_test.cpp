@@ -21,7 +21,7 @@ TEST(Kernels, Poly6SumsToOneOnALattice) {
   const Poly6Kernel w(h);
   double sum = 0;
   for_lattice(d, h, [&](const Eigen::Vector3f& r) { sum += w.value(r.squaredNorm()) * d * d * d; });
-  EXPECT_NEAR(sum, 1.0, 0.02);  // about 1.01 at h = 2d (DESIGN.md)
+  EXPECT_NEAR(sum, 1.0, 0.02);  // about 1.01 at h = 2d (docs/design.md)
 }
 
 TEST(Kernels, GradientsSumToZeroAtAnInteriorPoint) {

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "simulation.h"
+#include "sph/simulation.h"
 #include "surface_calibration.h"
 
 namespace sph {

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "codec.h"
-#include "parameters.h"
+#include "sph/parameters.h"
 
 namespace sph::viewer {
 namespace {

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <vector>
 
-#include "simulation.h"
+#include "sph/simulation.h"
 
 namespace {
 

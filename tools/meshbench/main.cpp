@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "scene.h"
-#include "simulation.h"
-#include "surface_mesh.h"
-#include "surface_mesh_check.h"
+#include "sph/scene.h"
+#include "sph/simulation.h"
+#include "sph/surface_mesh.h"
+#include "sph/surface_mesh_check.h"
 
 namespace {
 

@@ -42,13 +42,9 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   const double g = sim.parameters().gravity;
   const double time_scale = std::sqrt(2 * g / config.a);  // T = t * time_scale
   Parameters params = sim.parameters();
-  if (config.policy == DtPolicy::fixed) {
-    out.fixed_dt = 0.25 * sim.support_radius() / std::sqrt(params.stiffness);  // CFL prediction
-    params.adaptive_time_step = 0;
-    params.time_step = out.fixed_dt;
-  } else {
-    params.time_step = config.output_dT / time_scale;  // sub-stepped by the stability limits
-  }
+  // Adaptive: one output interval per step, sub-stepped by the stability limits.
+  out.fixed_dt =
+      apply_dt_policy(config.policy, sim.support_radius(), config.output_dT / time_scale, params);
   sim.set_parameters(params);
 
   // Band and gap of the front measure: two particle spacings, so that one or two spray particles

@@ -95,14 +95,8 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
 
   Parameters params = sim.parameters();
   params.viscosity = config.viscosity;
-  const double c = std::sqrt(params.stiffness);
-  if (config.policy == DtPolicy::fixed) {
-    out.fixed_dt = 0.25 * sim.support_radius() / c;  // CFL prediction
-    params.adaptive_time_step = 0;
-    params.time_step = out.fixed_dt;
-  } else {
-    params.time_step = period / 200;  // samples of the shape; sub-stepped by the limits
-  }
+  // Adaptive: 200 samples of the shape per period, sub-stepped by the limits.
+  out.fixed_dt = apply_dt_policy(config.policy, sim.support_radius(), period / 200, params);
   sim.set_parameters(params);
 
   RunMonitor run(sim);

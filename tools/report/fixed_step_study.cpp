@@ -4,7 +4,8 @@
 #include <cmath>
 #include <ostream>
 
-#include "parameters.h"
+#include "sph/parameters.h"
+#include "sph/time_step_limits.h"
 
 namespace sph::report {
 
@@ -15,7 +16,9 @@ DtLimitRow find_largest_stable_dt(double stiffness, int particles, int steps,
   DtLimitRow row;
   row.stiffness = stiffness;
   row.support = probe_support_radius(particles);
-  row.cfl_dt = 0.25 * row.support / std::sqrt(stiffness);  // DESIGN.md: dt <= 0.25 h / c
+  Parameters probe;
+  probe.stiffness = stiffness;
+  row.cfl_dt = fixed_time_step(probe, row.support);
 
   auto stable = [&](double dt) {
     ++row.probes;

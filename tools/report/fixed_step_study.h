@@ -1,4 +1,4 @@
-// Where the seed's fixed time step breaks down: for each stiffness k, the largest fixed dt (within
+// Where the original program's fixed time step breaks down: for each stiffness k, the largest fixed dt (within
 // the parameter table's time_step range) for which a short dam break stays stable, found by
 // doubling/halving from the CFL prediction 0.25 h / sqrt(k) and then bisecting geometrically.
 #pragma once

@@ -111,7 +111,7 @@ void stability_section(std::ostream& md, const Report& r) {
         "value ever, no particle outside the box (own check in the box frame and the library's "
         "count), compression in the second half of the run under the bound, no crash or hang "
         "(each case runs in its own process with a time limit). Cases marked `study` are where "
-        "the seed's fixed step is expected to break; they are not promises.\n\n"
+        "the original program's fixed step is expected to break; they are not promises.\n\n"
         "| case | settings | stable | kind | particles | simulated (s) | wall (s) | dt min / "
         "mean (s) | max compression | late compression (bound) | guard events | non-finite | "
         "outside | remarks |\n"

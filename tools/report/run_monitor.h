@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "simulation.h"
+#include "sph/simulation.h"
 
 namespace sph::report {
 

@@ -7,7 +7,7 @@
 #include <ostream>
 
 #include "scene_loader.h"
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph::report {
 

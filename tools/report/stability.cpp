@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "parameters.h"
-#include "scene.h"
+#include "sph/parameters.h"
+#include "sph/scene.h"
 
 namespace sph::report {
 
@@ -136,8 +136,8 @@ CaseSetup make_case(std::string_view name, bool quick) {
     c.prepare = put_two_at_one_position;  // inside the fluid, where neighbours push on both
     c.settings = "two of the particles at one position";
   } else if (name == "two_alone_at_one_position") {
-    // particle_count = 2 may seed a single particle (the lattice rounds); ask for the fewest
-    // that seed two and put two of them at one position.
+    // particle_count = 2 may give a single particle (the lattice rounds); ask for the fewest
+    // that give two and put two of them at one position.
     p.particle_count = 2;
     while (p.particle_count < 64 && Simulation(c.scene).particles().size() < 2) ++p.particle_count;
     c.prepare = put_two_at_one_position;

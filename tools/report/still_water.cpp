@@ -8,10 +8,22 @@
 
 #include "validation.h"
 
+#include "sph/time_step_limits.h"
+
 namespace sph::report {
 
 std::string to_string(DtPolicy policy) {
   return policy == DtPolicy::adaptive ? "adaptive" : "fixed";
+}
+
+double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Parameters& params) {
+  if (policy == DtPolicy::adaptive) {
+    params.time_step = adaptive_step;
+    return 0;
+  }
+  params.adaptive_time_step = 0;
+  params.time_step = fixed_time_step(params, h);
+  return params.time_step;
 }
 
 double CaseResult::measure(const std::string& name) const {
@@ -42,12 +54,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
   Simulation sim(scene);
   out.particles = static_cast<int>(sim.particles().size());
   Parameters params = sim.parameters();
-  const double c = std::sqrt(params.stiffness);
-  if (config.policy == DtPolicy::fixed) {
-    out.fixed_dt = 0.25 * sim.support_radius() / c;  // CFL prediction, DESIGN.md
-    params.adaptive_time_step = 0;
-    params.time_step = out.fixed_dt;
-  }
+  out.fixed_dt = apply_dt_policy(config.policy, sim.support_radius(), params.time_step, params);
   sim.set_parameters(params);
 
   RunMonitor run(sim);

@@ -140,7 +140,7 @@ std::vector<std::string> setup_lines(const Plan& plan) {
   }
   lines.push_back(
       "fixed dt = the CFL prediction 0.25 h / sqrt(k) with adaptive_time_step = 0; "
-      "adaptive = the library's stability limits (DESIGN.md) under the output "
+      "adaptive = the library's stability limits (docs/design.md) under the output "
       "interval as time_step.");
   return lines;
 }

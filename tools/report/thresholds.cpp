@@ -115,13 +115,9 @@ std::vector<std::string> check_thresholds(const Report& report, bool /*quick*/) 
     if (s.must_be_stable) expect(f, s.stable(), "stability case " + s.name + " is not stable");
   for (const auto& t : report.stages) {
     const bool sigma_stage = t.ran[static_cast<int>(Stage::colour_field)];
-    const bool mu_stage = t.ran[static_cast<int>(Stage::viscosity)];
     expect(f, sigma_stage == (t.sigma > 0),
            t.scene + " (" + t.variant + "): colour-field stage ran = " +
                (sigma_stage ? "yes" : "no") + " with sigma = " + fmt(t.sigma));
-    expect(f, mu_stage == (t.mu > 0),
-           t.scene + " (" + t.variant + "): viscosity stage ran = " + (mu_stage ? "yes" : "no") +
-               " with mu = " + fmt(t.mu));
   }
   return f;
 }

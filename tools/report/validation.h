@@ -15,9 +15,13 @@ namespace sph::report {
 
 // adaptive: time_step is the output interval and the library's stability limits pick the
 // sub-steps. fixed: adaptive_time_step = 0 and the step is the CFL prediction 0.25 h / sqrt(k)
-// (the seed's way, with its step chosen well).
+// (the original program's way, with its step chosen well).
 enum class DtPolicy { adaptive, fixed };
 std::string to_string(DtPolicy policy);
+
+// Sets params for the policy: fixed takes sph::fixed_time_step (adaptive off) and returns that
+// step; adaptive takes adaptive_step as the output interval and returns 0.
+double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Parameters& params);
 
 struct CaseResult {
   std::string case_name;  // still_water, dam_break, droplet

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "scene_loader.h"
-#include "simulation.h"
+#include "sph/simulation.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sph-run: step the SPH simulation and print its progress (no network)"};

@@ -9,40 +9,12 @@
 #include <memory>
 #include <string_view>
 
-#include "parameters.h"
-#include "particles.h"
-#include "scene.h"
+#include "sph/parameters.h"
+#include "sph/particles.h"
+#include "sph/scene.h"
+#include "sph/stats.h"
 
 namespace sph {
-
-// The stages of one step, in pipeline order. A stage the scene does not need is not run, and its
-// `ran` flag in StepStats stays false.
-enum class Stage : int {
-  neighbours = 0,  // sort by cell, build the grid
-  density,         // poly6 sum, pressure from the equation of state
-  colour_field,    // colour-field normal and curvature (surface tension only)
-  forces,          // pressure (+ viscosity, + surface tension) accelerations
-  viscosity,       // viscosity pass (mu = 0: skipped)
-  integrate,       // symplectic Euler
-  boundary,        // collision with the (moving) container walls
-  count
-};
-constexpr int kStageCount = static_cast<int>(Stage::count);
-std::string_view to_string(Stage stage);
-
-struct StepStats {
-  double wall_ms = 0;                          // whole step, all sub-steps
-  std::array<double, kStageCount> stage_ms{};  // summed over sub-steps
-  std::array<bool, kStageCount> stage_ran{};
-  double dt = 0;                   // simulated time advanced by this step, s
-  int substeps = 0;                // sub-steps taken
-  double density_error_mean = 0;   // mean (rho - rho0)/rho0 over particles
-  double density_error_max = 0;    // max  (rho - rho0)/rho0
-  double max_speed = 0;            // m/s
-  double kinetic_energy = 0;       // J
-  int particles_outside = 0;       // particles outside the box after the step; must stay 0
-  std::uint64_t guard_events = 0;  // cumulative rolled-back sub-steps since restart
-};
 
 class Simulation {
  public:

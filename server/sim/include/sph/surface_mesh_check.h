@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "surface_mesh.h"
+#include "sph/surface_mesh.h"
 
 namespace sph {
 

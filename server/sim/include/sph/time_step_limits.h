@@ -1,8 +1,8 @@
-// Stability limits of an explicit SPH step (see DESIGN.md): the step actually taken obeys all
-// of them when adaptive_time_step is on; the user's time_step is only the largest step.
+// Stability limits of an explicit SPH step (docs/design.md, "Time step"): the step actually taken
+// obeys all of them when adaptive_time_step is on; the user's time_step is only the largest step.
 #pragma once
 
-#include "parameters.h"
+#include "sph/parameters.h"
 
 namespace sph {
 
@@ -17,5 +17,9 @@ struct StabilityLimits {
 // A limit that does not apply (mu = 0, sigma = 0, a = 0) is +infinity.
 StabilityLimits stability_limits(const Parameters& params, double h, double max_speed,
                                  double max_accel);
+
+// The one fixed step policy: the step a fluid at rest may take, the sound limit 0.25 h / c with
+// no flow speed. Runs with adaptive_time_step = 0 that want a well-chosen step use this.
+double fixed_time_step(const Parameters& params, double h);
 
 }  // namespace sph

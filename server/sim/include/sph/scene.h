@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "parameters.h"
+#include "sph/parameters.h"
 
 namespace sph {
 
