@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "codec.h"
+#include "commands.h"
 #include "topics.h"
 
 namespace sph::net {
@@ -87,47 +88,16 @@ CommandResult CommandClient::send(v1::Command command) {
   }
 }
 
-CommandResult CommandClient::get_state() {
-  v1::Command c;
-  c.mutable_get_state();
-  return send(std::move(c));
-}
-
+CommandResult CommandClient::get_state() { return send(commands::get_state()); }
 CommandResult CommandClient::set(const std::map<std::string, double>& values) {
-  v1::Command c;
-  auto& out = *c.mutable_set()->mutable_values();
-  for (const auto& [name, value] : values) out[name] = value;
-  return send(std::move(c));
+  return send(commands::set(values));
 }
-
-CommandResult CommandClient::restart() {
-  v1::Command c;
-  c.mutable_restart();
-  return send(std::move(c));
-}
-
-CommandResult CommandClient::pause() {
-  v1::Command c;
-  c.mutable_pause();
-  return send(std::move(c));
-}
-
-CommandResult CommandClient::resume() {
-  v1::Command c;
-  c.mutable_resume();
-  return send(std::move(c));
-}
-
-CommandResult CommandClient::step(std::uint32_t count) {
-  v1::Command c;
-  c.mutable_step()->set_count(count);
-  return send(std::move(c));
-}
-
+CommandResult CommandClient::restart() { return send(commands::restart()); }
+CommandResult CommandClient::pause() { return send(commands::pause()); }
+CommandResult CommandClient::resume() { return send(commands::resume()); }
+CommandResult CommandClient::step(std::uint32_t count) { return send(commands::step(count)); }
 CommandResult CommandClient::load_scene_json(std::string json) {
-  v1::Command c;
-  c.mutable_load_scene()->set_json(std::move(json));
-  return send(std::move(c));
+  return send(commands::load_scene_json(std::move(json)));
 }
 
 // --- Subscriber ----------------------------------------------------------------------------------

@@ -12,8 +12,9 @@ namespace sph::net {
 inline constexpr std::uint32_t kProtocolVersion = 1;
 
 // Publish topics. ZeroMQ matches subscriptions by prefix, so a subscription to "particles/" gets
-// both particle topics and an empty subscription gets everything (mesh included, which then makes
-// the server build meshes).
+// both particle topics and an empty subscription gets everything. The server builds meshes only
+// for a subscription that names the mesh topic (a non-empty prefix of it); an empty subscription
+// alone does not make it build them.
 inline constexpr std::string_view kTopicParticles = "particles/plain";       // positions only
 inline constexpr std::string_view kTopicParticlesSpeed = "particles/speed";  // + speed
 inline constexpr std::string_view kTopicMesh = "mesh";

@@ -7,7 +7,7 @@
 // exactly the counts it announces.
 #include <vector>
 
-#include "codec.h"
+#include "wire_encode.h"
 #include "fuzz_target.h"
 #include "sph/surface_mesh.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "codec.h"
+#include "wire_encode.h"
 #include "scene_loader.h"
 #include "topics.h"
 

@@ -1,5 +1,7 @@
-# sph-server: the headless networked server. Its sources live beside this file; the simulation
-# library is in sim/ (added from the top level).
+# sph-server: the headless networked server. Its sources live beside this file: threads and
+# sockets, the command handler, the scene loader (scene files into sph::SceneDesc) and the wire
+# encoders (simulation types into messages, wire_encode.h). The simulation library is in sim/
+# (added from the top level).
 file(GLOB SPH_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(SPH_SERVER_SOURCES)
   list(FILTER SPH_SERVER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")

@@ -4,7 +4,8 @@
 #include <new>
 #include <string>
 
-#include "codec.h"
+#include "wire_encode.h"
+#include "reply.h"
 #include "scene_loader.h"
 #include "topics.h"
 
@@ -27,10 +28,7 @@ v1::State make_state(const SimState& s) {
 
 namespace {
 
-struct Failure {
-  v1::ErrorCode code;
-  std::string message;
-};
+using Failure = ReplyError;
 
 std::optional<Failure> check_particle_limit(double count, const SimState& s) {
   if (count <= static_cast<double>(s.max_particles)) return std::nullopt;
@@ -136,13 +134,7 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
     }
   }
   if (out.changed) ++s.revision;
-  out.reply.set_protocol_version(net::kProtocolVersion);
-  out.reply.set_request_id(command.request_id());
-  out.reply.set_ok(!failure);
-  if (failure) {
-    out.reply.set_code(failure->code);
-    out.reply.set_error(failure->message);
-  }
+  out.reply = make_reply(command.request_id(), failure);
   if (!out.deferred) *out.reply.mutable_state() = make_state(s);
   return out;
 }

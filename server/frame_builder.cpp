@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "codec.h"
+#include "wire_encode.h"
 #include "topics.h"
 
 namespace sph::server {

@@ -9,7 +9,7 @@
 #include <iostream>
 #include <map>
 
-#include "codec.h"
+#include "wire_encode.h"
 #include "protobuf_log.h"
 #include "scene_loader.h"
 #include "security_cli.h"

@@ -5,6 +5,7 @@
 #include <zmq_addon.hpp>
 
 #include "sph.pb.h"
+#include "reply.h"
 #include "thread_messages.h"
 #include "topics.h"
 
@@ -60,10 +61,7 @@ void NetLoop::on_command() {
     if (command.has_get_state() && command.protocol_version() == net::kProtocolVersion &&
         !last_state_.empty()) {
       // Answered here from the latest snapshot: frame and time as of the last finished step.
-      v1::Reply reply;
-      reply.set_protocol_version(net::kProtocolVersion);
-      reply.set_request_id(command.request_id());
-      reply.set_ok(true);
+      v1::Reply reply = make_reply(command.request_id());
       reply.mutable_state()->ParseFromString(last_state_);
       if (!may_steer) reply.mutable_state()->set_may_steer(false);
       parts.emplace_back(reply.SerializeAsString());
@@ -79,20 +77,13 @@ void NetLoop::on_command() {
     const std::uint64_t ticket = next_ticket_++;
     if (!may_steer) watch_only_tickets_.insert(ticket);
     pending_.emplace(ticket, std::move(parts));
-    std::array<zmq::message_t, 3> out{zmq::message_t(tm::kCommand.data(), tm::kCommand.size()),
-                                      tm::pack_u64(ticket), std::move(body)};
-    zmq::send_multipart(pair_, out);
+    tm::send(pair_, tm::kCommand, tm::pack_u64(ticket), std::move(body));
   }
 }
 
 void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
                         const std::string& error, bool may_steer) {
-  v1::Reply reply;
-  reply.set_protocol_version(net::kProtocolVersion);
-  reply.set_request_id(request_id);
-  reply.set_ok(false);
-  reply.set_code(static_cast<v1::ErrorCode>(code));
-  reply.set_error(error);
+  v1::Reply reply = make_reply(request_id, ReplyError{code, error});
   if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
   if (!may_steer) reply.mutable_state()->set_may_steer(false);
   envelope.emplace_back(reply.SerializeAsString());
@@ -117,22 +108,29 @@ void NetLoop::on_subscription() {
   send_wants();
 }
 
-void NetLoop::send_wants() {
-  // ZeroMQ matches by prefix: a subscription wants a topic when it is a prefix of it.
-  const auto wanted = [&](std::string_view topic) {
-    for (const std::string& s : subscriptions_)
-      if (topic.starts_with(s)) return true;
+std::uint8_t wants_from(const std::set<std::string>& subscriptions) {
+  // ZeroMQ matches by prefix: a subscription gets a topic when it is a prefix of it, so an empty
+  // one gets every topic. Particle frames are cheap and are built for any subscription that gets
+  // them; a mesh costs a surface reconstruction, so only a subscription that names the mesh topic
+  // (a non-empty prefix of it) makes the server build meshes. An empty subscriber still receives
+  // meshes that others asked for. Guarded by net_wants_test.
+  const auto wanted = [&](std::string_view topic, bool empty_counts) {
+    for (const std::string& s : subscriptions)
+      if ((empty_counts || !s.empty()) && topic.starts_with(s)) return true;
     return false;
   };
   std::uint8_t wants = 0;
-  if (wanted(net::kTopicParticles)) wants |= tm::kWantPlain;
-  if (wanted(net::kTopicParticlesSpeed)) wants |= tm::kWantSpeed;
-  if (wanted(net::kTopicMesh)) wants |= tm::kWantMesh;
+  if (wanted(net::kTopicParticles, true)) wants |= tm::kWantPlain;
+  if (wanted(net::kTopicParticlesSpeed, true)) wants |= tm::kWantSpeed;
+  if (wanted(net::kTopicMesh, false)) wants |= tm::kWantMesh;
+  return wants;
+}
+
+void NetLoop::send_wants() {
+  const std::uint8_t wants = wants_from(subscriptions_);
   if (wants == wants_) return;
   wants_ = wants;
-  std::array<zmq::message_t, 2> out{zmq::message_t(tm::kWants.data(), tm::kWants.size()),
-                                    zmq::message_t(&wants, 1)};
-  zmq::send_multipart(pair_, out);
+  tm::send(pair_, tm::kWants, zmq::message_t(&wants, 1));
 }
 
 void NetLoop::on_simulation() {

@@ -13,9 +13,13 @@
 #include <zmq.hpp>
 
 #include "security.h"
+#include "sph.pb.h"
 #include "server_config.h"
 
 namespace sph::server {
+
+// The frames the subscriptions ask the simulation thread to build (thread_msg::WantBits).
+std::uint8_t wants_from(const std::set<std::string>& subscriptions);
 
 class NetLoop {
  public:
@@ -28,7 +32,7 @@ class NetLoop {
   void on_command();
   void on_subscription();
   void on_simulation();
-  void reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
+  void reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, v1::ErrorCode code,
                  const std::string& error, bool may_steer = true);
   void send_wants();
 

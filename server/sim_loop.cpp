@@ -10,6 +10,7 @@
 
 #include "command_handler.h"
 #include "frame_builder.h"
+#include "reply.h"
 #include "thread_messages.h"
 #include "topics.h"
 
@@ -79,11 +80,8 @@ void SimLoop::recover(const std::string& what) {
   state_.paused = true;
   state_.steps_remaining = 0;
   if (state_.step_ticket) {
-    v1::Reply reply;
-    reply.set_protocol_version(net::kProtocolVersion);
-    reply.set_request_id(state_.step_request_id);
-    reply.set_code(v1::BAD_STATE);
-    reply.set_error(std::string("step failed: ") + what);
+    v1::Reply reply =
+        make_reply(state_.step_request_id, ReplyError{v1::BAD_STATE, "step failed: " + what});
     *reply.mutable_state() = make_state(state_);
     send_reply(*state_.step_ticket, reply);
     state_.step_ticket.reset();
@@ -146,10 +144,7 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
   // The network thread has parsed it once already; a failure here cannot happen, but if it did
   // the client still gets an answer.
   if (!command.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
-    v1::Reply reply;
-    reply.set_protocol_version(net::kProtocolVersion);
-    reply.set_code(v1::MALFORMED);
-    reply.set_error("command does not parse");
+    v1::Reply reply = make_reply(0, ReplyError{v1::MALFORMED, "command does not parse"});
     *reply.mutable_state() = make_state(state_);
     send_reply(ticket, reply);
     return;
@@ -178,10 +173,7 @@ void SimLoop::step_once() {
   const auto now = Clock::now();
   if (now - last_snapshot_ >= period_of(config_.publish_rate)) send_snapshot();
   if (state_.steps_remaining > 0 && --state_.steps_remaining == 0 && state_.step_ticket) {
-    v1::Reply reply;
-    reply.set_protocol_version(net::kProtocolVersion);
-    reply.set_request_id(state_.step_request_id);
-    reply.set_ok(true);
+    v1::Reply reply = make_reply(state_.step_request_id);
     *reply.mutable_state() = make_state(state_);
     send_snapshot();
     send_reply(*state_.step_ticket, reply);
@@ -220,9 +212,7 @@ void SimLoop::publish_due(Clock::time_point now) {
 }
 
 void SimLoop::publish(std::string_view topic, zmq::message_t body) {
-  std::array<zmq::message_t, 3> parts{zmq::message_t(tm::kPublish.data(), tm::kPublish.size()),
-                                      zmq::message_t(topic.data(), topic.size()), std::move(body)};
-  zmq::send_multipart(pair_, parts);
+  tm::send(pair_, tm::kPublish, zmq::message_t(topic.data(), topic.size()), std::move(body));
 }
 
 void SimLoop::publish_state() {
@@ -231,16 +221,12 @@ void SimLoop::publish_state() {
 }
 
 void SimLoop::send_snapshot() {
-  std::array<zmq::message_t, 2> parts{zmq::message_t(tm::kSnapshot.data(), tm::kSnapshot.size()),
-                                      serialise(make_state(state_))};
-  zmq::send_multipart(pair_, parts);
+  tm::send(pair_, tm::kSnapshot, serialise(make_state(state_)));
   last_snapshot_ = Clock::now();
 }
 
 void SimLoop::send_reply(std::uint64_t ticket, const v1::Reply& reply) {
-  std::array<zmq::message_t, 3> parts{zmq::message_t(tm::kReply.data(), tm::kReply.size()),
-                                      tm::pack_u64(ticket), serialise(reply)};
-  zmq::send_multipart(pair_, parts);
+  tm::send(pair_, tm::kReply, tm::pack_u64(ticket), serialise(reply));
 }
 
 }  // namespace sph::server

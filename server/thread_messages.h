@@ -3,10 +3,13 @@
 // is multipart, its first frame one of these tags.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <string_view>
+#include <utility>
 #include <zmq.hpp>
+#include <zmq_addon.hpp>
 
 namespace sph::server::thread_msg {
 
@@ -20,6 +23,14 @@ inline constexpr std::string_view kSnapshot = "snap";
 
 // What the subscribers want, from the publish socket's subscription events.
 enum WantBits : std::uint8_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };
+
+// Sends [tag][parts...] on the thread pair: the one place the tag frame is built.
+template <typename... Parts>
+void send(zmq::socket_ref pair, std::string_view tag, Parts&&... parts) {
+  std::array<zmq::message_t, 1 + sizeof...(Parts)> frames{zmq::message_t(tag.data(), tag.size()),
+                                                          std::forward<Parts>(parts)...};
+  zmq::send_multipart(pair, frames);
+}
 
 inline zmq::message_t pack_u64(std::uint64_t value) {
   return zmq::message_t(&value, sizeof value);

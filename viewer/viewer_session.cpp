@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "commands.h"
 #include "topics.h"
 
 namespace sph::viewer {
@@ -57,9 +58,7 @@ void ViewerSession::set_colour_by_speed(bool on) {
 }
 
 void ViewerSession::ask_state() {
-  sph::v1::Command c;
-  c.mutable_get_state();
-  commands_->submit(CommandPurpose::get_state, std::move(c));
+  commands_->submit(CommandPurpose::get_state, sph::net::commands::get_state());
   last_asked_ = Clock::now();
 }
 
@@ -153,28 +152,21 @@ void ViewerSession::take_replies(Clock::time_point now) {
 void ViewerSession::commit_slider(std::size_t i) {
   auto request = sliders_.commit(i);
   if (!request) return;
-  sph::v1::Command c;
-  (*c.mutable_set()->mutable_values())[request->parameter] = request->value;
-  commands_->submit(CommandPurpose::set, std::move(c), request->parameter);
+  commands_->submit(CommandPurpose::set, sph::net::commands::set(request->parameter, request->value),
+                    request->parameter);
 }
 
 void ViewerSession::restart() {
   if (sliders_.read_only()) return;
-  sph::v1::Command c;
-  c.mutable_restart();
-  commands_->submit(CommandPurpose::restart, std::move(c));
+  commands_->submit(CommandPurpose::restart, sph::net::commands::restart());
 }
 
 void ViewerSession::toggle_pause() {
   if (sliders_.read_only()) return;
-  sph::v1::Command c;
-  if (sliders_.paused()) {
-    c.mutable_resume();
-    commands_->submit(CommandPurpose::resume, std::move(c));
-  } else {
-    c.mutable_pause();
-    commands_->submit(CommandPurpose::pause, std::move(c));
-  }
+  if (sliders_.paused())
+    commands_->submit(CommandPurpose::resume, sph::net::commands::resume());
+  else
+    commands_->submit(CommandPurpose::pause, sph::net::commands::pause());
 }
 
 }  // namespace sph::viewer

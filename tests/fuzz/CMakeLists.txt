@@ -23,13 +23,13 @@ endif()
 
 # The seed writer (run by hand; its output is committed in fuzz/corpus).
 add_executable(fuzz_seed_writer ${_fuzz_dir}/seed_writer.cpp)
-target_link_libraries(fuzz_seed_writer PRIVATE sph_common)
+target_link_libraries(fuzz_seed_writer PRIVATE sph_server_core)
 
 foreach(_t IN LISTS _fuzz_targets)
   add_executable(${_t}_fuzz_replay ${_fuzz_dir}/${_t}_fuzz.cpp ${_fuzz_dir}/fuzz_init.cpp
                                   ${_fuzz_dir}/replay_main.cpp)
   target_include_directories(${_t}_fuzz_replay PRIVATE ${_fuzz_dir})
-  target_link_libraries(${_t}_fuzz_replay PRIVATE sph_server_core sph_common)
+  target_link_libraries(${_t}_fuzz_replay PRIVATE sph_server_core)
   # fuzz/regressions/<target>/ holds inputs that once crashed (after the fix), if any.
   set(_inputs ${_fuzz_dir}/corpus/${_t})
   if(EXISTS ${_fuzz_dir}/regressions/${_t})

@@ -1,4 +1,4 @@
-#include "codec.h"
+#include "wire_encode.h"
 
 #include <gtest/gtest.h>
 

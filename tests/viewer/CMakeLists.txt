@@ -6,6 +6,11 @@ endif()
 
 add_executable(viewer_unit_tests slider_model_test.cpp camera_test.cpp)
 target_link_libraries(viewer_unit_tests PRIVATE sph_viewer_core GTest::gtest_main)
+# The slider tests build their State with the server's encoder (server/wire_encode.h), as the
+# server does; the viewer itself links only sph_common.
+if(TARGET sph_server_core)
+  target_link_libraries(viewer_unit_tests PRIVATE sph_server_core)
+endif()
 gtest_discover_tests(viewer_unit_tests DISCOVERY_TIMEOUT 30)
 
 if(NOT TARGET sph-server)

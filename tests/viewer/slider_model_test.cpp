@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "codec.h"
+#include "wire_encode.h"
 #include "sph/parameters.h"
 
 namespace sph::viewer {

@@ -1,0 +1,41 @@
+// Which frames the subscriptions make the simulation thread build (server/net_loop.h, wants_from).
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "net_loop.h"
+#include "thread_messages.h"
+#include "topics.h"
+
+namespace sph::server {
+namespace {
+
+namespace tm = thread_msg;
+
+std::uint8_t wants(std::set<std::string> subscriptions) { return wants_from(subscriptions); }
+
+TEST(NetWants, NoSubscriptionWantsNothing) { EXPECT_EQ(wants({}), 0); }
+
+TEST(NetWants, EmptySubscriptionWantsParticlesButNoMesh) {
+  const std::uint8_t w = wants({""});
+  EXPECT_TRUE(w & tm::kWantPlain);
+  EXPECT_TRUE(w & tm::kWantSpeed);
+  EXPECT_FALSE(w & tm::kWantMesh) << "an empty subscription must not make the server build meshes";
+}
+
+TEST(NetWants, MeshTopicOrItsPrefixWantsMesh) {
+  EXPECT_EQ(wants({std::string(net::kTopicMesh)}), tm::kWantMesh);
+  EXPECT_EQ(wants({std::string(net::kTopicMesh.substr(0, 1))}), tm::kWantMesh);
+  EXPECT_EQ(wants({"", std::string(net::kTopicMesh)}) & tm::kWantMesh, tm::kWantMesh);
+}
+
+TEST(NetWants, ParticleTopicsByPrefix) {
+  EXPECT_EQ(wants({std::string(net::kTopicParticles)}), tm::kWantPlain);
+  EXPECT_EQ(wants({std::string(net::kTopicParticlesSpeed)}), tm::kWantSpeed);
+  EXPECT_EQ(wants({"particles/"}), tm::kWantPlain | tm::kWantSpeed);
+  EXPECT_EQ(wants({std::string(net::kTopicState)}), 0);
+}
+
+}  // namespace
+}  // namespace sph::server
