@@ -3,7 +3,7 @@
 
 #include <csignal>
 
-#include "child_process.h"
+#include "child_outcome.h"
 #include "stability.h"
 #include "sweep.h"
 

@@ -6,13 +6,13 @@ target_include_directories(security_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(security_unit_test PRIVATE sph_common GTest::gtest_main)
 gtest_discover_tests(security_unit_test TEST_PREFIX "security.")
 
-# End-to-end: the real sph-server and sphctl (the process helpers are the server tests' own).
+# End-to-end: the real sph-server and sphctl, run through tests/server/process.h
+# (tools/support/child_process.h).
 if(TARGET sph-server AND TARGET sphctl)
-  add_executable(security_e2e_test server_security_test.cpp server_restart_test.cpp
-                                   ${PROJECT_SOURCE_DIR}/tests/server/process.cpp)
+  add_executable(security_e2e_test server_security_test.cpp server_restart_test.cpp)
   target_include_directories(security_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                        ${PROJECT_SOURCE_DIR}/tests/server)
-  target_link_libraries(security_e2e_test PRIVATE sph_common GTest::gtest_main)
+  target_link_libraries(security_e2e_test PRIVATE sph_common sph_child_process GTest::gtest_main)
   target_compile_definitions(security_e2e_test PRIVATE SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
                                                        SPHCTL_BIN="$<TARGET_FILE:sphctl>")
   add_dependencies(security_e2e_test sph-server sphctl)
@@ -30,11 +30,10 @@ endif()
 
 # The viewer's session core with keys (only when the viewer is built).
 if(TARGET sph_viewer_core AND TARGET sph-server)
-  add_executable(security_viewer_test viewer_keys_test.cpp
-                                      ${PROJECT_SOURCE_DIR}/tests/server/process.cpp)
+  add_executable(security_viewer_test viewer_keys_test.cpp)
   target_include_directories(security_viewer_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                           ${PROJECT_SOURCE_DIR}/tests/server)
-  target_link_libraries(security_viewer_test PRIVATE sph_viewer_core GTest::gtest_main)
+  target_link_libraries(security_viewer_test PRIVATE sph_viewer_core sph_child_process GTest::gtest_main)
   target_compile_definitions(security_viewer_test PRIVATE
                              SPH_SERVER_BIN="$<TARGET_FILE:sph-server>")
   add_dependencies(security_viewer_test sph-server)

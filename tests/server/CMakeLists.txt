@@ -6,12 +6,11 @@ target_link_libraries(server_unit_tests PRIVATE sph_server_core GTest::gtest_mai
 gtest_discover_tests(server_unit_tests)
 
 add_executable(server_e2e_tests
-  process.cpp
   e2e_frames_test.cpp
   e2e_commands_test.cpp
   e2e_mesh_test.cpp
   e2e_sphctl_test.cpp)
-target_link_libraries(server_e2e_tests PRIVATE sph_common GTest::gtest_main)
+target_link_libraries(server_e2e_tests PRIVATE sph_common sph_child_process GTest::gtest_main)
 target_compile_definitions(server_e2e_tests PRIVATE
   SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
   SPHCTL_BIN="$<TARGET_FILE:sphctl>"

@@ -17,8 +17,8 @@ if(NOT TARGET sph-server)
   return()
 endif()
 pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
-add_executable(viewer_e2e_tests child_process.cpp session_e2e_test.cpp screenshot_e2e_test.cpp)
-target_link_libraries(viewer_e2e_tests PRIVATE sph_viewer_core PkgConfig::STB_TESTS
+add_executable(viewer_e2e_tests session_e2e_test.cpp screenshot_e2e_test.cpp)
+target_link_libraries(viewer_e2e_tests PRIVATE sph_viewer_core sph_child_process PkgConfig::STB_TESTS
                       GTest::gtest_main)
 target_compile_definitions(viewer_e2e_tests PRIVATE
   SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"

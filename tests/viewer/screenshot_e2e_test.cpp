@@ -88,7 +88,8 @@ Image screenshot(const test::ServerEndpoints& e, const test::TempDir& dir,
                                 "--height",
                                 std::to_string(kHeight)};
   args.insert(args.end(), extra.begin(), extra.end());
-  test::ChildProcess viewer(SPH_VIEWER_BIN, args, {{"SDL_VIDEODRIVER", "offscreen"}});
+  test::ChildProcess viewer(SPH_VIEWER_BIN, args,
+                            test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "offscreen"}}});
   const auto code = viewer.wait(60s);
   EXPECT_EQ(code, std::optional<int>(0)) << viewer.output();
   return load_png(png);
@@ -287,7 +288,7 @@ TEST(ViewerScreenshot, WorksUnderXvfbToo) {
       {"-a", SPH_VIEWER_BIN, "--pub", server.endpoints.pub, "--cmd", server.endpoints.cmd,
        "--frames", "3", "--screenshot", png, "--hide-ui", "--width", std::to_string(kWidth),
        "--height", std::to_string(kHeight)},
-      {{"SDL_VIDEODRIVER", "x11"}});
+      test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "x11"}}});
   ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
   const Image img = load_png(png);
   ASSERT_EQ(img.width, kWidth);
@@ -305,7 +306,7 @@ TEST(ViewerScreenshot, WithoutAServerItStillWritesThePictureAndSaysSo) {
       {"--pub", "ipc://" + (dir.path() / "pub").string(), "--cmd",
        "ipc://" + (dir.path() / "cmd").string(), "--frames", "2", "--screenshot", png, "--wait",
        "1", "--width", "320", "--height", "200"},
-      {{"SDL_VIDEODRIVER", "offscreen"}});
+      test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "offscreen"}}});
   EXPECT_EQ(viewer.wait(30s), std::optional<int>(2)) << viewer.output();
   EXPECT_NE(viewer.output().find("no particle frame arrived"), std::string::npos);
   const Image img = load_png(png);

@@ -62,7 +62,7 @@ TEST(ViewerSession, JoinsLateGetsStateAndFrames) {
   ViewerSession session(settings_for(server.endpoints));
   ASSERT_TRUE(eventually([&] { return session.particles() && session.sliders().has_state(); }, 15s,
                          [&] { session.update(); }))
-      << server.process->output();
+      << server.process->process().output();
   EXPECT_EQ(session.connection(), ConnectionState::connected);
   EXPECT_GT(session.particles()->particle_count(), 0u);
   EXPECT_TRUE(session.sliders().paused());
@@ -209,7 +209,7 @@ TEST(ViewerSession, ReconnectsWhenTheServerComesBack) {
       eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
   EXPECT_EQ(session.connection(), ConnectionState::connected);
 
-  first.process->kill_now();
+  first.process->process().kill_now();
   EXPECT_TRUE(eventually([&] { return session.connection() == ConnectionState::disconnected; }, 10s,
                          [&] { session.update(); }));
 

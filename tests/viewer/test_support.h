@@ -16,8 +16,12 @@
 
 namespace sph::test {
 
+using proc::ChildOptions;
+using proc::ChildProcess;
+using proc::ServerEndpoints;
+
 struct RunningServer {
-  std::unique_ptr<ChildProcess> process;
+  std::unique_ptr<proc::ServerProcess> process;
   ServerEndpoints endpoints;
 };
 
@@ -29,12 +33,9 @@ inline RunningServer start_server(const std::vector<std::string>& args,
   std::vector<std::string> all{"--pub", pub, "--cmd", cmd};
   all.insert(all.end(), args.begin(), args.end());
   RunningServer s;
-  s.process = std::make_unique<ChildProcess>(SPH_SERVER_BIN, all);
-  const auto line = s.process->wait_for_line("listening", std::chrono::seconds(20));
-  const auto endpoints = line ? parse_listening_line(*line) : std::nullopt;
-  if (!endpoints)
-    throw std::runtime_error("sph-server did not come up; it printed:\n" + s.process->output());
-  s.endpoints = *endpoints;
+  s.process = std::make_unique<proc::ServerProcess>(SPH_SERVER_BIN, all, ChildOptions{},
+                                                    std::chrono::seconds(20));
+  s.endpoints = {s.process->pub(), s.process->cmd()};
   return s;
 }
 

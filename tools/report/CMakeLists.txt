@@ -5,7 +5,7 @@ file(GLOB SPH_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 list(REMOVE_ITEM SPH_REPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(sph_report STATIC ${SPH_REPORT_SOURCES})
 target_include_directories(sph_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sph_report PUBLIC sph_server_core)
+target_link_libraries(sph_report PUBLIC sph_server_core sph_child_process)
 target_compile_definitions(sph_report PUBLIC
   SPH_REPORT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "child_process.h"
+#include "child_outcome.h"
 #include "report_writer.h"
 #include "sweep.h"
 

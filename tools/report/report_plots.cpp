@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "child_process.h"
+#include "child_outcome.h"
 #include "report_writer.h"
 
 namespace sph::report {

@@ -8,7 +8,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "child_process.h"
+#include "child_outcome.h"
 
 namespace sph::report {
 

@@ -3,7 +3,7 @@
 if(TARGET sph-server)
   file(GLOB SPH_SOAK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(sph-soak ${SPH_SOAK_SOURCES})
-  target_link_libraries(sph-soak PRIVATE sph_common)
+  target_link_libraries(sph-soak PRIVATE sph_common sph_child_process)
   target_compile_definitions(sph-soak PRIVATE SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
                                               SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   add_dependencies(sph-soak sph-server)

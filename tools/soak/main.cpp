@@ -15,7 +15,7 @@
 
 #include "chaos_client.h"
 #include "curve_keys.h"
-#include "server_child.h"
+#include "child_process.h"
 #include "step_rate_meter.h"
 
 namespace {
@@ -57,7 +57,7 @@ struct Samples {
 };
 
 // One-second windows of the meter, with an RSS sample after each; false if the server died.
-bool observe(sph::soak::StepRateMeter& meter, sph::soak::ServerChild& server, double seconds,
+bool observe(sph::soak::StepRateMeter& meter, sph::proc::ServerProcess& server, double seconds,
              Samples& out) {
   const auto start = Clock::now();
   const double cpu_start = server.cpu_seconds();
@@ -165,7 +165,8 @@ int main(int argc, char** argv) {
       keys = make_keys(work.path / "keys");
       args.insert(args.end(), keys.server_args.begin(), keys.server_args.end());
     }
-    sph::soak::ServerChild server(o.server, args, work.path / "server.log");
+    sph::proc::ServerProcess server(o.server, args, {.log_file = work.path / "server.log"},
+                                    std::chrono::seconds(20));
     std::cout << "server pid " << server.pid() << " pub " << server.pub() << " cmd " << server.cmd()
               << (o.curve ? " (CURVE)" : "") << "\n";
 
@@ -243,7 +244,7 @@ int main(int argc, char** argv) {
     if (growth_mb > o.rss_growth_mb) failures.push_back("server memory kept growing");
     if (o.check_rate && ratio < 1 - o.rate_tolerance)
       failures.push_back("the step rate dropped beyond the tolerance");
-    if (!alive) std::cout << "server log:\n" << server.log_text() << "\n";
+    if (!alive) std::cout << "server log:\n" << server.process().output() << "\n";
     for (const auto& f : failures) std::cout << "FAIL: " << f << "\n";
     std::cout << (failures.empty() ? "PASS\n" : "");
     return failures.empty() ? 0 : 1;
