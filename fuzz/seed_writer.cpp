@@ -146,7 +146,7 @@ void frame_seeds(const fs::path& dir) {
   state.set_protocol_version(sph::net::kProtocolVersion);
   state.set_revision(7);
   sph::Parameters params;
-  sph::net::fill_parameters(params, params, state);
+  sph::net::fill_parameters(params, params, sph::server::ServerParameters{}, state);
   write(dir, "state", std::string(1, '\2') + state.SerializeAsString());
 }
 

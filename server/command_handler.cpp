@@ -17,7 +17,7 @@ v1::State make_state(const SimState& s) {
   out.set_revision(s.revision);
   out.set_paused(s.paused);
   out.set_scene_name(s.sim.scene().name);
-  net::fill_parameters(s.sim.parameters(), s.in_effect, out);
+  net::fill_parameters(s.sim.parameters(), s.in_effect, s.server, out);
   out.set_frame(s.sim.frame());
   out.set_sim_time(s.sim.time());
   out.set_particle_count(static_cast<std::uint32_t>(s.sim.particles().size()));
@@ -40,19 +40,24 @@ std::optional<Failure> check_particle_limit(double count, const SimState& s) {
 
 std::optional<Failure> set_parameters(const v1::SetParameters& cmd, SimState& s) {
   Parameters next = s.sim.parameters();
-  if (auto err = net::apply_values(cmd.values(), next)) return Failure{v1::BAD_PARAMETER, *err};
+  ServerParameters next_server = s.server;
+  if (auto err = net::apply_values(cmd.values(), next, next_server))
+    return Failure{v1::BAD_PARAMETER, *err};
   if (auto err = check_particle_limit(next.particle_count, s)) return err;
   s.sim.set_parameters(next);
+  s.server = next_server;
   return std::nullopt;
 }
 
 std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   SceneDesc scene;
+  // Server values the scene names replace the current ones; the others stay as they are.
+  ServerParameters server = s.server;
   try {
     if (!cmd.json().empty())
-      scene = scene_from_json(cmd.json());
+      scene = scene_from_json(cmd.json(), &server);
     else if (cmd.has_scene())
-      scene = scene_from_message(cmd.scene());
+      scene = scene_from_message(cmd.scene(), &server);
     else
       return Failure{v1::BAD_SCENE, "load_scene: neither json nor scene given"};
   } catch (const SceneError& e) {
@@ -65,6 +70,7 @@ std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   Simulation next(scene);
   s.sim = std::move(next);
   s.in_effect = s.sim.parameters();
+  s.server = server;
   return std::nullopt;
 }
 

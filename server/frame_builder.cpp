@@ -54,7 +54,7 @@ double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& s
   SurfaceMeshSettings settings;
   settings.support_radius = sim.support_radius();
   settings.spacing = sim.spacing();
-  settings.grid_spacing = static_cast<float>(sim.parameters().mesh_spacing) * sim.support_radius();
+  settings.grid_spacing = static_cast<float>(s.server.mesh_spacing) * sim.support_radius();
   settings.box_size = sim.scene().box_size;
   settings.orientation = sim.orientation();
 

@@ -91,10 +91,12 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   try {
-    sph::SceneDesc scene =
-        scene_path.empty() ? sph::default_scene() : sph::load_scene_file(scene_path);
+    sph::SceneDesc scene = scene_path.empty()
+                               ? sph::default_scene()
+                               : sph::load_scene_file(scene_path, &config.parameters);
     if (!overrides.empty()) {
-      if (auto err = sph::net::apply_values(parse_overrides(overrides), scene.params))
+      if (auto err = sph::server::apply_values(parse_overrides(overrides), scene.params,
+                                               config.parameters))
         throw std::runtime_error("--set: " + *err);
     }
     config.start_paused = start_paused;

@@ -81,7 +81,8 @@ void NetLoop::on_command() {
   }
 }
 
-void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, int code,
+void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id,
+                        v1::ErrorCode code,
                         const std::string& error, bool may_steer) {
   v1::Reply reply = make_reply(request_id, ReplyError{code, error});
   if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);

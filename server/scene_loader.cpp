@@ -53,7 +53,7 @@ void check_inside(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Ei
 
 }  // namespace
 
-SceneDesc scene_from_message(const v1::Scene& m) {
+SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* server_values) {
   SceneDesc scene;  // starts with the built-in defaults for the box and the parameters
   scene.blocks.clear();
   scene.spheres.clear();
@@ -103,13 +103,19 @@ SceneDesc scene_from_message(const v1::Scene& m) {
   if (scene.blocks.empty() && scene.spheres.empty())
     throw SceneError("scene '" + scene.name + "': no fluid (give at least one of blocks, spheres)");
 
+  // Names of either table (server/server_parameters.h); the error says which table a bad value
+  // belongs to, or lists both when the name is unknown.
   for (const auto& [name, value] : m.parameters()) {
-    const ParameterInfo* info = find_parameter(name);
-    if (!info)
-      throw SceneError("parameters." + name + ": unknown parameter (known: " + parameter_names() +
-                       ")");
-    if (auto error = check_parameter(*info, value)) throw SceneError("parameters." + *error);
-    scene.params.*(info->field) = value;
+    if (auto error = server::check_any_parameter(name, value)) {
+      if (error->starts_with("unknown parameter"))
+        throw SceneError("parameters." + name + ": unknown parameter (known: " +
+                         server::all_parameter_names() + ")");
+      throw SceneError("parameters." + *error);
+    }
+    if (const ParameterInfo* info = find_parameter(name))
+      scene.params.*(info->field) = value;
+    else if (server_values)
+      server_values->*(server::find_server_parameter(name)->field) = value;
   }
 
   const std::string problem = validate_scene(scene);
@@ -117,7 +123,7 @@ SceneDesc scene_from_message(const v1::Scene& m) {
   return scene;
 }
 
-SceneDesc scene_from_json(std::string_view json) {
+SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values) {
   // Two passes: the JSON is read into a generic Struct first so that parameter values can be
   // checked by name (protobuf's own message for a map value names only its index) and so that
   // switches may be written as true/false; the normalised text is then read into the schema.
@@ -148,16 +154,16 @@ SceneDesc scene_from_json(std::string_view json) {
   if (auto status = google::protobuf::util::JsonStringToMessage(normalised, &message, options);
       !status.ok())
     throw SceneError("scene JSON does not fit the scene schema: " + std::string(status.message()));
-  return scene_from_message(message);
+  return scene_from_message(message, server_values);
 }
 
-SceneDesc load_scene_file(const std::string& path) {
+SceneDesc load_scene_file(const std::string& path, server::ServerParameters* server_values) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError("cannot open scene file '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return scene_from_json(text.str());
+    return scene_from_json(text.str(), server_values);
   } catch (const SceneError& e) {
     throw SceneError(path + ": " + e.what());
   }

@@ -1,11 +1,13 @@
 // Scene files and inline scenes: JSON (protobuf's JSON mapping of sph.v1.Scene) or a Scene
-// message, checked and turned into the simulation library's plain sph::SceneDesc.
+// message, checked and turned into the simulation library's plain sph::SceneDesc (and the server
+// table's values the scene names). Server side: clients send scenes as JSON text.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "server_parameters.h"
 #include "sph/scene.h"
 
 namespace sph {
@@ -20,10 +22,14 @@ class SceneError : public std::runtime_error {
 };
 
 // Fields not given keep the defaults of sph::default_scene()'s box and of the parameter table.
-// A scene without any fluid block or sphere is refused.
-SceneDesc scene_from_message(const v1::Scene& message);
-SceneDesc scene_from_json(std::string_view json);
-SceneDesc load_scene_file(const std::string& path);
+// A scene without any fluid block or sphere is refused. "parameters" may name values of the
+// server's table too (mesh_spacing, mesh_rate): they are checked alike and written to
+// `server_values` when given (else checked and dropped).
+SceneDesc scene_from_message(const v1::Scene& message,
+                             server::ServerParameters* server_values = nullptr);
+SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values = nullptr);
+SceneDesc load_scene_file(const std::string& path,
+                          server::ServerParameters* server_values = nullptr);
 
 // The inverse, for sending a scene over the wire or writing it out.
 void scene_to_message(const SceneDesc& scene, v1::Scene& out);

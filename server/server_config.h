@@ -5,6 +5,7 @@
 #include <string>
 
 #include "security.h"
+#include "server_parameters.h"
 #include "topics.h"
 
 namespace sph::server {
@@ -24,6 +25,8 @@ struct ServerConfig {
   int max_pending_commands = 64;  // commands waiting for the simulation thread, beyond: refused
   // CURVE keys and allow-lists (common/security.h): who may watch, who may steer.
   net::ServerSecurityOptions security;
+  // The server table's starting values (scene file, --set); `set` changes them while it runs.
+  ServerParameters parameters;
 };
 
 // Refuses (with a message naming the endpoint) an endpoint that would serve other machines when

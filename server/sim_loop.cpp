@@ -28,7 +28,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 SimLoop::SimLoop(zmq::socket_t pair, const SceneDesc& scene, const ServerConfig& config)
-    : pair_(std::move(pair)), state_(scene, config.max_particles), config_(config) {
+    : pair_(std::move(pair)), state_(scene, config.max_particles, config.parameters), config_(config) {
   state_.paused = config.start_paused;
 }
 
@@ -202,7 +202,7 @@ void SimLoop::publish_due(Clock::time_point now) {
     }
   }
   if ((wants_ & tm::kWantMesh) && now >= next_mesh_) {
-    const auto period = period_of(state_.sim.parameters().mesh_rate);
+    const auto period = period_of(state_.server.mesh_rate);
     next_mesh_ += period;
     if (next_mesh_ < now) next_mesh_ = now + period;
     state_.mesh_ms = build_mesh_frame(state_, mesher_, mesh_, mesh_frame_);

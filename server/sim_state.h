@@ -6,17 +6,19 @@
 #include <cstdint>
 #include <optional>
 
+#include "server_parameters.h"
 #include "sph/simulation.h"
 #include "sph.pb.h"
 
 namespace sph::server {
 
 struct SimState {
-  explicit SimState(const SceneDesc& scene, std::size_t max_particles_)
-      : sim(scene), in_effect(sim.parameters()), max_particles(max_particles_) {}
+  SimState(const SceneDesc& scene, std::size_t max_particles_, const ServerParameters& server_)
+      : sim(scene), in_effect(sim.parameters()), server(server_), max_particles(max_particles_) {}
 
   Simulation sim;
-  Parameters in_effect;  // what the running scene was built with (needs_restart values)
+  Parameters in_effect;     // what the running scene was built with (needs_restart values)
+  ServerParameters server;  // the server's table: mesh spacing and rate
   bool paused = false;
   std::uint64_t revision = 1;  // grows with every change
   std::size_t max_particles;

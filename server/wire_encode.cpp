@@ -1,12 +1,15 @@
 #include "wire_encode.h"
 
 #include <cstring>
+#include <span>
 
 namespace sph::net {
 
-void fill_parameters(const Parameters& requested, const Parameters& in_effect, v1::State& state) {
-  state.clear_parameters();
-  for (const ParameterInfo& info : parameter_table()) {
+namespace {
+template <typename Values>
+void add_parameters(std::span<const ParameterEntry<Values>> table, const Values& requested,
+                    const Values& in_effect, v1::State& state) {
+  for (const ParameterEntry<Values>& info : table) {
     v1::ParameterState* p = state.add_parameters();
     p->set_name(std::string(info.name));
     p->set_unit(std::string(info.unit));
@@ -24,6 +27,14 @@ void fill_parameters(const Parameters& requested, const Parameters& in_effect, v
       p->set_pending_value(want);
     }
   }
+}
+}  // namespace
+
+void fill_parameters(const Parameters& requested, const Parameters& in_effect,
+                     const server::ServerParameters& server, v1::State& state) {
+  state.clear_parameters();
+  add_parameters(parameter_table(), requested, in_effect, state);
+  add_parameters(server::server_parameter_table(), server, server, state);
 }
 
 namespace {
@@ -46,29 +57,11 @@ Parameters parameters_requested(const v1::State& state) {
 }
 
 
-namespace {
-template <typename MapT>
-std::optional<std::string> apply_map(const MapT& values, Parameters& params) {
-  if (values.empty()) return std::string("no parameter values given");
-  Parameters next = params;
-  for (const auto& [name, value] : values) {
-    if (auto err = check_parameter(name, value)) return err;
-    next.*sph::find_parameter(name)->field = value;
-  }
-  params = next;
-  return std::nullopt;
-}
-}  // namespace
-
-std::optional<std::string> apply_values(const std::map<std::string, double>& values,
-                                        Parameters& params) {
-  return apply_map(values, params);
-}
-
 std::optional<std::string> apply_values(const google::protobuf::Map<std::string, double>& values,
-                                        Parameters& params) {
-  // protobuf maps iterate in an unspecified order; sort so the first error named is stable.
-  return apply_map(std::map<std::string, double>(values.begin(), values.end()), params);
+                                        Parameters& sim, server::ServerParameters& server) {
+  // protobuf maps iterate in an unspecified order; sorted, the first error named is stable.
+  return server::apply_values(std::map<std::string, double>(values.begin(), values.end()), sim,
+                              server);
 }
 
 void fill_stats(const StepStats& stats, v1::StepStats& out) {

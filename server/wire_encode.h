@@ -10,6 +10,7 @@
 
 #include "codec.h"
 #include "sph.pb.h"
+#include "server_parameters.h"
 #include "sph/parameters.h"
 #include "sph/simulation.h"
 #include "sph/surface_mesh.h"
@@ -18,23 +19,20 @@ namespace sph::net {
 
 // --- Parameters <-> State ------------------------------------------------------------------------
 
-// Fills state.parameters from the parameter table. `requested` is what was last set, `in_effect`
-// what the running scene was built with: they differ only for needs_restart parameters, which then
-// show has_pending / pending_value.
-void fill_parameters(const Parameters& requested, const Parameters& in_effect, v1::State& state);
+// Fills state.parameters from the simulation's table, then the server's. `requested` is what was
+// last set, `in_effect` what the running scene was built with: they differ only for needs_restart
+// parameters, which then show has_pending / pending_value.
+void fill_parameters(const Parameters& requested, const Parameters& in_effect,
+                     const server::ServerParameters& server, v1::State& state);
 
 // The values in effect as listed in a State (parameters missing from it keep their defaults).
 Parameters parameters_in_effect(const v1::State& state);
 // The values a restart would use: pending values where there are any.
 Parameters parameters_requested(const v1::State& state);
 
-// Applies a partial set of values to `params`, all or nothing: on the first unknown name,
-// non-finite or out-of-range value it returns the error message (naming the parameter) and leaves
-// `params` unchanged.
-std::optional<std::string> apply_values(const std::map<std::string, double>& values,
-                                        Parameters& params);
+// A Set command's values applied to both tables, all or nothing (server::apply_values).
 std::optional<std::string> apply_values(const google::protobuf::Map<std::string, double>& values,
-                                        Parameters& params);
+                                        Parameters& sim, server::ServerParameters& server);
 
 // --- Statistics and frames -----------------------------------------------------------------------
 

@@ -41,10 +41,6 @@ const std::array kTable{
                   &Parameters::clamp_negative_pressure},
     ParameterInfo{"support_ratio", "", "support radius h over particle spacing (restart)", K::real,
                   1.2, 4.0, kDefaults.support_ratio, true, &Parameters::support_ratio},
-    ParameterInfo{"mesh_spacing", "h", "surface mesh grid spacing in units of h", K::real, 0.1, 2.0,
-                  kDefaults.mesh_spacing, false, &Parameters::mesh_spacing},
-    ParameterInfo{"mesh_rate", "Hz", "surface mesh frames per second", K::real, 0.1, 120.0,
-                  kDefaults.mesh_rate, false, &Parameters::mesh_rate},
 };
 
 }  // namespace
@@ -59,7 +55,7 @@ const ParameterInfo* find_parameter(std::string_view name) {
   return nullptr;
 }
 
-std::optional<std::string> check_parameter(const ParameterInfo& info, double value) {
+std::optional<std::string> check_parameter(const ParameterSpec& info, double value) {
   std::ostringstream msg;
   msg << info.name << " = " << value << ": ";
   if (!std::isfinite(value)) {

@@ -51,6 +51,20 @@ TEST(SceneFiles, SwitchesMayBeWrittenAsBooleans) {
   EXPECT_DOUBLE_EQ(scene.params.adaptive_time_step, 0.0);
 }
 
+TEST(SceneFiles, ServerParametersGoToTheServerTable) {
+  sph::server::ServerParameters server;
+  auto scene = sph::scene_from_json(
+      scene_with(R"("parameters": {"mesh_rate": 4, "viscosity": 2.5})"), &server);
+  EXPECT_DOUBLE_EQ(server.mesh_rate, 4);
+  EXPECT_DOUBLE_EQ(server.mesh_spacing, sph::server::ServerParameters{}.mesh_spacing);
+  EXPECT_DOUBLE_EQ(scene.params.viscosity, 2.5);
+  // Without a server table to fill, the value is still checked.
+  EXPECT_NO_THROW(sph::scene_from_json(scene_with(R"("parameters": {"mesh_rate": 4})")));
+  const auto error = error_of(scene_with(R"("parameters": {"mesh_spacing": 50})"));
+  EXPECT_NE(error.find("parameters.mesh_spacing"), std::string::npos) << error;
+  EXPECT_NE(error.find("server parameter"), std::string::npos) << error;
+}
+
 TEST(SceneFiles, UnknownFieldIsNamed) {
   EXPECT_NE(error_of(scene_with(R"("colour": "blue")")).find("colour"), std::string::npos);
 }

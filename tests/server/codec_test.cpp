@@ -66,9 +66,19 @@ TEST(Codec, StateShowsPendingRestartValuesAndRoundTrips) {
   Parameters requested = in_effect;
   requested.particle_count = 1234;  // needs restart
   requested.viscosity = 2.5;        // live
+  server::ServerParameters server;
+  server.mesh_rate = 7;
   v1::State state;
-  fill_parameters(requested, in_effect, state);
-  ASSERT_EQ(state.parameters_size(), static_cast<int>(parameter_table().size()));
+  fill_parameters(requested, in_effect, server, state);
+  // Both tables, the simulation's first.
+  ASSERT_EQ(state.parameters_size(), static_cast<int>(parameter_table().size() +
+                                                      server::server_parameter_table().size()));
+  EXPECT_EQ(state.parameters(0).name(), parameter_table()[0].name);
+  const v1::ParameterState* rate = find_parameter(state, "mesh_rate");
+  ASSERT_NE(rate, nullptr);
+  EXPECT_EQ(rate->value(), 7);
+  EXPECT_EQ(rate->unit(), "Hz");
+  EXPECT_FALSE(rate->needs_restart());
   const v1::ParameterState* count = find_parameter(state, "particle_count");
   ASSERT_NE(count, nullptr);
   EXPECT_TRUE(count->needs_restart());
@@ -84,6 +94,13 @@ TEST(Codec, StateShowsPendingRestartValuesAndRoundTrips) {
   EXPECT_EQ(parameters_requested(state).particle_count, 1234);
   EXPECT_EQ(parameters_requested(state).viscosity, 2.5);
   EXPECT_EQ(find_parameter(state, "no_such"), nullptr);
+}
+
+// apply_values over both tables (server/server_parameters.h).
+std::optional<std::string> apply_values(const std::map<std::string, double>& values,
+                                        Parameters& p) {
+  server::ServerParameters unused;
+  return server::apply_values(values, p, unused);
 }
 
 TEST(Codec, ApplyValuesIsAllOrNothing) {
@@ -104,6 +121,32 @@ TEST(Codec, ApplyValuesIsAllOrNothing) {
   EXPECT_EQ(p.stiffness, 5000);
   EXPECT_EQ(p.viscosity, 1);
   EXPECT_TRUE(apply_values(std::map<std::string, double>{}, p));
+}
+
+TEST(Codec, ApplyValuesSetsBothTablesAndNamesTheTable) {
+  Parameters p;
+  server::ServerParameters s;
+  EXPECT_FALSE(server::apply_values({{"mesh_rate", 5}, {"viscosity", 2}}, p, s));
+  EXPECT_EQ(s.mesh_rate, 5);
+  EXPECT_EQ(p.viscosity, 2);
+  // A bad server value changes neither table and says whose it is.
+  auto err = server::apply_values({{"mesh_spacing", 9}, {"viscosity", 3}}, p, s);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("mesh_spacing"), std::string::npos) << *err;
+  EXPECT_NE(err->find("server parameter"), std::string::npos) << *err;
+  EXPECT_EQ(p.viscosity, 2);
+  EXPECT_EQ(s.mesh_spacing, server::ServerParameters{}.mesh_spacing);
+  err = server::apply_values({{"viscosity", -3}}, p, s);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("simulation parameter"), std::string::npos) << *err;
+  // An unknown name lists both tables' names.
+  err = server::apply_values({{"zzz_unknown", 1}}, p, s);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("viscosity"), std::string::npos) << *err;
+  EXPECT_NE(err->find("mesh_rate"), std::string::npos) << *err;
+  // Only the server's table holds the mesh values.
+  EXPECT_EQ(find_parameter("mesh_rate"), nullptr);
+  EXPECT_NE(server::find_server_parameter("mesh_rate"), nullptr);
 }
 
 TEST(Codec, StatsListOnlyStagesThatRan) {

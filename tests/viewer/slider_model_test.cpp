@@ -19,7 +19,7 @@ v1::State make_state(std::uint64_t revision, const Parameters& requested,
   v1::State s;
   s.set_revision(revision);
   s.set_may_steer(may_steer);
-  net::fill_parameters(requested, in_effect, s);
+  net::fill_parameters(requested, in_effect, server::ServerParameters{}, s);
   return s;
 }
 

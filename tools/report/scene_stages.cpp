@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "scene_loader.h"
+#include "server_parameters.h"
 #include "sph/surface_mesh.h"
 
 namespace sph::report {
@@ -58,13 +59,14 @@ struct Timed {
     t.mesh_ms = time_mesh();
     return t;
   }
-  // The server's mesh stage on the final state, best of three builds (the first allocates).
+  // The server's mesh stage on the final state, best of three builds (the first allocates), at
+  // the server table's default grid spacing (server/server_parameters.h).
   double time_mesh() {
     SurfaceMeshSettings settings;
     settings.support_radius = sim.support_radius();
     settings.spacing = sim.spacing();
     settings.grid_spacing =
-        static_cast<float>(sim.parameters().mesh_spacing) * sim.support_radius();
+        static_cast<float>(server::ServerParameters{}.mesh_spacing) * sim.support_radius();
     settings.box_size = sim.scene().box_size;
     settings.orientation = sim.orientation();
     SurfaceMesher mesher;

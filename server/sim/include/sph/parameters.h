@@ -1,6 +1,8 @@
-// The parameter table: every tunable value with its unit, default and allowed range, in one place.
-// The server, the scene loader, the viewer's sliders and every check of bad input read this table,
-// and the names here are the names used everywhere (scene files, the wire, sphctl).
+// The simulation's parameter table: every physical or numerical value the solver reads, with its
+// unit, default and allowed range, in one place. The names here are the names used everywhere
+// (scene files, the wire, sphctl). Values only the server reads (the surface mesh's spacing and
+// rate) are in the server's own table of the same entry type (server/server_parameters.h); the
+// wire State lists both (docs/design.md, "Parameters").
 #pragma once
 
 #include <cstddef>
@@ -33,11 +35,10 @@ struct Parameters {
   double adaptive_time_step = 1;    // 1: obey the stability limits; 0: the original program's fixed step
   double clamp_negative_pressure = 1;  // 1: p >= 0 (no tensile pull at the free surface)
   double support_ratio = 2.0;          // h / particle spacing (restart)
-  double mesh_spacing = 0.5;           // surface mesh grid spacing, in units of h
-  double mesh_rate = 15.0;             // surface mesh frames per second
 };
 
-struct ParameterInfo {
+// What a table says of one parameter, whatever values struct holds it.
+struct ParameterSpec {
   std::string_view name;
   std::string_view unit;  // "" for dimensionless
   std::string_view description;
@@ -46,8 +47,15 @@ struct ParameterInfo {
   double max;
   double default_value;
   bool needs_restart;  // takes effect only when the scene is rebuilt
-  double Parameters::*field;
 };
+
+// A table entry: the spec and the member of `Values` it sets.
+template <typename Values>
+struct ParameterEntry : ParameterSpec {
+  double Values::*field;
+};
+
+using ParameterInfo = ParameterEntry<Parameters>;
 
 std::span<const ParameterInfo> parameter_table();
 
@@ -57,7 +65,7 @@ const ParameterInfo* find_parameter(std::string_view name);
 // An error message naming the parameter, the value and the allowed range, or nullopt when the
 // value is allowed. Non-finite values, non-integers for integer parameters and values other than
 // 0/1 for switches are refused.
-std::optional<std::string> check_parameter(const ParameterInfo& info, double value);
+std::optional<std::string> check_parameter(const ParameterSpec& info, double value);
 std::optional<std::string> check_parameter(std::string_view name, double value);
 
 // "a, b, c": the known names, for "unknown parameter" messages.
