@@ -15,7 +15,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSPH_BUILD_TESTS=OFF
 cmake --build build -j"$(nproc)"
 
 # Idle OpenMP threads sleep instead of spinning: the server shares its cores with the network
-# thread, the mesh and (on a laptop) the viewer; measured 78 ms -> 20 ms per mesh on a busy box.
+# thread, the mesh and (on a laptop) the viewer (figures: docs/design.md, "Threads").
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 server=build/server/sph-server
 viewer=build/viewer/sph-viewer

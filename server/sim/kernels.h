@@ -36,8 +36,9 @@ struct Poly6Kernel {
     const float t = h2 - r2;
     return gradient_coef * t * t * r;
   }
-  // lap W = -945/(32 pi h^9) (h^2 - r^2)(3 h^2 - 7 r^2): Müller's surface force used it; the
-  // solver no longer does (surface_tension_stage.cpp), it stays for the kernel tests.
+  // lap W = -945/(32 pi h^9) (h^2 - r^2)(3 h^2 - 7 r^2), the Laplacian of Müller et al. (2003)'s
+  // colour-field surface force. The solver's surface force does not use it
+  // (surface_tension_stage.cpp); the kernel tests do.
   float laplacian(float r2) const {
     if (r2 >= h2) return 0;
     return laplacian_coef * (h2 - r2) * (3 * h2 - 7 * r2);
@@ -90,9 +91,9 @@ struct DensityKernel {
   }
 };
 
-// grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, Muller's pressure kernel. The solver no longer
-// uses it (it is not the gradient of the density kernel; see force_stage.cpp); it stays for the
-// kernel tests and comparisons. Its direction is undefined at r = 0, so that pair contributes
+// grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, Müller et al. (2003)'s pressure kernel. The
+// solver does not use it (it is not the gradient of the density kernel; docs/design.md,
+// "Numerics", and force_stage.cpp); the kernel tests and comparisons do. Its direction is undefined at r = 0, so that pair contributes
 // nothing (two coincident particles push each other nowhere).
 struct SpikyKernel {
   float h = 0, h2 = 0;

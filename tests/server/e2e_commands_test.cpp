@@ -198,7 +198,7 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   EXPECT_EQ(value(after.state, "viscosity"), value(before.state, "viscosity"));
   EXPECT_EQ(value(after.state, "stiffness"), value(before.state, "stiffness"));
   // get_state answers from the latest snapshot (one per step at most at the frame rate), so give
-  // a slow shared machine a few seconds to show a later frame.
+  // a loaded machine a few seconds to show a later frame.
   bool stepped = false;
   for (int i = 0; i < 100 && !stepped; ++i) {
     stepped = client.get_state().state.frame() > before.state.frame();

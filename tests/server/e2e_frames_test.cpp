@@ -86,7 +86,7 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
             << "; server memory " << rss_before << " -> " << rss_after << " kB\n";
 
   // The stuck subscriber must not stall the simulation: same step rate within the noise of a
-  // shared machine (a blocking publisher would drop it to ~0).
+  // loaded machine (a blocking publisher would drop it to ~0).
   EXPECT_GT(during, 0.5 * before) << "before " << before << " steps/s, during " << during;
   // Its queue is bounded: the server's memory does not grow with the frames it cannot deliver
   // (2.5 s at 100 Hz of 36 kB frames would be 9 MB per topic).

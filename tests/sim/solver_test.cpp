@@ -120,10 +120,10 @@ double total_energy(const Simulation& sim) {
 }
 
 TEST(Solver, InviscidColumnKeepsItsEnergy) {
-  // No viscosity: nothing may add energy. With Muller's spiky pressure gradient on the poly6
-  // density the pressure force is not the gradient of the energy, and this column went from rest
-  // to 16 m/s within 0.3 s (energy +36 J against M g H = 3.9 J); with the
-  // density kernel's own gradient the energy changes by about 0.1% of M g H over the second.
+  // No viscosity: nothing may add energy. The pressure force is the gradient of the density
+  // kernel itself, so it conserves the energy of p = k (rho - rho0); Müller's spiky gradient on the
+  // poly6 density does not, and heats this column from rest (figures: docs/design.md,
+  // "Numerics"). This test guards that choice.
   SceneDesc s = column(2000);
   s.box_size = {0.1f, 0.3f, 0.1f};
   s.blocks = {FluidBlock{{-0.05f, -0.15f, -0.05f}, {0.05f, 0.05f, 0.05f}, {0, 0, 0}}};

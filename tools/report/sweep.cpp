@@ -42,9 +42,8 @@ void add_runs(std::vector<Config>& out, const Config& base, std::initializer_lis
   }
 }
 
-// Costs on this shared machine with the library of commit 4ba2e10 (one thread below 20k
-// particles): the dam break to T = 8 at 1000 particles took 3-30 CPU s depending on the load, at
-// 8000 about 100 s; it grows as N^(4/3). Larger counts: --dam-particles.
+// A case's cost grows as N^(4/3) (N particles, steps ~ N^(1/3) by the time-step limits); the
+// measured costs per case are in docs/design.md, "Report costs". Larger counts: --dam-particles.
 Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
@@ -52,8 +51,8 @@ Plan make_plan(const SweepOptions& o) {
   DamBreakConfig dam;
   DropletConfig drop;
   if (o.quick) {
-    // Small and short: the CI budget is 2 minutes for everything on the shared 2-core machine.
-    still.settle_time = 0.4;  // 0.25 s caught the start's sloshing (0.17 sqrt(gH) at 468)
+    // Small and short: the whole quick report fits the test suite's 2-minute budget on 2 cores.
+    still.settle_time = 0.4;  // long enough for the start's sloshing to die down (docs/design.md)
     still.measure_time = 0.05;
     drop.periods = 2.0;
     add_runs(plan.still, still, {500}, 0);
