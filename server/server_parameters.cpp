@@ -24,15 +24,11 @@ std::span<const ServerParameterInfo> server_parameter_table() {
 }
 
 const ServerParameterInfo* find_server_parameter(std::string_view name) {
-  for (const auto& p : kTable)
-    if (p.name == name) return &p;
-  return nullptr;
+  return find_entry(server_parameter_table(), name);
 }
 
 std::string all_parameter_names() {
-  std::string server;
-  for (const auto& p : kTable) server += (server.empty() ? "" : ", ") + std::string(p.name);
-  return "simulation: " + parameter_names() + "; server: " + server;
+  return "simulation: " + parameter_names() + "; server: " + entry_names(server_parameter_table());
 }
 
 std::optional<std::string> check_any_parameter(std::string_view name, double value) {

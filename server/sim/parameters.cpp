@@ -50,9 +50,7 @@ std::span<const ParameterInfo> parameter_table() {
 }
 
 const ParameterInfo* find_parameter(std::string_view name) {
-  for (const auto& p : kTable)
-    if (p.name == name) return &p;
-  return nullptr;
+  return find_entry(parameter_table(), name);
 }
 
 std::optional<std::string> check_parameter(const ParameterSpec& info, double value) {
@@ -86,12 +84,7 @@ std::optional<std::string> check_parameter(std::string_view name, double value) 
 }
 
 std::string parameter_names() {
-  std::string out;
-  for (const auto& p : kTable) {
-    if (!out.empty()) out += ", ";
-    out += p.name;
-  }
-  return out;
+  return entry_names(parameter_table());
 }
 
 std::string_view to_string(ParamKind kind) {

@@ -57,6 +57,26 @@ struct ParameterEntry : ParameterSpec {
 
 using ParameterInfo = ParameterEntry<Parameters>;
 
+// The entry of `table` named `name`, nullptr when there is none.
+template <typename Values>
+const ParameterEntry<Values>* find_entry(std::span<const ParameterEntry<Values>> table,
+                                         std::string_view name) {
+  for (const auto& p : table)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// "a, b, c": the names of `table`.
+template <typename Values>
+std::string entry_names(std::span<const ParameterEntry<Values>> table) {
+  std::string out;
+  for (const auto& p : table) {
+    if (!out.empty()) out += ", ";
+    out += p.name;
+  }
+  return out;
+}
+
 std::span<const ParameterInfo> parameter_table();
 
 // nullptr when there is no parameter of that name.
