@@ -1,6 +1,8 @@
-// The original program's panel as a model without a window: six sliders whose ranges and values come from the
-// server's State, so the viewer can never send an out-of-range value, and which follow changes
-// made elsewhere (another viewer, sphctl) through the state topic.
+// The original program's panel as a model without a window: six sliders whose ranges and values
+// come from the server's State, so the viewer can never send an out-of-range value, and which
+// follow changes made elsewhere (another viewer, sphctl) through the state topic. It reads the
+// generated State message (sph.pb.h) directly: the generated types are part of sph_common's
+// public interface, and the viewer knows the parameters only from them, never from a table.
 //
 // One drag of a slider sends one "set" command with the value where it was released; while the
 // user holds a slider, states from elsewhere move the other sliders but not that one; after the
