@@ -60,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The network thread answers MALFORMED to bytes that do not parse; nothing else happens.
   if (!command.ParseFromArray(data, static_cast<int>(size))) return 0;
 
-  sph::server::SimState state(fuzz_scene(), kMaxParticles);
+  sph::server::SimState state(fuzz_scene(), kMaxParticles, sph::server::ServerParameters{});
   // Half the inputs run against a paused server, so "step N" is accepted too.
   state.paused = size % 2 == 0;
   const std::string before = sph::server::make_state(state).SerializeAsString();

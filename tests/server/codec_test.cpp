@@ -145,7 +145,7 @@ TEST(Codec, ApplyValuesSetsBothTablesAndNamesTheTable) {
   EXPECT_NE(err->find("viscosity"), std::string::npos) << *err;
   EXPECT_NE(err->find("mesh_rate"), std::string::npos) << *err;
   // Only the server's table holds the mesh values.
-  EXPECT_EQ(find_parameter("mesh_rate"), nullptr);
+  EXPECT_EQ(sph::find_parameter("mesh_rate"), nullptr);
   EXPECT_NE(server::find_server_parameter("mesh_rate"), nullptr);
 }
 

@@ -38,7 +38,7 @@ double value(const v1::State& s, const char* name) {
 
 class CommandHandler : public ::testing::Test {
  protected:
-  SimState state{small_scene(), 5000};
+  SimState state{small_scene(), 5000, ServerParameters{}};
 };
 
 TEST_F(CommandHandler, SetAppliesAllValuesAndBumpsRevision) {
@@ -49,6 +49,19 @@ TEST_F(CommandHandler, SetAppliesAllValuesAndBumpsRevision) {
   EXPECT_EQ(out.reply.state().revision(), 2u);
   EXPECT_EQ(value(out.reply.state(), "viscosity"), 2);
   EXPECT_EQ(value(out.reply.state(), "stiffness"), 3000);
+  EXPECT_EQ(state.sim.parameters().viscosity, 2);
+}
+
+TEST_F(CommandHandler, SetReachesTheServerTableAllOrNothing) {
+  auto out = handle_command(set({{"mesh_rate", 5}, {"viscosity", 2}}), state);
+  ASSERT_TRUE(out.reply.ok()) << out.reply.error();
+  EXPECT_EQ(state.server.mesh_rate, 5);
+  EXPECT_EQ(value(out.reply.state(), "mesh_rate"), 5);
+  // A bad server value leaves both tables as they were and says whose it is.
+  out = handle_command(set({{"mesh_spacing", 99}, {"viscosity", 3}}), state);
+  EXPECT_EQ(out.reply.code(), v1::BAD_PARAMETER);
+  EXPECT_NE(out.reply.error().find("server parameter"), std::string::npos) << out.reply.error();
+  EXPECT_EQ(state.server.mesh_spacing, ServerParameters{}.mesh_spacing);
   EXPECT_EQ(state.sim.parameters().viscosity, 2);
 }
 

@@ -61,7 +61,7 @@ struct FrameCost {
 // Measured directly on a SimState, without the server's threads.
 FrameCost frame_cost(std::size_t n, int repeats) {
   FrameCost c;
-  SimState state(scene_with(n), n * 2);
+  SimState state(scene_with(n), n * 2, sph::server::ServerParameters{});
   state.sim.step();  // moving particles and real statistics in the frame
 
   zmq::context_t ctx;
