@@ -1,5 +1,7 @@
 # cmake -DBINARY=path -P check_binary.cmake: fails when the binary needs libgomp (OpenMP's runtime)
-# or holds a symbol of the simulation library (sph::Simulation).
+# or holds a symbol of the simulation library or OpenMP (the library is static, so ldd cannot
+# see it; nm can).
+cmake_minimum_required(VERSION 3.20)
 execute_process(COMMAND ldd ${BINARY} OUTPUT_VARIABLE _ldd RESULT_VARIABLE _rc)
 if(NOT _rc EQUAL 0)
   message(FATAL_ERROR "ldd ${BINARY} failed (${_rc})")
@@ -11,7 +13,8 @@ execute_process(COMMAND nm -C ${BINARY} OUTPUT_VARIABLE _nm RESULT_VARIABLE _rc)
 if(NOT _rc EQUAL 0)
   message(FATAL_ERROR "nm ${BINARY} failed (${_rc})")
 endif()
-string(REGEX MATCH "[^\n]*sph::Simulation::[^\n]*" _sim_symbol "${_nm}")
+# Symbols only the simulation library (or OpenMP's runtime) defines or needs.
+string(REGEX MATCH "[^\n]*(sph::Simulation::|sph::SurfaceMesher::|sph::stability_limits|sph::parameter_table|GOMP_|omp_get_)[^\n]*" _sim_symbol "${_nm}")
 if(_sim_symbol)
   message(FATAL_ERROR "${BINARY} holds the simulation library: ${_sim_symbol}")
 endif()

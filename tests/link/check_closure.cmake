@@ -1,4 +1,5 @@
 # cmake -DTARGET=t -DCLOSURE=a,b,... -DFORBIDDEN=x,y -P check_closure.cmake
+cmake_minimum_required(VERSION 3.20)
 string(REPLACE "," ";" _closure "${CLOSURE}")
 string(REPLACE "," ";" _forbidden "${FORBIDDEN}")
 foreach(_f IN LISTS _forbidden)
@@ -6,4 +7,4 @@ foreach(_f IN LISTS _forbidden)
     message(FATAL_ERROR "${TARGET} links ${_f} (link closure: ${_closure})")
   endif()
 endforeach()
-message(STATUS "${TARGET} links none of ${_forbidden}")
+message(STATUS "${TARGET} links none of ${_forbidden} (link closure: ${_closure})")
