@@ -16,6 +16,34 @@ void delete_program(GLuint name) {
   glDeleteProgram(name);
 }
 
+void delete_texture(GLuint name) {
+  glDeleteTextures(1, &name);
+}
+void delete_framebuffer(GLuint name) {
+  glDeleteFramebuffers(1, &name);
+}
+void delete_renderbuffer(GLuint name) {
+  glDeleteRenderbuffers(1, &name);
+}
+
+GlTexture make_texture() {
+  GLuint name = 0;
+  glGenTextures(1, &name);
+  return GlTexture(name);
+}
+
+GlFramebuffer make_framebuffer() {
+  GLuint name = 0;
+  glGenFramebuffers(1, &name);
+  return GlFramebuffer(name);
+}
+
+GlRenderbuffer make_renderbuffer() {
+  GLuint name = 0;
+  glGenRenderbuffers(1, &name);
+  return GlRenderbuffer(name);
+}
+
 GlBuffer make_buffer() {
   GLuint name = 0;
   glGenBuffers(1, &name);

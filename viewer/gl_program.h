@@ -37,13 +37,22 @@ class GlName {
 void delete_buffer(GLuint name);
 void delete_vertex_array(GLuint name);
 void delete_program(GLuint name);
+void delete_texture(GLuint name);
+void delete_framebuffer(GLuint name);
+void delete_renderbuffer(GLuint name);
 
 using GlBuffer = GlName<delete_buffer>;
 using GlVertexArray = GlName<delete_vertex_array>;
 using GlProgram = GlName<delete_program>;
+using GlTexture = GlName<delete_texture>;
+using GlFramebuffer = GlName<delete_framebuffer>;
+using GlRenderbuffer = GlName<delete_renderbuffer>;
 
 GlBuffer make_buffer();
 GlVertexArray make_vertex_array();
+GlTexture make_texture();
+GlFramebuffer make_framebuffer();
+GlRenderbuffer make_renderbuffer();
 
 // Compiles and links a vertex and a fragment shader. Throws std::runtime_error with the
 // driver's log, naming `what`, when either fails.

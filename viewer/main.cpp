@@ -40,7 +40,11 @@ struct Options {
   std::string screenshot;
   double wait_seconds = 15;
   bool hide_ui = false;
+  std::string draw = "particles";
+  bool surface = false;
   bool mesh = false;
+  bool pass_times = false;
+  bool no_float_targets = false;
   bool colour_by_speed = false;
   bool no_particles = false;
   sph::net::ClientSecurityOptions security;  // --curve-key / --server-key
@@ -73,13 +77,31 @@ int run(const Options& o) {
   net.cmd_endpoint = o.server.empty() ? o.cmd : on_host(o.server, sph::net::kDefaultCmdEndpoint);
   net.security = sph::net::ClientSecurity(o.security);  // KeyError names the bad file
   ViewerSession session(net);
-  DisplayToggles toggles{
-      .show_particles = !o.no_particles, .show_mesh = o.mesh, .colour_by_speed = o.colour_by_speed};
-  session.set_mesh_visible(toggles.show_mesh);
-  session.set_colour_by_speed(toggles.colour_by_speed);
-
   Window window({o.width, o.height, o.fullscreen});
-  Renderer renderer;
+  Renderer renderer(o.no_float_targets);
+  const DrawModeSupport support = renderer.support();
+  std::printf("sph-viewer: %s, %s; can draw %s\n",
+              reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
+              reinterpret_cast<const char*>(glGetString(GL_VERSION)), support.list().c_str());
+  if (!support.surface)
+    std::printf("sph-viewer: no surface mode: %s\n", renderer.surface_unavailable().c_str());
+
+  DrawMode mode = o.surface ? DrawMode::surface
+                  : o.mesh  ? DrawMode::mesh
+                            : parse_draw_mode(o.draw).value_or(DrawMode::particles);
+  if (!support.can_draw(mode)) {
+    std::printf("sph-viewer: cannot draw the %s mode here; drawing particles\n",
+                std::string(to_string(mode)).c_str());
+    mode = DrawMode::particles;
+  }
+  std::fflush(stdout);
+  DisplayToggles toggles;
+  toggles.mode = mode;
+  toggles.show_particles = !o.no_particles;
+  toggles.colour_by_speed = o.colour_by_speed;
+  session.set_draw_mode(toggles.mode);
+  session.set_colour_by_speed(toggles.colour_by_speed);
+  PassTimes pass_times;
   Camera camera({}, o.pose);
   std::uint64_t uploaded_particles = 0, uploaded_mesh = 0;
 
@@ -110,7 +132,7 @@ int run(const Options& o) {
             quit = true;
             break;
           case SDLK_TAB:
-            toggles.show_mesh = !toggles.show_mesh;
+            toggles.mode = next_draw_mode(toggles.mode, support);
             break;
           case SDLK_F6:
             window.toggle_fullscreen();
@@ -158,8 +180,11 @@ int run(const Options& o) {
     draw.projection = camera.projection(h > 0 ? static_cast<float>(w) / h : 1.0f);
     draw.viewport_width = w;
     draw.viewport_height = h;
+    draw.mode = toggles.mode;
     draw.show_particles = toggles.show_particles;
-    draw.show_mesh = toggles.show_mesh;
+    draw.surface = toggles.surface;
+    // Pass times count the frames that have particles to draw.
+    renderer.set_pass_times(o.pass_times && first_particles ? &pass_times : nullptr);
     renderer.draw(draw);
 
     ImGui_ImplOpenGL3_NewFrame();
@@ -170,11 +195,11 @@ int run(const Options& o) {
       draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection,
                          session.colour_by_speed() ? renderer.speed_scale() : 0.0f});
       draw_connection_banner(session, connection);
-      toggles = draw_panel(session, toggles);
+      toggles = draw_panel(session, toggles, support);
     }
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    session.set_mesh_visible(toggles.show_mesh);
+    session.set_draw_mode(toggles.mode);
     session.set_colour_by_speed(toggles.colour_by_speed);
 
     ++frames_rendered;
@@ -212,6 +237,16 @@ int run(const Options& o) {
           frames_with_particles / work_seconds, uploads,
           uploads ? 1e3 * upload_seconds / uploads : 0.0);
     if (!o.screenshot.empty()) std::printf("wrote %s\n", o.screenshot.c_str());
+  }
+  if (o.pass_times && !pass_times.empty()) {
+    std::printf("pass times in the %s mode at %dx%d, %u particles (ms: min / median / max):\n",
+                std::string(to_string(toggles.mode)).c_str(), o.width, o.height,
+                renderer.particle_count());
+    for (const auto& p : pass_times.summary())
+      std::printf("  %-10s %8.2f %8.2f %8.2f  (%zu frames)\n", p.pass.c_str(), p.min_ms,
+                  p.median_ms, p.max_ms, p.frames);
+  }
+  if (o.frames > 0) {
     if (!first_particles) {
       std::fprintf(stderr, "sph-viewer: no particle frame arrived from %s within %.0f s\n",
                    net.pub_endpoint.c_str(), o.wait_seconds);
@@ -232,8 +267,11 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{
       "sph-viewer: draws an sph-server's fluid and steers it.\n"
-      "Keys: arrows and q/e move the camera, mouse drag orbits, wheel zooms, Tab toggles the\n"
-      "surface mesh, F6 full screen, Space or P pause/resume, Esc quits."};
+      "Keys: arrows and q/e move the camera, mouse drag orbits, wheel zooms, Tab cycles the\n"
+      "drawing mode (particles -> surface -> mesh), F6 full screen, Space or P pause/resume,\n"
+      "Esc quits. Modes: particles (shaded spheres), surface (a smooth water surface made on\n"
+      "the GPU from the particles; needs float render targets) and mesh (the server's\n"
+      "marching-cubes mesh; the server builds it only while a viewer shows it)."};
   auto* server = app.add_option("--server", o.server,
                                 "host of an sph-server on the default ports (5570 publish, "
                                 "5571 commands)")
@@ -276,10 +314,22 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--hide-ui", o.hide_ui, "draw no HUD and panel (clean pictures for tests)");
-  app.add_flag("--mesh", o.mesh, "start with the surface mesh shown (Tab toggles)");
+  auto* draw = app.add_option("--draw", o.draw, "drawing mode at start: particles, surface or mesh")
+                   ->check(CLI::IsMember({"particles", "surface", "mesh"}))
+                   ->capture_default_str();
+  auto* surface =
+      app.add_flag("--surface", o.surface, "start in the surface mode (same as --draw surface)")
+          ->excludes(draw);
+  app.add_flag("--mesh", o.mesh, "start in the mesh mode (same as --draw mesh)")
+      ->excludes(draw)
+      ->excludes(surface);
+  app.add_flag("--pass-times", o.pass_times,
+               "time each drawing pass (glFinish after each) and print min/median/max at exit");
+  app.add_flag("--no-float-targets", o.no_float_targets,
+               "behave as on a GPU that cannot render into float textures (no surface mode)");
   app.add_flag("--colour-by-speed", o.colour_by_speed, "colour particles by speed");
   app.add_flag("--no-particles", o.no_particles,
-               "start with the particles hidden (with --mesh: the surface alone)");
+               "start with the particles hidden (with --mesh: the mesh alone)");
   app.add_option("--max-fps", o.max_fps, "frame rate cap, 0 for none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

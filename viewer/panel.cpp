@@ -51,6 +51,21 @@ void draw_slider(ViewerSession& session, std::size_t i) {
   if (!s.error.empty()) ImGui::TextColored({0.95f, 0.35f, 0.3f, 1}, "  %s", s.error.c_str());
 }
 
+// The water surface's settings, with the lengths they come to at the frames' particle spacing.
+void draw_surface_settings(SurfaceStyle& style, float particle_radius) {
+  const SurfaceWorldStyle w = to_world(style, particle_radius);
+  ImGui::TextDisabled("lengths in particle spacings (%.3g m)", w.spacing);
+  ImGui::SliderFloat("sphere size (radii)", &style.sphere_scale, 0.5f, 3.0f, "%.2f");
+  ImGui::SliderFloat("smoothing radius", &style.smoothing_radius, 0.0f, 6.0f, "%.2f");
+  ImGui::SliderInt("smoothing iterations", &style.smoothing_iterations, 0, 10);
+  ImGui::SliderFloat("depth range", &style.depth_range, 0.05f, 5.0f, "%.2f");
+  ImGui::ColorEdit3("water colour", style.colour.data());
+  ImGui::SliderFloat("absorption (per spacing)", &style.absorption, 0.0f, 3.0f, "%.3f",
+                     ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("refraction", &style.refraction, 0.0f, 2.0f, "%.2f");
+  if (ImGui::Button("Surface defaults")) style = SurfaceStyle{};
+}
+
 }  // namespace
 
 void draw_connection_banner(const ViewerSession& session, ConnectionState state) {
@@ -98,7 +113,8 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
   ImGui::End();
 }
 
-DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t) {
+DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t,
+                          const DrawModeSupport& support) {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos({io.DisplaySize.x - 10, 10}, ImGuiCond_Always, {1, 0});
   ImGui::SetNextWindowBgAlpha(0.6f);
@@ -117,11 +133,25 @@ DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t) {
   if (!session.last_command_error().empty())
     ImGui::TextColored({0.95f, 0.35f, 0.3f, 1}, "%s", session.last_command_error().c_str());
   ImGui::Separator();
-  ImGui::Checkbox("Particles", &t.show_particles);
-  ImGui::SameLine();
-  ImGui::Checkbox("Surface mesh (Tab)", &t.show_mesh);
-  ImGui::SameLine();
-  ImGui::Checkbox("Colour by speed", &t.colour_by_speed);
+  ImGui::TextUnformatted("Draw (Tab cycles)");
+  for (DrawMode m : kDrawModes) {
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!support.can_draw(m));
+    if (ImGui::RadioButton(std::string(to_string(m)).c_str(), t.mode == m)) t.mode = m;
+    ImGui::EndDisabled();
+  }
+  if (!support.surface) ImGui::TextDisabled("this GPU cannot draw the surface mode");
+  if (t.mode == DrawMode::surface) {
+    const auto* frame = session.particles();
+    ImGui::PushItemWidth(160);
+    draw_surface_settings(t.surface, frame ? frame->particle_radius() : 0.0f);
+    ImGui::PopItemWidth();
+  } else {
+    ImGui::Checkbox(t.mode == DrawMode::mesh ? "Particles under the mesh" : "Particles",
+                    &t.show_particles);
+    ImGui::SameLine();
+    ImGui::Checkbox("Colour by speed", &t.colour_by_speed);
+  }
   ImGui::End();
   return t;
 }

@@ -1,19 +1,22 @@
 // The Dear ImGui windows: the original program's HUD (FPS, "Stopwatch", particle count, camera position
 // relative to the cube's centre, plus simulated time, dt, density error and connection state) and
-// the original program's panel (six sliders, Restart, pause, display toggles). Called between ImGui::NewFrame
+// the original program's panel (six sliders, Restart, pause, the drawing mode and its settings). Called between ImGui::NewFrame
 // and ImGui::Render; all decisions about values live in SliderModel / ViewerSession.
 #pragma once
 
 #include <Eigen/Core>
 
+#include "draw_mode.h"
+#include "surface_style.h"
 #include "viewer_session.h"
 
 namespace sph::viewer {
 
 struct DisplayToggles {
-  bool show_particles = true;
-  bool show_mesh = false;
+  DrawMode mode = DrawMode::particles;
+  bool show_particles = true;  // in the particles mode, and under the mesh in the mesh mode
   bool colour_by_speed = false;
+  SurfaceStyle surface;
 };
 
 struct HudInputs {
@@ -28,7 +31,9 @@ void draw_hud(const ViewerSession& session, const HudInputs& inputs);
 // A notice in the middle of the picture while nothing has arrived or the server has gone.
 void draw_connection_banner(const ViewerSession& session, ConnectionState state);
 
-// Returns the toggles after the user's clicks (the caller applies them to the session).
-DisplayToggles draw_panel(ViewerSession& session, DisplayToggles toggles);
+// Returns the toggles after the user's clicks (the caller applies them to the session). Modes the
+// GPU cannot draw are shown but cannot be chosen.
+DisplayToggles draw_panel(ViewerSession& session, DisplayToggles toggles,
+                          const DrawModeSupport& support);
 
 }  // namespace sph::viewer

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
@@ -28,7 +29,7 @@ void upload(GLenum target, const GlBuffer& buffer, const std::string& bytes) {
 
 }  // namespace
 
-Renderer::Renderer()
+Renderer::Renderer(bool deny_float_targets)
     : particle_program_(
           build_program("particle", shaders::kParticleVertex, shaders::kParticleFragment)),
       particle_view_projection_(uniform_location(particle_program_, "view_projection")),
@@ -78,6 +79,16 @@ Renderer::Renderer()
   glBindBuffer(GL_ARRAY_BUFFER, box_edges_.get());
   glBufferData(GL_ARRAY_BUFFER, sizeof(kEdges), kEdges.data(), GL_STATIC_DRAW);
   glBindVertexArray(0);
+
+  try {
+    surface_.emplace(deny_float_targets);
+  } catch (const SurfaceUnavailable& e) {
+    surface_unavailable_ = e.what();
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  while (glGetError() != GL_NO_ERROR) {
+    // A failed check leaves its errors behind; they are not the first frame's.
+  }
 }
 
 void Renderer::upload_particles(const sph::v1::ParticleFrame& frame) {
@@ -105,20 +116,66 @@ void Renderer::upload_mesh(const sph::v1::MeshFrame& frame) {
 }
 
 void Renderer::draw(const DrawSettings& s) {
-  glViewport(0, 0, s.viewport_width, s.viewport_height);
-  glClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2],
-               kBackgroundColour[3]);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point mark{}, start{};
+  if (pass_times_) {
+    glFinish();
+    start = mark = Clock::now();
+  }
+  const auto pass_done = [&](const char* name) {
+    if (!pass_times_) return;
+    glFinish();
+    const auto now = Clock::now();
+    pass_times_->add(name, std::chrono::duration<double, std::milli>(now - mark).count());
+    mark = now;
+  };
 
   const Eigen::Matrix4f view_projection = s.projection * s.view;
-  // Opaque things first, then the see-through ones over them.
-  if (s.show_particles) draw_particles(s, view_projection);
-  if (s.show_mesh) draw_mesh(view_projection);
-  draw_box(view_projection);
+  const auto clear = [&] {
+    glClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2],
+                 kBackgroundColour[3]);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_CULL_FACE);
+  };
+
+  if (s.mode == DrawMode::surface && surface_) {
+    SurfaceInputs in;
+    in.view = s.view;
+    in.projection = s.projection;
+    in.width = s.viewport_width;
+    in.height = s.viewport_height;
+    in.particle_vao = particle_vao_.get();
+    in.particle_count = static_cast<GLsizei>(particle_count_);
+    in.style = to_world(s.surface, particle_radius_m_);
+    surface_->draw(
+        in,
+        [&] {
+          clear();
+          draw_box(view_projection);
+        },
+        pass_done);
+    // Edges in front of the water over it; those behind show through it in the scene copy.
+    draw_box(view_projection, false);
+    pass_done("edges");
+  } else {
+    glViewport(0, 0, s.viewport_width, s.viewport_height);
+    clear();
+    // Opaque things first, then the see-through ones over them.
+    if (s.show_particles) draw_particles(s, view_projection);
+    pass_done("sprites");
+    if (s.mode == DrawMode::mesh) {
+      draw_mesh(view_projection);
+      pass_done("mesh");
+    }
+    draw_box(view_projection);
+    pass_done("box");
+  }
   glBindVertexArray(0);
+  if (pass_times_)
+    pass_times_->add("total",
+                     std::chrono::duration<double, std::milli>(Clock::now() - start).count());
 }
 
 void Renderer::draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection) {
@@ -156,7 +213,7 @@ void Renderer::draw_mesh(const Eigen::Matrix4f& view_projection) {
   glDrawElements(GL_TRIANGLES, mesh_indices_, GL_UNSIGNED_INT, nullptr);
 }
 
-void Renderer::draw_box(const Eigen::Matrix4f& view_projection) {
+void Renderer::draw_box(const Eigen::Matrix4f& view_projection, bool faces) {
   // The unit cube [-1, 1]^3 scaled to half the edge lengths, turned by the frame's orientation.
   Eigen::Affine3f model = Eigen::Affine3f::Identity();
   model.rotate(box_orientation_);
@@ -167,12 +224,14 @@ void Renderer::draw_box(const Eigen::Matrix4f& view_projection) {
   glBindVertexArray(box_vao_.get());
 
   // Faces: a faint glass tint, not hiding what is inside or behind, writing no depth.
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  glUniform4f(box_tint_, 0.55f, 0.7f, 0.9f, 0.08f);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, box_faces_.get());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(kFaces.size()), GL_UNSIGNED_BYTE, nullptr);
+  if (faces) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUniform4f(box_tint_, 0.55f, 0.7f, 0.9f, 0.08f);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, box_faces_.get());
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(kFaces.size()), GL_UNSIGNED_BYTE, nullptr);
+  }
 
   // Edges: solid, hidden only behind particles.
   glDisable(GL_BLEND);

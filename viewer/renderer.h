@@ -1,5 +1,6 @@
-// Draws one picture: the particles as sphere-shaded point sprites, the surface mesh, and the
-// container as a transparent cube with solid edges. Frames are uploaded to GL buffers once, when
+// Draws one picture in one of the drawing modes (draw_mode.h): the particles as sphere-shaded
+// point sprites, the screen-space water surface (surface_renderer.h), or the surface mesh, with
+// the container as a transparent cube with solid edges. Frames are uploaded to GL buffers once, when
 // they arrive, as the packed float32 bytes they travel in; drawing does no per-particle work on
 // the CPU. Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
@@ -7,10 +8,16 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "colours.h"
+#include "draw_mode.h"
 #include "gl_program.h"
+#include "pass_times.h"
 #include "sph.pb.h"
+#include "surface_renderer.h"
+#include "surface_style.h"
 
 namespace sph::viewer {
 
@@ -19,16 +26,26 @@ struct DrawSettings {
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();
   int viewport_width = 1;
   int viewport_height = 1;
+  DrawMode mode = DrawMode::particles;
+  // Particles drawn in the particles mode and under the mesh in the mesh mode.
   bool show_particles = true;
-  bool show_mesh = false;
+  SurfaceStyle surface;
   // Speed (m/s) drawn as white when colouring by speed; the frames' own maximum when 0.
   float speed_scale = 0;
 };
 
 class Renderer {
  public:
-  // Builds the programs and the cube; throws std::runtime_error with the driver's message.
-  Renderer();
+  // Builds the programs and the cube; throws std::runtime_error with the driver's message. The
+  // surface mode is left out, with the reason kept, when the context cannot draw it;
+  // `deny_float_targets` pretends so (surface_renderer.h).
+  explicit Renderer(bool deny_float_targets = false);
+
+  DrawModeSupport support() const { return {.surface = surface_.has_value()}; }
+  // Why the surface mode cannot be drawn; empty when it can.
+  const std::string& surface_unavailable() const { return surface_unavailable_; }
+  // With a sink, every pass ends in glFinish and its time goes there; nullptr for none.
+  void set_pass_times(PassTimes* sink) { pass_times_ = sink; }
 
   // Uploads a particle frame (already checked by the subscriber: sizes match the count).
   void upload_particles(const sph::v1::ParticleFrame& frame);
@@ -44,7 +61,11 @@ class Renderer {
  private:
   void draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection);
   void draw_mesh(const Eigen::Matrix4f& view_projection);
-  void draw_box(const Eigen::Matrix4f& view_projection);
+  void draw_box(const Eigen::Matrix4f& view_projection, bool faces = true);
+
+  std::optional<SurfaceRenderer> surface_;
+  std::string surface_unavailable_;
+  PassTimes* pass_times_ = nullptr;
 
   GlProgram particle_program_;
   GLint particle_view_projection_, particle_radius_, particle_pixel_scale_, particle_speed_scale_;

@@ -25,6 +25,10 @@ std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed) {
   return topics;
 }
 
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed) {
+  return viewer_topics(mode == DrawMode::mesh, colour_by_speed && mode != DrawMode::surface);
+}
+
 ViewerSession::ViewerSession(SessionSettings settings)
     : settings_(std::move(settings)),
       context_(1),
@@ -39,15 +43,19 @@ ViewerSession::ViewerSession(SessionSettings settings)
 ViewerSession::~ViewerSession() = default;
 
 void ViewerSession::resubscribe() {
-  subscriber_.set_topics(viewer_topics(mesh_visible_, colour_by_speed_));
+  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_));
+}
+
+void ViewerSession::set_draw_mode(DrawMode mode) {
+  if (mode == draw_mode_) return;
+  draw_mode_ = mode;
+  // A mesh shown after switching back on must be a new one, not the one from minutes ago.
+  if (mode != DrawMode::mesh) mesh_.reset();
+  resubscribe();
 }
 
 void ViewerSession::set_mesh_visible(bool visible) {
-  if (visible == mesh_visible_) return;
-  mesh_visible_ = visible;
-  // A mesh shown after switching back on must be a new one, not the one from minutes ago.
-  if (!visible) mesh_.reset();
-  resubscribe();
+  set_draw_mode(visible ? DrawMode::mesh : DrawMode::particles);
 }
 
 void ViewerSession::set_colour_by_speed(bool on) {
@@ -88,8 +96,9 @@ void ViewerSession::take_published(Clock::time_point now) {
 
   // Right after switching colour on or off both particle topics may be queued: the one subscribed
   // to now wins, the other only fills in until it comes.
-  const auto wanted = colour_by_speed_ ? net::kTopicParticlesSpeed : net::kTopicParticles;
-  const auto other = colour_by_speed_ ? net::kTopicParticles : net::kTopicParticlesSpeed;
+  const bool speeds = speeds_subscribed();
+  const auto wanted = speeds ? net::kTopicParticlesSpeed : net::kTopicParticles;
+  const auto other = speeds ? net::kTopicParticles : net::kTopicParticlesSpeed;
   auto it = latest.find(std::string(wanted));
   if (it == latest.end()) it = latest.find(std::string(other));
   if (it != latest.end()) {
@@ -104,7 +113,7 @@ void ViewerSession::take_published(Clock::time_point now) {
       ++particle_generation_;
     }
   }
-  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible_) {
+  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible()) {
     if (auto* frame = std::get_if<sph::v1::MeshFrame>(&m->second.body)) {
       mesh_ = std::move(*frame);
       ++mesh_generation_;

@@ -19,6 +19,7 @@
 
 #include "client.h"
 #include "command_worker.h"
+#include "draw_mode.h"
 #include "security.h"
 #include "slider_model.h"
 #include "sph.pb.h"
@@ -35,6 +36,9 @@ std::string_view to_string(ConnectionState state);
 // The topics for the display toggles: always the state; one particle topic (with speeds only when
 // colouring by speed, so plain viewers do not pay for them); the mesh only while it is shown.
 std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed);
+// The same for a drawing mode: the mesh topic in the mesh mode only; the surface mode draws from
+// positions alone, so it takes no speeds even while colouring by speed is chosen.
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed);
 
 struct SessionSettings {
   using Millis = std::chrono::milliseconds;
@@ -60,8 +64,12 @@ class ViewerSession {
   // Takes in what arrived on both sockets and sends a heartbeat when due.
   void update(Clock::time_point now = Clock::now());
 
+  // The drawing mode decides the topics (viewer_topics). set_mesh_visible(v) is the mesh mode or
+  // the particles mode.
+  void set_draw_mode(DrawMode mode);
+  DrawMode draw_mode() const { return draw_mode_; }
   void set_mesh_visible(bool visible);
-  bool mesh_visible() const { return mesh_visible_; }
+  bool mesh_visible() const { return draw_mode_ == DrawMode::mesh; }
   void set_colour_by_speed(bool on);
   bool colour_by_speed() const { return colour_by_speed_; }
   const std::set<std::string>& topics() const { return subscriber_.topics(); }
@@ -101,7 +109,10 @@ class ViewerSession {
   std::unique_ptr<CommandWorker> commands_;
   SliderModel sliders_;
 
-  bool mesh_visible_ = false;
+  // Speeds come only when they will be drawn.
+  bool speeds_subscribed() const { return colour_by_speed_ && draw_mode_ != DrawMode::surface; }
+
+  DrawMode draw_mode_ = DrawMode::particles;
   bool colour_by_speed_ = false;
   std::optional<sph::v1::ParticleFrame> particles_;
   std::uint64_t particle_generation_ = 0;
