@@ -1,7 +1,8 @@
-// The Dear ImGui windows: the original program's HUD (FPS, "Stopwatch", particle count, camera position
-// relative to the cube's centre, plus simulated time, dt, density error and connection state) and
-// the original program's panel (six sliders, Restart, pause, the drawing mode and its settings). Called between ImGui::NewFrame
-// and ImGui::Render; all decisions about values live in SliderModel / ViewerSession.
+// The Dear ImGui windows: the original program's HUD (FPS, "Stopwatch", particle count, camera
+// position relative to the cube's centre, plus simulated time, dt, density error and connection
+// state) and the original program's panel (six sliders, Restart, pause, the drawing mode and its
+// settings). Called between ImGui::NewFrame and ImGui::Render; all decisions about values live in
+// SliderModel / ViewerSession.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,8 +1,8 @@
 // Draws one picture in one of the drawing modes (draw_mode.h): the particles as sphere-shaded
 // point sprites, the screen-space water surface (surface_renderer.h), or the surface mesh, with
-// the container as a transparent cube with solid edges. Frames are uploaded to GL buffers once, when
-// they arrive, as the packed float32 bytes they travel in; drawing does no per-particle work on
-// the CPU. Needs a current OpenGL 3.3 core context for its whole life.
+// the container as a transparent cube with solid edges. Frames are uploaded to GL buffers once,
+// when they arrive, as the packed float32 bytes they travel in; drawing does no per-particle work
+// on the CPU. Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
 #include <Eigen/Core>

@@ -80,8 +80,8 @@ void bind_texture(int unit, const GlTexture& texture, GLint sampler) {
 }  // namespace
 
 SurfaceRenderer::SurfaceRenderer(bool deny_float_targets)
-    : depth_program_(build("surface depth", shaders::kSurfaceSpriteVertex,
-                           shaders::kSurfaceDepthFragment)),
+    : depth_program_(
+          build("surface depth", shaders::kSurfaceSpriteVertex, shaders::kSurfaceDepthFragment)),
       depth_view_(location(depth_program_, "view")),
       depth_projection_(location(depth_program_, "projection")),
       depth_radius_(location(depth_program_, "radius")),
@@ -155,8 +155,7 @@ void SurfaceRenderer::resize(int width, int height) {
 }
 
 void SurfaceRenderer::draw_sprites(const SurfaceInputs& in, const GlProgram& program, GLint view,
-                                   GLint proj, GLint radius, GLint pixel_scale,
-                                   int target_height) {
+                                   GLint proj, GLint radius, GLint pixel_scale, int target_height) {
   glUseProgram(program.get());
   glUniformMatrix4fv(view, 1, GL_FALSE, in.view.data());
   glUniformMatrix4fv(proj, 1, GL_FALSE, in.projection.data());
@@ -223,8 +222,8 @@ void SurfaceRenderer::draw(const SurfaceInputs& in, const std::function<void()>&
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE);
   if (in.particle_count > 0)
-    draw_sprites(in, thickness_program_, thickness_view_, thickness_projection_,
-                 thickness_radius_, thickness_pixel_scale_, th);
+    draw_sprites(in, thickness_program_, thickness_view_, thickness_projection_, thickness_radius_,
+                 thickness_pixel_scale_, th);
   glDisable(GL_BLEND);
   glBindVertexArray(empty_vao_.get());
   glUseProgram(blur_program_.get());

@@ -71,7 +71,11 @@ void main() {
 
 // One direction of the separable bilateral filter on eye depth (0 marks no fluid and is never
 // averaged in). The spatial width is a world length, so its pixel width shrinks with distance;
-// wide kernels are sampled with a stride so the cost per pixel stays bounded.
+// wide kernels are sampled with a stride so the cost per pixel stays bounded. The range term
+// measures each sample against the plane through this pixel along the local slope, not against
+// this pixel's depth, so that a face seen obliquely is smoothed as much as one seen head-on while
+// a step to fluid at another depth still cuts the average off. The slope is the central
+// difference over one standard deviation, or the gentler one-sided difference at a step.
 inline constexpr const char* kSmoothDepthFragment = R"(#version 330 core
 in vec2 uv;
 uniform sampler2D depth_in;
@@ -88,6 +92,18 @@ void main() {
     eye_depth = z;
     return;
   }
+  float k = max(1.0, floor(sigma_px + 0.5));
+  float zp = texture(depth_in, uv + k * step_uv).r;
+  float zm = texture(depth_in, uv - k * step_uv).r;
+  float sp = (zp - z) / k, sm = (z - zm) / k;
+  float slope = 0.0;
+  if (zp > 0.0 && zm > 0.0)
+    slope = abs(sp - sm) * k < 2.0 * depth_sigma ? 0.5 * (sp + sm) : (abs(sp) < abs(sm) ? sp : sm);
+  else if (zp > 0.0)
+    slope = sp;
+  else if (zm > 0.0)
+    slope = sm;
+
   int reach = int(ceil(2.0 * sigma_px));
   float stride = 1.0;
   if (reach > max_taps) {
@@ -99,10 +115,11 @@ void main() {
     float offset = float(i) * stride;
     float s = texture(depth_in, uv + offset * step_uv).r;
     if (s <= 0.0) continue;
-    float dz = (s - z) / depth_sigma;
+    float here = s - slope * offset;  // the sample carried along the slope to this pixel
+    float dz = (here - z) / depth_sigma;
     float x = offset / sigma_px;
     float w = exp(-0.5 * (x * x + dz * dz));
-    sum += w * s;
+    sum += w * here;
     weights += w;
   }
   eye_depth = sum / weights;

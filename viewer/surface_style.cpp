@@ -7,9 +7,8 @@ namespace sph::viewer {
 
 SurfaceWorldStyle to_world(const SurfaceStyle& s, float particle_radius_m) {
   // A frame without a radius (an empty scene) still gets finite, positive sizes.
-  const float radius = std::isfinite(particle_radius_m) && particle_radius_m > 0
-                           ? particle_radius_m
-                           : 0.01f;
+  const float radius =
+      std::isfinite(particle_radius_m) && particle_radius_m > 0 ? particle_radius_m : 0.01f;
   const float spacing = 2 * radius;
   SurfaceWorldStyle w;
   w.spacing = spacing;

@@ -32,10 +32,10 @@ struct SurfaceStyle {
 
 // A style in world units for a frame of a given particle radius (m).
 struct SurfaceWorldStyle {
-  float sphere_radius = 0;     // m
-  float smoothing_sigma = 0;   // m
+  float sphere_radius = 0;    // m
+  float smoothing_sigma = 0;  // m
   int iterations = 0;
-  float depth_sigma = 0;       // m
+  float depth_sigma = 0;  // m
   std::array<float, 3> colour{};
   std::array<float, 3> absorption_per_m{};  // 1/m per channel (Beer-Lambert)
   float scattering_per_m = 0;  // 1/m, the rate at which the water's colour replaces the picture

@@ -1,6 +1,7 @@
 // The real sph-viewer against a real sph-server with no display (SDL_VIDEODRIVER=offscreen):
 // its screenshot must show the cube's edges where the camera projection puts them, turned by the
-// frame's orientation, and blue particle pixels exactly where the particles are.
+// frame's orientation, and blue particle pixels exactly where the particles are; in the surface
+// mode, water over the same pixels without the sprites' bumps.
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -276,6 +278,175 @@ TEST(ViewerScreenshot, TheCubeIsTurnedByTheFramesOrientation) {
   EXPECT_LT(upright, 0.5) << "the edges are where an unturned cube would be";
 }
 
+// Pixels within `radius_px` of the 12 edges of the box (where lines cross the fluid's picture).
+std::vector<bool> near_box_edges(const Eigen::Quaternionf& orientation,
+                                 const Eigen::Vector3f& box_size, const Camera& camera,
+                                 float radius_px) {
+  const Eigen::Matrix4f vp = camera.projection(float(kWidth) / kHeight) * camera.view();
+  std::vector<bool> mask(std::size_t(kWidth) * kHeight, false);
+  const auto corner = [&](int k) {
+    const Eigen::Vector3f unit(k & 1 ? 1.f : -1.f, k & 2 ? 1.f : -1.f, k & 4 ? 1.f : -1.f);
+    return Eigen::Vector3f(orientation * (0.5f * box_size.cwiseProduct(unit)));
+  };
+  const int r = int(std::ceil(radius_px));
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      const int differ = a ^ b;
+      if (differ != 1 && differ != 2 && differ != 4) continue;
+      for (int s = 0; s <= 400; ++s) {
+        const float t = s / 400.0f;
+        const auto p = project_to_pixels((1 - t) * corner(a) + t * corner(b), vp, kWidth, kHeight);
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dx = -r; dx <= r; ++dx) {
+            const int x = int(p.pixel.x()) + dx, y = int(p.pixel.y()) + dy;
+            if (x >= 0 && y >= 0 && x < kWidth && y < kHeight)
+              mask[std::size_t(y) * kWidth + x] = true;
+          }
+      }
+    }
+  return mask;
+}
+
+std::vector<bool> blue_pixels(const Image& img) {
+  std::vector<bool> mask(std::size_t(kWidth) * kHeight, false);
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      mask[std::size_t(y) * kWidth + x] = is_particle_blue(img.at(x, y));
+  return mask;
+}
+
+double luminance(const std::uint8_t* p) {
+  return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+}
+
+// Local intensity variation: the mean over the `region` of how far a pixel's luminance is from
+// the mean of its four neighbours (a discrete Laplacian), in 8-bit steps.
+double local_variation(const Image& img, const std::vector<bool>& region) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 1; y < kHeight - 1; ++y)
+    for (int x = 1; x < kWidth - 1; ++x) {
+      if (!region[std::size_t(y) * kWidth + x]) continue;
+      const double around = 0.25 * (luminance(img.at(x - 1, y)) + luminance(img.at(x + 1, y)) +
+                                    luminance(img.at(x, y - 1)) + luminance(img.at(x, y + 1)));
+      sum += std::abs(luminance(img.at(x, y)) - around);
+      ++n;
+    }
+  return n ? sum / n : 0.0;
+}
+
+TEST(ViewerScreenshot, TheSurfaceModeCoversTheFluidAndIsSmoothWhereTheSpritesAreBumpy) {
+  // A paused server: both pictures show the same frame.
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  const v1::ParticleFrame frame = fetch_frame(server.endpoints.pub);
+  ASSERT_GT(frame.particle_count(), 100u);
+  test::TempDir dir;
+  const Image sprites = screenshot(server.endpoints, dir);
+  const Image surface = screenshot(server.endpoints, dir, {"--surface"});
+  ASSERT_EQ(sprites.width, kWidth);
+  ASSERT_EQ(surface.width, kWidth);
+
+  const Camera camera;
+  const auto particles = project_particles(frame, camera);
+  const auto sprite_blue = blue_pixels(sprites);
+  const auto surface_blue = blue_pixels(surface);
+  // The surface's spheres are a little larger than the particles' (SurfaceStyle::sphere_scale).
+  const auto near_fluid = particle_mask(particles, 1.5f);
+  int sprite_count = 0, both = 0, outside = 0;
+  for (std::size_t i = 0; i < sprite_blue.size(); ++i) {
+    sprite_count += sprite_blue[i];
+    both += sprite_blue[i] && surface_blue[i];
+    outside += surface_blue[i] && !near_fluid[i];
+  }
+  RecordProperty("sprite_pixels", std::to_string(sprite_count));
+  RecordProperty("covered_pixels", std::to_string(both));
+  RecordProperty("pixels_outside", std::to_string(outside));
+  ASSERT_GT(sprite_count, 2000);
+  EXPECT_GE(both, 0.9 * sprite_count) << "the surface leaves out part of the fluid";
+  EXPECT_LE(outside, 0.002 * sprite_count) << "the surface spills beyond the fluid";
+
+  // Inside the fluid (blue in both pictures three pixels around, away from the box's edges):
+  // the sprites' shading varies from pixel to pixel, the surface's hardly.
+  const auto edges = near_box_edges(orientation_from_wire(frame.orientation()),
+                                    box_size_from_wire(frame.box_size()), camera, 4);
+  std::vector<bool> inside(sprite_blue.size(), false);
+  int inside_count = 0;
+  for (int y = 3; y < kHeight - 3; ++y)
+    for (int x = 3; x < kWidth - 3; ++x) {
+      bool all = !edges[std::size_t(y) * kWidth + x];
+      for (int dy = -3; dy <= 3 && all; ++dy)
+        for (int dx = -3; dx <= 3 && all; ++dx) {
+          const std::size_t j = std::size_t(y + dy) * kWidth + x + dx;
+          all = sprite_blue[j] && surface_blue[j];
+        }
+      inside[std::size_t(y) * kWidth + x] = all;
+      inside_count += all;
+    }
+  ASSERT_GT(inside_count, 1000);
+  const double bumpy = local_variation(sprites, inside);
+  const double smooth = local_variation(surface, inside);
+  RecordProperty("sprite_variation", std::to_string(bumpy));
+  RecordProperty("surface_variation", std::to_string(smooth));
+  EXPECT_GT(bumpy, 4.0) << "the sprite picture is not bumpy: the measure sees nothing";
+  EXPECT_LT(smooth * 5, bumpy) << "sprites " << bumpy << ", surface " << smooth;
+}
+
+TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  test::TempDir dir;
+  const std::string png = (dir.path() / "gl33.png").string();
+  const std::vector<std::string> args{"--pub",
+                                      server.endpoints.pub,
+                                      "--cmd",
+                                      server.endpoints.cmd,
+                                      "--frames",
+                                      "3",
+                                      "--screenshot",
+                                      png,
+                                      "--hide-ui",
+                                      "--width",
+                                      std::to_string(kWidth),
+                                      "--height",
+                                      std::to_string(kHeight),
+                                      "--surface"};
+  // Mesa's software renderer held to OpenGL 3.3 core, GLSL 3.30 and the extensions of 2010.
+  const std::map<std::string, std::string> gl33{{"SDL_VIDEODRIVER", "offscreen"},
+                                                {"MESA_GL_VERSION_OVERRIDE", "3.3"},
+                                                {"MESA_GLSL_VERSION_OVERRIDE", "330"},
+                                                {"MESA_EXTENSION_MAX_YEAR", "2010"}};
+  {
+    test::ChildProcess viewer(SPH_VIEWER_BIN, args, gl33);
+    ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
+    EXPECT_NE(viewer.output().find(" 3.3 "), std::string::npos) << viewer.output();
+    EXPECT_NE(viewer.output().find("can draw particles, surface, mesh"), std::string::npos)
+        << viewer.output();
+    const Image img = load_png(png);
+    ASSERT_EQ(img.width, kWidth);
+    int blue = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) blue += is_particle_blue(img.at(x, y));
+    EXPECT_GT(blue, 1000);
+  }
+  // Without renderable float textures the surface mode is not offered: the viewer says so and
+  // draws the particles instead.
+  std::vector<std::string> no_float = args;
+  no_float.push_back("--no-float-targets");
+  test::ChildProcess viewer(SPH_VIEWER_BIN, no_float, gl33);
+  ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
+  EXPECT_NE(viewer.output().find("can draw particles, mesh\n"), std::string::npos)
+      << viewer.output();
+  EXPECT_NE(viewer.output().find("no surface mode: cannot render into float textures"),
+            std::string::npos)
+      << viewer.output();
+  EXPECT_NE(viewer.output().find("drawing particles"), std::string::npos) << viewer.output();
+  const Image img = load_png(png);
+  ASSERT_EQ(img.width, kWidth);
+  int blue = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) blue += is_particle_blue(img.at(x, y));
+  EXPECT_GT(blue, 1000);
+}
+
 TEST(ViewerScreenshot, WorksUnderXvfbToo) {
   const std::string xvfb_run = "/usr/bin/xvfb-run";
   if (!std::filesystem::exists(xvfb_run)) GTEST_SKIP() << "xvfb-run is not installed";
@@ -317,6 +488,8 @@ TEST(ViewerCommandLine, HelpAndBadOptions) {
   test::ChildProcess help(SPH_VIEWER_BIN, {"--help"});
   EXPECT_EQ(help.wait(10s), std::optional<int>(0));
   EXPECT_NE(help.output().find("--screenshot"), std::string::npos);
+  EXPECT_NE(help.output().find("--surface"), std::string::npos);
+  EXPECT_NE(help.output().find("particles -> surface -> mesh"), std::string::npos) << help.output();
 
   test::ChildProcess bad_name(SPH_VIEWER_BIN, {"--frames", "1", "--screenshot", "out.jpg"});
   EXPECT_NE(bad_name.wait(10s), std::optional<int>(0));

@@ -1,7 +1,7 @@
 // The viewer's network session against a real sph-server, without a window: late joining,
-// subscriptions that follow the display toggles (the mesh only while shown), sliders that send
-// one set per drag and follow changes made elsewhere, pending values and Restart, pause, and
-// reconnecting to a server that went away and came back.
+// subscriptions that follow the display toggles and drawing modes (the mesh only in the mesh mode),
+// sliders that send one set per drag and follow changes made elsewhere, pending values and Restart,
+// pause, and reconnecting to a server that went away and came back.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -43,6 +43,54 @@ TEST(ViewerTopics, FollowTheDisplayToggles) {
   EXPECT_EQ(viewer_topics(true, false), (S{"state", "particles/plain", "mesh"}));
   EXPECT_EQ(viewer_topics(false, true), (S{"state", "particles/speed"}));
   EXPECT_EQ(viewer_topics(true, true), (S{"state", "particles/speed", "mesh"}));
+}
+
+TEST(ViewerTopics, FollowTheDrawMode) {
+  using S = std::set<std::string>;
+  EXPECT_EQ(viewer_topics(DrawMode::particles, false), (S{"state", "particles/plain"}));
+  EXPECT_EQ(viewer_topics(DrawMode::surface, false), (S{"state", "particles/plain"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false), (S{"state", "particles/plain", "mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::particles, true), (S{"state", "particles/speed"}));
+  // The surface is drawn from positions alone: no speeds even while colouring by speed is on.
+  EXPECT_EQ(viewer_topics(DrawMode::surface, true), (S{"state", "particles/plain"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, true), (S{"state", "particles/speed", "mesh"}));
+}
+
+TEST(ViewerSession, TabThroughTheModesSubscribesToTheMeshInTheMeshModeOnly) {
+  auto server = test::start_server({"--scene", test::test_scene()});
+  ViewerSession session(settings_for(server.endpoints));
+  session.set_colour_by_speed(true);
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 15s, [&] { session.update(); }));
+  const DrawModeSupport all;
+  const std::string mesh_topic(net::kTopicMesh);
+
+  // particles -> surface: particle frames (plain ones) go on coming, no mesh, none built.
+  session.set_draw_mode(next_draw_mode(session.draw_mode(), all));
+  ASSERT_EQ(session.draw_mode(), DrawMode::surface);
+  EXPECT_EQ(session.topics(), viewer_topics(DrawMode::surface, true));
+  EXPECT_EQ(session.topics().count(mesh_topic), 0u);
+  const auto before = session.particle_generation();
+  ASSERT_TRUE(eventually([&] { return session.particle_generation() > before + 3; }, 15s,
+                         [&] { session.update(); }));
+  eventually([] { return false; }, 1000ms, [&] { session.update(); });
+  EXPECT_EQ(session.mesh(), nullptr);
+  EXPECT_TRUE(session.particles()->speed().empty()) << "speeds are not drawn in the surface mode";
+  EXPECT_EQ(session.particles()->stats().mesh_ms(), 0.0) << "the server built a mesh for nobody";
+
+  // surface -> mesh: the mesh comes.
+  session.set_draw_mode(next_draw_mode(session.draw_mode(), all));
+  ASSERT_EQ(session.draw_mode(), DrawMode::mesh);
+  EXPECT_EQ(session.topics().count(mesh_topic), 1u);
+  ASSERT_TRUE(eventually([&] { return session.mesh() != nullptr; }, 20s, [&] { session.update(); }))
+      << "no mesh frame in the mesh mode";
+
+  // mesh -> particles: the mesh goes again.
+  session.set_draw_mode(next_draw_mode(session.draw_mode(), all));
+  ASSERT_EQ(session.draw_mode(), DrawMode::particles);
+  EXPECT_EQ(session.topics(), viewer_topics(DrawMode::particles, true));
+  eventually([] { return false; }, 1000ms, [&] { session.update(); });
+  EXPECT_EQ(session.mesh(), nullptr);
 }
 
 TEST(ViewerSession, ConnectingUntilAServerAnswers) {
