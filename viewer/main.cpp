@@ -79,7 +79,7 @@ int run(const Options& o) {
   ViewerSession session(net);
   Window window({o.width, o.height, o.fullscreen});
   Renderer renderer(o.no_float_targets);
-  const DrawModeSupport support = renderer.support();
+  DrawModeSupport support = renderer.support();
   std::printf("sph-viewer: %s, %s; can draw %s\n",
               reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
               reinterpret_cast<const char*>(glGetString(GL_VERSION)), support.list().c_str());
@@ -186,6 +186,13 @@ int run(const Options& o) {
     // Pass times count the frames that have particles to draw.
     renderer.set_pass_times(o.pass_times && first_particles ? &pass_times : nullptr);
     renderer.draw(draw);
+    if (support.surface && !renderer.support().surface) {
+      std::printf("sph-viewer: the surface mode stopped: %s; can draw %s\n",
+                  renderer.surface_unavailable().c_str(), renderer.support().list().c_str());
+      std::fflush(stdout);
+      support = renderer.support();
+      if (!support.can_draw(toggles.mode)) toggles.mode = DrawMode::particles;
+    }
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplSDL2_NewFrame();

@@ -122,7 +122,7 @@ void Renderer::draw(const DrawSettings& s) {
     glFinish();
     start = mark = Clock::now();
   }
-  const auto pass_done = [&](const char* name) {
+  const PassDone pass_done = [&](const char* name) {
     if (!pass_times_) return;
     glFinish();
     const auto now = Clock::now();
@@ -131,37 +131,22 @@ void Renderer::draw(const DrawSettings& s) {
   };
 
   const Eigen::Matrix4f view_projection = s.projection * s.view;
-  const auto clear = [&] {
-    glClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2],
-                 kBackgroundColour[3]);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDisable(GL_CULL_FACE);
-  };
-
+  bool drawn = false;
   if (s.mode == DrawMode::surface && surface_) {
-    SurfaceInputs in;
-    in.view = s.view;
-    in.projection = s.projection;
-    in.width = s.viewport_width;
-    in.height = s.viewport_height;
-    in.particle_vao = particle_vao_.get();
-    in.particle_count = static_cast<GLsizei>(particle_count_);
-    in.style = to_world(s.surface, particle_radius_m_);
-    surface_->draw(
-        in,
-        [&] {
-          clear();
-          draw_box(view_projection);
-        },
-        pass_done);
-    // Edges in front of the water over it; those behind show through it in the scene copy.
-    draw_box(view_projection, false);
-    pass_done("edges");
-  } else {
+    try {
+      draw_surface(s, view_projection, pass_done);
+      drawn = true;
+    } catch (const SurfaceUnavailable& e) {
+      // Targets the size of a new window may be refused: the surface mode goes, and this frame
+      // is drawn as particles.
+      surface_.reset();
+      surface_unavailable_ = e.what();
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
+  }
+  if (!drawn) {
     glViewport(0, 0, s.viewport_width, s.viewport_height);
-    clear();
+    clear_scene();
     // Opaque things first, then the see-through ones over them.
     if (s.show_particles) draw_particles(s, view_projection);
     pass_done("sprites");
@@ -176,6 +161,37 @@ void Renderer::draw(const DrawSettings& s) {
   if (pass_times_)
     pass_times_->add("total",
                      std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+}
+
+void Renderer::clear_scene() {
+  glClearColor(kBackgroundColour[0], kBackgroundColour[1], kBackgroundColour[2],
+               kBackgroundColour[3]);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+}
+
+void Renderer::draw_surface(const DrawSettings& s, const Eigen::Matrix4f& view_projection,
+                            const PassDone& pass_done) {
+  SurfaceInputs in;
+  in.view = s.view;
+  in.projection = s.projection;
+  in.width = s.viewport_width;
+  in.height = s.viewport_height;
+  in.particle_vao = particle_vao_.get();
+  in.particle_count = static_cast<GLsizei>(particle_count_);
+  in.style = to_world(s.surface, particle_radius_m_);
+  surface_->draw(
+      in,
+      [&] {
+        clear_scene();
+        draw_box(view_projection);
+      },
+      pass_done);
+  // Edges in front of the water over it; those behind show through it in the scene copy.
+  draw_box(view_projection, false);
+  pass_done("edges");
 }
 
 void Renderer::draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection) {

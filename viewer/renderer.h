@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -41,6 +42,8 @@ class Renderer {
   // `deny_float_targets` pretends so (surface_renderer.h).
   explicit Renderer(bool deny_float_targets = false);
 
+  // What this context can draw; the surface mode may go after the first frames (a target of a
+  // new size refused), never come back.
   DrawModeSupport support() const { return {.surface = surface_.has_value()}; }
   // Why the surface mode cannot be drawn; empty when it can.
   const std::string& surface_unavailable() const { return surface_unavailable_; }
@@ -61,6 +64,11 @@ class Renderer {
  private:
   void draw_particles(const DrawSettings& s, const Eigen::Matrix4f& view_projection);
   void draw_mesh(const Eigen::Matrix4f& view_projection);
+  using PassDone = std::function<void(const char*)>;
+  void clear_scene();
+  // Throws SurfaceUnavailable when the targets cannot be sized to the picture.
+  void draw_surface(const DrawSettings& s, const Eigen::Matrix4f& view_projection,
+                    const PassDone& pass_done);
   void draw_box(const Eigen::Matrix4f& view_projection, bool faces = true);
 
   std::optional<SurfaceRenderer> surface_;

@@ -97,12 +97,20 @@ void main() {
   float zm = texture(depth_in, uv - k * step_uv).r;
   float sp = (zp - z) / k, sm = (z - zm) / k;
   float slope = 0.0;
-  if (zp > 0.0 && zm > 0.0)
-    slope = abs(sp - sm) * k < 2.0 * depth_sigma ? 0.5 * (sp + sm) : (abs(sp) < abs(sm) ? sp : sm);
-  else if (zp > 0.0)
+  if (zp > 0.0 && zm > 0.0) {
+    float gentle = abs(sp) < abs(sm) ? sp : sm;
+    float tilt = gentle * pixels_per_m / z;
+    bool step = abs(sp - sm) * k > 2.0 * depth_sigma * sqrt(1.0 + tilt * tilt);
+    slope = step ? gentle : 0.5 * (sp + sm);
+  } else if (zp > 0.0)
     slope = sp;
   else if (zm > 0.0)
     slope = sm;
+
+  // A bump of a given height on a face tilted away by an angle t changes the depth by 1 / cos t
+  // times as much, so the range term widens with the slope (tan t = slope * pixels per m / z).
+  float tilt = slope * pixels_per_m / z;
+  float range = depth_sigma * sqrt(1.0 + tilt * tilt);
 
   int reach = int(ceil(2.0 * sigma_px));
   float stride = 1.0;
@@ -116,7 +124,7 @@ void main() {
     float s = texture(depth_in, uv + offset * step_uv).r;
     if (s <= 0.0) continue;
     float here = s - slope * offset;  // the sample carried along the slope to this pixel
-    float dz = (here - z) / depth_sigma;
+    float dz = (here - z) / range;
     float x = offset / sigma_px;
     float w = exp(-0.5 * (x * x + dz * dz));
     sum += w * here;

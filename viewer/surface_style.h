@@ -20,7 +20,7 @@ struct SurfaceStyle {
   // range term), so the front of the fluid does not melt into a part behind it.
   float depth_range = 1.0f;
   // Colour the water scatters back where it is deep, linear RGB in 0..1.
-  std::array<float, 3> colour = {0.10f, 0.40f, 0.85f};
+  std::array<float, 3> colour = {0.05f, 0.28f, 0.62f};
   // Optical depth per particle spacing of water: the picture behind fades by Beer-Lambert's law,
   // each channel by how little of it the colour has (red goes first, as in real water), and the
   // water's colour takes its place at the same rate.
