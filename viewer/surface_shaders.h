@@ -222,7 +222,9 @@ void main() {
   vec2 shift = n.xy * refraction * t * vec2(projection[0][0], projection[1][1]) * 0.5 / z;
   vec3 behind = texture(scene_in, clamp(uv - shift, 0.0, 1.0)).rgb;
   float lit = 0.55 + 0.45 * max(dot(n, light_eye), 0.0);
-  vec3 body = mix(behind * exp(-absorption * t), water_colour * lit, 1.0 - exp(-scattering * t));
+  // Even the thinnest water (a lone drop) keeps some of its colour, or spray reads as bubbles.
+  float opacity = 1.0 - 0.6 * exp(-scattering * t);
+  vec3 body = mix(behind * exp(-absorption * t), water_colour * lit, opacity);
 
   vec3 h = normalize(light_eye + v);
   float specular = pow(max(dot(n, h), 0.0), 120.0);
