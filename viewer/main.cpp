@@ -1,6 +1,6 @@
-// sph-viewer: connects to an sph-server, draws the fluid, and holds the original program's sliders and HUD.
-// The lifecycle follows Dear ImGui's SDL2 + OpenGL3 example: init SDL, GL, ImGui; per frame poll
-// events, take network input, build the UI, draw, swap; shut down in reverse order.
+// sph-viewer: connects to an sph-server, draws the fluid, and holds the original program's sliders
+// and HUD. The lifecycle follows Dear ImGui's SDL2 + OpenGL3 example: init SDL, GL, ImGui; per
+// frame poll events, take network input, build the UI, draw, swap; shut down in reverse order.
 #include <SDL.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <backends/imgui_impl_sdl.h>
@@ -199,8 +199,10 @@ int run(const Options& o) {
     ImGui::NewFrame();
     if (!o.hide_ui) {
       // The cube's centre is the world origin, so the eye is already relative to it.
+      // Speeds are drawn, and received, in the particles and mesh modes only.
+      const bool speeds = session.colour_by_speed() && toggles.mode != DrawMode::surface;
       draw_hud(session, {ImGui::GetIO().Framerate, camera.eye(), connection,
-                         session.colour_by_speed() ? renderer.speed_scale() : 0.0f});
+                         speeds ? renderer.speed_scale() : 0.0f, toggles.mode});
       draw_connection_banner(session, connection);
       toggles = draw_panel(session, toggles, support);
     }
@@ -249,6 +251,12 @@ int run(const Options& o) {
     std::printf("pass times in the %s mode at %dx%d, %u particles (ms: min / median / max):\n",
                 std::string(to_string(toggles.mode)).c_str(), o.width, o.height,
                 renderer.particle_count());
+    // The machine's load at the end of the run, since other work skews the figures.
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      char line[128] = {};
+      if (std::fgets(line, sizeof line, f)) std::printf("  load average: %s", line);
+      std::fclose(f);
+    }
     for (const auto& p : pass_times.summary())
       std::printf("  %-10s %8.2f %8.2f %8.2f  (%zu frames)\n", p.pass.c_str(), p.min_ms,
                   p.median_ms, p.max_ms, p.frames);

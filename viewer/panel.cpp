@@ -109,6 +109,7 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
   }
   ImGui::Text("Camera       X %.2f  Y %.2f  Z %.2f m", in.camera_from_centre.x(),
               in.camera_from_centre.y(), in.camera_from_centre.z());
+  ImGui::Text("Drawing      %s (Tab)", std::string(to_string(in.mode)).c_str());
   if (in.speed_scale > 0) ImGui::Text("Colour       blue 0 .. white %.2f m/s", in.speed_scale);
   ImGui::End();
 }

@@ -25,6 +25,7 @@ struct HudInputs {
   Eigen::Vector3f camera_from_centre = Eigen::Vector3f::Zero();  // m
   ConnectionState connection = ConnectionState::connecting;
   float speed_scale = 0;  // m/s drawn white when colouring by speed, 0 when not colouring
+  DrawMode mode = DrawMode::particles;
 };
 
 void draw_hud(const ViewerSession& session, const HudInputs& inputs);
