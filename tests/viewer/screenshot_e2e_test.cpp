@@ -417,7 +417,9 @@ TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
   {
     test::ChildProcess viewer(SPH_VIEWER_BIN, args, gl33);
     ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
-    EXPECT_NE(viewer.output().find(" 3.3 "), std::string::npos) << viewer.output();
+    // The overrides hold only for Mesa; another driver is still asked for 3.3 core alone.
+    if (viewer.output().find("Mesa") != std::string::npos)
+      EXPECT_NE(viewer.output().find(" 3.3 "), std::string::npos) << viewer.output();
     EXPECT_NE(viewer.output().find("can draw particles, surface, mesh"), std::string::npos)
         << viewer.output();
     const Image img = load_png(png);
