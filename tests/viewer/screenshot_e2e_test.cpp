@@ -416,7 +416,7 @@ TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
                                                 {"MESA_GLSL_VERSION_OVERRIDE", "330"},
                                                 {"MESA_EXTENSION_MAX_YEAR", "2010"}};
   {
-    test::ChildProcess viewer(SPH_VIEWER_BIN, args, gl33);
+    test::ChildProcess viewer(SPH_VIEWER_BIN, args, test::ChildOptions{.env = gl33});
     ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
     // The overrides hold only for Mesa; another driver is still asked for 3.3 core alone.
     if (viewer.output().find("Mesa") != std::string::npos)
@@ -434,7 +434,7 @@ TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
   // draws the particles instead.
   std::vector<std::string> no_float = args;
   no_float.push_back("--no-float-targets");
-  test::ChildProcess viewer(SPH_VIEWER_BIN, no_float, gl33);
+  test::ChildProcess viewer(SPH_VIEWER_BIN, no_float, test::ChildOptions{.env = gl33});
   ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
   EXPECT_NE(viewer.output().find("can draw particles, mesh\n"), std::string::npos)
       << viewer.output();
