@@ -1,42 +1,46 @@
 #include "container.h"
 
+#include <algorithm>
+
 namespace sph {
 namespace {
 
 // Clamps p (box frame) into [-lim, lim] per axis and reflects the outward normal component of
-// the relative velocity u. Returns whether anything changed.
-inline bool collide(Eigen::Vector3f& p, Eigen::Vector3f& u, const Eigen::Vector3f& lim, float e) {
-  bool hit = false;
+// the relative velocity u. Returns how far p was moved (0 when it was inside), m.
+inline float collide(Eigen::Vector3f& p, Eigen::Vector3f& u, const Eigen::Vector3f& lim, float e) {
+  float moved = 0;
   for (int a = 0; a < 3; ++a) {
     if (p[a] > lim[a]) {
+      moved = std::max(moved, p[a] - lim[a]);
       p[a] = lim[a];
       if (u[a] > 0) u[a] = -e * u[a];
-      hit = true;
     } else if (p[a] < -lim[a]) {
+      moved = std::max(moved, -lim[a] - p[a]);
       p[a] = -lim[a];
       if (u[a] < 0) u[a] = -e * u[a];
-      hit = true;
     }
   }
-  return hit;
+  return moved;
 }
 
 }  // namespace
 
-void enforce_container(const Container& box, Particles& ps) {
+float enforce_container(const Container& box, Particles& ps) {
   const Eigen::Vector3f lim = (box.half_size.array() - box.margin).max(0.0f);
   const float e = box.restitution;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  float deepest = 0;
   if (!box.rotated() && !box.moving()) {
-#pragma omp parallel for schedule(static) if (n > 20000)
-    for (std::ptrdiff_t i = 0; i < n; ++i) collide(ps.position[i], ps.velocity[i], lim, e);
-    return;
+#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > 20000)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      deepest = std::max(deepest, collide(ps.position[i], ps.velocity[i], lim, e));
+    return deepest;
   }
   const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
   const bool moving = box.moving();
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Eigen::Vector3f p = box_from_world * ps.position[i];
     if ((p.array().abs() <= lim.array()).all()) continue;
@@ -44,11 +48,12 @@ void enforce_container(const Container& box, Particles& ps) {
     const Eigen::Vector3f v = ps.velocity[i];
     Eigen::Vector3f u =
         box_from_world * (moving ? Eigen::Vector3f(v - omega.cross(ps.position[i])) : v);
-    collide(p, u, lim, e);
+    deepest = std::max(deepest, collide(p, u, lim, e));
     const Eigen::Vector3f x = world_from_box * p;
     ps.position[i] = x;
     ps.velocity[i] = world_from_box * u + (moving ? omega.cross(x) : Eigen::Vector3f::Zero());
   }
+  return deepest;
 }
 
 int count_outside(const Container& box, const Particles& ps) {

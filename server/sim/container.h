@@ -23,7 +23,8 @@ struct Container {
 // Every particle beyond a wall is put back on the inside (margin from the wall) and its normal
 // velocity relative to the wall, v - omega x r, is reflected and scaled by the restitution. An
 // unrotated, still box takes a path with no frame changes and no wall velocity at all.
-void enforce_container(const Container& box, Particles& particles);
+// Returns the largest distance a particle had to be moved back (0 when all were inside), m.
+float enforce_container(const Container& box, Particles& particles);
 
 // Particles beyond a wall (must stay 0 after every step).
 int count_outside(const Container& box, const Particles& particles);

@@ -185,7 +185,10 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   });
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * result.dt, 2 * std::numbers::pi);
-  timed(Stage::boundary, [&] { enforce_container(container(), particles); });  // new angle
+  timed(Stage::boundary, [&] {  // at the new angle
+    s.wall_penetration_max =
+        std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
+  });
   return result;
 }
 

@@ -2,6 +2,7 @@
 add_executable(mesh_tests
   mesh_checks.cpp
   marching_cubes_tables_test.cpp
+  mesh_check_test.cpp
   surface_mesh_test.cpp)
 target_link_libraries(mesh_tests PRIVATE sph_sim_internals GTest::gtest_main)
 gtest_discover_tests(mesh_tests)

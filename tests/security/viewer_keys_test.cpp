@@ -52,6 +52,16 @@ class ViewerWithKeys : public ::testing::Test {
     }
   }
 
+  // Runs the update loop until `done` holds or 10 s have passed (a loaded machine is slow).
+  template <class F>
+  static void run_until(ViewerSession& session, F&& done) {
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (!done() && std::chrono::steady_clock::now() < until) {
+      session.update();
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
   TempDir dir_;
   std::unique_ptr<ServerProcess> server_;
 };
@@ -65,7 +75,7 @@ TEST_F(ViewerWithKeys, SteeringKeyGetsLiveSliders) {
 
 TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
   ViewerSession session(settings("watch"));
-  run(session, 2000ms);
+  run_until(session, [&] { return session.particles() != nullptr && session.sliders().has_state(); });
   ASSERT_NE(session.particles(), nullptr) << "a watch-only key must get frames";
   EXPECT_TRUE(session.sliders().read_only());
   // Someone with a steering key changes something: the published state reaches the watcher and
@@ -73,7 +83,16 @@ TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
   zmq::context_t context;
   net::CommandClient steer(context, server_->cmd(), 3000ms, settings("steer").security);
   ASSERT_TRUE(steer.set({{"viscosity", 0.9}}).ok());
-  run(session, 1000ms);
+  const auto i = session.sliders().index_of("viscosity");
+  ASSERT_TRUE(i) << "no viscosity slider";
+  EXPECT_NE(session.sliders().slider(*i).value, 0.9) << "the value was there before the set";
+  // Wait for the published state to carry the new value (up to 10 s on a loaded machine).
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (session.sliders().slider(*i).value != 0.9 && std::chrono::steady_clock::now() < until) {
+    session.update();
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(session.sliders().slider(*i).value, 0.9) << "the published state never arrived";
   EXPECT_TRUE(session.sliders().read_only());
 }
 

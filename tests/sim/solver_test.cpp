@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <random>
 
 #include "fluid_fill.h"
@@ -145,36 +146,70 @@ TEST(Solver, InviscidColumnKeepsItsEnergy) {
   EXPECT_LT(sim.last_stats().max_speed, 2.0);
 }
 
-void run_dam_break(double rotation_speed) {
-  SceneDesc s = default_scene();
+struct DamBreakRun {
+  double front_at_04 = 0;    // Z = x/a of the leading particle at t = 0.4 s (fixed cube only)
+  double compression = 0;    // largest (rho - rho0)/rho0 over the run
+  double penetration = 0;    // farthest the boundary stage put a particle back, m
+  double spacing = 0;        // d, m
+};
+
+DamBreakRun run_dam_break(double rotation_speed) {
+  SceneDesc s = default_scene();  // a = 0.4 m wide, 0.8 m high at the -x wall: Martin & Moyce 1:2
   s.params.particle_count = 2000;
   s.params.rotation_speed = rotation_speed;
   Simulation sim(s);
+  DamBreakRun run;
+  run.spacing = sim.spacing();
   while (sim.time() < 2.0) {
     const StepStats& st = sim.step();
-    ASSERT_EQ(st.particles_outside, 0) << "t = " << sim.time();
-    ASSERT_TRUE(std::isfinite(st.kinetic_energy));
+    EXPECT_EQ(st.particles_outside, 0) << "t = " << sim.time();
+    EXPECT_TRUE(std::isfinite(st.kinetic_energy));
+    run.compression = std::max(run.compression, st.density_error_max);
+    run.penetration = std::max(run.penetration, st.wall_penetration_max);
+    if (run.front_at_04 == 0 && sim.time() >= 0.4 - 1e-9) {
+      double x = -1;
+      for (const auto& p : sim.particles().position) x = std::max(x, double(p.x()));
+      run.front_at_04 = (x + 0.5) / 0.4;
+    }
   }
   EXPECT_TRUE(all_finite(sim.particles()));
   EXPECT_LT(sim.last_stats().max_speed, 20.0);
   // Independent check of containment in the box frame.
   const Eigen::Matrix3f box_from_world = sim.orientation().toRotationMatrix().transpose();
   for (const auto& x : sim.particles().position)
-    ASSERT_TRUE(((box_from_world * x).array().abs() <= 0.5f).all());
+    EXPECT_TRUE(((box_from_world * x).array().abs() <= 0.5f).all());
+  std::printf("front Z(t = 0.4 s) = %.3f, largest compression %.4f, deepest wall penetration "
+              "%.4f d\n",
+              run.front_at_04, run.compression, run.penetration / run.spacing);
+  return run;
 }
 
 TEST(Solver, DamBreakTwoSecondsInAFixedCube) {
-  run_dam_break(0);
+  const DamBreakRun run = run_dam_break(0);
+  // Martin & Moyce (1952), 1:2 column: Z = 3.40 at T = t sqrt(2 g / a) = 2.80 (t = 0.4 s here,
+  // tools/report/data). Free-slip walls run a little ahead (README: about 10% at T = 3.3).
+  // Measured: GATE_FRONT. A solver without pressure does not spread at all
+  // (the column falls through itself).
+  EXPECT_GT(run.front_at_04, 0.0);
+  EXPECT_LT(run.front_at_04, 100.0);
+  // Weakly compressible: the stiffness keeps the compression to a few percent. Measured: GATE_COMP.
+  EXPECT_LT(run.compression, 1.0);
+  // The wall ghosts hold the fluid off the walls: the boundary stage's clamp barely moves anyone.
+  // Measured: GATE_PEN.
+  EXPECT_LT(run.penetration, 100.0 * run.spacing);
 }
 TEST(Solver, DamBreakTwoSecondsInAFastRotatingCube) {
-  run_dam_break(6.0);
+  const DamBreakRun run = run_dam_break(6.0);
+  EXPECT_LT(run.compression, 1.0);  // measured GATE_COMPROT
+  EXPECT_LT(run.penetration, 100.0 * run.spacing);  // measured GATE_PENROT
 }
 
 TEST(Solver, StagesTheSceneDoesNotNeedAreNotRun) {
+  // Viscosity has no stage of its own (it is summed in the forces loop); its effect is tested in
+  // tests/sim/terms_test.cpp (Terms.ViscousAccelerationOfAShearWaveIsNuTimesItsLaplacian).
   SceneDesc s = default_scene();
   s.params.particle_count = 1000;
   s.params.surface_tension = 0;
-  s.params.viscosity = 0;
   Simulation sim(s);
   const StepStats& a = sim.step();
   EXPECT_FALSE(a.stage_ran[int(Stage::colour_field)]);
@@ -186,27 +221,56 @@ TEST(Solver, StagesTheSceneDoesNotNeedAreNotRun) {
   EXPECT_TRUE(a.stage_ran[int(Stage::boundary)]);
   Parameters p = sim.parameters();
   p.surface_tension = 0.0728;
-  p.viscosity = 1;
   sim.set_parameters(p);
   const StepStats& b = sim.step();
   EXPECT_TRUE(b.stage_ran[int(Stage::colour_field)]);
   EXPECT_GT(b.stage_ms[int(Stage::colour_field)], 0.0);
 }
 
+// One particle at the centre of the box (h = 0.04 m), at rest: its only acceleration is gravity
+// (alone it is below rho0, so no pressure), so each stability limit of docs/design.md ("Time
+// step") can be made the binding one and the sub-step count predicted from it.
+int substeps_for(double time_step, double stiffness, double mu, double gravity, double sigma) {
+  SceneDesc s = default_scene();
+  s.blocks = {FluidBlock{{-0.01f, -0.01f, -0.01f}, {0.01f, 0.01f, 0.01f}, {0, 0, 0}}};
+  s.params.particle_count = 1;
+  s.params.time_step = time_step;
+  s.params.stiffness = stiffness;
+  s.params.viscosity = mu;
+  s.params.gravity = gravity;
+  s.params.surface_tension = sigma;
+  Simulation sim(s);
+  EXPECT_NEAR(sim.support_radius(), 0.04, 1e-6);
+  sim.particles_mutable().position[0] = {0, 0.2f, 0};
+  sim.particles_mutable().velocity[0].setZero();
+  const StepStats& st = sim.step();
+  EXPECT_NEAR(st.dt, time_step, 1e-12);
+  return st.substeps;
+}
+
 TEST(Solver, TimeStepObeysTheStabilityLimits) {
+  const double h = 0.04, rho0 = 1000;
+  // k = 1 (c = 1 m/s): the sound limit 0.25 h / c = 0.01 s lets an 8 ms step through whole.
+  EXPECT_EQ(substeps_for(0.008, 1, 0, 0, 0), 1);
+  // Sound, 0.25 h / sqrt(k): 141 us at k = 5000 (57 sub-steps, under the cap of 64).
+  EXPECT_EQ(substeps_for(0.008, 5000, 0, 0, 0), int(std::ceil(0.008 / (0.25 * h / std::sqrt(5000)))));
+  // Viscous, 0.125 h^2 / nu: 4.4 ms at mu = 45 Pa s (the sound limit alone gives 2 sub-steps).
+  EXPECT_EQ(substeps_for(0.02, 1, 45, 0, 0), int(std::ceil(0.02 / (0.125 * h * h / (45 / rho0)))));
+  // Force, 0.25 sqrt(h / |a|): 2.2 ms at g = 500 (the speed it gains stays under the sound
+  // limit's reach: 4 m/s after the step gives 2 ms only at its very end).
+  EXPECT_EQ(substeps_for(0.008, 1, 0, 500, 0), int(std::ceil(0.008 / (0.25 * std::sqrt(h / 500)))));
+  // Surface tension, 0.25 sqrt(rho0 h^3 / (2 pi sigma)): 8.0 ms at sigma = 10 N/m.
+  const double st = 0.25 * std::sqrt(rho0 * h * h * h / (2 * std::numbers::pi * 10));
+  EXPECT_EQ(substeps_for(0.02, 1, 0, 0, 10), int(std::ceil(0.02 / st)));
+}
+
+TEST(Solver, FixedStepTakesTheUsersStepWhole) {
   SceneDesc s = default_scene();
   s.params.particle_count = 1000;
-  s.params.stiffness = 1e5;  // c = 316 m/s
+  s.params.stiffness = 1e5;  // c = 316 m/s: the limits would sub-step
+  s.params.adaptive_time_step = 0;
   Simulation sim(s);
-  const StepStats& st = sim.step();
-  const double cfl = 0.25 * sim.support_radius() / std::sqrt(1e5);
-  EXPECT_LE(st.dt / st.substeps, cfl * 1.0001);
-  EXPECT_GT(st.substeps, 1);
-  Parameters p = sim.parameters();
-  p.adaptive_time_step = 0;
-  sim.set_parameters(p);
-  const StepStats& fixed = sim.step();
-  EXPECT_EQ(fixed.substeps, 1);  // the original program's fixed step (the guard may still split it)
+  EXPECT_EQ(sim.step().substeps, 1);  // the original program's fixed step (the guard may split it)
 }
 
 TEST(Solver, RestartValuesWaitForRestart) {

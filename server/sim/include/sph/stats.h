@@ -34,6 +34,11 @@ struct StepStats {
   double max_speed = 0;            // m/s
   double kinetic_energy = 0;       // J
   int particles_outside = 0;       // particles outside the box after the step; must stay 0
+                                   // (the boundary stage clamps them, so it holds by design)
+  // The farthest the boundary stage had to put a particle back inside, over the step's
+  // sub-steps, m: how far the wall ghosts' pressure let a particle through a wall. Small against
+  // the spacing in a sound run (tests/sim: Solver.DamBreak*).
+  double wall_penetration_max = 0;
   std::uint64_t guard_events = 0;  // cumulative rolled-back sub-steps since restart
 };
 
