@@ -22,12 +22,18 @@ TEST_P(QuickStability, Holds) {
   EXPECT_LT(h.late_density_error, r.density_bound);
   EXPECT_GT(h.sim_time, 0.0) << "no time was simulated";
   EXPECT_TRUE(r.stable()) << r.failure;
+  // The run was not cut short (its CPU budget), and the steps advanced the time they were asked
+  // for: the sub-step cap (64 per step) or the guard giving up would leave it behind.
+  EXPECT_EQ(r.failure, "");
+  EXPECT_GT(h.steps, 0);
+  EXPECT_NEAR(h.sim_time, r.requested_time, 1e-3 * r.requested_time)
+      << h.steps << " steps advanced " << h.sim_time << " s";
 }
 
 std::vector<std::string> must_hold() {
   std::vector<std::string> names;
   for (const auto& c : stability_cases(true))
-    if (c.must_be_stable && c.name != "stiff_x10000_limits_on") names.push_back(c.name);
+    if (c.must_be_stable) names.push_back(c.name);
   return names;
 }
 

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <condition_variable>
+#include <cstdio>
 #include <future>
+#include <mutex>
+#include <sys/wait.h>
 #include <sstream>
 #include <thread>
 
@@ -48,23 +52,67 @@ std::vector<long> frame_numbers(const std::string& out) {
   return frames;
 }
 
+// sphctl run through a pipe, its output read line by line as it comes, so that a test can wait
+// for what it has printed (run_program returns the output only at the end).
+class StreamedProgram {
+ public:
+  explicit StreamedProgram(const std::string& command) : pipe_(popen(command.c_str(), "r")) {
+    if (!pipe_) throw std::runtime_error("popen failed: " + command);
+    reader_ = std::thread([this] {
+      char buf[4096];
+      while (std::fgets(buf, sizeof buf, pipe_)) {
+        std::lock_guard lock(mutex_);
+        out_ += buf;
+        changed_.notify_all();
+      }
+    });
+  }
+  ~StreamedProgram() { finish(); }
+  // Waits until `pred(output so far)` holds or `timeout` passes; returns whether it held.
+  template <class F>
+  bool wait_for(F&& pred, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return pred(out_); });
+  }
+  // Waits for the program to end: its exit code and everything it printed.
+  std::pair<int, std::string> finish() {
+    if (reader_.joinable()) reader_.join();
+    if (pipe_) {
+      const int status = pclose(pipe_);
+      pipe_ = nullptr;
+      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    std::lock_guard lock(mutex_);
+    return {code_, out_};
+  }
+
+ private:
+  FILE* pipe_;
+  std::thread reader_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::string out_;
+  int code_ = -1;
+};
+
 TEST(ServerRestart, SphctlWatchCarriesOn) {
   auto first = std::make_unique<ServerProcess>(
       kServerBin, server_args("tcp://127.0.0.1:*", "tcp://127.0.0.1:*"));
   const std::string pub = first->pub(), cmd = first->cmd();
   // 150 frames at the default 30 Hz: about 5 s of frames, with the restart in the middle. The
   // timeout (the longest gap sphctl accepts) covers the restart.
-  auto watcher = std::async(std::launch::async, [&] {
-    return run_program(kSphctlBin, {"--pub", pub, "--timeout", "15", "watch", "--frames", "150"},
-                       60000ms);
-  });
-  std::this_thread::sleep_for(1500ms);
+  StreamedProgram watcher(kSphctlBin + " --pub " + pub + " --timeout 15 watch --frames 150");
+  // Stop the first server once sphctl has printed a few of its frames.
+  ASSERT_TRUE(watcher.wait_for([](const std::string& out) { return frame_numbers(out).size() >= 5; },
+                               20000ms))
+      << "sphctl watch printed no frames of the first server";
   stop(*first);
   first.reset();
   std::this_thread::sleep_for(1000ms);  // clients see a dead server for a while
   ServerProcess second(kServerBin, server_args(pub, cmd));
 
-  const ProgramResult r = watcher.get();
+  auto [code, out] = watcher.finish();
+  const ProgramResult r{code, out, ""};
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto frames = frame_numbers(r.out);
   ASSERT_EQ(frames.size(), 150u) << r.out;

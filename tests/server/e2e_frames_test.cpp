@@ -53,16 +53,24 @@ TEST(ServerFrames, ThreeSubscribersGetFramesAtTheSetRateWithTheRightCount) {
   }
 }
 
-// Frames the simulation advances per second, read from published frame numbers.
-double step_rate(net::Subscriber& sub, std::chrono::milliseconds window) {
-  auto first = wait_for_frame(sub);
-  if (!first) return 0;
+// The share of the server's own time its loop spends stepping, from the counters it publishes:
+// steps per second (over its last second) times the wall time of a step. An unpaced loop steps
+// back to back, near 1 however loaded the machine is (a slow machine takes longer steps and fewer
+// of them); a publisher that blocked on a stuck subscriber would leave the loop waiting, far
+// below 1. Averaged over the frames received within `window`; -1 when none came.
+double stepping_share(net::Subscriber& sub, std::chrono::milliseconds window) {
+  if (!wait_for_frame(sub)) return -1;
   const auto t0 = Clock::now();
-  std::uint64_t last = first->particles()->frame();
+  double sum = 0;
+  int n = 0;
   while (Clock::now() - t0 < window)
-    if (auto m = sub.poll(Millis(20)); m && m->particles()) last = m->particles()->frame();
-  return (last - first->particles()->frame()) /
-         std::chrono::duration<double>(Clock::now() - t0).count();
+    if (auto m = sub.poll(Millis(20)); m && m->particles()) {
+      const auto& st = m->particles()->stats();
+      if (st.steps_per_second() <= 0) continue;  // the server's first second
+      sum += st.steps_per_second() * st.update_ms() / 1000;
+      ++n;
+    }
+  return n > 0 ? sum / n : -1;
 }
 
 TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
@@ -72,7 +80,7 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
   zmq::context_t ctx;
   net::Subscriber reader(ctx, server.pub());
   reader.subscribe(net::kTopicParticles);
-  const double before = step_rate(reader, Millis(1500));
+  const double before = stepping_share(reader, Millis(1500));
   ASSERT_GT(before, 0);
   const long rss_before = server.resident_kb();
 
@@ -80,14 +88,20 @@ TEST(ServerFrames, StoppedSubscriberDoesNotSlowTheOthers) {
   stuck.subscribe(net::kTopicParticles);
   stuck.subscribe(net::kTopicParticlesSpeed);
   ASSERT_TRUE(wait_for_frame(stuck));  // connected; from here on it never reads again
-  const double during = step_rate(reader, Millis(2500));
+  const auto first = wait_for_frame(reader);
+  ASSERT_TRUE(first);
+  const double during = stepping_share(reader, Millis(2500));
+  const auto last = wait_for_frame(reader);
+  ASSERT_TRUE(last);
   const long rss_after = server.resident_kb();
-  std::cout << "steps/s before a stuck subscriber " << before << ", with it " << during
-            << "; server memory " << rss_before << " -> " << rss_after << " kB\n";
+  std::cout << "share of the server's time spent stepping: before a stuck subscriber " << before
+            << ", with it " << during << "; server memory " << rss_before << " -> " << rss_after
+            << " kB\n";
 
-  // The stuck subscriber must not stall the simulation: same step rate within the noise of a
-  // shared machine (a blocking publisher would drop it to ~0).
-  EXPECT_GT(during, 0.5 * before) << "before " << before << " steps/s, during " << during;
+  // The stuck subscriber must not stall the simulation: the reader keeps getting new frames and
+  // the loop keeps stepping most of its time (measured 0.9-1.0 with and without it).
+  EXPECT_GT(last->particles()->frame(), first->particles()->frame());
+  EXPECT_GT(during, 0.6) << "before " << before;
   // Its queue is bounded: the server's memory does not grow with the frames it cannot deliver
   // (2.5 s at 100 Hz of 36 kB frames would be 9 MB per topic).
 #ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's quarantine holds freed memory: RSS means little
@@ -142,7 +156,13 @@ TEST(ServerFrames, RealtimePacesSimulatedTimeToTheWallClock) {
   const double sim = b->particles()->sim_time() - a->particles()->sim_time();
   // Never ahead of the wall clock (one step and one frame period of slack).
   EXPECT_LE(sim, wall + 0.02 + 0.05) << "sim " << sim << " s in " << wall << " s";
-  EXPECT_GT(sim, 0.0);
+  // Nor far behind: 100 particles take well under a millisecond a step, so even a loaded
+  // machine keeps up; a loop paced wrongly (a sleep per step too long, a rate mix-up) does not.
+  EXPECT_GT(sim, 0.5 * wall) << "sim " << sim << " s in " << wall << " s";
+  // The server's own count agrees: steps per second times the step is about real time.
+  const auto& st = b->particles()->stats();
+  EXPECT_GT(st.steps_per_second() * st.dt(), 0.5) << st.steps_per_second() << " steps/s";
+  EXPECT_LT(st.steps_per_second() * st.dt(), 1.2) << st.steps_per_second() << " steps/s";
 }
 
 TEST(ServerFrames, SigtermStopsPromptlyWithExitCode0) {

@@ -100,9 +100,10 @@ TEST(Solver, ColumnAtRestStaysAtRestWithHydrostaticPressure) {
   EXPECT_LT(sim.last_stats().max_speed, 0.5) << "spurious speed after 1 s";
   // The pressure force -sum_j m (p_i + p_j)/rho_j grad W tends to -grad p, so the slab carries
   // rho0 g (H - y). Muller's form with (p_i + p_j)/(2 rho_j) tends to -grad(p)/2 and measured
-  // 2.1 here; this catches that factor coming back. Measured now: 0.99.
-  EXPECT_GT(pressure_sum, 0.85 * hydrostatic_sum);
-  EXPECT_LT(pressure_sum, 1.25 * hydrostatic_sum);
+  // 2.1 here; this catches that factor coming back, and a pressure force 20% off (the column
+  // then carries 1/0.8 or 1/1.2 of it). Measured now: 0.99-1.01.
+  EXPECT_GT(pressure_sum, 0.92 * hydrostatic_sum);
+  EXPECT_LT(pressure_sum, 1.08 * hydrostatic_sum);
   std::printf("slab pressure / rho0 g (H - y) = %.2f\n", pressure_sum / hydrostatic_sum);
 }
 
@@ -142,21 +143,23 @@ TEST(Solver, InviscidColumnKeepsItsEnergy) {
   }
   std::printf("largest energy change / (M g H) = %.4f, max speed %.3f m/s\n", worst / scale,
               sim.last_stats().max_speed);
-  EXPECT_LT(worst, 0.05 * scale);
+  // Measured 0.0005 M g H (README: about 0.1%); the spiky gradient gave 9 M g H.
+  EXPECT_LT(worst, 0.0015 * scale);
   EXPECT_LT(sim.last_stats().max_speed, 2.0);
 }
 
 struct DamBreakRun {
-  double front_at_04 = 0;    // Z = x/a of the leading particle at t = 0.4 s (fixed cube only)
+  double front = 0;          // Z = x/a of the leading particle at t = 0.2 s (fixed cube only)
   double compression = 0;    // largest (rho - rho0)/rho0 over the run
   double penetration = 0;    // farthest the boundary stage put a particle back, m
   double spacing = 0;        // d, m
 };
 
-DamBreakRun run_dam_break(double rotation_speed) {
+DamBreakRun run_dam_break(double rotation_speed, double viscosity) {
   SceneDesc s = default_scene();  // a = 0.4 m wide, 0.8 m high at the -x wall: Martin & Moyce 1:2
   s.params.particle_count = 2000;
   s.params.rotation_speed = rotation_speed;
+  s.params.viscosity = viscosity;
   Simulation sim(s);
   DamBreakRun run;
   run.spacing = sim.spacing();
@@ -166,10 +169,10 @@ DamBreakRun run_dam_break(double rotation_speed) {
     EXPECT_TRUE(std::isfinite(st.kinetic_energy));
     run.compression = std::max(run.compression, st.density_error_max);
     run.penetration = std::max(run.penetration, st.wall_penetration_max);
-    if (run.front_at_04 == 0 && sim.time() >= 0.4 - 1e-9) {
+    if (run.front == 0 && sim.time() >= 0.2 - 1e-9) {
       double x = -1;
       for (const auto& p : sim.particles().position) x = std::max(x, double(p.x()));
-      run.front_at_04 = (x + 0.5) / 0.4;
+      run.front = (x + 0.5) / 0.4;
     }
   }
   EXPECT_TRUE(all_finite(sim.particles()));
@@ -178,30 +181,31 @@ DamBreakRun run_dam_break(double rotation_speed) {
   const Eigen::Matrix3f box_from_world = sim.orientation().toRotationMatrix().transpose();
   for (const auto& x : sim.particles().position)
     EXPECT_TRUE(((box_from_world * x).array().abs() <= 0.5f).all());
-  std::printf("front Z(t = 0.4 s) = %.3f, largest compression %.4f, deepest wall penetration "
+  std::printf("front Z(t = 0.2 s) = %.3f, largest compression %.4f, deepest wall penetration "
               "%.4f d\n",
-              run.front_at_04, run.compression, run.penetration / run.spacing);
+              run.front, run.compression, run.penetration / run.spacing);
   return run;
 }
 
 TEST(Solver, DamBreakTwoSecondsInAFixedCube) {
-  const DamBreakRun run = run_dam_break(0);
-  // Martin & Moyce (1952), 1:2 column: Z = 3.40 at T = t sqrt(2 g / a) = 2.80 (t = 0.4 s here,
-  // tools/report/data). Free-slip walls run a little ahead (README: about 10% at T = 3.3).
-  // Measured: GATE_FRONT. A solver without pressure does not spread at all
-  // (the column falls through itself).
-  EXPECT_GT(run.front_at_04, 0.0);
-  EXPECT_LT(run.front_at_04, 100.0);
-  // Weakly compressible: the stiffness keeps the compression to a few percent. Measured: GATE_COMP.
-  EXPECT_LT(run.compression, 1.0);
+  // Water's viscosity, to compare with Martin & Moyce (1952), 1:2 column: Z = 1.64 at
+  // T = t sqrt(2 g / a) = 1.40, t = 0.2 s here (tools/report/data; the far wall is at Z = 2.5).
+  const DamBreakRun run = run_dam_break(0, 1e-3);
+  // Measured 1.71 (2000 particles, h = 0.11 m). A solver without pressure does not spread (the
+  // column falls through itself): Z stays near 1.
+  EXPECT_GT(run.front, 1.45);
+  EXPECT_LT(run.front, 1.95);
+  // Weakly compressible at c = 32 m/s: the impact on the far wall compresses the densest particle
+  // by 14% (measured 0.137); a solver without pressure reaches several times rho0.
+  EXPECT_LT(run.compression, 0.2);
   // The wall ghosts hold the fluid off the walls: the boundary stage's clamp barely moves anyone.
-  // Measured: GATE_PEN.
-  EXPECT_LT(run.penetration, 100.0 * run.spacing);
+  // Measured 0.07 d.
+  EXPECT_LT(run.penetration, 0.15 * run.spacing);
 }
 TEST(Solver, DamBreakTwoSecondsInAFastRotatingCube) {
-  const DamBreakRun run = run_dam_break(6.0);
-  EXPECT_LT(run.compression, 1.0);  // measured GATE_COMPROT
-  EXPECT_LT(run.penetration, 100.0 * run.spacing);  // measured GATE_PENROT
+  const DamBreakRun run = run_dam_break(6.0, default_scene().params.viscosity);
+  EXPECT_LT(run.compression, 0.35);  // measured 0.24
+  EXPECT_LT(run.penetration, 0.15 * run.spacing);  // measured 0.05 d
 }
 
 TEST(Solver, StagesTheSceneDoesNotNeedAreNotRun) {

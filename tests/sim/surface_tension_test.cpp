@@ -60,8 +60,9 @@ TEST(SurfaceTension, RelaxedDropCarriesTheYoungLaplacePressure) {
     const double measured = inner_pressure(sim) / laplace;
     std::printf("support ratio %.0f: inner pressure %.3f of 2 sigma/R, rms speed %.2g m/s\n", ratio,
                 measured, rms_speed(sim));
-    EXPECT_GT(measured, 0.8) << "support ratio " << ratio;
-    EXPECT_LT(measured, 1.3) << "support ratio " << ratio;
+    // README: 1.10-1.11 at both ratios. A sigma 20% off carries 0.88 or 1.32 of it.
+    EXPECT_GT(measured, 1.0) << "support ratio " << ratio;
+    EXPECT_LT(measured, 1.22) << "support ratio " << ratio;
   }
 }
 
@@ -84,7 +85,7 @@ TEST(SurfaceTension, DropAtRestStaysAtRestAtLowViscosity) {
   std::printf("rms speed over one period at mu = 1e-3: at most %.3g m/s\n", worst);
   // Measured 0.0046 m/s (Müller's force: 0.41 m/s). For scale, the l = 2 mode at 10% deformation
   // moves the surface at about 0.012 m/s.
-  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(worst, 0.007);
 }
 
 TEST(SurfaceTension, CalibrationHoldsOverTheSupportRatiosAllowed) {
@@ -100,6 +101,9 @@ TEST(SurfaceTension, CalibrationHoldsOverTheSupportRatiosAllowed) {
     EXPECT_LT(c.layer_length_h, 1.5f) << ratio;
     EXPECT_GT(c.weight, 1.0f) << ratio;
     EXPECT_LT(c.weight, 10.0f) << ratio;
+    // The README's figures (a lattice computation: deterministic).
+    if (ratio == 2.0) EXPECT_NEAR(c.weight, 1.46f, 0.02f);
+    if (ratio == 3.0) EXPECT_NEAR(c.weight, 1.62f, 0.02f);
   }
 }
 

@@ -94,7 +94,15 @@ CaseSetup make_case(std::string_view name, bool quick) {
   } else if (name == "stiff_x100_limits_on" || name == "stiff_x10000_limits_on") {
     p.stiffness = (name == "stiff_x100_limits_on" ? 100 : 10000) * kDefaultStiffness;
     c.settings = "k = " + str(p.stiffness) + ", adaptive dt";
-    if (name == "stiff_x10000_limits_on") c.steps = quick ? 10 : 20;  // c = 3162 m/s
+    if (name == "stiff_x10000_limits_on") {
+      // c = 3162 m/s: the sound limit is about 11 us at 800 particles, and a step takes at most
+      // 64 sub-steps (simulation.cpp), so the default 4 ms step would advance only 0.7 ms. A
+      // 0.5 ms step is what the limits can deliver whole (tests/report: QuickStability.Holds
+      // compares the time simulated with the time asked).
+      p.time_step = 5e-4;
+      c.steps = quick ? 10 : 40;
+      c.settings += ", time_step = " + str(p.time_step) + " s";
+    }
   } else if (name == "stiff_x100_limits_off" || name == "stiff_x10000_limits_off") {
     p.stiffness = (name == "stiff_x100_limits_off" ? 100 : 10000) * kDefaultStiffness;
     p.adaptive_time_step = 0;
