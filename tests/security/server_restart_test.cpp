@@ -112,8 +112,10 @@ TEST(ServerRestart, SphctlWatchCarriesOn) {
   ServerProcess second(kServerBin, server_args(pub, cmd));
 
   auto [code, out] = watcher.finish();
-  const ProgramResult r{code, out, ""};
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ProgramResult r;
+  r.exit_code = code;
+  r.out = out;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto frames = frame_numbers(r.out);
   ASSERT_EQ(frames.size(), 150u) << r.out;
   // The new server counts frames from its own start: find where the count falls back.
