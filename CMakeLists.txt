@@ -41,6 +41,7 @@ add_subdirectory(server/sim)
 add_subdirectory(common)
 add_subdirectory(server)
 add_subdirectory(tools)
+add_subdirectory(clients/python)
 
 # The viewer: optional unless asked for.
 set(SPH_HAVE_VIEWER OFF)

@@ -121,6 +121,12 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
           break;
         case v1::Command::kGetState:
           break;
+        case v1::Command::kSeek:
+        case v1::Command::kSpeed:
+          failure = Failure{v1::NOT_LIVE,
+                            "seek and speed need a recording: this is a live sph-server (replay a "
+                            "recording with sph-replay, docs/recording.md)"};
+          break;
         case v1::Command::KIND_NOT_SET:
           failure = Failure{v1::UNKNOWN_COMMAND,
                             "unknown or empty command (known: set, restart, pause, resume, step, "

@@ -80,7 +80,20 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a parameter of the scene: name=value (repeatable)");
   app.add_flag("--paused", start_paused, "start paused (resume with 'sphctl resume')");
   sph::net::add_server_security_options(app, config.security);
+  double record_limit_mb = 0;
+  app.add_option("--record", config.record.path,
+                 "write what the server publishes to this file (docs/recording.md); a recording "
+                 "that fails is reported and the server goes on");
+  app.add_flag("--record-mesh", config.record.mesh, "record surface meshes too (built all along)");
+  app.add_option("--record-zstd", config.record.zstd_level,
+                 "compress recorded messages with zstd at this level (0: off)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
+  app.add_option("--record-limit", record_limit_mb,
+                 "end the recording before the file passes this many MB (0: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
   CLI11_PARSE(app, argc, argv);
+  config.record.size_limit = static_cast<std::uint64_t>(record_limit_mb * 1e6);
 
   // Signals are taken by sigwait below, in this thread only: block them before any thread starts
   // so that the server's threads inherit the mask.

@@ -24,6 +24,7 @@ void NetLoop::run(const std::atomic<bool>& stop) {
   std::array<zmq::pollitem_t, 3> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
                                         {xpub_.handle(), 0, ZMQ_POLLIN, 0},
                                         {pair_.handle(), 0, ZMQ_POLLIN, 0}}};
+  send_wants();  // a recording wants frames before any subscriber comes
   while (!stop.load(std::memory_order_relaxed)) {
     // A short timeout so that a stop request is seen within a tenth of a second.
     zmq::poll(items.data(), items.size(), std::chrono::milliseconds(100));
@@ -128,6 +129,10 @@ void NetLoop::send_wants() {
   if (wanted(net::kTopicParticles)) wants |= tm::kWantPlain;
   if (wanted(net::kTopicParticlesSpeed)) wants |= tm::kWantSpeed;
   if (wanted(net::kTopicMesh)) wants |= tm::kWantMesh;
+  if (recorder_) {
+    wants |= tm::kWantSpeed;
+    if (recorder_->wants_mesh()) wants |= tm::kWantMesh;
+  }
   if (wants == wants_) return;
   wants_ = wants;
   std::array<zmq::message_t, 2> out{zmq::message_t(tm::kWants.data(), tm::kWants.size()),
@@ -147,6 +152,8 @@ void NetLoop::on_simulation() {
     if (parts.size() != 3) continue;
     if (tag == tm::kPublish) {
       if (parts[1].to_string_view() == net::kTopicState) last_state_ = parts[2].to_string();
+      if (recorder_ && recorder_->wants(parts[1].to_string_view()))
+        recorder_->push(parts[1].to_string_view(), parts[2]);
       // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow
       // viewer loses frames and slows nobody.
       std::array<zmq::message_t, 2> out{std::move(parts[1]), std::move(parts[2])};

@@ -12,6 +12,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "recorder.h"
 #include "security.h"
 #include "server_config.h"
 
@@ -23,6 +24,8 @@ class NetLoop {
   NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, const ServerConfig& config,
           const net::ServerSecurity* security = nullptr);
   void run(const std::atomic<bool>& stop);
+  // Also hands what it publishes to `recorder` (may be null), and asks for the topics it records.
+  void set_recorder(rec::Recorder* recorder) { recorder_ = recorder; }
 
  private:
   void on_command();
@@ -44,6 +47,7 @@ class NetLoop {
   const net::ServerSecurity* security_ = nullptr;
   std::set<std::uint64_t> watch_only_tickets_;  // their replies say may_steer = false
   std::string last_state_;  // the latest State from the simulation thread, for get_state
+  rec::Recorder* recorder_ = nullptr;
 };
 
 }  // namespace sph::server

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "net_loop.h"
+#include "recorder.h"
 #include "security.h"
 #include "sim_loop.h"
 
@@ -80,6 +81,22 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
   sim_pair.connect(pair_endpoint);
   loops_ = std::make_unique<Loops>(std::move(router), std::move(xpub), std::move(net_pair),
                                    std::move(sim_pair), scene, config, security_.get());
+  if (!config.record.path.empty()) {
+    // A recording that cannot start is reported and the server serves without it: the run
+    // matters more than its copy (docs/recording.md).
+    try {
+      rec::RecorderOptions options;
+      options.path = config.record.path;
+      options.mesh = config.record.mesh;
+      options.writer.zstd_level = config.record.zstd_level;
+      options.writer.size_limit = config.record.size_limit;
+      options.log = [](const std::string& line) { std::cerr << "sph-server: " << line << std::endl; };
+      recorder_ = std::make_unique<rec::Recorder>(std::move(options));
+      loops_->net.set_recorder(recorder_.get());
+    } catch (const rec::RecordingError& e) {
+      std::cerr << "sph-server: not recording: " << e.what() << std::endl;
+    }
+  }
 }
 
 std::string Server::security_description() const {
@@ -102,6 +119,7 @@ void Server::start() {
 bool Server::stop(std::optional<std::chrono::milliseconds> grace) {
   stop_.store(true);
   if (net_thread_.joinable()) net_thread_.join();
+  if (recorder_) recorder_->stop();  // nothing more is handed to it once the net thread is gone
   if (!sim_thread_.joinable()) return true;
   if (grace && sim_done_.wait_for(*grace) != std::future_status::ready) return false;
   sim_thread_.join();

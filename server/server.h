@@ -18,6 +18,9 @@
 namespace sph::net {
 class ServerSecurity;
 }
+namespace sph::rec {
+class Recorder;
+}
 
 namespace sph::server {
 
@@ -54,6 +57,7 @@ class Server {
   std::atomic<bool> stop_{false};
   struct Loops;
   std::unique_ptr<Loops> loops_;
+  std::unique_ptr<rec::Recorder> recorder_;  // --record; null when off or when it failed to start
   std::thread sim_thread_, net_thread_;
   std::future<void> sim_done_;  // ready once the simulation thread has left its loop
 };

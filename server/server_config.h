@@ -2,12 +2,21 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "security.h"
 #include "topics.h"
 
 namespace sph::server {
+
+// --record: the server writes what it publishes to a recording (docs/recording.md).
+struct RecordConfig {
+  std::string path;              // empty: no recording
+  bool mesh = false;             // record surface meshes too (they are then built all along)
+  int zstd_level = 0;            // 0: bodies stored as they are
+  std::uint64_t size_limit = 0;  // bytes, 0: no limit
+};
 
 struct ServerConfig {
   std::string pub_endpoint{net::kDefaultPubEndpoint};  // XPUB: frames, meshes, state
@@ -24,6 +33,7 @@ struct ServerConfig {
   int max_pending_commands = 64;  // commands waiting for the simulation thread, beyond: refused
   // CURVE keys and allow-lists (common/security.h): who may watch, who may steer.
   net::ServerSecurityOptions security;
+  RecordConfig record;
 };
 
 // Refuses (with a message naming the endpoint) an endpoint that would serve other machines when

@@ -9,6 +9,7 @@
 #include "client.h"
 #include "security_cli.h"
 #include "sphctl_print.h"
+#include "sphctl_record.h"
 #include "topics.h"
 
 namespace {
@@ -155,6 +156,26 @@ int main(int argc, char** argv) {
   watch_cmd->add_flag("--speed", wo.speed, "watch frames carrying per-particle speed");
   watch_cmd->add_flag("--state", wo.state, "also print state changes");
 
+  sphctl::RecordOptions ro;
+  double record_limit_mb = 0;
+  auto* record_cmd = app.add_subcommand(
+      "record", "write what the server publishes to FILE (docs/recording.md) until --seconds "
+                "pass or SIGINT");
+  record_cmd->add_option("FILE", ro.file, "recording to write")->required();
+  record_cmd->add_option("--seconds", ro.seconds, "stop after this long (0: on SIGINT)")
+      ->check(CLI::NonNegativeNumber);
+  record_cmd->add_flag("--mesh", ro.mesh, "record surface meshes too (the server then builds them)");
+  record_cmd->add_option("--zstd", ro.writer.zstd_level, "zstd level for the messages (0: off)")
+      ->check(CLI::Range(0, 19));
+  record_cmd->add_option("--limit", record_limit_mb, "end before the file passes this many MB")
+      ->check(CLI::NonNegativeNumber);
+
+  double seek_time = 0, speed = 1;
+  auto* seek = app.add_subcommand("seek", "replay only (sph-replay): jump to simulated time T");
+  seek->add_option("T", seek_time, "simulated time, s")->required();
+  auto* speed_cmd = app.add_subcommand("speed", "replay only (sph-replay): playback speed X");
+  speed_cmd->add_option("X", speed, "1: as recorded, 2: twice as fast")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -172,6 +193,10 @@ int main(int argc, char** argv) {
     const sph::net::ClientSecurity security(security_options);
     zmq::context_t ctx(1);
     if (*watch_cmd) return watch(ctx, pub_ep, timeout_s, wo, security);
+    if (*record_cmd) {
+      ro.writer.size_limit = static_cast<std::uint64_t>(record_limit_mb * 1e6);
+      return sphctl::record(ctx, pub_ep, cmd_ep, timeout_s, ro, security);
+    }
     const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
     sph::net::CommandClient client(ctx, cmd_ep, timeout, security);
     if (*get) return report(client.get_state(), json, true);
@@ -181,6 +206,16 @@ int main(int argc, char** argv) {
     if (*resume) return report(client.resume(), false, false);
     if (*step) return report(client.step(steps), false, false);
     if (*load) return report(client.load_scene_json(read_file(scene_file)), false, false);
+    if (*seek) {
+      sph::v1::Command c;
+      c.mutable_seek()->set_sim_time(seek_time);
+      return report(client.send(std::move(c)), false, false);
+    }
+    if (*speed_cmd) {
+      sph::v1::Command c;
+      c.mutable_speed()->set_speed(speed);
+      return report(client.send(std::move(c)), false, false);
+    }
   } catch (const sph::net::KeyError& e) {
     std::cerr << "sphctl: " << e.what() << "\n";
     return kExitUsage;
