@@ -2,13 +2,15 @@
 # Installs the Debian packages a role needs. Usage: scripts/setup.sh [server|viewer|test]...
 #   server  what sph-server, sphctl and the tools need (no display libraries)
 #   viewer  plus SDL2, OpenGL and Dear ImGui for sph-viewer
-#   test    plus GoogleTest, Google Benchmark, Xvfb, gnuplot and clang (fuzzing) for the test suite
+#   test    plus GoogleTest, Google Benchmark, Xvfb, gnuplot, clang (fuzzing) and Python with
+#           zmq, protobuf, numpy and meshio (the Python client and export tests) for the test suite
 set -euo pipefail
 
 server_pkgs=(build-essential cmake pkg-config git ca-certificates
-  libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libcli11-dev)
+  libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libcli11-dev libzstd-dev)
 viewer_pkgs=(libsdl2-dev libimgui-dev libstb-dev libgl-dev libegl-dev libgl1-mesa-dri)
-test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth gnuplot-nox clang libclang-rt-14-dev)
+test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth gnuplot-nox clang libclang-rt-14-dev
+  python3-meshio python3-numpy python3-zmq python3-protobuf)
 
 pkgs=("${server_pkgs[@]}")
 for role in "${@:-server}"; do

@@ -17,12 +17,9 @@ add_dependencies(recording_e2e_tests sph-server sphctl sph-replay sph-export sph
 gtest_discover_tests(recording_e2e_tests PROPERTIES TIMEOUT 90)
 
 # Exports read back with meshio (python3-meshio, python3-numpy, python3-protobuf: scripts/setup.sh).
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+if(SPH_PYTHON)
   add_test(NAME recording_export_meshio
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/export_meshio_test.py
+    COMMAND ${SPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/export_meshio_test.py
             $<TARGET_FILE:sph-server> $<TARGET_FILE:sph-export> ${SPH_PYTHON_GEN_DIR})
   set_tests_properties(recording_export_meshio PROPERTIES TIMEOUT 180)
-else()
-  message(WARNING "python3 not found: the export test with meshio is not built")
 endif()

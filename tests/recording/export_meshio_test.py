@@ -62,6 +62,8 @@ class ExportTest(unittest.TestCase):
         time.sleep(2.0)
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=20) == 0
+        proc.stdout.close()
+        proc.stderr.close()
         messages = read_recording(cls.rec)
         cls.frames, cls.meshes = [], []
         for topic, body in messages:

@@ -1,0 +1,202 @@
+#include "relay.h"
+
+#include <array>
+#include <iterator>
+#include <stdexcept>
+#include <vector>
+#include <zmq_addon.hpp>
+
+#include "sph.pb.h"
+#include "topics.h"
+
+namespace sph::relay {
+
+namespace {
+
+std::string bind_and_resolve(zmq::socket_t& socket, const std::string& endpoint,
+                             std::string_view role) {
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("cannot bind the " + std::string(role) + " socket to " + endpoint +
+                             ": " + e.what());
+  }
+  return socket.get(zmq::sockopt::last_endpoint);
+}
+
+std::string inproc_name(const void* self, std::string_view what) {
+  return "inproc://sph-relay-" + std::string(what) + "-" +
+         std::to_string(reinterpret_cast<std::uintptr_t>(self));
+}
+
+}  // namespace
+
+Relay::Relay(const RelayOptions& options)
+    : options_(options), context_(1), upstream_security_(options.upstream) {
+  if (options_.from_pub.empty()) throw std::runtime_error("--from: the server's publish endpoint");
+  if (options_.steer && (options_.from_cmd.empty() || options_.cmd_endpoint.empty()))
+    throw std::runtime_error(
+        "--steer forwards commands: give the server's command endpoint (--from-cmd) and the "
+        "relay's own (--cmd)");
+  if (auto problem = net::check_server_security(options_.downstream,
+                                                {options_.pub_endpoint, options_.cmd_endpoint}))
+    throw std::runtime_error(*problem);
+  security_ = std::make_unique<net::ServerSecurity>(context_, options_.downstream);
+
+  xsub_ = zmq::socket_t(context_, zmq::socket_type::xsub);
+  xsub_.set(zmq::sockopt::linger, 0);
+  upstream_security_.configure(xsub_);
+  xsub_.connect(options_.from_pub);
+  // The relay's own subscription: the latest State is always at hand for viewers joining late.
+  std::string subscribe_state(1, '\x01');
+  subscribe_state += net::kTopicState;
+  xsub_.send(zmq::buffer(subscribe_state));
+
+  xpub_ = zmq::socket_t(context_, zmq::socket_type::xpub);
+  xpub_.set(zmq::sockopt::linger, 0);
+  xpub_.set(zmq::sockopt::sndhwm, options_.subscriber_queue);
+  security_->configure_publish_socket(xpub_);
+  pub_endpoint_ = bind_and_resolve(xpub_, options_.pub_endpoint, "publish");
+
+  capture_out_ = zmq::socket_t(context_, zmq::socket_type::pair);
+  capture_in_ = zmq::socket_t(context_, zmq::socket_type::pair);
+  capture_out_.bind(inproc_name(this, "capture"));
+  capture_in_.connect(inproc_name(this, "capture"));
+  control_out_ = zmq::socket_t(context_, zmq::socket_type::pair);
+  control_in_ = zmq::socket_t(context_, zmq::socket_type::pair);
+  control_out_.bind(inproc_name(this, "control"));
+  control_in_.connect(inproc_name(this, "control"));
+
+  if (!options_.cmd_endpoint.empty()) {
+    router_ = zmq::socket_t(context_, zmq::socket_type::router);
+    router_.set(zmq::sockopt::linger, 0);
+    router_.set(zmq::sockopt::maxmsgsize, std::int64_t{16} << 20);
+    security_->configure_command_socket(router_);
+    cmd_endpoint_ = bind_and_resolve(router_, options_.cmd_endpoint, "command");
+    if (!options_.from_cmd.empty()) {
+      dealer_ = zmq::socket_t(context_, zmq::socket_type::dealer);
+      dealer_.set(zmq::sockopt::linger, 0);
+      upstream_security_.configure(dealer_);
+      dealer_.connect(options_.from_cmd);
+    }
+  }
+}
+
+Relay::~Relay() {
+  stop();
+}
+
+void Relay::start() {
+  if (data_thread_.joinable()) return;
+  data_thread_ = std::thread([this] {
+    // Runs until control_in_ sends TERMINATE (stop()).
+    zmq_proxy_steerable(xsub_.handle(), xpub_.handle(), capture_out_.handle(),
+                        control_out_.handle());
+  });
+  capture_thread_ = std::thread([this] { run_capture(); });
+  if (router_) cmd_thread_ = std::thread([this] { run_watch_only_commands(); });
+}
+
+void Relay::stop() {
+  if (!data_thread_.joinable()) return;
+  stop_.store(true);
+  control_in_.send(zmq::str_buffer("TERMINATE"));
+  data_thread_.join();
+  if (capture_thread_.joinable()) capture_thread_.join();
+  if (cmd_thread_.joinable()) cmd_thread_.join();
+}
+
+void Relay::run_capture() {
+  // Every message the proxy passes, both ways: [topic][body] downstream, one-frame subscription
+  // events upstream. Only the State is kept; the capture copies share the frames' buffers.
+  while (!stop_.load(std::memory_order_relaxed)) {
+    zmq::pollitem_t item{capture_in_.handle(), 0, ZMQ_POLLIN, 0};
+    zmq::poll(&item, 1, std::chrono::milliseconds(100));
+    for (int burst = 0; burst < 256; ++burst) {
+      std::vector<zmq::message_t> parts;
+      if (!zmq::recv_multipart(capture_in_, std::back_inserter(parts), zmq::recv_flags::dontwait))
+        break;
+      if (parts.size() == 2 && parts[0].to_string_view() == net::kTopicState) {
+        std::lock_guard lock(state_mutex_);
+        last_state_ = parts[1].to_string();
+      }
+    }
+  }
+}
+
+void Relay::run_watch_only_commands() {
+  std::array<zmq::pollitem_t, 2> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
+                                        {dealer_ ? dealer_.handle() : nullptr, 0, ZMQ_POLLIN, 0}}};
+  const int count = dealer_ ? 2 : 1;
+  const auto answer = [&](std::vector<zmq::message_t> envelope, std::uint64_t request_id,
+                          v1::ErrorCode code, const std::string& error) {
+    v1::Reply reply;
+    reply.set_protocol_version(net::kProtocolVersion);
+    reply.set_request_id(request_id);
+    reply.set_ok(code == v1::OK);
+    if (code != v1::OK) {
+      reply.set_code(code);
+      reply.set_error(error);
+    }
+    {
+      std::lock_guard lock(state_mutex_);
+      if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
+    }
+    reply.mutable_state()->set_may_steer(false);
+    envelope.emplace_back(reply.SerializeAsString());
+    zmq::send_multipart(router_, envelope, zmq::send_flags::dontwait);
+  };
+  while (!stop_.load(std::memory_order_relaxed)) {
+    zmq::poll(items.data(), count, std::chrono::milliseconds(100));
+    if (count == 2 && (items[1].revents & ZMQ_POLLIN)) {
+      // A reply from the server: [client envelope...][Reply] back to the client it came from.
+      for (int burst = 0; burst < 64; ++burst) {
+        std::vector<zmq::message_t> parts;
+        if (!zmq::recv_multipart(dealer_, std::back_inserter(parts), zmq::recv_flags::dontwait))
+          break;
+        zmq::send_multipart(router_, parts, zmq::send_flags::dontwait);
+      }
+    }
+    if (!(items[0].revents & ZMQ_POLLIN)) continue;
+    for (int burst = 0; burst < 64; ++burst) {
+      std::vector<zmq::message_t> parts;
+      if (!zmq::recv_multipart(router_, std::back_inserter(parts), zmq::recv_flags::dontwait))
+        break;
+      if (parts.size() < 2) continue;
+      v1::Command command;
+      const zmq::message_t& body = parts.back();
+      if (!command.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+        parts.pop_back();
+        answer(std::move(parts), 0, v1::MALFORMED,
+               "the " + std::to_string(body.size()) + " bytes received do not parse as a Command");
+        continue;
+      }
+      const bool may_steer = options_.steer && security_->may_steer(body);
+      if (may_steer && dealer_) {
+        // Forwarded whole: the server keeps the envelope and answers with it.
+        zmq::send_multipart(dealer_, parts, zmq::send_flags::dontwait);
+        continue;
+      }
+      parts.pop_back();
+      if (command.kind_case() == v1::Command::kGetState) {
+        bool have;
+        {
+          std::lock_guard lock(state_mutex_);
+          have = !last_state_.empty();
+        }
+        if (have)
+          answer(std::move(parts), command.request_id(), v1::OK, "");
+        else
+          answer(std::move(parts), command.request_id(), v1::BAD_STATE,
+                 "the relay has seen no state from " + options_.from_pub + " yet");
+        continue;
+      }
+      answer(std::move(parts), command.request_id(), v1::NOT_ALLOWED,
+             options_.steer ? "not allowed to steer: this client's key may only watch"
+                            : "this relay is watch-only (start sph-relay with --steer to forward "
+                              "commands to the server)");
+    }
+  }
+}
+
+}  // namespace sph::relay

@@ -1,0 +1,67 @@
+// sph-relay as a library: one subscription to a server's publish socket, fanned out to any number
+// of viewers. The data path is ZeroMQ's own proxy (zmq_proxy_steerable between an XSUB connected
+// upstream and an XPUB bound downstream), so subscriptions travel upstream as viewers make them:
+// the server sees the relay as one subscriber, and builds a mesh only while some viewer
+// downstream subscribes to it.
+//
+// The relay itself always subscribes to "state" upstream and keeps the latest State (from the
+// proxy's capture socket), so that a viewer joining late gets the state from the relay's command
+// socket at once. Commands: with `steer`, every command is forwarded to the server's command socket
+// (a second proxy, ROUTER to DEALER); otherwise the relay is watch-only: get_state is answered from
+// the kept State (may_steer false), anything else is refused with NOT_ALLOWED.
+// tests/relay/relay_test.cpp.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <zmq.hpp>
+
+#include "security.h"
+
+namespace sph::relay {
+
+struct RelayOptions {
+  std::string from_pub;             // the server's publish endpoint
+  std::string from_cmd;             // the server's command endpoint (needed with steer)
+  std::string pub_endpoint;         // where viewers subscribe
+  std::string cmd_endpoint;         // where viewers send commands; empty: no command socket
+  bool steer = false;               // forward commands (otherwise watch-only)
+  int subscriber_queue = 16;        // messages queued per downstream subscriber
+  net::ClientSecurityOptions upstream;     // the relay's keys towards the server
+  net::ServerSecurityOptions downstream;   // the relay's keys and allow-lists towards viewers
+};
+
+class Relay {
+ public:
+  // Connects upstream and binds downstream (throws std::runtime_error naming the endpoint, or
+  // net::KeyError naming a key file).
+  explicit Relay(const RelayOptions& options);
+  ~Relay();  // stop()
+
+  const std::string& pub_endpoint() const { return pub_endpoint_; }
+  const std::string& cmd_endpoint() const { return cmd_endpoint_; }
+
+  void start();
+  void stop();
+
+ private:
+  void run_capture();
+  void run_watch_only_commands();
+
+  RelayOptions options_;
+  zmq::context_t context_;
+  std::unique_ptr<net::ServerSecurity> security_;
+  net::ClientSecurity upstream_security_;
+  zmq::socket_t xsub_, xpub_, capture_in_, capture_out_, control_in_, control_out_;
+  zmq::socket_t router_, dealer_, cmd_control_in_, cmd_control_out_;
+  std::string pub_endpoint_, cmd_endpoint_;
+  std::thread data_thread_, capture_thread_, cmd_thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex state_mutex_;
+  std::string last_state_;  // serialised State, as published upstream
+};
+
+}  // namespace sph::relay
