@@ -154,6 +154,11 @@ void NetLoop::on_simulation() {
       if (parts[1].to_string_view() == net::kTopicState) last_state_ = parts[2].to_string();
       if (recorder_ && recorder_->wants(parts[1].to_string_view()))
         recorder_->push(parts[1].to_string_view(), parts[2]);
+      if (recorder_ && !recorder_->wants(net::kTopicState)) {
+        // The recording has ended (size limit or a failed write): frames only for subscribers.
+        recorder_ = nullptr;
+        send_wants();
+      }
       // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow
       // viewer loses frames and slows nobody.
       std::array<zmq::message_t, 2> out{std::move(parts[1]), std::move(parts[2])};

@@ -48,6 +48,18 @@ const v1::ParameterState* parameter(const v1::State& state, std::string_view nam
   return nullptr;
 }
 
+// get_state until its frame counter reaches `frame` (the server's snapshot and the relay's copy
+// trail the frames by up to a publish period) or 5 s pass; the last answer.
+net::CommandResult state_reaching(net::CommandClient& client, std::uint64_t frame) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  net::CommandResult r = client.get_state();
+  while ((!r.ok() || r.state.frame() < frame) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(Millis(50));
+    r = client.get_state();
+  }
+  return r;
+}
+
 std::vector<std::string> relay_args(const ServerProcess& server, std::vector<std::string> extra) {
   std::vector<std::string> args{"--from", server.pub()};
   args.insert(args.end(), extra.begin(), extra.end());
@@ -56,7 +68,7 @@ std::vector<std::string> relay_args(const ServerProcess& server, std::vector<std
 
 TEST(Relay, SixtyFourSubscribersThroughOneServerConnection) {
   ServerProcess server(kServerBin, small_server({"--rate", "30"}));
-  ServerProcess relay(kRelayBin, relay_args(server, {}));
+  ServerProcess relay(kRelayBin, relay_args(server, {"--from-cmd", server.cmd()}));
   zmq::context_t ctx;
   std::vector<std::unique_ptr<net::Subscriber>> subs;
   for (int i = 0; i < 64; ++i) {
@@ -64,17 +76,28 @@ TEST(Relay, SixtyFourSubscribersThroughOneServerConnection) {
     subs.back()->subscribe(net::kTopicParticles);
   }
   std::vector<int> got(64, 0);
+  std::uint64_t newest = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
   int done = 0;
   while (done < 64 && std::chrono::steady_clock::now() < deadline) {
     for (int i = 0; i < 64; ++i)
       while (auto m = subs[i]->poll(Millis(0)))
-        if (m->particles() && got[i]++ == 2) ++done;  // three frames each
+        if (m->particles()) {
+          newest = std::max(newest, m->particles()->frame());
+          if (got[i]++ == 2) ++done;  // three frames each
+        }
     std::this_thread::sleep_for(Millis(10));
   }
   EXPECT_EQ(done, 64);
   EXPECT_EQ(established_on(port_of(server.pub())), 1);
   EXPECT_EQ(established_on(port_of(relay.pub())), 64);
+  // The late-join state through the relay (asked of the server: --from-cmd).
+  net::CommandClient via(ctx, relay.cmd());
+  const auto state = state_reaching(via, newest);
+  ASSERT_TRUE(state.ok()) << state.error;
+  EXPECT_GE(state.state.frame(), newest);
+  EXPECT_FALSE(state.state.may_steer());  // watch-only: the server's answer marked read-only
+  EXPECT_EQ(via.pause().code, v1::NOT_ALLOWED);
 }
 
 TEST(Relay, MeshIsBuiltOnlyWhileSomeoneDownstreamWantsIt) {
@@ -83,9 +106,14 @@ TEST(Relay, MeshIsBuiltOnlyWhileSomeoneDownstreamWantsIt) {
   zmq::context_t ctx;
   net::Subscriber frames(ctx, relay.pub());
   frames.subscribe(net::kTopicParticles);
+  net::CommandClient direct(ctx, server.cmd());
+  // Mesh frames built so far, from a particle frame at least as new as the server's state now
+  // (frames queued in the relay and the sockets before that are older).
   const auto mesh_count = [&] {
-    frames.drain_latest();
-    auto f = wait_for_frame(frames);
+    const std::uint64_t now = direct.get_state().state.frame();
+    auto f = wait_for(frames, [&](const net::Published& m) {
+      return m.particles() && m.particles()->frame() >= now;
+    });
     return f ? f->particles()->stats().mesh_frames() : ~0ull;
   };
   ASSERT_TRUE(wait_for_frame(frames));
@@ -130,6 +158,15 @@ TEST(Relay, WatchOnlyAnswersTheStateAndRefusesCommands) {
   EXPECT_EQ(refused.code, v1::NOT_ALLOWED);
   EXPECT_NE(refused.error.find("watch-only"), std::string::npos) << refused.error;
   EXPECT_FALSE(direct.get_state().state.paused());
+  // The kept State is published on changes only; its frame counter follows the frames passed on.
+  net::Subscriber frames(ctx, relay.pub());
+  frames.subscribe(net::kTopicParticles);
+  const auto f = wait_for_frame(frames);
+  ASSERT_TRUE(f);
+  const auto later = state_reaching(via, f->particles()->frame());
+  ASSERT_TRUE(later.ok()) << later.error;
+  EXPECT_GE(later.state.frame(), f->particles()->frame());
+  EXPECT_GT(later.state.frame(), r->state.frame());
 }
 
 TEST(Relay, SteerForwardsCommandsToTheServer) {

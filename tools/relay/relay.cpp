@@ -6,6 +6,7 @@
 #include <vector>
 #include <zmq_addon.hpp>
 
+#include "recording.h"
 #include "sph.pb.h"
 #include "topics.h"
 
@@ -94,7 +95,7 @@ void Relay::start() {
                         control_out_.handle());
   });
   capture_thread_ = std::thread([this] { run_capture(); });
-  if (router_) cmd_thread_ = std::thread([this] { run_watch_only_commands(); });
+  if (router_) cmd_thread_ = std::thread([this] { run_commands(); });
 }
 
 void Relay::stop() {
@@ -104,6 +105,15 @@ void Relay::stop() {
   data_thread_.join();
   if (capture_thread_.joinable()) capture_thread_.join();
   if (cmd_thread_.joinable()) cmd_thread_.join();
+}
+
+void Relay::keep_state(const v1::State& state) {
+  std::lock_guard lock(state_mutex_);
+  v1::State kept;
+  if (!last_state_.empty() && kept.ParseFromString(last_state_) &&
+      kept.revision() > state.revision())
+    return;  // an older answer than the State published since
+  last_state_ = state.SerializeAsString();
 }
 
 void Relay::run_capture() {
@@ -116,15 +126,24 @@ void Relay::run_capture() {
       std::vector<zmq::message_t> parts;
       if (!zmq::recv_multipart(capture_in_, std::back_inserter(parts), zmq::recv_flags::dontwait))
         break;
-      if (parts.size() == 2 && parts[0].to_string_view() == net::kTopicState) {
+      if (parts.size() != 2) continue;
+      const std::string_view topic = parts[0].to_string_view();
+      if (topic == net::kTopicState) {
         std::lock_guard lock(state_mutex_);
         last_state_ = parts[1].to_string();
+      } else if (topic.starts_with("particles/")) {
+        std::uint64_t frame = 0;
+        double time = 0;
+        rec::scan_frame_and_time(topic, parts[1].to_string_view(), frame, time);
+        std::lock_guard lock(state_mutex_);
+        last_frame_ = frame;
+        last_time_ = time;
       }
     }
   }
 }
 
-void Relay::run_watch_only_commands() {
+void Relay::run_commands() {
   std::array<zmq::pollitem_t, 2> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
                                         {dealer_ ? dealer_.handle() : nullptr, 0, ZMQ_POLLIN, 0}}};
   const int count = dealer_ ? 2 : 1;
@@ -141,19 +160,42 @@ void Relay::run_watch_only_commands() {
     {
       std::lock_guard lock(state_mutex_);
       if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
+      // The State is published on changes only: frame and time as of the latest frame passed on.
+      if (last_frame_ > reply.state().frame()) {
+        reply.mutable_state()->set_frame(last_frame_);
+        reply.mutable_state()->set_sim_time(last_time_);
+      }
     }
     reply.mutable_state()->set_may_steer(false);
     envelope.emplace_back(reply.SerializeAsString());
     zmq::send_multipart(router_, envelope, zmq::send_flags::dontwait);
   };
+  if (dealer_) {
+    // The relay's own get_state, so that the first viewer finds a State kept already.
+    v1::Command own;
+    own.set_protocol_version(net::kProtocolVersion);
+    own.mutable_get_state();
+    dealer_.send(zmq::buffer(own.SerializeAsString()), zmq::send_flags::dontwait);
+  }
   while (!stop_.load(std::memory_order_relaxed)) {
     zmq::poll(items.data(), count, std::chrono::milliseconds(100));
     if (count == 2 && (items[1].revents & ZMQ_POLLIN)) {
-      // A reply from the server: [client envelope...][Reply] back to the client it came from.
+      // A reply from the server: [client envelope...][Reply] back to the client it came from, or
+      // [Reply] to the relay's own get_state. Every State in a reply refreshes the kept one.
       for (int burst = 0; burst < 64; ++burst) {
         std::vector<zmq::message_t> parts;
         if (!zmq::recv_multipart(dealer_, std::back_inserter(parts), zmq::recv_flags::dontwait))
           break;
+        v1::Reply reply;
+        const bool parsed =
+            reply.ParseFromArray(parts.back().data(), static_cast<int>(parts.back().size()));
+        if (parsed && reply.has_state()) keep_state(reply.state());
+        if (parts.size() < 2) continue;  // the relay's own request
+        if (parsed && watch_only_requests_.erase(parts.front().to_string() + ":" +
+                                                 std::to_string(reply.request_id()))) {
+          reply.mutable_state()->set_may_steer(false);
+          parts.back() = zmq::message_t(reply.SerializeAsString());
+        }
         zmq::send_multipart(router_, parts, zmq::send_flags::dontwait);
       }
     }
@@ -174,6 +216,14 @@ void Relay::run_watch_only_commands() {
       const bool may_steer = options_.steer && security_->may_steer(body);
       if (may_steer && dealer_) {
         // Forwarded whole: the server keeps the envelope and answers with it.
+        zmq::send_multipart(dealer_, parts, zmq::send_flags::dontwait);
+        continue;
+      }
+      if (command.kind_case() == v1::Command::kGetState && dealer_) {
+        // The server's answer, fresher than the kept State; marked read-only on its way back.
+        if (watch_only_requests_.size() < 4096)
+          watch_only_requests_.insert(parts.front().to_string() + ":" +
+                                      std::to_string(command.request_id()));
         zmq::send_multipart(dealer_, parts, zmq::send_flags::dontwait);
         continue;
       }

@@ -6,20 +6,24 @@
 //
 // The relay itself always subscribes to "state" upstream and keeps the latest State (from the
 // proxy's capture socket), so that a viewer joining late gets the state from the relay's command
-// socket at once. Commands: with `steer`, every command is forwarded to the server's command socket
-// (a second proxy, ROUTER to DEALER); otherwise the relay is watch-only: get_state is answered from
-// the kept State (may_steer false), anything else is refused with NOT_ALLOWED.
+// socket at once (with the server's command endpoint it also asks the server at start, and forwards
+// get_state). Commands: with `steer`, every command from a client allowed to steer is forwarded to
+// the server's command socket (the envelope kept, so replies find their way back); otherwise the
+// relay is watch-only: get_state is answered (may_steer false), anything else is refused with
+// NOT_ALLOWED.
 // tests/relay/relay_test.cpp.
 #pragma once
 
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <zmq.hpp>
 
 #include "security.h"
+#include "sph.pb.h"
 
 namespace sph::relay {
 
@@ -49,7 +53,8 @@ class Relay {
 
  private:
   void run_capture();
-  void run_watch_only_commands();
+  void run_commands();
+  void keep_state(const v1::State& state);
 
   RelayOptions options_;
   zmq::context_t context_;
@@ -62,6 +67,9 @@ class Relay {
   std::atomic<bool> stop_{false};
   std::mutex state_mutex_;
   std::string last_state_;  // serialised State, as published upstream
+  std::uint64_t last_frame_ = 0;  // frame counter and time of the latest particle frame passed on
+  double last_time_ = 0;
+  std::set<std::string> watch_only_requests_;  // "identity:request_id" of forwarded get_states
 };
 
 }  // namespace sph::relay

@@ -87,7 +87,6 @@ class Replay {
   v1::State state_;
   bool have_frame_ = false;
   v1::ParticleFrame frame_;
-  std::string frame_topic_;
   std::string mesh_;  // the latest mesh body, sent again with the frame while paused
 };
 
