@@ -5,10 +5,9 @@ target_link_libraries(recording_unit_tests PRIVATE sph_recording GTest::gtest_ma
 gtest_discover_tests(recording_unit_tests)
 
 add_executable(recording_e2e_tests
-  ${PROJECT_SOURCE_DIR}/tests/server/process.cpp
   e2e_record_replay_test.cpp)
 target_include_directories(recording_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
-target_link_libraries(recording_e2e_tests PRIVATE sph_recording GTest::gtest_main)
+target_link_libraries(recording_e2e_tests PRIVATE sph_recording sph_child_process GTest::gtest_main)
 target_compile_definitions(recording_e2e_tests PRIVATE
   SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
   SPHCTL_BIN="$<TARGET_FILE:sphctl>"

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "commands.h"
 #include "e2e_util.h"
 #include "recording.h"
 
@@ -257,21 +258,17 @@ TEST_F(Replay, StepAndSeekLandOnTheRecordedFrames) {
 
   // Seek to just after frame 7's time: the first frame at or after it is frame 8.
   const double t = (frames[7].sim_time() + frames[8].sim_time()) / 2;
-  v1::Command seek;
-  seek.mutable_seek()->set_sim_time(t);
-  r = client.send(seek);
+  r = client.send(net::commands::seek(t));
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.state.frame(), frames[8].frame());
   EXPECT_DOUBLE_EQ(r.state.sim_time(), frames[8].sim_time());
   // Backwards too, and the revision still grows.
   const std::uint64_t before = r.state.revision();
-  seek.mutable_seek()->set_sim_time(frames[1].sim_time());
-  r = client.send(seek);
+  r = client.send(net::commands::seek(frames[1].sim_time()));
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.state.frame(), frames[1].frame());
   EXPECT_GT(r.state.revision(), before);
-  seek.mutable_seek()->set_sim_time(frames.back().sim_time() + 10);
-  r = client.send(seek);
+  r = client.send(net::commands::seek(frames.back().sim_time() + 10));
   EXPECT_EQ(r.code, v1::BAD_PARAMETER);
   EXPECT_NE(r.error.find("beyond the recording"), std::string::npos) << r.error;
 }
@@ -363,9 +360,7 @@ TEST(LiveServer, RefusesReplayCommands) {
   ServerProcess server(kServerBin, small_server());
   zmq::context_t ctx;
   net::CommandClient client(ctx, server.cmd());
-  v1::Command seek;
-  seek.mutable_seek()->set_sim_time(1);
-  const auto r = client.send(seek);
+  const auto r = client.send(net::commands::seek(1));
   EXPECT_EQ(r.code, v1::NOT_LIVE);
   EXPECT_NE(r.error.find("live sph-server"), std::string::npos) << r.error;
 }

@@ -6,14 +6,19 @@ endif()
 
 add_executable(viewer_unit_tests slider_model_test.cpp camera_test.cpp surface_mode_test.cpp)
 target_link_libraries(viewer_unit_tests PRIVATE sph_viewer_core GTest::gtest_main)
+# The slider tests build their State with the server's encoder (server/wire_encode.h), as the
+# server does; the viewer itself links only sph_common.
+if(TARGET sph_server_core)
+  target_link_libraries(viewer_unit_tests PRIVATE sph_server_core)
+endif()
 gtest_discover_tests(viewer_unit_tests DISCOVERY_TIMEOUT 30)
 
 if(NOT TARGET sph-server)
   return()
 endif()
 pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
-add_executable(viewer_e2e_tests child_process.cpp session_e2e_test.cpp screenshot_e2e_test.cpp)
-target_link_libraries(viewer_e2e_tests PRIVATE sph_viewer_core PkgConfig::STB_TESTS
+add_executable(viewer_e2e_tests session_e2e_test.cpp screenshot_e2e_test.cpp)
+target_link_libraries(viewer_e2e_tests PRIVATE sph_viewer_core sph_child_process PkgConfig::STB_TESTS
                       GTest::gtest_main)
 target_compile_definitions(viewer_e2e_tests PRIVATE
   SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"

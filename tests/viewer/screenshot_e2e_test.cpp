@@ -90,7 +90,8 @@ Image screenshot(const test::ServerEndpoints& e, const test::TempDir& dir,
                                 "--height",
                                 std::to_string(kHeight)};
   args.insert(args.end(), extra.begin(), extra.end());
-  test::ChildProcess viewer(SPH_VIEWER_BIN, args, {{"SDL_VIDEODRIVER", "offscreen"}});
+  test::ChildProcess viewer(SPH_VIEWER_BIN, args,
+                            test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "offscreen"}}});
   const auto code = viewer.wait(60s);
   EXPECT_EQ(code, std::optional<int>(0)) << viewer.output();
   return load_png(png);
@@ -415,7 +416,7 @@ TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
                                                 {"MESA_GLSL_VERSION_OVERRIDE", "330"},
                                                 {"MESA_EXTENSION_MAX_YEAR", "2010"}};
   {
-    test::ChildProcess viewer(SPH_VIEWER_BIN, args, gl33);
+    test::ChildProcess viewer(SPH_VIEWER_BIN, args, test::ChildOptions{.env = gl33});
     ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
     // The overrides hold only for Mesa; another driver is still asked for 3.3 core alone.
     if (viewer.output().find("Mesa") != std::string::npos)
@@ -433,7 +434,7 @@ TEST(ViewerScreenshot, AViewerWithNothingBeyondGl33CoreSaysWhichModesItDraws) {
   // draws the particles instead.
   std::vector<std::string> no_float = args;
   no_float.push_back("--no-float-targets");
-  test::ChildProcess viewer(SPH_VIEWER_BIN, no_float, gl33);
+  test::ChildProcess viewer(SPH_VIEWER_BIN, no_float, test::ChildOptions{.env = gl33});
   ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
   EXPECT_NE(viewer.output().find("can draw particles, mesh\n"), std::string::npos)
       << viewer.output();
@@ -460,7 +461,7 @@ TEST(ViewerScreenshot, WorksUnderXvfbToo) {
       {"-a", SPH_VIEWER_BIN, "--pub", server.endpoints.pub, "--cmd", server.endpoints.cmd,
        "--frames", "3", "--screenshot", png, "--hide-ui", "--width", std::to_string(kWidth),
        "--height", std::to_string(kHeight)},
-      {{"SDL_VIDEODRIVER", "x11"}});
+      test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "x11"}}});
   ASSERT_EQ(viewer.wait(60s), std::optional<int>(0)) << viewer.output();
   const Image img = load_png(png);
   ASSERT_EQ(img.width, kWidth);
@@ -478,7 +479,7 @@ TEST(ViewerScreenshot, WithoutAServerItStillWritesThePictureAndSaysSo) {
       {"--pub", "ipc://" + (dir.path() / "pub").string(), "--cmd",
        "ipc://" + (dir.path() / "cmd").string(), "--frames", "2", "--screenshot", png, "--wait",
        "1", "--width", "320", "--height", "200"},
-      {{"SDL_VIDEODRIVER", "offscreen"}});
+      test::ChildOptions{.env = {{"SDL_VIDEODRIVER", "offscreen"}}});
   EXPECT_EQ(viewer.wait(30s), std::optional<int>(2)) << viewer.output();
   EXPECT_NE(viewer.output().find("no particle frame arrived"), std::string::npos);
   const Image img = load_png(png);

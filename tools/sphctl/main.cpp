@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "client.h"
+#include "commands.h"
 #include "security_cli.h"
 #include "sphctl_print.h"
 #include "sphctl_record.h"
@@ -206,16 +207,8 @@ int main(int argc, char** argv) {
     if (*resume) return report(client.resume(), false, false);
     if (*step) return report(client.step(steps), false, false);
     if (*load) return report(client.load_scene_json(read_file(scene_file)), false, false);
-    if (*seek) {
-      sph::v1::Command c;
-      c.mutable_seek()->set_sim_time(seek_time);
-      return report(client.send(std::move(c)), false, false);
-    }
-    if (*speed_cmd) {
-      sph::v1::Command c;
-      c.mutable_speed()->set_speed(speed);
-      return report(client.send(std::move(c)), false, false);
-    }
+    if (*seek) return report(client.send(sph::net::commands::seek(seek_time)), false, false);
+    if (*speed_cmd) return report(client.send(sph::net::commands::speed(speed)), false, false);
   } catch (const sph::net::KeyError& e) {
     std::cerr << "sphctl: " << e.what() << "\n";
     return kExitUsage;
