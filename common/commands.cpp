@@ -49,4 +49,16 @@ v1::Command load_scene_json(std::string json) {
   return c;
 }
 
+v1::Command seek(double sim_time) {
+  v1::Command c;
+  c.mutable_seek()->set_sim_time(sim_time);
+  return c;
+}
+
+v1::Command speed(double speed) {
+  v1::Command c;
+  c.mutable_speed()->set_speed(speed);
+  return c;
+}
+
 }  // namespace sph::net::commands

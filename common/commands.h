@@ -19,5 +19,8 @@ v1::Command pause();
 v1::Command resume();
 v1::Command step(std::uint32_t count);
 v1::Command load_scene_json(std::string json);
+// Only sph-replay serves these (a live server answers NOT_LIVE): docs/recording.md.
+v1::Command seek(double sim_time);
+v1::Command speed(double speed);
 
 }  // namespace sph::net::commands

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "security.h"
@@ -9,6 +10,14 @@
 #include "topics.h"
 
 namespace sph::server {
+
+// --record: the server writes what it publishes to a recording (docs/recording.md).
+struct RecordConfig {
+  std::string path;              // empty: no recording
+  bool mesh = false;             // record surface meshes too (they are then built all along)
+  int zstd_level = 0;            // 0: bodies stored as they are
+  std::uint64_t size_limit = 0;  // bytes, 0: no limit
+};
 
 struct ServerConfig {
   std::string pub_endpoint{net::kDefaultPubEndpoint};  // XPUB: frames, meshes, state
@@ -27,6 +36,7 @@ struct ServerConfig {
   net::ServerSecurityOptions security;
   // The server table's starting values (scene file, --set); `set` changes them while it runs.
   ServerParameters parameters;
+  RecordConfig record;
 };
 
 // Refuses (with a message naming the endpoint) an endpoint that would serve other machines when
