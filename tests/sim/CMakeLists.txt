@@ -2,4 +2,6 @@
 file(GLOB SPH_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sph_sim_tests ${SPH_SIM_TEST_SOURCES})
 target_link_libraries(sph_sim_tests PRIVATE sph_sim_internals GTest::gtest_main)
-gtest_discover_tests(sph_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# The timeout guards against a hang, not a speed: the longest (the inviscid column, the dam break)
+# take about a minute on a quiet 2-core machine and several under load.
+gtest_discover_tests(sph_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 480)
