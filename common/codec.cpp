@@ -100,6 +100,7 @@ void fill_parameters(const Parameters& requested, const Parameters& in_effect, v
     p->set_max(info.max);
     p->set_default_value(info.default_value);
     p->set_needs_restart(info.needs_restart);
+    for (std::string_view choice : info.choices) p->add_choices(std::string(choice));
     const double want = requested.*info.field;
     const double have = info.needs_restart ? in_effect.*info.field : want;
     p->set_value(have);
@@ -170,6 +171,12 @@ void fill_stats(const StepStats& stats, v1::StepStats& out) {
   out.set_kinetic_energy(stats.kinetic_energy);
   out.set_particles_outside(static_cast<std::uint32_t>(stats.particles_outside));
   out.set_guard_events(stats.guard_events);
+  out.set_solver(std::string(choice_name(*find_parameter("solver"), stats.solver)));
+  out.set_density_iterations(static_cast<std::uint32_t>(stats.density_iterations));
+  out.set_divergence_iterations(static_cast<std::uint32_t>(stats.divergence_iterations));
+  out.set_solver_density_error(stats.solver_density_error);
+  out.set_solver_divergence_error(stats.solver_divergence_error);
+  out.set_iteration_cap_hits(static_cast<std::uint32_t>(stats.iteration_cap_hits));
   auto& stages = *out.mutable_stage_ms();
   stages.clear();
   for (int i = 0; i < kStageCount; ++i)

@@ -131,6 +131,14 @@ SceneDesc scene_from_json(std::string_view json) {
     for (auto& [name, value] : *it->second.mutable_struct_value()->mutable_fields()) {
       if (value.kind_case() == google::protobuf::Value::kBoolValue) {
         value.set_number_value(value.bool_value() ? 1.0 : 0.0);
+      } else if (const ParameterInfo* info = find_parameter(name);
+                 info && info->kind == ParamKind::choice &&
+                 value.kind_case() == google::protobuf::Value::kStringValue) {
+        // A choice by name ("solver": "dfsph").
+        double number = 0;
+        if (auto error = parse_parameter(name, value.string_value(), number))
+          throw SceneError("parameters." + *error);
+        value.set_number_value(number);
       } else if (value.kind_case() != google::protobuf::Value::kNumberValue) {
         throw SceneError("parameters." + name + ": expected a number" +
                          (value.kind_case() == google::protobuf::Value::kStringValue

@@ -17,7 +17,7 @@ void sort_by_cell(StageContext& ctx) {
     f.y[i] = ps.position[i].y();
     f.z[i] = ps.position[i].z();
   }
-  ctx.ghosts.build(ps, ctx.box, ctx.kernels.poly6.h, ctx.grid);
+  ctx.ghosts.build(ps, ctx.box, ctx.kernels.poly6.h, ctx.grid, float(ctx.params.wall_slip));
 }
 
 void compute_density(StageContext& ctx) {

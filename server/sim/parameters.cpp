@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace sph {
 namespace {
@@ -10,6 +12,8 @@ namespace {
 constexpr Parameters kDefaults{};
 
 using K = ParamKind;
+constexpr std::array<std::string_view, 2> kSolverNames{"mueller2003", "dfsph"};
+
 // Ranges are what the solver is tested to stay stable over (see the stability suite), not the
 // physically possible: the stability limits keep every value here safe, only slower.
 const std::array kTable{
@@ -45,6 +49,25 @@ const std::array kTable{
                   kDefaults.mesh_spacing, false, &Parameters::mesh_spacing},
     ParameterInfo{"mesh_rate", "Hz", "surface mesh frames per second", K::real, 0.1, 120.0,
                   kDefaults.mesh_rate, false, &Parameters::mesh_rate},
+    ParameterInfo{"solver", "",
+                  "pressure solver: mueller2003 (weakly compressible, stiffness) or dfsph "
+                  "(divergence-free, incompressible)",
+                  K::choice, 0, double(kSolverNames.size() - 1), kDefaults.solver, false,
+                  &Parameters::solver, kSolverNames},
+    ParameterInfo{"dfsph_density_tolerance", "",
+                  "DFSPH: mean density error (rho - rho0)/rho0 the constant-density solve reaches",
+                  K::real, 1e-5, 0.1, kDefaults.dfsph_density_tolerance, false,
+                  &Parameters::dfsph_density_tolerance},
+    ParameterInfo{"dfsph_divergence_tolerance", "",
+                  "DFSPH: mean density change per step, (D rho/Dt) dt/rho0, the divergence-free "
+                  "solve reaches",
+                  K::real, 1e-5, 0.5, kDefaults.dfsph_divergence_tolerance, false,
+                  &Parameters::dfsph_divergence_tolerance},
+    ParameterInfo{"dfsph_max_iterations", "", "DFSPH: most corrections per solve", K::integer, 1,
+                  1000, kDefaults.dfsph_max_iterations, false, &Parameters::dfsph_max_iterations},
+    ParameterInfo{"wall_slip", "",
+                  "tangential wall velocity kept by the wall ghosts: 1 free slip, 0 no slip",
+                  K::real, 0.0, 1.0, kDefaults.wall_slip, false, &Parameters::wall_slip},
 };
 
 }  // namespace
@@ -70,6 +93,13 @@ std::optional<std::string> check_parameter(const ParameterInfo& info, double val
     msg << "must be 0 or 1";
     return msg.str();
   }
+  if (info.kind == K::choice && (value != std::floor(value) || value < 0 ||
+                                 value >= double(info.choices.size()))) {
+    msg << "must be one of ";
+    for (std::size_t i = 0; i < info.choices.size(); ++i)
+      msg << (i ? ", " : "") << info.choices[i] << " (" << i << ")";
+    return msg.str();
+  }
   if (info.kind == K::integer && value != std::floor(value)) {
     msg << "must be a whole number";
     return msg.str();
@@ -89,6 +119,47 @@ std::optional<std::string> check_parameter(std::string_view name, double value) 
   return check_parameter(*info, value);
 }
 
+std::optional<std::string> parse_parameter(std::string_view name, std::string_view text,
+                                           double& value) {
+  const ParameterInfo* info = find_parameter(name);
+  if (!info)
+    return "unknown parameter '" + std::string(name) + "' (known: " + parameter_names() + ")";
+  for (std::size_t i = 0; i < info->choices.size(); ++i)
+    if (info->choices[i] == text) {
+      value = double(i);
+      return std::nullopt;
+    }
+  const std::string s(text);
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) {
+    std::string msg = std::string(name) + " = '" + s + "': ";
+    if (info->kind == K::choice) {
+      msg += "must be one of ";
+      for (std::size_t i = 0; i < info->choices.size(); ++i)
+        msg += (i ? ", " : "") + std::string(info->choices[i]);
+    } else {
+      msg += "not a number";
+    }
+    return msg;
+  }
+  if (auto err = check_parameter(*info, v)) return err;
+  value = v;
+  return std::nullopt;
+}
+
+std::string_view choice_name(const ParameterInfo& info, double value) {
+  if (info.kind != K::choice || value != std::floor(value) || value < 0 ||
+      value >= double(info.choices.size()))
+    return {};
+  return info.choices[std::size_t(value)];
+}
+
 std::string parameter_names() {
   std::string out;
   for (const auto& p : kTable) {
@@ -106,6 +177,8 @@ std::string_view to_string(ParamKind kind) {
       return "integer";
     case K::boolean:
       return "bool";
+    case K::choice:
+      return "choice";
   }
   return "real";
 }

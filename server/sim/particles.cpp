@@ -24,6 +24,8 @@ void Particles::resize(std::size_t n) {
   accel.resize(n, Eigen::Vector3f::Zero());
   density.resize(n, 0.0f);
   pressure.resize(n, 0.0f);
+  dfsph_density_kappa.resize(n, 0.0f);
+  dfsph_divergence_kappa.resize(n, 0.0f);
 }
 
 void Particles::reorder(std::span<const std::uint32_t> order) {
@@ -37,6 +39,8 @@ void Particles::reorder(std::span<const std::uint32_t> order) {
   permute(accel, order);
   permute(density, order);
   permute(pressure, order);
+  permute(dfsph_density_kappa, order);
+  permute(dfsph_divergence_kappa, order);
 }
 
 }  // namespace sph

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "container.h"
+#include "dfsph_solver.h"
 #include "fluid_fill.h"
 #include "integrate_stage.h"
 #include "stages.h"
@@ -57,6 +58,10 @@ std::string_view to_string(Stage stage) {
       return "integrate";
     case Stage::boundary:
       return "boundary";
+    case Stage::divergence_solve:
+      return "divergence_solve";
+    case Stage::density_solve:
+      return "density_solve";
     case Stage::count:
       break;
   }
@@ -78,6 +83,8 @@ struct Simulation::Impl {
   WallGhosts ghosts;
   SurfaceFields surface_fields;
   std::optional<SurfaceCalibration> surface;  // measured by the first sub-step with sigma > 0
+  DfsphFields dfsph;
+  std::vector<Eigen::Vector3f> velocity_before;  // DFSPH: after the divergence-free solve
   float h = 0, d = 0, mass = 0;
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
@@ -88,6 +95,7 @@ struct Simulation::Impl {
   Eigen::Quaternionf orientation() const;
   void sanitize_input();
   SubstepResult substep(double cap, double remaining, StepStats& s);
+  SubstepResult dfsph_substep(double cap, double remaining, StepStats& s);
   void finish_stats(StepStats& s) const;
 };
 
@@ -106,6 +114,8 @@ void Simulation::Impl::rebuild() {
   std::fill(particles.accel.begin(), particles.accel.end(), Eigen::Vector3f::Zero());
   std::fill(particles.density.begin(), particles.density.end(), float(active.rest_density));
   std::fill(particles.pressure.begin(), particles.pressure.end(), 0.0f);
+  std::fill(particles.dfsph_density_kappa.begin(), particles.dfsph_density_kappa.end(), 0.0f);
+  std::fill(particles.dfsph_divergence_kappa.begin(), particles.dfsph_divergence_kappa.end(), 0.0f);
   time = angle = 0;
   frame = guard_events = 0;
   stats = StepStats{};
@@ -141,6 +151,7 @@ void Simulation::Impl::sanitize_input() {
 
 // One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.
 SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
+  if (solver_of(active) == Solver::dfsph) return dfsph_substep(cap, remaining, s);
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
   if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
@@ -189,6 +200,98 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   return result;
 }
 
+// One DFSPH sub-step (Bender & Koschier 2017, Algorithm 1, started at its neighbour search):
+// neighbours, density and alpha at the new positions; the divergence-free solve on the velocities
+// the last position update used; non-pressure accelerations and the CFL step; predicted
+// velocities; the constant-density solve; the position update and the wall collision.
+SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, StepStats& s) {
+  const Container box = container();
+  const bool surface_tension = active.surface_tension > 0;
+  if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
+  const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
+  StageContext ctx{.particles = particles,
+                   .fields = fields,
+                   .grid = grid,
+                   .buffers = buffers,
+                   .order = order,
+                   .surface_accel = surface_accel,
+                   .kernels = kernels,
+                   .mass = mass,
+                   .params = active,
+                   .box = box,
+                   .ghosts = ghosts,
+                   .surface = surface_fields,
+                   .surface_weight = constants.weight,
+                   .surface_layer_length = constants.layer_length_h};
+  auto timed = [&](Stage stage, auto&& run) {
+    const auto t0 = Clock::now();
+    run();
+    s.stage_ms[int(stage)] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    s.stage_ran[int(stage)] = true;
+  };
+  const int max_iterations = int(active.dfsph_max_iterations);
+  const std::size_t n = particles.size();
+
+  timed(Stage::neighbours, [&] { sort_by_cell(ctx); });
+  timed(Stage::density, [&] { compute_density(ctx); });
+
+  // The step (2017, Sect. 4.4): CFL on the largest speed, dt <= 0.4 d / v_max, and the distance
+  // the last accelerations move a particle within 0.4 d; the viscous and surface tension limits
+  // of the explicit terms still hold (time_step_limits.h). The user's time_step is the largest.
+  SubstepResult result{.dt = std::min(cap, remaining), .accepted = true};
+  {
+    const MotionBounds mb = motion_bounds(particles);
+    const StabilityLimits explicit_terms = stability_limits(active, h, mb.max_speed, mb.max_accel);
+    double limit = std::min(explicit_terms.viscous, explicit_terms.surface_tension);
+    if (mb.max_speed > 0) limit = std::min(limit, 0.4 * d / mb.max_speed);
+    if (mb.max_accel > 0) limit = std::min(limit, std::sqrt(0.8 * d / mb.max_accel));
+    if (active.adaptive_time_step != 0 && limit < result.dt)
+      result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
+  }
+  const double dt = result.dt;
+
+  SolveResult divergence, density;
+  timed(Stage::divergence_solve, [&] {
+    compute_alpha(ctx, dfsph);
+    divergence = divergence_solve(ctx, dfsph, dt, active.dfsph_divergence_tolerance,
+                                  max_iterations, true);
+    // Viscosity sees the wall's slip; the solves saw free-slip images.
+    ghosts.refresh_velocities(fields, box, float(active.wall_slip));
+  });
+  if (surface_tension) timed(Stage::colour_field, [&] { compute_surface_tension(ctx); });
+  timed(Stage::forces, [&] {
+    // Non-pressure accelerations only: compute_forces with zero pressure everywhere.
+    std::fill(particles.pressure.begin(), particles.pressure.end(), 0.0f);
+    std::fill(fields.pressure_density.begin(), fields.pressure_density.end(), 0.0f);
+    std::fill(ghosts.fields.pressure_density.begin(), ghosts.fields.pressure_density.end(), 0.0f);
+    compute_forces(ctx, active.viscosity > 0, surface_tension);
+  });
+  timed(Stage::density_solve, [&] {
+    velocity_before = particles.velocity;
+    const float fdt = float(dt);
+    for (std::size_t i = 0; i < n; ++i) particles.velocity[i] += fdt * particles.accel[i];
+    density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
+    // The integrator then takes v = v_before + dt a: the corrected velocity.
+    for (std::size_t i = 0; i < n; ++i) {
+      particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
+      particles.velocity[i] = velocity_before[i];
+    }
+  });
+  s.density_iterations += density.iterations;
+  s.divergence_iterations += divergence.iterations;
+  s.solver_density_error = density.error;
+  s.solver_divergence_error = divergence.error;
+  s.iteration_cap_hits += int(density.capped) + int(divergence.capped);
+
+  timed(Stage::integrate, [&] {
+    result.accepted = integrate(particles, float(dt), 0.5f * scene.box_size.minCoeff());
+  });
+  if (!result.accepted) return result;
+  angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
+  timed(Stage::boundary, [&] { enforce_container(container(), particles); });
+  return result;
+}
+
 void Simulation::Impl::finish_stats(StepStats& s) const {
   const double rho0 = active.rest_density;
   double err_sum = 0, err_max = -1e300, v2max = 0, ke = 0;
@@ -208,6 +311,7 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   s.kinetic_energy = 0.5 * mass * ke;
   s.particles_outside = count_outside(container(), particles);
   s.guard_events = guard_events;
+  s.solver = int(active.solver);
 }
 
 Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>()) {

@@ -3,7 +3,9 @@
 namespace sph {
 
 void WallGhosts::build(const Particles& ps, const Container& box, float h,
-                       const NeighbourGrid& grid) {
+                       const NeighbourGrid& grid, float slip) {
+  const float tangential = 2 * slip - 1;
+  scratch_flips_.clear();
   scratch_position_.clear();
   scratch_velocity_.clear();
   scratch_source_.clear();
@@ -34,12 +36,15 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
         for (int cx = 0; cx <= count[0]; ++cx) {
           if (cx == 0 && cy == 0 && cz == 0) continue;
           const int pick[3] = {cx, cy, cz};
-          Eigen::Vector3f q = p, w = u;
+          Eigen::Vector3f q = p, w = tangential * u;
+          std::uint8_t flip = 0;
           for (int a = 0; a < 3; ++a)
             if (pick[a] > 0) {
               q[a] = mirror[a][pick[a] - 1];
-              w[a] = -w[a];
+              w[a] = -u[a];
+              flip |= std::uint8_t(1u << a);
             }
+          scratch_flips_.push_back(flip);
           const Eigen::Vector3f xg = rotated ? Eigen::Vector3f(world_from_box * q) : q;
           Eigen::Vector3f vg = rotated || moving ? Eigen::Vector3f(world_from_box * w) : w;
           if (moving) vg += omega.cross(xg);
@@ -60,16 +65,41 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
   for (int c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
   std::vector<std::uint32_t> next(cell_start.begin(), cell_start.end() - 1);
   source.resize(n);
+  flips.resize(n);
   fields.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t slot = next[scratch_cell_[k]]++;
     source[slot] = scratch_source_[k];
+    flips[slot] = scratch_flips_[k];
     fields.x[slot] = scratch_position_[k].x();
     fields.y[slot] = scratch_position_[k].y();
     fields.z[slot] = scratch_position_[k].z();
     fields.vx[slot] = scratch_velocity_[k].x();
     fields.vy[slot] = scratch_velocity_[k].y();
     fields.vz[slot] = scratch_velocity_[k].z();
+  }
+}
+
+void WallGhosts::refresh_velocities(const FluidFields& fluid, const Container& box, float slip) {
+  const float tangential = 2 * slip - 1;
+  const bool rotated = box.rotated(), moving = box.moving();
+  const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
+  const Eigen::Matrix3f box_from_world = world_from_box.transpose();
+  const Eigen::Vector3f omega = box.angular_velocity;
+  const std::ptrdiff_t n = std::ptrdiff_t(source.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::uint32_t s = source[k];
+    Eigen::Vector3f v(fluid.vx[s], fluid.vy[s], fluid.vz[s]);
+    if (moving) v -= omega.cross(Eigen::Vector3f(fluid.x[s], fluid.y[s], fluid.z[s]));
+    const Eigen::Vector3f u = rotated ? Eigen::Vector3f(box_from_world * v) : v;
+    Eigen::Vector3f w;
+    for (int a = 0; a < 3; ++a) w[a] = (flips[k] >> a) & 1u ? -u[a] : tangential * u[a];
+    Eigen::Vector3f vg = rotated ? Eigen::Vector3f(world_from_box * w) : w;
+    if (moving) vg += omega.cross(Eigen::Vector3f(fields.x[k], fields.y[k], fields.z[k]));
+    fields.vx[k] = vg.x();
+    fields.vy[k] = vg.y();
+    fields.vz[k] = vg.z();
   }
 }
 

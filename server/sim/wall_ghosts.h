@@ -4,7 +4,10 @@
 // pumps energy into it (a column at rest explodes within a second). Every particle within h of
 // a wall gets a mirror image behind it (behind two or three walls near an edge or a corner: one
 // image per non-empty subset of the near walls), with its density and pressure and its velocity
-// mirrored relative to the wall (free slip). The fluid plus its images is a symmetric fluid, so
+// mirrored relative to the wall: the normal component reversed, the tangential one scaled by
+// 2 wall_slip - 1 (1: kept, free slip; 0: reversed, no slip: the velocity then interpolates to
+// zero at the wall, and the viscosity term drags the fluid along the wall as a no-slip wall does;
+// the same image construction as Morris, Fox & Zhu 1997 for a flat wall). The fluid plus its images is a symmetric fluid, so
 // the walls add no force the fluid itself would not make (Libersky et al. 1993; Colagrossi &
 // Landrini 2003 use the same mirrored ghosts), and a fluid at rest on the lattice with d/2
 // between its outer layer and the walls sees exactly the neighbours an interior particle sees.
@@ -22,19 +25,27 @@ namespace sph {
 
 struct WallGhosts {
   std::vector<std::uint32_t> source;      // the real particle each ghost mirrors
+  std::vector<std::uint8_t> flips;        // bit a set: mirrored across a wall normal to box axis a
   std::vector<std::uint32_t> cell_start;  // on the fluid's grid: cell_count() + 1 offsets
   FluidFields fields;                     // ghost attributes in cell order
   std::size_t size() const { return source.size(); }
 
   // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
   // Fills positions and velocities; density and pressure follow with copy_from_sources.
-  void build(const Particles& particles, const Container& box, float h, const NeighbourGrid& grid);
+  // slip: the tangential factor's wall_slip (see above).
+  void build(const Particles& particles, const Container& box, float h, const NeighbourGrid& grid,
+             float slip);
+  // Recomputes every ghost's velocity from its source's in fluid.vx/vy/vz (and position in
+  // fluid.x/y/z), with the given slip: the pressure solves of DFSPH take the free-slip images
+  // (slip 1) as their velocity constraint, viscosity the wall's slip.
+  void refresh_velocities(const FluidFields& fluid, const Container& box, float slip);
   // After the density stage: every ghost takes its source's 1/rho and p/rho.
   void copy_from_sources(const FluidFields& fluid);
 
  private:
   std::vector<Eigen::Vector3f> scratch_position_, scratch_velocity_;
   std::vector<std::uint32_t> scratch_source_, scratch_cell_;
+  std::vector<std::uint8_t> scratch_flips_;
 };
 
 }  // namespace sph

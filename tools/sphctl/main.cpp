@@ -8,6 +8,7 @@
 
 #include "client.h"
 #include "security_cli.h"
+#include "sph/parameters.h"
 #include "sphctl_print.h"
 #include "topics.h"
 
@@ -33,8 +34,17 @@ double parse_value(const std::string& item, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size())
+  if (used == 0 || used != text.size()) {
+    // A choice by name (solver=dfsph): the names are this build's parameter table's; the server
+    // checks the resulting index again.
+    const std::string name = item.substr(0, item.find('='));
+    const sph::ParameterInfo* info = sph::find_parameter(name);
+    if (info && info->kind == sph::ParamKind::choice) {
+      if (auto err = sph::parse_parameter(name, text, v)) throw UsageError("set " + *err);
+      return v;
+    }
     throw UsageError("set " + item + ": '" + text + "' is not a number");
+  }
   return v;
 }
 

@@ -25,6 +25,8 @@ std::string state_text(const sph::v1::State& s) {
   for (const auto& p : s.parameters()) {
     out << "  " << std::left << std::setw(24) << p.name() << std::right << std::setw(12)
         << p.value();
+    if (p.value() >= 0 && p.value() < p.choices_size())
+      out << " (" << p.choices(static_cast<int>(p.value())) << ")";
     if (!p.unit().empty()) out << " " << p.unit();
     out << "  [" << p.min() << ", " << p.max() << "]";
     if (p.needs_restart()) out << " (restart)";

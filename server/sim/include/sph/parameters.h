@@ -11,10 +11,17 @@
 
 namespace sph {
 
-enum class ParamKind { real, integer, boolean };
+enum class ParamKind { real, integer, boolean, choice };
+
+// The pressure solvers (parameter `solver`, a choice: the value is the index, names on the wire).
+enum class Solver : int {
+  mueller2003 = 0,  // weakly compressible: p = k (rho - rho0) (Müller, Charypar & Gross 2003)
+  dfsph = 1,        // divergence-free SPH (Bender & Koschier 2015, 2017): dfsph_solver.h
+};
 
 // All values are held as double so that one table can describe them; integer and boolean
-// parameters are checked to be whole numbers (booleans 0 or 1).
+// parameters are checked to be whole numbers (booleans 0 or 1), choices to be the index of one of
+// their names (ParameterInfo::choices).
 struct Parameters {
   double particle_count = 20000;  // requested number of particles (restart)
   double time_step = 0.004;       // s, largest step allowed; the limits may sub-step it
@@ -35,7 +42,24 @@ struct Parameters {
   double support_ratio = 2.0;          // h / particle spacing (restart)
   double mesh_spacing = 0.5;           // surface mesh grid spacing, in units of h
   double mesh_rate = 15.0;             // surface mesh frames per second
+  double solver = 0;                   // Solver: 0 mueller2003, 1 dfsph
+  // DFSPH (dfsph_solver.h): the constant-density solve stops when the mean compression
+  // max(rho* - rho0, 0)/rho0 is below this; the divergence-free solve when the mean
+  // max(D rho/Dt, 0) dt/rho0 is; neither takes more than dfsph_max_iterations corrections.
+  double dfsph_density_tolerance = 0.002;
+  double dfsph_divergence_tolerance = 0.01;
+  double dfsph_max_iterations = 100;
+  // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
+  // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
+  // wall). Acts through the viscosity term (wall_ghosts.h). Water at a wall is no-slip (0); the
+  // default stays free slip until the validation cases are measured with 0 (README, "Walls").
+  double wall_slip = 1;
 };
+
+// The solver a parameter set selects.
+inline Solver solver_of(const Parameters& p) {
+  return p.solver == 1 ? Solver::dfsph : Solver::mueller2003;
+}
 
 struct ParameterInfo {
   std::string_view name;
@@ -47,6 +71,7 @@ struct ParameterInfo {
   double default_value;
   bool needs_restart;  // takes effect only when the scene is rebuilt
   double Parameters::*field;
+  std::span<const std::string_view> choices{};  // ParamKind::choice: the names, by value
 };
 
 std::span<const ParameterInfo> parameter_table();
@@ -59,6 +84,14 @@ const ParameterInfo* find_parameter(std::string_view name);
 // 0/1 for switches are refused.
 std::optional<std::string> check_parameter(const ParameterInfo& info, double value);
 std::optional<std::string> check_parameter(std::string_view name, double value);
+
+// Reads a value as a user writes it: a number, or for a choice one of its names. Returns the
+// error (naming the parameter and, for a choice, the names allowed) or sets value; the value is
+// then also checked with check_parameter.
+std::optional<std::string> parse_parameter(std::string_view name, std::string_view text,
+                                           double& value);
+// The name of a choice's value ("" when it is not one of them).
+std::string_view choice_name(const ParameterInfo& info, double value);
 
 // "a, b, c": the known names, for "unknown parameter" messages.
 std::string parameter_names();

@@ -17,6 +17,10 @@ struct Particles {
   std::vector<Eigen::Vector3f> accel;     // m/s^2, last computed
   std::vector<float> density;             // kg/m^3
   std::vector<float> pressure;            // Pa
+  // DFSPH's stiffness kappa_i/rho_i from the particle's last constant-density and divergence-free
+  // solves, m^5/(kg s^2) and m^5/(kg s): the warm starts of the next (dfsph_solver.h).
+  std::vector<float> dfsph_density_kappa;
+  std::vector<float> dfsph_divergence_kappa;
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);

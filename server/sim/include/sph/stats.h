@@ -18,6 +18,9 @@ enum class Stage : int {
                    // surface tension accelerations
   integrate,       // symplectic Euler
   boundary,        // collision with the (moving) container walls
+  // DFSPH only (dfsph_solver.h); after the others so that the first six keep their numbers.
+  divergence_solve,  // alpha factors and the divergence-free solve (after density)
+  density_solve,     // constant-density solve (after forces), then the position update
   count
 };
 constexpr int kStageCount = static_cast<int>(Stage::count);
@@ -35,6 +38,16 @@ struct StepStats {
   double kinetic_energy = 0;       // J
   int particles_outside = 0;       // particles outside the box after the step; must stay 0
   std::uint64_t guard_events = 0;  // cumulative rolled-back sub-steps since restart
+  // The pressure solver (Parameters::solver) and, for DFSPH, what its solves did: corrections
+  // summed over the sub-steps, the errors the last sub-step's solves reached (the density
+  // solve's mean compression max(rho* - rho0, 0)/rho0, the divergence solve's mean
+  // max(D rho/Dt, 0) dt/rho0) and how many solves stopped at dfsph_max_iterations.
+  int solver = 0;
+  int density_iterations = 0;
+  int divergence_iterations = 0;
+  double solver_density_error = 0;
+  double solver_divergence_error = 0;
+  int iteration_cap_hits = 0;
 };
 
 }  // namespace sph

@@ -1,0 +1,287 @@
+#include "dfsph_solver.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sph {
+namespace {
+
+// The warm starts apply this fraction of the last solve's kappa before the first correction: the
+// full stiffness for the density solve (at rest it is the hydrostatic pressure, the same from
+// step to step), half for the divergence solve, whose source changes sign from step to step where
+// the flow turns (Bender & Koschier 2017, Sect. 4.3, warm start both; the factors were chosen by
+// the iteration counts of tests/sim/dfsph_test.cpp: Dfsph.WarmStartCutsIterations).
+constexpr float kWarmDensity = 1.0f;
+constexpr float kWarmDivergence = 0.5f;
+
+// Relaxation of the Jacobi corrections. alpha is the exact diagonal of the system (for a particle
+// away from walls), but with the gradient of this kernel (poly6 with its peak slope at r* = 0.89 d
+// at h = 2 d) the off-diagonal couplings are strong enough that the unrelaxed iteration diverges
+// on the alternating mode (the error of a column at rest grew 1.9 times per iteration;
+// tests/sim/dfsph_test.cpp). Jacobi converges for omega lambda < 2 over the eigenvalues lambda of
+// D^-1 A; IISPH (Ihmsen et al. 2014) relaxes by 0.5 for the same reason.
+constexpr float kRelaxation = 0.5f;
+
+// A particle with fewer neighbours (itself and ghosts included) than this fraction of a full
+// lattice neighbourhood, 4/3 pi (h/d)^3, is at the free surface: the divergence solve leaves it
+// alone, since its D rho/Dt mixes the flow with the missing neighbours (SPlisHSPlasH's DFSPH does
+// the same with a fixed count of 20 at h = 2 d; 0.6 of 33.5 is that count).
+constexpr double kSparseFraction = 0.6;
+
+// The pair geometry every loop shares: with d = x_i - x_j and r^2 = |d|^2,
+//   m grad W_ij = G s(r^2) d,  G = m gradient_coef,
+//   s = (h^2 - r^2)^2 outside r*, core_slope / r inside (DensityKernel::gradient), 0 beyond h.
+// Branch-free for the vector loops; tiny keeps 1/r finite in the self pair (d = 0 there).
+struct PairShape {
+  float h2, core2, core_slope, tiny;
+  explicit PairShape(const DensityKernel& w)
+      : h2(w.h2), core2(w.core2), core_slope(w.core_slope), tiny(1e-12f * w.h2) {}
+  float operator()(float r2) const {
+    const float t = h2 - r2;
+    const float s = r2 < core2 ? core_slope / std::sqrt(r2 + tiny) : t * t;
+    return r2 < h2 ? s : 0.0f;
+  }
+};
+
+// Columns of the positions and velocities of fluid and ghosts.
+std::array<Column, 6> position_velocity(const FluidFields& f, const FluidFields& g) {
+  using F = FluidFields;
+  return {column(f, g, &F::x),  column(f, g, &F::y),  column(f, g, &F::z),
+          column(f, g, &F::vx), column(f, g, &F::vy), column(f, g, &F::vz)};
+}
+
+// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), from fields.v*.
+// Returns the sum of each(i, D rho_i/Dt) over the particles.
+template <class Each>
+double density_rate(StageContext& ctx, Each&& each) {
+  double total = 0;
+  FluidFields& f = ctx.fields;
+  const PairShape shape(ctx.kernels.density);
+  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
+  const auto columns = position_velocity(f, ctx.ghosts.fields);
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    const auto [cx, cy, cz, cvx, cvy, cvz] = buf.gather(ctx.grid, c, ctx.ghosts.cell_start, columns);
+    const std::size_t m = buf.size();
+    double cell_sum = 0;
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
+      float sum = 0;
+#pragma omp simd reduction(+ : sum)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        sum += shape(r2) * ((vxi - cvx[j]) * dx + (vyi - cvy[j]) * dy + (vzi - cvz[j]) * dz);
+      }
+      cell_sum += each(i, G * sum);
+    }
+#pragma omp atomic
+    total += cell_sum;
+  });
+  return total;
+}
+
+// v_i -= sum_j m (q_i + q_j) grad W_ij with q = kappa dt / rho (2017, eq. 9 with the dt taken
+// into q), over fluid and ghosts (ghost_q: their source's q).
+void correct_velocities(StageContext& ctx, const DfsphFields& df) {
+  FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const PairShape shape(ctx.kernels.density);
+  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
+  const std::array columns{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
+                           column(f, g, &FluidFields::z), Column{df.q.data(), df.ghost_q.data()}};
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    const auto [cx, cy, cz, cq] = buf.gather(ctx.grid, c, ctx.ghosts.cell_start, columns);
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i], qi = df.q[i];
+      float ax = 0, ay = 0, az = 0;
+#pragma omp simd reduction(+ : ax, ay, az)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float w = shape(r2) * (qi + cq[j]);
+        ax += w * dx, ay += w * dy, az += w * dz;
+      }
+      f.vx[i] -= G * ax;
+      f.vy[i] -= G * ay;
+      f.vz[i] -= G * az;
+    }
+  });
+}
+
+void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
+  const WallGhosts& gh = ctx.ghosts;
+  df.ghost_q.resize(gh.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n; ++k) df.ghost_q[k] = df.q[gh.source[k]];
+}
+
+void velocities_to_fields(StageContext& ctx) {
+  const Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    f.vx[i] = ps.velocity[i].x();
+    f.vy[i] = ps.velocity[i].y();
+    f.vz[i] = ps.velocity[i].z();
+  }
+  ctx.ghosts.refresh_velocities(f, ctx.box, 1.0f);
+}
+
+void fields_to_velocities(StageContext& ctx) {
+  Particles& ps = ctx.particles;
+  const FluidFields& f = ctx.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) ps.velocity[i] = Eigen::Vector3f(f.vx[i], f.vy[i], f.vz[i]);
+}
+
+// The iteration both solves share (2017, Algorithms 2 and 3), as a projected Jacobi iteration
+// on the unilateral constraint "rho* <= rho0 with p >= 0" (the pressure of a liquid pushes, never
+// pulls): measure each source, stop at the tolerance or the cap, else one correction with
+// q_i = source_i alpha_i q_scale / rho_i, added to the accumulated stiffness kappa_i = sum q_i / dt
+// (the warm start of the next solve) but not below kappa_i = 0. The paper clamps the source at 0
+// instead; with a warm start that can only add pressure, and a warm-started pressure the flow no
+// longer needs (the fluid has turned) would then stay and pump energy in. Here it is taken back.
+// The error is the mean |source| over the particles where the constraint is active (compressed,
+// or pushing), scaled by error_scale.
+// measure(i, rate) returns the (unclamped) source of particle i from its D rho/Dt.
+template <class Measure>
+SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kappa, double dt,
+                    float warm, float q_scale, double error_scale, double tol, int max_iterations,
+                    bool warm_start, Measure&& measure) {
+  Particles& ps = ctx.particles;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const float fdt = float(dt);
+  SolveResult result;
+  if (n == 0) return result;
+  if (warm_start) {
+    // 2017, Sect. 4.3: the last step's kappa as the first correction.
+    bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > 20000)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      kappa[i] *= warm;
+      df.q[i] = kappa[i] * fdt;
+      any = any || df.q[i] != 0;
+    }
+    if (any) {
+      spread_q_to_ghosts(ctx, df);
+      correct_velocities(ctx, df);
+      ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+    }
+  } else {
+    std::fill(kappa.begin(), kappa.end(), 0.0f);
+  }
+  for (;;) {
+    const double sum = density_rate(ctx, [&](std::uint32_t i, float rate) {
+      const float s = measure(i, rate);
+      df.source[i] = s;
+      return s > 0 || kappa[i] > 0 ? double(std::abs(s)) : 0.0;
+    });
+    result.error = sum / double(n) * error_scale;
+    if (result.error <= tol) break;
+    if (result.iterations >= max_iterations) {
+      result.capped = true;
+      break;
+    }
+#pragma omp parallel for schedule(static) if (n > 20000)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const float q =
+          kRelaxation * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
+      const float next = std::max(kappa[i] + q / fdt, 0.0f);
+      df.q[i] = (next - kappa[i]) * fdt;
+      kappa[i] = next;
+    }
+    spread_q_to_ghosts(ctx, df);
+    correct_velocities(ctx, df);
+    ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+    ++result.iterations;
+  }
+  return result;
+}
+
+}  // namespace
+
+void compute_alpha(StageContext& ctx, DfsphFields& df) {
+  Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  df.resize(ps.size());
+  velocities_to_fields(ctx);
+  const PairShape shape(ctx.kernels.density);
+  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
+  const float h2 = ctx.kernels.density.h2;
+  const double ratio = ctx.params.support_ratio;
+  const float sparse_below = float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
+  const FluidFields& g = ctx.ghosts.fields;
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    const auto [cx, cy, cz] =
+        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
+                              column(f, g, &FluidFields::z)});
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      float gx = 0, gy = 0, gz = 0, sq = 0, count = 0;
+#pragma omp simd reduction(+ : gx, gy, gz, sq, count)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float s = shape(r2);
+        gx += s * dx, gy += s * dy, gz += s * dz;
+        sq += s * s * r2;
+        count += r2 < h2 ? 1.0f : 0.0f;
+      }
+      // 2015, eq. 11: the i-th row's diagonal of the Jacobi step; G^2 taken out of both sums.
+      const float denominator = G * G * (gx * gx + gy * gy + gz * gz + sq);
+      df.alpha[i] = count > 1.5f && denominator > 0 ? ps.density[i] / denominator : 0.0f;
+      df.sparse[i] = count < sparse_below ? 1 : 0;
+    }
+  });
+}
+
+SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
+                             int max_iterations, bool warm) {
+  // kappa^v_i = (1/dt) (D rho_i/Dt) alpha_i (2017, eq. 10 of the 2015 paper), so q = kappa^v dt /
+  // rho = source alpha / rho: q_scale 1. Error: mean (D rho/Dt) dt / rho0.
+  const float rho0 = float(ctx.params.rest_density);
+  // Particles at the free surface (too few neighbours) take no part: no source, no stiffness.
+  std::vector<float>& kappa = ctx.particles.dfsph_divergence_kappa;
+  for (std::size_t i = 0; i < kappa.size(); ++i)
+    if (df.sparse[i]) kappa[i] = 0;
+  SolveResult r = iterate(ctx, df, kappa, dt, kWarmDivergence, 1.0f, dt / rho0, tol,
+                          max_iterations, warm, [&](std::uint32_t i, float rate) {
+                            return df.sparse[i] ? 0.0f : rate;
+                          });
+  fields_to_velocities(ctx);
+  return r;
+}
+
+SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
+                          int max_iterations, bool warm) {
+  Particles& ps = ctx.particles;
+  velocities_to_fields(ctx);
+  // kappa_i = (rho*_i - rho0) alpha_i / dt^2 (2015, eq. 12 of the 2017 paper's Algorithm 3), so
+  // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
+  const float rho0 = float(ctx.params.rest_density);
+  const float fdt = float(dt);
+  SolveResult r = iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
+                          1.0 / rho0, tol, max_iterations, warm,
+                          [&](std::uint32_t i, float rate) {
+                            return ps.density[i] + fdt * rate - rho0;
+                          });
+  fields_to_velocities(ctx);
+  // p_i = kappa_i rho_i, kappa_i = (kappa/rho)_i rho_i: the pressure the solve applied.
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    ps.pressure[i] = ps.dfsph_density_kappa[i] * ps.density[i] * ps.density[i];
+  return r;
+}
+
+}  // namespace sph

@@ -1,0 +1,70 @@
+// Divergence-free SPH (DFSPH) after Bender & Koschier 2015, "Divergence-Free Smoothed Particle
+// Hydrodynamics" (SCA), and 2017, "Divergence-Free SPH for Incompressible and Viscous Fluids"
+// (IEEE TVCG): the pressure solver selected by solver = dfsph. Two Jacobi-style solves act on the
+// velocities, one making the velocity field divergence-free (D rho/Dt = 0), one making the density
+// predicted after the position update the rest density; both take the stiffness of the last step
+// as their first guess (warm start). The step then follows the flow's speed (CFL), not the speed
+// of sound, which is what makes this solver fast (docs/design.md, "DFSPH").
+//
+// Walls: the mirror ghosts of wall_ghosts.h take part as if they were fluid, with their source's
+// kappa and its velocity mirrored (free slip in the solves; the viscosity term sees the wall's
+// slip). The fluid plus its images is then a symmetric fluid on which the solves act as on an
+// unbounded one: no boundary particles are needed and the wall's pressure is the image's.
+//
+// Notation (2017 paper, Sect. 4): kernel gradients are the density kernel's (kernels.h:
+// DensityKernel), the gradient of the density sum itself, so that the solves and the density
+// agree; all particles have the same mass m.
+#pragma once
+
+#include "stages.h"
+
+namespace sph {
+
+// What one solve did.
+struct SolveResult {
+  int iterations = 0;  // velocity corrections applied (the warm start not counted)
+  double error = 0;    // the mean error reached (see the solves)
+  bool capped = false;  // stopped by the iteration cap above the tolerance
+};
+
+// Per-particle scratch of the solves, in grid order (refilled every sub-step).
+struct DfsphFields {
+  std::vector<float> alpha;  // alpha_i, eq. (11) of the 2015 paper
+  std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
+  std::vector<float> q;       // this correction's kappa_i dt / rho_i (fluid); ghosts: ghost_q
+  std::vector<float> ghost_q;
+  std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
+  void resize(std::size_t n) {
+    alpha.resize(n);
+    source.resize(n);
+    q.resize(n);
+    sparse.resize(n);
+  }
+};
+
+// alpha_i = rho_i / (|sum_j m grad W_ij|^2 + sum_j |m grad W_ij|^2) (2015, eq. 11; the 2017
+// paper's factor without the rho_i), over fluid and ghost neighbours; 0 where the denominator
+// vanishes (a lone particle: no neighbour to push against). Needs density (compute_density) and
+// fills fields.vx/vy/vz from the particles' velocities and the ghosts' (free slip).
+void compute_alpha(StageContext& ctx, DfsphFields& df);
+
+// Divergence-free solve (2017, Algorithm 2 lines 11-15; eqs. 8-9): kappa^v_i = (1/dt) (D rho_i/Dt)
+// alpha_i with D rho_i/Dt = sum_j m (v_i - v_j) . grad W_ij (0 for particles with too few
+// neighbours: the free surface), the accumulated kappa kept >= 0 (dfsph_solver.cpp: a projected
+// Jacobi iteration, relaxed); then
+// v_i -= dt sum_j m (kappa^v_i/rho_i + kappa^v_j/rho_j) grad W_ij (eq. 9). Until the mean of
+// (D rho/Dt) dt / rho0 is below tol. warm: start with the last solve's kappa (warm start, 2017
+// Sect. 4.3). Works on fields.vx/vy/vz; the particles' velocities are updated at the end.
+SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
+                             int max_iterations, bool warm);
+
+// Constant-density solve (2017, Algorithm 3; eqs. 12-14): rho*_i = rho_i + dt sum_j m (v*_i -
+// v*_j) . grad W_ij (eq. 12), kappa_i = (rho*_i - rho0) alpha_i / dt^2, the accumulated kappa
+// kept >= 0; the same
+// velocity update. Until the mean of max(rho* - rho0, 0)/rho0 is below tol. Reads the predicted
+// velocities from the particles and writes the corrected ones back; p_i = kappa_i rho_i goes to
+// the particles' pressure.
+SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
+                          int max_iterations, bool warm);
+
+}  // namespace sph

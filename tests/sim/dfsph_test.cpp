@@ -1,0 +1,195 @@
+// DFSPH (dfsph_solver.h): the alpha factor and the two solves against a direct computation on
+// small configurations (no walls: the box is far away), and bad solver settings refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "dfsph_solver.h"
+#include "fluid_fill.h"
+#include "sph/parameters.h"
+
+namespace sph {
+namespace {
+
+// A small perturbed lattice cluster in a large box, with everything a StageContext needs.
+struct Cluster {
+  Particles ps;
+  FluidFields fields;
+  NeighbourGrid grid;
+  std::vector<CandidateBuffer> buffers;
+  std::vector<std::uint32_t> order;
+  std::vector<Eigen::Vector3f> surface_accel;
+  Kernels kernels{0.1f};
+  Parameters params;
+  Container box;
+  WallGhosts ghosts;
+  SurfaceFields surface;
+  DfsphFields df;
+  float mass = 0;
+  StageContext ctx() {
+    return StageContext{.particles = ps,
+                        .fields = fields,
+                        .grid = grid,
+                        .buffers = buffers,
+                        .order = order,
+                        .surface_accel = surface_accel,
+                        .kernels = kernels,
+                        .mass = mass,
+                        .params = params,
+                        .box = box,
+                        .ghosts = ghosts,
+                        .surface = surface,
+                        .surface_weight = 0,
+                        .surface_layer_length = 1};
+  }
+  // side^3 particles at spacing d = h/2, positions jittered by jitter*d, velocities by speed.
+  Cluster(int side, float jitter, float speed, unsigned seed = 5) {
+    const float h = kernels.density.h, d = h / 2;
+    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.density);
+    params.solver = double(Solver::dfsph);
+    box.half_size = Eigen::Vector3f::Constant(10.0f);
+    buffers.resize(std::size_t(std::max(1, omp_get_max_threads())));
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1, 1);
+    ps.resize(std::size_t(side * side * side));
+    std::size_t k = 0;
+    for (int x = 0; x < side; ++x)
+      for (int y = 0; y < side; ++y)
+        for (int z = 0; z < side; ++z, ++k) {
+          ps.position[k] = d * Eigen::Vector3f(float(x), float(y), float(z)) +
+                           jitter * d * Eigen::Vector3f(u(rng), u(rng), u(rng));
+          ps.velocity[k] = speed * Eigen::Vector3f(u(rng), u(rng), u(rng));
+        }
+    StageContext c = ctx();
+    sort_by_cell(c);
+    compute_density(c);
+    compute_alpha(c, df);
+  }
+  // sum_j m (v_i - v_j) . grad W_ij by the scalar kernel, in double.
+  double rate(std::size_t i) const {
+    double sum = 0;
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      const Eigen::Vector3f g = kernels.density.gradient(ps.position[i] - ps.position[j]);
+      sum += mass * double((ps.velocity[i] - ps.velocity[j]).dot(g));
+    }
+    return sum;
+  }
+  // The mean of max(D rho/Dt, 0) over the particles with a full neighbourhood.
+  double mean_positive_rate() const {
+    double sum = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) sum += std::max(rate(i), 0.0);
+    return sum / double(ps.size());
+  }
+};
+
+TEST(Dfsph, AlphaMatchesTheDirectSum) {
+  Cluster c(6, 0.2f, 0.0f);
+  int checked = 0;
+  for (std::size_t i = 0; i < c.ps.size(); ++i) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double squares = 0;
+    for (std::size_t j = 0; j < c.ps.size(); ++j) {
+      const Eigen::Vector3d g =
+          (c.mass * c.kernels.density.gradient(c.ps.position[i] - c.ps.position[j])).cast<double>();
+      sum += g;
+      squares += g.squaredNorm();
+    }
+    const double expected = c.ps.density[i] / (sum.squaredNorm() + squares);  // 2015, eq. 11
+    ASSERT_GT(c.df.alpha[i], 0.0f);
+    EXPECT_NEAR(c.df.alpha[i], expected, 1e-3 * expected) << "particle " << i;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 216);
+}
+
+TEST(Dfsph, LoneParticleHasNoAlpha) {
+  Cluster c(1, 0.0f, 0.0f);
+  EXPECT_EQ(c.df.alpha[0], 0.0f);
+}
+
+TEST(Dfsph, DivergenceSolveLowersTheDivergenceAndKeepsMomentum) {
+  Cluster c(8, 0.1f, 0.05f);
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();
+  for (const auto& v : c.ps.velocity) before += v.cast<double>();
+  const double rate0 = c.mean_positive_rate();
+  StageContext ctx = c.ctx();
+  const SolveResult r = divergence_solve(ctx, c.df, 0.004, 1e-6, 30, false);
+  const double rate1 = c.mean_positive_rate();
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LT(rate1, 0.5 * rate0) << "mean positive D rho/Dt " << rate0 << " -> " << rate1;
+  // Pair corrections are antisymmetric: total momentum does not change (no walls here).
+  Eigen::Vector3d after = Eigen::Vector3d::Zero();
+  double speed = 0;
+  for (const auto& v : c.ps.velocity) {
+    after += v.cast<double>();
+    speed += v.norm();
+  }
+  EXPECT_LT((after - before).norm(), 1e-4 * speed);
+}
+
+TEST(Dfsph, DensitySolveReachesItsTolerance) {
+  // A cluster squeezed by an inward velocity field: the predicted density after dt is too high.
+  Cluster c(8, 0.05f, 0.0f);
+  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+  for (std::size_t i = 0; i < c.ps.size(); ++i)
+    c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
+  StageContext ctx = c.ctx();
+  const double dt = 0.004, tol = 1e-3;
+  const SolveResult r = density_solve(ctx, c.df, dt, tol, 200, false);
+  EXPECT_FALSE(r.capped);
+  EXPECT_LE(r.error, tol);
+  EXPECT_GT(r.iterations, 0);
+  // Independent check: the mean compression rho + dt D rho/Dt - rho0 over the compressed
+  // particles, by the scalar kernel, is at the tolerance (the solve measures it in float).
+  double compressed = 0;
+  for (std::size_t i = 0; i < c.ps.size(); ++i)
+    compressed += std::max(c.ps.density[i] + dt * c.rate(i) - 1000.0, 0.0);
+  EXPECT_LT(compressed / double(c.ps.size()) / 1000.0, 2 * tol);
+}
+
+TEST(Dfsph, WarmStartCutsIterations) {
+  // The same compression solved twice from the same state: the second time starting from the
+  // first solve's stiffness needs fewer corrections.
+  auto squeeze = [](Cluster& c) {
+    const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+    for (std::size_t i = 0; i < c.ps.size(); ++i)
+      c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
+  };
+  Cluster c(8, 0.05f, 0.0f);
+  squeeze(c);
+  StageContext ctx = c.ctx();
+  const SolveResult cold = density_solve(ctx, c.df, 0.004, 1e-4, 500, false);
+  squeeze(c);  // same velocities again; kappa kept from the first solve
+  const SolveResult warm = density_solve(ctx, c.df, 0.004, 1e-4, 500, true);
+  EXPECT_FALSE(cold.capped);
+  EXPECT_LT(warm.iterations, cold.iterations / 2)
+      << "cold " << cold.iterations << ", warm " << warm.iterations;
+}
+
+TEST(Dfsph, BadSolverSettingsAreRefused) {
+  double v = -1;
+  auto err = parse_parameter("solver", "foo", v);
+  ASSERT_TRUE(err.has_value());
+  EXPECT_NE(err->find("mueller2003"), std::string::npos) << *err;
+  EXPECT_NE(err->find("dfsph"), std::string::npos) << *err;
+  EXPECT_FALSE(parse_parameter("solver", "dfsph", v).has_value());
+  EXPECT_EQ(v, double(Solver::dfsph));
+  EXPECT_FALSE(parse_parameter("solver", "mueller2003", v).has_value());
+  EXPECT_EQ(v, double(Solver::mueller2003));
+  EXPECT_TRUE(check_parameter("solver", 2).has_value());
+  EXPECT_TRUE(check_parameter("solver", 0.5).has_value());
+  EXPECT_TRUE(check_parameter("dfsph_density_tolerance", 0).has_value());
+  EXPECT_TRUE(
+      check_parameter("dfsph_density_tolerance", std::numeric_limits<double>::quiet_NaN()).has_value());
+  EXPECT_TRUE(check_parameter("dfsph_divergence_tolerance", 0).has_value());
+  EXPECT_TRUE(check_parameter("dfsph_max_iterations", 0).has_value());
+  EXPECT_TRUE(check_parameter("dfsph_max_iterations", 2.5).has_value());
+  EXPECT_TRUE(check_parameter("wall_slip", 1.5).has_value());
+  EXPECT_FALSE(check_parameter("dfsph_max_iterations", 50).has_value());
+  EXPECT_EQ(choice_name(*find_parameter("solver"), 1), "dfsph");
+}
+
+}  // namespace
+}  // namespace sph
