@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include "sph/simulation.h"
@@ -31,9 +32,10 @@ double load_average() {
   return l;
 }
 
-Result run(long particles, int steps, int warmup, bool surface_tension) {
+Result run(long particles, int steps, int warmup, bool surface_tension, double solver) {
   sph::SceneDesc scene = sph::default_scene();
   scene.params.particle_count = double(particles);
+  scene.params.solver = solver;
   scene.params.surface_tension = surface_tension ? 0.0728 : 0.0;
   sph::Simulation sim(scene);
   for (int k = 0; k < warmup; ++k) sim.step();  // let the column start to fall
@@ -50,6 +52,43 @@ Result run(long particles, int steps, int warmup, bool surface_tension) {
   return r;
 }
 
+// The built-in scene as a user gets it (default_scene(), its parameters), stepped for `seconds`
+// of simulated time: simulated over wall seconds, sub-steps and solver iterations per second.
+int run_realtime(double seconds, bool json, const std::string& solver_name) {
+  sph::SceneDesc scene = sph::default_scene();
+  if (!solver_name.empty()) scene.params.solver = double(solver_name == "dfsph");
+  sph::Simulation sim(scene);
+  long substeps = 0, iterations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (sim.time() < seconds - 1e-9) {
+    const sph::StepStats& s = sim.step();
+    substeps += s.substeps;
+    iterations += s.density_iterations + s.divergence_iterations;
+    if (s.dt <= 0) break;  // nothing advanced: the guard gave up (reported by dt)
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double simulated = sim.time();
+  const std::string solver(
+      sph::choice_name(*sph::find_parameter("solver"), sim.parameters().solver));
+  if (json) {
+    std::printf(
+        "{\"scene\": \"%s\", \"solver\": \"%s\", \"particles\": %zu, \"simulated_s\": %.4f, "
+        "\"wall_s\": %.3f, \"realtime_factor\": %.4f, \"substeps_per_s\": %.1f, "
+        "\"solver_iterations_per_s\": %.1f, \"threads\": %d, \"load_average\": %.2f}\n",
+        scene.name.c_str(), solver.c_str(), sim.particles().size(), simulated, wall,
+        simulated / wall, double(substeps) / wall, double(iterations) / wall,
+        omp_get_max_threads(), load_average());
+  } else {
+    std::printf(
+        "%s, %s, %zu particles, %d threads, load average %.2f: %.3f s simulated in %.2f s wall, "
+        "realtime_factor %.4f, %.1f sub-steps/s, %.1f solver iterations/s\n",
+        scene.name.c_str(), solver.c_str(), sim.particles().size(), omp_get_max_threads(),
+        load_average(), simulated, wall, simulated / wall, double(substeps) / wall,
+        double(iterations) / wall);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -64,7 +103,26 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", warmup, "steps before timing")->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "one JSON object per run");
   app.add_flag("--surface-tension", surface_tension, "include the colour-field stage");
+  std::string solver;
+  app.add_option("--solver", solver, "pressure solver (default: the scene's)")
+      ->check(CLI::IsMember({"mueller2003", "dfsph"}));
+  bool realtime = false;
+  double seconds = 1.0;
+  app.add_flag("--realtime", realtime,
+               "run the built-in scene as a user gets it and print realtime_factor");
+  app.add_option("--seconds", seconds, "simulated seconds for --realtime")
+      ->check(CLI::Range(1e-3, 100.0));
   CLI11_PARSE(app, argc, argv);
+  if (realtime) {
+    try {
+      return run_realtime(seconds, json, solver);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sph-bench: %s\n", e.what());
+      return 1;
+    }
+  }
+  const double solver_value = solver.empty() ? sph::default_scene().params.solver
+                                             : double(solver == "dfsph");
   if (particles > 0) sizes = {particles};
 
   try {
@@ -72,7 +130,7 @@ int main(int argc, char** argv) {
       std::printf("dam break, h = 2 d, %d threads, load average %.2f\n", omp_get_max_threads(),
                   load_average());
     for (long n : sizes) {
-      const Result r = run(n, steps, warmup, surface_tension);
+      const Result r = run(n, steps, warmup, surface_tension, solver_value);
       // A particle-step is one particle advanced by one sub-step (one pass of the pipeline).
       const double rate = double(r.particles) * double(r.substeps) / r.seconds;
       const double per = 1.0 / double(r.substeps);
