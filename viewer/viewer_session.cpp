@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "commands.h"
 #include "topics.h"
 
 namespace sph::viewer {
@@ -25,6 +26,10 @@ std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed) {
   return topics;
 }
 
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed) {
+  return viewer_topics(mode == DrawMode::mesh, colour_by_speed && mode != DrawMode::surface);
+}
+
 ViewerSession::ViewerSession(SessionSettings settings)
     : settings_(std::move(settings)),
       context_(1),
@@ -39,15 +44,19 @@ ViewerSession::ViewerSession(SessionSettings settings)
 ViewerSession::~ViewerSession() = default;
 
 void ViewerSession::resubscribe() {
-  subscriber_.set_topics(viewer_topics(mesh_visible_, colour_by_speed_));
+  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_));
+}
+
+void ViewerSession::set_draw_mode(DrawMode mode) {
+  if (mode == draw_mode_) return;
+  draw_mode_ = mode;
+  // A mesh shown after switching back on must be a new one, not the one from minutes ago.
+  if (mode != DrawMode::mesh) mesh_.reset();
+  resubscribe();
 }
 
 void ViewerSession::set_mesh_visible(bool visible) {
-  if (visible == mesh_visible_) return;
-  mesh_visible_ = visible;
-  // A mesh shown after switching back on must be a new one, not the one from minutes ago.
-  if (!visible) mesh_.reset();
-  resubscribe();
+  set_draw_mode(visible ? DrawMode::mesh : DrawMode::particles);
 }
 
 void ViewerSession::set_colour_by_speed(bool on) {
@@ -57,9 +66,7 @@ void ViewerSession::set_colour_by_speed(bool on) {
 }
 
 void ViewerSession::ask_state() {
-  sph::v1::Command c;
-  c.mutable_get_state();
-  commands_->submit(CommandPurpose::get_state, std::move(c));
+  commands_->submit(CommandPurpose::get_state, sph::net::commands::get_state());
   last_asked_ = Clock::now();
 }
 
@@ -88,8 +95,9 @@ void ViewerSession::take_published(Clock::time_point now) {
 
   // Right after switching colour on or off both particle topics may be queued: the one subscribed
   // to now wins, the other only fills in until it comes.
-  const auto wanted = colour_by_speed_ ? net::kTopicParticlesSpeed : net::kTopicParticles;
-  const auto other = colour_by_speed_ ? net::kTopicParticles : net::kTopicParticlesSpeed;
+  const bool speeds = speeds_subscribed();
+  const auto wanted = speeds ? net::kTopicParticlesSpeed : net::kTopicParticles;
+  const auto other = speeds ? net::kTopicParticles : net::kTopicParticlesSpeed;
   auto it = latest.find(std::string(wanted));
   if (it == latest.end()) it = latest.find(std::string(other));
   if (it != latest.end()) {
@@ -104,7 +112,7 @@ void ViewerSession::take_published(Clock::time_point now) {
       ++particle_generation_;
     }
   }
-  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible_) {
+  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible()) {
     if (auto* frame = std::get_if<sph::v1::MeshFrame>(&m->second.body)) {
       mesh_ = std::move(*frame);
       ++mesh_generation_;
@@ -153,28 +161,21 @@ void ViewerSession::take_replies(Clock::time_point now) {
 void ViewerSession::commit_slider(std::size_t i) {
   auto request = sliders_.commit(i);
   if (!request) return;
-  sph::v1::Command c;
-  (*c.mutable_set()->mutable_values())[request->parameter] = request->value;
-  commands_->submit(CommandPurpose::set, std::move(c), request->parameter);
+  commands_->submit(CommandPurpose::set, sph::net::commands::set(request->parameter, request->value),
+                    request->parameter);
 }
 
 void ViewerSession::restart() {
   if (sliders_.read_only()) return;
-  sph::v1::Command c;
-  c.mutable_restart();
-  commands_->submit(CommandPurpose::restart, std::move(c));
+  commands_->submit(CommandPurpose::restart, sph::net::commands::restart());
 }
 
 void ViewerSession::toggle_pause() {
   if (sliders_.read_only()) return;
-  sph::v1::Command c;
-  if (sliders_.paused()) {
-    c.mutable_resume();
-    commands_->submit(CommandPurpose::resume, std::move(c));
-  } else {
-    c.mutable_pause();
-    commands_->submit(CommandPurpose::pause, std::move(c));
-  }
+  if (sliders_.paused())
+    commands_->submit(CommandPurpose::resume, sph::net::commands::resume());
+  else
+    commands_->submit(CommandPurpose::pause, sph::net::commands::pause());
 }
 
 }  // namespace sph::viewer

@@ -45,15 +45,11 @@ const std::array kTable{
                   &Parameters::clamp_negative_pressure},
     ParameterInfo{"support_ratio", "", "support radius h over particle spacing (restart)", K::real,
                   1.2, 4.0, kDefaults.support_ratio, true, &Parameters::support_ratio},
-    ParameterInfo{"mesh_spacing", "h", "surface mesh grid spacing in units of h", K::real, 0.1, 2.0,
-                  kDefaults.mesh_spacing, false, &Parameters::mesh_spacing},
-    ParameterInfo{"mesh_rate", "Hz", "surface mesh frames per second", K::real, 0.1, 120.0,
-                  kDefaults.mesh_rate, false, &Parameters::mesh_rate},
     ParameterInfo{"solver", "",
                   "pressure solver: mueller2003 (weakly compressible, stiffness) or dfsph "
                   "(divergence-free, incompressible)",
                   K::choice, 0, double(kSolverNames.size() - 1), kDefaults.solver, false,
-                  &Parameters::solver, kSolverNames},
+                  &Parameters::solver},
     ParameterInfo{"dfsph_density_tolerance", "",
                   "DFSPH: mean density error (rho - rho0)/rho0 the constant-density solve reaches",
                   K::real, 1e-5, 0.1, kDefaults.dfsph_density_tolerance, false,
@@ -77,12 +73,10 @@ std::span<const ParameterInfo> parameter_table() {
 }
 
 const ParameterInfo* find_parameter(std::string_view name) {
-  for (const auto& p : kTable)
-    if (p.name == name) return &p;
-  return nullptr;
+  return find_entry(parameter_table(), name);
 }
 
-std::optional<std::string> check_parameter(const ParameterInfo& info, double value) {
+std::optional<std::string> check_parameter(const ParameterSpec& info, double value) {
   std::ostringstream msg;
   msg << info.name << " = " << value << ": ";
   if (!std::isfinite(value)) {
@@ -93,11 +87,12 @@ std::optional<std::string> check_parameter(const ParameterInfo& info, double val
     msg << "must be 0 or 1";
     return msg.str();
   }
-  if (info.kind == K::choice && (value != std::floor(value) || value < 0 ||
-                                 value >= double(info.choices.size()))) {
+  if (const auto names = parameter_choices(info.name);
+      info.kind == K::choice &&
+      (value != std::floor(value) || value < 0 || value >= double(names.size()))) {
     msg << "must be one of ";
-    for (std::size_t i = 0; i < info.choices.size(); ++i)
-      msg << (i ? ", " : "") << info.choices[i] << " (" << i << ")";
+    for (std::size_t i = 0; i < names.size(); ++i)
+      msg << (i ? ", " : "") << names[i] << " (" << i << ")";
     return msg.str();
   }
   if (info.kind == K::integer && value != std::floor(value)) {
@@ -119,13 +114,25 @@ std::optional<std::string> check_parameter(std::string_view name, double value) 
   return check_parameter(*info, value);
 }
 
+std::span<const std::string_view> parameter_choices(std::string_view name) {
+  if (name == "solver") return kSolverNames;
+  return {};
+}
+
+std::string_view choice_name(std::string_view parameter, double value) {
+  const auto names = parameter_choices(parameter);
+  if (value != std::floor(value) || value < 0 || value >= double(names.size())) return {};
+  return names[std::size_t(value)];
+}
+
 std::optional<std::string> parse_parameter(std::string_view name, std::string_view text,
                                            double& value) {
   const ParameterInfo* info = find_parameter(name);
   if (!info)
     return "unknown parameter '" + std::string(name) + "' (known: " + parameter_names() + ")";
-  for (std::size_t i = 0; i < info->choices.size(); ++i)
-    if (info->choices[i] == text) {
+  const auto names = parameter_choices(name);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == text) {
       value = double(i);
       return std::nullopt;
     }
@@ -141,8 +148,8 @@ std::optional<std::string> parse_parameter(std::string_view name, std::string_vi
     std::string msg = std::string(name) + " = '" + s + "': ";
     if (info->kind == K::choice) {
       msg += "must be one of ";
-      for (std::size_t i = 0; i < info->choices.size(); ++i)
-        msg += (i ? ", " : "") + std::string(info->choices[i]);
+      for (std::size_t i = 0; i < names.size(); ++i)
+        msg += (i ? ", " : "") + std::string(names[i]);
     } else {
       msg += "not a number";
     }
@@ -153,20 +160,8 @@ std::optional<std::string> parse_parameter(std::string_view name, std::string_vi
   return std::nullopt;
 }
 
-std::string_view choice_name(const ParameterInfo& info, double value) {
-  if (info.kind != K::choice || value != std::floor(value) || value < 0 ||
-      value >= double(info.choices.size()))
-    return {};
-  return info.choices[std::size_t(value)];
-}
-
 std::string parameter_names() {
-  std::string out;
-  for (const auto& p : kTable) {
-    if (!out.empty()) out += ", ";
-    out += p.name;
-  }
-  return out;
+  return entry_names(parameter_table());
 }
 
 std::string_view to_string(ParamKind kind) {

@@ -188,7 +188,7 @@ TEST(Dfsph, BadSolverSettingsAreRefused) {
   EXPECT_TRUE(check_parameter("dfsph_max_iterations", 2.5).has_value());
   EXPECT_TRUE(check_parameter("wall_slip", 1.5).has_value());
   EXPECT_FALSE(check_parameter("dfsph_max_iterations", 50).has_value());
-  EXPECT_EQ(choice_name(*find_parameter("solver"), 1), "dfsph");
+  EXPECT_EQ(choice_name("solver", 1), "dfsph");
 }
 
 }  // namespace

@@ -69,7 +69,7 @@ int run_realtime(double seconds, bool json, const std::string& solver_name) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double simulated = sim.time();
   const std::string solver(
-      sph::choice_name(*sph::find_parameter("solver"), sim.parameters().solver));
+      sph::choice_name("solver", sim.parameters().solver));
   if (json) {
     std::printf(
         "{\"scene\": \"%s\", \"solver\": \"%s\", \"particles\": %zu, \"simulated_s\": %.4f, "

@@ -1,6 +1,8 @@
-// The parameter table: every tunable value with its unit, default and allowed range, in one place.
-// The server, the scene loader, the viewer's sliders and every check of bad input read this table,
-// and the names here are the names used everywhere (scene files, the wire, sphctl).
+// The simulation's parameter table: every physical or numerical value the solver reads, with its
+// unit, default and allowed range, in one place. The names here are the names used everywhere
+// (scene files, the wire, sphctl). Values only the server reads (the surface mesh's spacing and
+// rate) are in the server's own table of the same entry type (server/server_parameters.h); the
+// wire State lists both (docs/design.md, "Parameters").
 #pragma once
 
 #include <cstddef>
@@ -21,7 +23,7 @@ enum class Solver : int {
 
 // All values are held as double so that one table can describe them; integer and boolean
 // parameters are checked to be whole numbers (booleans 0 or 1), choices to be the index of one of
-// their names (ParameterInfo::choices).
+// their names (parameter_choices).
 struct Parameters {
   double particle_count = 20000;  // requested number of particles (restart)
   double time_step = 0.004;       // s, largest step allowed; the limits may sub-step it
@@ -40,19 +42,17 @@ struct Parameters {
   double adaptive_time_step = 1;    // 1: obey the stability limits; 0: the original program's fixed step
   double clamp_negative_pressure = 1;  // 1: p >= 0 (no tensile pull at the free surface)
   double support_ratio = 2.0;          // h / particle spacing (restart)
-  double mesh_spacing = 0.5;           // surface mesh grid spacing, in units of h
-  double mesh_rate = 15.0;             // surface mesh frames per second
   double solver = 0;                   // Solver: 0 mueller2003, 1 dfsph
-  // DFSPH (dfsph_solver.h): the constant-density solve stops when the mean compression
-  // max(rho* - rho0, 0)/rho0 is below this; the divergence-free solve when the mean
-  // max(D rho/Dt, 0) dt/rho0 is; neither takes more than dfsph_max_iterations corrections.
+  // DFSPH (dfsph_solver.h): the constant-density solve stops when the mean density error
+  // |rho* - rho0|/rho0 over the particles where it acts is below this; the divergence-free solve
+  // when the mean |D rho/Dt| dt/rho0 is; neither takes more than dfsph_max_iterations corrections.
   double dfsph_density_tolerance = 0.002;
   double dfsph_divergence_tolerance = 0.01;
   double dfsph_max_iterations = 100;
   // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
   // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
   // wall). Acts through the viscosity term (wall_ghosts.h). Water at a wall is no-slip (0); the
-  // default stays free slip until the validation cases are measured with 0 (README, "Walls").
+  // default stays free slip until the validation cases are measured with 0.
   double wall_slip = 1;
 };
 
@@ -61,7 +61,8 @@ inline Solver solver_of(const Parameters& p) {
   return p.solver == 1 ? Solver::dfsph : Solver::mueller2003;
 }
 
-struct ParameterInfo {
+// What a table says of one parameter, whatever values struct holds it.
+struct ParameterSpec {
   std::string_view name;
   std::string_view unit;  // "" for dimensionless
   std::string_view description;
@@ -70,9 +71,35 @@ struct ParameterInfo {
   double max;
   double default_value;
   bool needs_restart;  // takes effect only when the scene is rebuilt
-  double Parameters::*field;
-  std::span<const std::string_view> choices{};  // ParamKind::choice: the names, by value
 };
+
+// A table entry: the spec and the member of `Values` it sets.
+template <typename Values>
+struct ParameterEntry : ParameterSpec {
+  double Values::*field;
+};
+
+using ParameterInfo = ParameterEntry<Parameters>;
+
+// The entry of `table` named `name`, nullptr when there is none.
+template <typename Values>
+const ParameterEntry<Values>* find_entry(std::span<const ParameterEntry<Values>> table,
+                                         std::string_view name) {
+  for (const auto& p : table)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// "a, b, c": the names of `table`.
+template <typename Values>
+std::string entry_names(std::span<const ParameterEntry<Values>> table) {
+  std::string out;
+  for (const auto& p : table) {
+    if (!out.empty()) out += ", ";
+    out += p.name;
+  }
+  return out;
+}
 
 std::span<const ParameterInfo> parameter_table();
 
@@ -82,16 +109,19 @@ const ParameterInfo* find_parameter(std::string_view name);
 // An error message naming the parameter, the value and the allowed range, or nullopt when the
 // value is allowed. Non-finite values, non-integers for integer parameters and values other than
 // 0/1 for switches are refused.
-std::optional<std::string> check_parameter(const ParameterInfo& info, double value);
+std::optional<std::string> check_parameter(const ParameterSpec& info, double value);
 std::optional<std::string> check_parameter(std::string_view name, double value);
+
+// The names of a ParamKind::choice parameter, by value (empty for every other parameter).
+std::span<const std::string_view> parameter_choices(std::string_view name);
+// The name of a choice's value ("" when it is not one of them).
+std::string_view choice_name(std::string_view parameter, double value);
 
 // Reads a value as a user writes it: a number, or for a choice one of its names. Returns the
 // error (naming the parameter and, for a choice, the names allowed) or sets value; the value is
 // then also checked with check_parameter.
 std::optional<std::string> parse_parameter(std::string_view name, std::string_view text,
                                            double& value);
-// The name of a choice's value ("" when it is not one of them).
-std::string_view choice_name(const ParameterInfo& info, double value);
 
 // "a, b, c": the known names, for "unknown parameter" messages.
 std::string parameter_names();
