@@ -8,7 +8,7 @@
 
 #include "client.h"
 #include "security_cli.h"
-#include "sph/parameters.h"
+#include "codec.h"
 #include "sphctl_print.h"
 #include "topics.h"
 
@@ -24,39 +24,64 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double parse_value(const std::string& item, const std::string& text) {
-  if (text == "true" || text == "on") return 1;
-  if (text == "false" || text == "off") return 0;
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    // A choice by name (solver=dfsph): the names are this build's parameter table's; the server
-    // checks the resulting index again.
-    const std::string name = item.substr(0, item.find('='));
-    const sph::ParameterInfo* info = sph::find_parameter(name);
-    if (info && info->kind == sph::ParamKind::choice) {
-      if (auto err = sph::parse_parameter(name, text, v)) throw UsageError("set " + *err);
-      return v;
-    }
-    throw UsageError("set " + item + ": '" + text + "' is not a number");
-  }
-  return v;
-}
+// name=value items: numbers (true/on, false/off for switches) go in `values`; a value that is
+// not a number is kept by name in `named`, for a choice parameter (solver=dfsph) whose names only
+// the server's State knows.
+struct Assignments {
+  std::map<std::string, double> values;
+  std::map<std::string, std::string> named;
+};
 
-std::map<std::string, double> parse_assignments(const std::vector<std::string>& items) {
-  std::map<std::string, double> out;
+Assignments parse_assignments(const std::vector<std::string>& items) {
+  Assignments out;
   for (const std::string& item : items) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
       throw UsageError("set " + item + ": expected name=value");
-    out[item.substr(0, eq)] = parse_value(item, item.substr(eq + 1));
+    const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
+    if (text == "true" || text == "on") {
+      out.values[name] = 1;
+      continue;
+    }
+    if (text == "false" || text == "off") {
+      out.values[name] = 0;
+      continue;
+    }
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != 0 && used == text.size())
+      out.values[name] = v;
+    else
+      out.named[name] = text;
   }
   return out;
+}
+
+// Maps the named values to their index in the parameter's choices, as the server's State lists
+// them; a parameter without choices or a name not among them is a usage error.
+void resolve_choices(const Assignments& in, const sph::v1::State& state,
+                     std::map<std::string, double>& values) {
+  for (const auto& [name, text] : in.named) {
+    const sph::v1::ParameterState* p = sph::net::find_parameter(state, name);
+    if (!p || p->choices().empty())
+      throw UsageError("set " + name + "=" + text + ": '" + text + "' is not a number");
+    std::string known;
+    for (int i = 0; i < p->choices_size(); ++i) {
+      if (p->choices(i) == text) {
+        values[name] = i;
+        known.clear();
+        break;
+      }
+      known += (known.empty() ? "" : ", ") + p->choices(i);
+    }
+    if (!known.empty())
+      throw UsageError("set " + name + "=" + text + ": not one of " + known);
+  }
 }
 
 std::string read_file(const std::string& path) {
@@ -185,7 +210,16 @@ int main(int argc, char** argv) {
     const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
     sph::net::CommandClient client(ctx, cmd_ep, timeout, security);
     if (*get) return report(client.get_state(), json, true);
-    if (*set) return report(client.set(parse_assignments(assignments)), json, json);
+    if (*set) {
+      const Assignments parsed = parse_assignments(assignments);
+      std::map<std::string, double> values = parsed.values;
+      if (!parsed.named.empty()) {
+        const sph::net::CommandResult state = client.get_state();
+        if (!state.ok()) return report(state, json, json);
+        resolve_choices(parsed, state.state, values);
+      }
+      return report(client.set(values), json, json);
+    }
     if (*restart) return report(client.restart(), false, false);
     if (*pause) return report(client.pause(), false, false);
     if (*resume) return report(client.resume(), false, false);
