@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "codec.h"
+#include "compact_frame.h"
 #include "topics.h"
 
 namespace sph::net {
@@ -199,11 +200,23 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
   };
   const void* data = body.data();
   const int size = static_cast<int>(body.size());
+  bool compact_speed = false;
+  int compact_divider = 0;
   if (topic == kTopicParticles || topic == kTopicParticlesSpeed) {
     v1::ParticleFrame frame;
     if (!frame.ParseFromArray(data, size)) return fail("does not parse as ParticleFrame");
     if (auto err = check_particle_frame(frame)) return fail(*err);
     out.body = std::move(frame);
+  } else if (parse_compact_topic(topic, compact_speed, compact_divider)) {
+    // Decoded here into the float32 layout, so that every client reads one kind of frame.
+    v1::CompactParticleFrame compact;
+    if (!compact.ParseFromArray(data, size)) return fail("does not parse as CompactParticleFrame");
+    v1::ParticleFrame frame;
+    if (auto err = decode_compact_frame(compact, frame)) return fail(*err);
+    if (compact_speed && frame.speed().empty()) return fail("speed topic without speeds");
+    if (auto err = check_particle_frame(frame)) return fail(*err);
+    out.body = std::move(frame);
+    out.compact = true;
   } else if (topic == kTopicMesh) {
     v1::MeshFrame frame;
     if (!frame.ParseFromArray(data, size)) return fail("does not parse as MeshFrame");

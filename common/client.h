@@ -86,6 +86,7 @@ struct Published {
   std::string topic;
   std::variant<v1::ParticleFrame, v1::MeshFrame, v1::State> body;
   std::size_t bytes = 0;  // size of the serialised body on the wire
+  bool compact = false;   // a compact topic's frame, decoded into the float32 layout
   const v1::ParticleFrame* particles() const { return std::get_if<v1::ParticleFrame>(&body); }
   const v1::MeshFrame* mesh() const { return std::get_if<v1::MeshFrame>(&body); }
   const v1::State* state() const { return std::get_if<v1::State>(&body); }
@@ -110,6 +111,8 @@ class Subscriber {
 
   // The next message, waiting at most `timeout` (0: do not wait). Messages with an unknown topic,
   // bytes that do not parse, or arrays that do not match their counts are dropped and counted.
+  // Compact frames ("compact/..." topics) arrive decoded as ParticleFrame with `compact` set; a
+  // corrupt, truncated or other-version one is dropped with its reason (last_drop_reason).
   std::optional<Published> poll(Millis timeout = Millis(0));
 
   // Everything queued now, keeping only the newest message per topic (what a viewer draws).

@@ -2,7 +2,9 @@
 // version. The wire format itself is proto/sph.proto.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace sph::net {
@@ -18,6 +20,31 @@ inline constexpr std::string_view kTopicParticles = "particles/plain";       // 
 inline constexpr std::string_view kTopicParticlesSpeed = "particles/speed";  // + speed
 inline constexpr std::string_view kTopicMesh = "mesh";
 inline constexpr std::string_view kTopicState = "state";
+
+// Compact particle frames (CompactParticleFrame, common/compact_codec.h), one topic per form and
+// rate: "compact/plain/N" and "compact/speed/N" carry every Nth published frame. A viewer on a slow
+// link picks a larger N. No topic is a prefix of another, so each subscription gets one stream;
+// the topics sit outside "particles/" so that subscribers to that prefix get what they always did.
+// The server reports the version it publishes in State.compact_format_version (0: none).
+inline constexpr std::uint32_t kCompactFormatVersion = 1;
+inline constexpr std::string_view kTopicCompactPrefix = "compact/";
+inline constexpr std::array<int, 4> kCompactDividers = {1, 2, 4, 8};
+
+inline std::string compact_topic(bool speed, int divider) {
+  return std::string(kTopicCompactPrefix) + (speed ? "speed/" : "plain/") + std::to_string(divider);
+}
+
+// The form and divider of a compact topic; false for any other topic.
+inline bool parse_compact_topic(std::string_view topic, bool& speed, int& divider) {
+  for (bool s : {false, true})
+    for (int d : kCompactDividers)
+      if (topic == compact_topic(s, d)) {
+        speed = s;
+        divider = d;
+        return true;
+      }
+  return false;
+}
 
 // Defaults: loopback only. Serving other machines is an explicit server option.
 inline constexpr std::string_view kDefaultPubEndpoint = "tcp://127.0.0.1:5570";

@@ -6,7 +6,8 @@
 set -euo pipefail
 
 server_pkgs=(build-essential cmake pkg-config git ca-certificates
-  libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libcli11-dev)
+  libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libcli11-dev
+  libzstd-dev)
 viewer_pkgs=(libsdl2-dev libimgui-dev libstb-dev libgl-dev libegl-dev libgl1-mesa-dri)
 test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth gnuplot-nox clang libclang-rt-14-dev)
 

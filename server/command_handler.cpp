@@ -14,6 +14,7 @@ v1::State make_state(const SimState& s) {
   v1::State out;
   out.set_protocol_version(net::kProtocolVersion);
   out.set_revision(s.revision);
+  out.set_compact_format_version(net::kCompactFormatVersion);
   out.set_paused(s.paused);
   out.set_scene_name(s.sim.scene().name);
   net::fill_parameters(s.sim.parameters(), s.in_effect, out);

@@ -5,11 +5,12 @@
 #include <cstring>
 
 #include "codec.h"
+#include "compact_frame.h"
 #include "topics.h"
 
 namespace sph::server {
 
-bool build_particle_frame(const SimState& s, v1::ParticleFrame& frame) {
+bool build_particle_frame(const SimState& s, v1::ParticleFrame& frame, bool with_positions) {
   const Simulation& sim = s.sim;
   const Particles& p = sim.particles();
   const std::size_t n = p.size();
@@ -20,8 +21,9 @@ bool build_particle_frame(const SimState& s, v1::ParticleFrame& frame) {
   frame.set_particle_count(static_cast<std::uint32_t>(n));
   frame.set_revision(s.revision);
   // Vector3f is packed (12 bytes), so the position array is already the wire layout.
-  frame.mutable_positions()->assign(reinterpret_cast<const char*>(p.position_data()),
-                                    n * 3 * sizeof(float));
+  if (with_positions)
+    frame.mutable_positions()->assign(reinterpret_cast<const char*>(p.position_data()),
+                                      n * 3 * sizeof(float));
   const float* xyz = p.position_data();
   for (std::size_t i = 0; i < 3 * n; ++i)
     if (!std::isfinite(xyz[i])) return false;
@@ -34,6 +36,7 @@ bool build_particle_frame(const SimState& s, v1::ParticleFrame& frame) {
   stats.set_mesh_frames(s.mesh_frames);
   stats.set_steps_per_second(s.steps_per_second);
   stats.set_publish_ms(s.publish_ms);
+  stats.set_compact_ms(s.compact_ms);
   return true;
 }
 
@@ -46,6 +49,28 @@ void add_speed(const SimState& s, v1::ParticleFrame& frame) {
     const float speed = v[i].norm();
     std::memcpy(dst + i * sizeof(float), &speed, sizeof(float));
   }
+}
+
+void compute_speeds(const SimState& s, std::vector<float>& speed) {
+  const auto& v = s.sim.particles().velocity;
+  speed.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) speed[i] = v[i].norm();
+}
+
+void add_speed(std::span<const float> speed, v1::ParticleFrame& frame) {
+  frame.mutable_speed()->assign(reinterpret_cast<const char*>(speed.data()), speed.size_bytes());
+}
+
+void build_compact_frame(const SimState& s, const v1::ParticleFrame& header,
+                         v1::CompactParticleFrame& frame) {
+  const Particles& p = s.sim.particles();
+  net::compact_header(header, frame);
+  net::encode_compact_positions(std::span<const float>(p.position_data(), 3 * p.size()),
+                                s.sim.spacing(), frame);
+}
+
+void add_compact_speed(std::span<const float> speed, v1::CompactParticleFrame& frame) {
+  net::encode_compact_speeds(speed, frame);
 }
 
 double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& scratch,

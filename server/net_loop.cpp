@@ -124,14 +124,18 @@ void NetLoop::send_wants() {
       if (topic.starts_with(s)) return true;
     return false;
   };
-  std::uint8_t wants = 0;
+  std::uint32_t wants = 0;
   if (wanted(net::kTopicParticles)) wants |= tm::kWantPlain;
   if (wanted(net::kTopicParticlesSpeed)) wants |= tm::kWantSpeed;
   if (wanted(net::kTopicMesh)) wants |= tm::kWantMesh;
+  for (bool speed : {false, true})
+    for (std::size_t j = 0; j < net::kCompactDividers.size(); ++j)
+      if (wanted(net::compact_topic(speed, net::kCompactDividers[j])))
+        wants |= tm::want_compact(speed, j);
   if (wants == wants_) return;
   wants_ = wants;
   std::array<zmq::message_t, 2> out{zmq::message_t(tm::kWants.data(), tm::kWants.size()),
-                                    zmq::message_t(&wants, 1)};
+                                    tm::pack_u32(wants)};
   zmq::send_multipart(pair_, out);
 }
 

@@ -40,7 +40,7 @@ class NetLoop {
   std::uint64_t next_ticket_ = 1;
   std::map<std::uint64_t, std::vector<zmq::message_t>> pending_;  // ticket -> reply envelope
   std::set<std::string> subscriptions_;  // as the XPUB reports them (each topic once)
-  std::uint8_t wants_ = 0;
+  std::uint32_t wants_ = 0;
   const net::ServerSecurity* security_ = nullptr;
   std::set<std::uint64_t> watch_only_tickets_;  // their replies say may_steer = false
   std::string last_state_;  // the latest State from the simulation thread, for get_state

@@ -130,11 +130,12 @@ void SimLoop::receive(bool wait, Clock::time_point until) {
 void SimLoop::handle(std::vector<zmq::message_t>& parts) {
   if (parts.empty()) return;
   const std::string_view tag = parts[0].to_string_view();
-  if (tag == tm::kWants && parts.size() == 2 && parts[1].size() == 1) {
-    const std::uint8_t before = wants_;
-    wants_ = *static_cast<const std::uint8_t*>(parts[1].data());
+  if (tag == tm::kWants && parts.size() == 2 && parts[1].size() == sizeof wants_) {
+    const std::uint32_t before = wants_;
+    tm::unpack_u32(parts[1], wants_);
     if ((wants_ & tm::kWantMesh) && !(before & tm::kWantMesh)) next_mesh_ = Clock::now();
     if (!(wants_ & tm::kWantMesh)) state_.mesh_ms = 0;  // nobody wants meshes: none are built
+    if (!(wants_ & tm::kWantCompactAny)) state_.compact_ms = 0;
   } else if (tag == tm::kCommand && parts.size() == 3) {
     std::uint64_t ticket = 0;
     if (tm::unpack_u64(parts[1], ticket)) handle_command(ticket, parts[2]);
@@ -194,18 +195,10 @@ void SimLoop::publish_due(Clock::time_point now) {
   if (now >= next_frame_) {
     next_frame_ += period_of(config_.publish_rate);
     if (next_frame_ < now) next_frame_ = now + period_of(config_.publish_rate);
-    if (wants_ & (tm::kWantPlain | tm::kWantSpeed)) {
+    ++sequence_;
+    if (wants_ & (tm::kWantPlain | tm::kWantSpeed | tm::kWantCompactAny)) {
       const auto t0 = Clock::now();
-      if (build_particle_frame(state_, frame_)) {
-        if (wants_ & tm::kWantPlain) publish(net::kTopicParticles, serialise(frame_));
-        if (wants_ & tm::kWantSpeed) {
-          add_speed(state_, frame_);
-          publish(net::kTopicParticlesSpeed, serialise(frame_));
-        }
-      } else {
-        std::cerr << "sph-server: frame " << state_.sim.frame()
-                  << " holds a non-finite position; not published\n";
-      }
+      publish_particles();
       state_.publish_ms = ms_since(t0);
     }
   }
@@ -217,6 +210,48 @@ void SimLoop::publish_due(Clock::time_point now) {
     ++state_.mesh_frames;
     publish(net::kTopicMesh, serialise(mesh_frame_));
   }
+}
+
+void SimLoop::publish_particles() {
+  // Each form is built only when a subscriber wants it and once for all of them; the compact
+  // forms of one tick go to every rate divider that is due (sequence_ a multiple of it).
+  const bool plain = wants_ & tm::kWantPlain, speed = wants_ & tm::kWantSpeed;
+  std::uint32_t compact_due[2] = {0, 0};  // divider indices due, [positions only, with speed]
+  for (int s = 0; s < 2; ++s)
+    for (std::size_t j = 0; j < net::kCompactDividers.size(); ++j)
+      if ((wants_ & tm::want_compact(s == 1, j)) && sequence_ % net::kCompactDividers[j] == 0)
+        compact_due[s] |= 1u << j;
+  if (!plain && !speed && !compact_due[0] && !compact_due[1]) return;
+  if (!build_particle_frame(state_, frame_, plain || speed)) {
+    std::cerr << "sph-server: frame " << state_.sim.frame()
+              << " holds a non-finite position; not published\n";
+    return;
+  }
+  frame_.set_sequence(sequence_);
+  if (speed || compact_due[1]) compute_speeds(state_, speeds_);
+  if (plain) publish(net::kTopicParticles, serialise(frame_));
+  if (speed) {
+    add_speed(speeds_, frame_);
+    publish(net::kTopicParticlesSpeed, serialise(frame_));
+  }
+  if (!compact_due[0] && !compact_due[1]) return;
+  const auto t0 = Clock::now();
+  build_compact_frame(state_, frame_, compact_);
+  const auto send_to = [&](bool with_speed, std::uint32_t due) {
+    zmq::message_t body = serialise(compact_);
+    for (std::size_t j = 0; j < net::kCompactDividers.size(); ++j) {
+      if (!(due & (1u << j))) continue;
+      zmq::message_t shared;
+      shared.copy(body);  // shares the buffer: one encoding for every rate
+      publish(net::compact_topic(with_speed, net::kCompactDividers[j]), std::move(shared));
+    }
+  };
+  if (compact_due[0]) send_to(false, compact_due[0]);
+  if (compact_due[1]) {
+    add_compact_speed(speeds_, compact_);
+    send_to(true, compact_due[1]);
+  }
+  state_.compact_ms = ms_since(t0);
 }
 
 void SimLoop::publish(std::string_view topic, zmq::message_t body) {

@@ -33,6 +33,7 @@ class SimLoop {
   void handle_command(std::uint64_t ticket, const zmq::message_t& body);
   void step_once();
   void publish_due(Clock::time_point now);
+  void publish_particles();
   void publish(std::string_view topic, zmq::message_t body);
   void publish_state();
   void send_snapshot();  // the state for get_state, not published
@@ -44,11 +45,14 @@ class SimLoop {
   zmq::socket_t pair_;
   SimState state_;
   ServerConfig config_;
-  std::uint8_t wants_ = 0;
+  std::uint32_t wants_ = 0;
+  std::uint64_t sequence_ = 0;  // publish ticks (ParticleFrame.sequence)
 
   SurfaceMesher mesher_;
   SurfaceMesh mesh_;
   v1::ParticleFrame frame_;  // reused: its buffers keep their capacity between frames
+  v1::CompactParticleFrame compact_;
+  std::vector<float> speeds_;
   v1::MeshFrame mesh_frame_;
 
   Clock::time_point next_frame_;

@@ -31,6 +31,7 @@ struct SimState {
   double mesh_ms = 0;  // last mesh build; 0 while nobody wants meshes
   std::uint64_t mesh_frames = 0;
   double publish_ms = 0;
+  double compact_ms = 0;  // last compact frame encoding (all its forms); 0 while nobody wants one
 };
 
 // The State message for clients: every parameter with unit, range and pending value.

@@ -11,16 +11,30 @@
 namespace sph::server::thread_msg {
 
 inline constexpr std::string_view kCommand = "cmd";  // net -> sim: [cmd][ticket][Command]
-inline constexpr std::string_view kWants = "wants";  // net -> sim: [wants][bits]
+inline constexpr std::string_view kWants = "wants";  // net -> sim: [wants][uint32 bits]
 inline constexpr std::string_view kPublish = "pub";  // sim -> net: [pub][topic][body]
 inline constexpr std::string_view kReply = "reply";  // sim -> net: [reply][ticket][Reply]
 // sim -> net: [snap][State]: the latest state, at most at the publish rate, so that the network
 // thread answers get_state at once even while a long step runs.
 inline constexpr std::string_view kSnapshot = "snap";
 
-// What the subscribers want, from the publish socket's subscription events.
-enum WantBits : std::uint8_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };
+// What the subscribers want, from the publish socket's subscription events: the float32 forms,
+// the mesh, and each compact form at each rate divider (net::kCompactDividers, in order).
+enum WantBits : std::uint32_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };
+inline constexpr int kCompactFirstBit = 3;
+inline constexpr std::uint32_t want_compact(bool speed, std::size_t divider_index) {
+  return 1u << (kCompactFirstBit + (speed ? 4 : 0) + divider_index);
+}
+inline constexpr std::uint32_t kWantCompactAny = 0xffu << kCompactFirstBit;
 
+inline zmq::message_t pack_u32(std::uint32_t value) {
+  return zmq::message_t(&value, sizeof value);
+}
+inline bool unpack_u32(const zmq::message_t& m, std::uint32_t& value) {
+  if (m.size() != sizeof value) return false;
+  std::memcpy(&value, m.data(), sizeof value);
+  return true;
+}
 inline zmq::message_t pack_u64(std::uint64_t value) {
   return zmq::message_t(&value, sizeof value);
 }
