@@ -49,6 +49,9 @@ struct Options {
   bool no_particles = false;
   sph::net::ClientSecurityOptions security;  // --curve-key / --server-key
   double max_fps = 60;
+  std::string encoding = "compact";
+  int every = 1;
+  bool fixed_rate = false;
   CameraPose pose;
 };
 
@@ -76,6 +79,9 @@ int run(const Options& o) {
   net.pub_endpoint = o.server.empty() ? o.pub : on_host(o.server, sph::net::kDefaultPubEndpoint);
   net.cmd_endpoint = o.server.empty() ? o.cmd : on_host(o.server, sph::net::kDefaultCmdEndpoint);
   net.security = sph::net::ClientSecurity(o.security);  // KeyError names the bad file
+  net.frames.compact = o.encoding == "compact";
+  net.frames.divider = o.every;
+  net.frames.auto_rate = !o.fixed_rate;
   ViewerSession session(net);
   Window window({o.width, o.height, o.fullscreen});
   Renderer renderer(o.no_float_targets);
@@ -345,6 +351,17 @@ int main(int argc, char** argv) {
   app.add_flag("--colour-by-speed", o.colour_by_speed, "colour particles by speed");
   app.add_flag("--no-particles", o.no_particles,
                "start with the particles hidden (with --mesh: the mesh alone)");
+  app.add_option("--encoding", o.encoding,
+                 "particle frames: compact (positions within 1/128 of the particle spacing, "
+                 "zstd; for slow links) or float32 (exact)")
+      ->check(CLI::IsMember({"compact", "float32"}))
+      ->capture_default_str();
+  app.add_option("--every", o.every, "compact frames: take every Nth published frame (1, 2, 4, 8)")
+      ->check(CLI::IsMember({1, 2, 4, 8}))
+      ->capture_default_str();
+  app.add_flag("--fixed-rate", o.fixed_rate,
+               "compact frames: keep --every even when frames are missed (otherwise the viewer "
+               "halves its rate while the link drops frames and raises it after a quiet spell)");
   app.add_option("--max-fps", o.max_fps, "frame rate cap, 0 for none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

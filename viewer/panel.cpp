@@ -111,6 +111,12 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
               in.camera_from_centre.y(), in.camera_from_centre.z());
   ImGui::Text("Drawing      %s (Tab)", std::string(to_string(in.mode)).c_str());
   if (in.speed_scale > 0) ImGui::Text("Colour       blue 0 .. white %.2f m/s", in.speed_scale);
+  const LinkStats& link = session.link();
+  ImGui::Text("Received     %.2f MB/s, %llu frames missed", link.bytes_per_second / 1e6,
+              static_cast<unsigned long long>(link.frames_missed));
+  ImGui::Text("Frames       %s, every %d%s", link.compact ? "compact" : "float32", link.divider,
+              link.compact && session.frame_choice().auto_rate ? " (auto)" : "");
+  if (!link.note.empty()) ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "%s", link.note.c_str());
   ImGui::End();
 }
 

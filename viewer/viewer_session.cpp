@@ -1,5 +1,7 @@
 #include "viewer_session.h"
 
+#include <algorithm>
+#include <map>
 #include <utility>
 
 #include "topics.h"
@@ -29,10 +31,34 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed) {
   return viewer_topics(mode == DrawMode::mesh, colour_by_speed && mode != DrawMode::surface);
 }
 
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice) {
+  if (!choice.compact) return viewer_topics(mode, colour_by_speed);
+  std::set<std::string> topics{std::string(net::kTopicState)};
+  topics.insert(net::compact_topic(colour_by_speed && mode != DrawMode::surface, choice.divider));
+  if (mode == DrawMode::mesh) topics.insert(std::string(net::kTopicMesh));
+  return topics;
+}
+
+namespace {
+bool is_particle_topic(std::string_view topic) {
+  bool speed = false;
+  int divider = 0;
+  return topic == net::kTopicParticles || topic == net::kTopicParticlesSpeed ||
+         net::parse_compact_topic(topic, speed, divider);
+}
+int valid_divider(int d) {
+  for (int v : net::kCompactDividers)
+    if (v == d) return d;
+  return 1;
+}
+}  // namespace
+
 ViewerSession::ViewerSession(SessionSettings settings)
     : settings_(std::move(settings)),
       context_(1),
-      subscriber_(context_, settings_.pub_endpoint, 4, settings_.security) {
+      subscriber_(context_, settings_.pub_endpoint, 4, settings_.security),
+      choice_(settings_.frames) {
+  choice_.divider = valid_divider(choice_.divider);
   // Subscribe first, then ask: no state change can fall between the two.
   resubscribe();
   commands_ = std::make_unique<CommandWorker>(context_, settings_.cmd_endpoint,
@@ -43,7 +69,69 @@ ViewerSession::ViewerSession(SessionSettings settings)
 ViewerSession::~ViewerSession() = default;
 
 void ViewerSession::resubscribe() {
-  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_));
+  FrameChoice effective = choice_;
+  effective.compact = compact_subscribed();
+  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_, effective));
+  link_.compact = effective.compact;
+  link_.divider = effective.compact ? choice_.divider : 1;
+  last_sequence_.reset();  // a new stream: its first frame starts the count afresh
+}
+
+void ViewerSession::set_frame_choice(const FrameChoice& choice) {
+  FrameChoice next = choice;
+  next.divider = valid_divider(next.divider);
+  if (next.compact == choice_.compact && next.divider == choice_.divider &&
+      next.auto_rate == choice_.auto_rate)
+    return;
+  choice_ = next;
+  resubscribe();
+}
+
+void ViewerSession::count_link(const net::Published& msg, Clock::time_point now) {
+  bytes_in_window_ += msg.bytes;
+  if (now - bytes_window_start_ >= std::chrono::seconds(1)) {
+    const double s = std::chrono::duration<double>(now - bytes_window_start_).count();
+    link_.bytes_per_second = bytes_window_start_ == Clock::time_point{} ? 0 : bytes_in_window_ / s;
+    bytes_window_start_ = now;
+    bytes_in_window_ = 0;
+  }
+  const auto* frame = msg.particles();
+  if (!frame || msg.topic != subscribed_particle_topic()) return;
+  ++link_.frames_received;
+  ++window_received_;
+  const std::uint64_t seq = frame->sequence();
+  const std::uint64_t step = static_cast<std::uint64_t>(link_.divider);
+  if (last_sequence_ && seq > *last_sequence_ + step) {
+    // Ticks of this stream that never came: the server's queue for us overflowed (a slow link).
+    const std::uint64_t missed = (seq - *last_sequence_) / step - 1;
+    link_.frames_missed += missed;
+    window_missed_ += missed;
+    last_miss_ = now;
+  }
+  last_sequence_ = seq;  // backwards (a restarted server) simply starts again
+}
+
+void ViewerSession::adapt_rate(Clock::time_point now) {
+  if (!choice_.auto_rate || !compact_subscribed()) return;
+  if (rate_window_start_ == Clock::time_point{}) rate_window_start_ = last_miss_ = now;
+  if (now - rate_window_start_ < settings_.rate_window) return;
+  const std::uint64_t expected = window_received_ + window_missed_;
+  const bool lossy =
+      expected >= 4 && window_missed_ > settings_.miss_share * static_cast<double>(expected);
+  int divider = choice_.divider;
+  if (lossy && divider < net::kCompactDividers.back()) {
+    divider *= 2;  // the link cannot carry this rate: ask for half as many frames
+    last_miss_ = now;
+  } else if (!lossy && divider > 1 && now - last_miss_ >= settings_.raise_after) {
+    divider /= 2;  // a quiet spell: try the faster rate again
+    last_miss_ = now;
+  }
+  rate_window_start_ = now;
+  window_received_ = window_missed_ = 0;
+  if (divider != choice_.divider) {
+    choice_.divider = divider;
+    resubscribe();
+  }
 }
 
 void ViewerSession::set_draw_mode(DrawMode mode) {
@@ -89,18 +177,24 @@ void ViewerSession::update(Clock::time_point now) {
 }
 
 void ViewerSession::take_published(Clock::time_point now) {
-  auto latest = subscriber_.drain_latest();
+  // Every message counts for the link figures; only the newest of each topic is kept.
+  std::map<std::string, net::Published> latest;
+  while (auto msg = subscriber_.poll(net::Subscriber::Millis(0))) {
+    count_link(*msg, now);
+    std::string topic = msg->topic;
+    latest.insert_or_assign(std::move(topic), std::move(*msg));
+  }
+  adapt_rate(now);
   if (latest.empty()) return;
   const bool was_fresh = fresh_connection_;
   last_heard_ = now;
 
-  // Right after switching colour on or off both particle topics may be queued: the one subscribed
-  // to now wins, the other only fills in until it comes.
-  const bool speeds = speeds_subscribed();
-  const auto wanted = speeds ? net::kTopicParticlesSpeed : net::kTopicParticles;
-  const auto other = speeds ? net::kTopicParticles : net::kTopicParticlesSpeed;
-  auto it = latest.find(std::string(wanted));
-  if (it == latest.end()) it = latest.find(std::string(other));
+  // Right after switching colour, encoding or rate, several particle topics may be queued: the one
+  // subscribed to now wins, the others only fill in until it comes.
+  auto it = latest.find(subscribed_particle_topic());
+  if (it == latest.end())
+    it = std::find_if(latest.begin(), latest.end(),
+                      [](const auto& kv) { return is_particle_topic(kv.first); });
   if (it != latest.end()) {
     if (auto* frame = std::get_if<sph::v1::ParticleFrame>(&it->second.body)) {
       // A step counter and a revision that both went backwards mean a server restarted within the
@@ -127,7 +221,25 @@ void ViewerSession::take_published(Clock::time_point now) {
     ask_state();
 }
 
+std::string ViewerSession::subscribed_particle_topic() const {
+  const bool speeds = speeds_subscribed();
+  if (compact_subscribed()) return net::compact_topic(speeds, choice_.divider);
+  return std::string(speeds ? net::kTopicParticlesSpeed : net::kTopicParticles);
+}
+
 void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
+  // A server whose State names no compact format we read (an older one, or a newer format) gets
+  // asked for float32 frames instead, and the HUD says why.
+  const bool lacks = state.compact_format_version() != net::kCompactFormatVersion;
+  if (choice_.compact && lacks != server_lacks_compact_) {
+    server_lacks_compact_ = lacks;
+    link_.note = lacks ? "server offers compact frames v" +
+                             std::to_string(state.compact_format_version()) +
+                             " (0: none), this viewer reads v" +
+                             std::to_string(net::kCompactFormatVersion) + ": receiving float32"
+                       : "";
+    resubscribe();
+  }
   // The state topic of one server is in order, so a revision going backwards there means a new
   // server; a reply may be overtaken by a published state and is then simply stale. may_steer is
   // per client: the slider model takes it from replies only (StateSource).

@@ -40,6 +40,29 @@ std::set<std::string> viewer_topics(bool mesh_visible, bool colour_by_speed);
 // positions alone, so it takes no speeds even while colouring by speed is chosen.
 std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed);
 
+// How the particle frames travel: float32 (exact) or compact (common/compact_codec.h), and for
+// compact frames every Nth published frame (net::kCompactDividers). With auto_rate the session
+// doubles N while it misses frames and halves it again after a quiet spell (FrameChoice is the
+// start).
+struct FrameChoice {
+  bool compact = false;
+  int divider = 1;
+  bool auto_rate = false;
+};
+// The topics for a drawing mode and frame choice; with compact frames the particle topic is
+// net::compact_topic(speeds, divider).
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice);
+
+// What the link delivers, for the HUD.
+struct LinkStats {
+  double bytes_per_second = 0;     // every topic, over the last whole second
+  std::uint64_t frames_missed = 0;  // particle frames of the subscribed rate that never came
+  std::uint64_t frames_received = 0;
+  bool compact = false;             // the particle topic now subscribed is compact
+  int divider = 1;                  // and its rate divider
+  std::string note;                 // e.g. why compact frames are off; empty when nothing to say
+};
+
 struct SessionSettings {
   using Millis = std::chrono::milliseconds;
   std::string pub_endpoint;
@@ -50,6 +73,12 @@ struct SessionSettings {
   Millis heartbeat{700};
   Millis silence_limit{2500};
   net::ClientSecurity security;  // CURVE keys (--curve-key/--server-key), or none
+  FrameChoice frames;            // float32 unless asked
+  // auto_rate: a window with more than this share of frames missed doubles the divider; a rate
+  // is raised again after `raise_after` without a miss.
+  Millis rate_window{2000};
+  double miss_share = 0.15;
+  Millis raise_after{10000};
 };
 
 class ViewerSession {
@@ -93,6 +122,9 @@ class ViewerSession {
   // one succeeded (a refused set is kept by its slider, Slider::error).
   const std::string& last_command_error() const { return last_command_error_; }
   std::uint64_t dropped_messages() const { return subscriber_.dropped(); }
+  const LinkStats& link() const { return link_; }
+  const FrameChoice& frame_choice() const { return choice_; }
+  void set_frame_choice(const FrameChoice& choice);
   const SessionSettings& settings() const { return settings_; }
 
  private:
@@ -101,6 +133,10 @@ class ViewerSession {
   void ask_state();
   void take_state(const sph::v1::State& state, bool from_reply);
   void resubscribe();
+  void count_link(const net::Published& msg, Clock::time_point now);
+  void adapt_rate(Clock::time_point now);
+  std::string subscribed_particle_topic() const;
+  bool compact_subscribed() const { return choice_.compact && !server_lacks_compact_; }
 
   SessionSettings settings_;
   // Declared first so it is destroyed last, after every socket.
@@ -119,6 +155,16 @@ class ViewerSession {
   std::optional<sph::v1::MeshFrame> mesh_;
   std::uint64_t mesh_generation_ = 0;
   std::string last_command_error_;
+
+  FrameChoice choice_;
+  bool server_lacks_compact_ = false;  // its State says it publishes no compact frames we read
+  LinkStats link_;
+  std::optional<std::uint64_t> last_sequence_;
+  Clock::time_point bytes_window_start_{};
+  std::uint64_t bytes_in_window_ = 0;
+  Clock::time_point rate_window_start_{};
+  std::uint64_t window_received_ = 0, window_missed_ = 0;
+  Clock::time_point last_miss_{};
 
   std::optional<Clock::time_point> last_heard_;
   Clock::time_point last_asked_{};
