@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <thread>
 
 #include "client.h"
 #include "codec.h"
@@ -272,6 +273,76 @@ TEST(ViewerSession, ReconnectsWhenTheServerComesBack) {
       15s, [&] { session.update(); }))
       << "connection " << to_string(session.connection()) << ", viscosity "
       << shown(session, "viscosity");
+}
+
+}  // namespace
+}  // namespace sph::viewer
+
+// --- Compact frames ------------------------------------------------------------------------------
+
+namespace sph::viewer {
+namespace {
+
+TEST(ViewerTopics, CompactFramesTakeTheCompactTopicOfTheChosenRate) {
+  using S = std::set<std::string>;
+  const FrameChoice every2{true, 2, false};
+  EXPECT_EQ(viewer_topics(DrawMode::particles, false, every2), (S{"state", "compact/plain/2"}));
+  EXPECT_EQ(viewer_topics(DrawMode::particles, true, every2), (S{"state", "compact/speed/2"}));
+  EXPECT_EQ(viewer_topics(DrawMode::surface, true, every2), (S{"state", "compact/plain/2"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2), (S{"state", "compact/plain/2", "mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, true, FrameChoice{}),
+            viewer_topics(DrawMode::mesh, true));
+}
+
+TEST(ViewerSession, AsksForCompactFramesAndDrawsTheirDecodedPositions) {
+  auto server = test::start_server({"--scene", test::test_scene()});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{true, 1, false};
+  ViewerSession session(settings);
+  session.set_colour_by_speed(true);
+  EXPECT_EQ(session.topics().count(net::compact_topic(true, 1)), 1u);
+  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 15s,
+                         [&] { session.update(); }));
+  const auto* frame = session.particles();
+  EXPECT_GT(frame->particle_count(), 0u);
+  EXPECT_EQ(frame->positions().size(), frame->particle_count() * 12u);
+  EXPECT_EQ(frame->speed().size(), frame->particle_count() * 4u);
+  EXPECT_FALSE(net::check_particle_frame(*frame)) << "decoded frame fails the float checks";
+  EXPECT_TRUE(session.link().compact);
+  // The HUD's figures: bytes per second over whole seconds, frames counted by their ticks.
+  ASSERT_TRUE(eventually([&] { return session.link().bytes_per_second > 0; }, 10s,
+                         [&] { session.update(); }));
+  EXPECT_GT(session.link().frames_received, 5u);
+  EXPECT_TRUE(session.link().note.empty()) << session.link().note;
+
+  // Back to float32 at once when asked.
+  session.set_frame_choice(FrameChoice{});
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicParticlesSpeed)), 1u);
+  EXPECT_FALSE(session.link().compact);
+}
+
+TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
+  // Many frames a second, a server queue of one message per subscriber, and a viewer that stops
+  // reading for a while: the link (here the viewer itself) cannot keep up, frames are missed, and
+  // the session asks for every second frame or fewer.
+  // Paused: a paused server publishes at its rate however long a step of 20000 particles takes.
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--rate", "1000",
+                                    "--subscriber-queue", "1", "--set", "particle_count=20000"});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{true, 1, true};
+  settings.rate_window = 1000ms;
+  ViewerSession session(settings);
+  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 30s,
+                         [&] { session.update(); }));
+  EXPECT_EQ(session.link().divider, 1);
+  bool lowered = false;
+  for (int round = 0; round < 5 && !lowered; ++round) {
+    std::this_thread::sleep_for(3s);  // not reading: the queues fill and the server drops
+    lowered = eventually([&] { return session.link().divider > 1; }, 3s, [&] { session.update(); });
+  }
+  EXPECT_TRUE(lowered) << session.link().frames_missed << " frames missed";
+  EXPECT_GT(session.link().frames_missed, 0u);
+  EXPECT_EQ(session.topics().count(net::compact_topic(false, 1)), 0u);
 }
 
 }  // namespace
