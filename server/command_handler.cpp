@@ -4,7 +4,8 @@
 #include <new>
 #include <string>
 
-#include "codec.h"
+#include "wire_encode.h"
+#include "reply.h"
 #include "scene_loader.h"
 #include "topics.h"
 
@@ -17,7 +18,7 @@ v1::State make_state(const SimState& s) {
   out.set_compact_format_version(net::kCompactFormatVersion);
   out.set_paused(s.paused);
   out.set_scene_name(s.sim.scene().name);
-  net::fill_parameters(s.sim.parameters(), s.in_effect, out);
+  net::fill_parameters(s.sim.parameters(), s.in_effect, s.server, out);
   out.set_frame(s.sim.frame());
   out.set_sim_time(s.sim.time());
   out.set_particle_count(static_cast<std::uint32_t>(s.sim.particles().size()));
@@ -28,10 +29,7 @@ v1::State make_state(const SimState& s) {
 
 namespace {
 
-struct Failure {
-  v1::ErrorCode code;
-  std::string message;
-};
+using Failure = ReplyError;
 
 std::optional<Failure> check_particle_limit(double count, const SimState& s) {
   if (count <= static_cast<double>(s.max_particles)) return std::nullopt;
@@ -43,19 +41,24 @@ std::optional<Failure> check_particle_limit(double count, const SimState& s) {
 
 std::optional<Failure> set_parameters(const v1::SetParameters& cmd, SimState& s) {
   Parameters next = s.sim.parameters();
-  if (auto err = net::apply_values(cmd.values(), next)) return Failure{v1::BAD_PARAMETER, *err};
+  ServerParameters next_server = s.server;
+  if (auto err = net::apply_values(cmd.values(), next, next_server))
+    return Failure{v1::BAD_PARAMETER, *err};
   if (auto err = check_particle_limit(next.particle_count, s)) return err;
   s.sim.set_parameters(next);
+  s.server = next_server;
   return std::nullopt;
 }
 
 std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   SceneDesc scene;
+  // Server values the scene names replace the current ones; the others stay as they are.
+  ServerParameters server = s.server;
   try {
     if (!cmd.json().empty())
-      scene = scene_from_json(cmd.json());
+      scene = scene_from_json(cmd.json(), &server);
     else if (cmd.has_scene())
-      scene = scene_from_message(cmd.scene());
+      scene = scene_from_message(cmd.scene(), &server);
     else
       return Failure{v1::BAD_SCENE, "load_scene: neither json nor scene given"};
   } catch (const SceneError& e) {
@@ -68,6 +71,7 @@ std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   Simulation next(scene);
   s.sim = std::move(next);
   s.in_effect = s.sim.parameters();
+  s.server = server;
   return std::nullopt;
 }
 
@@ -137,13 +141,7 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
     }
   }
   if (out.changed) ++s.revision;
-  out.reply.set_protocol_version(net::kProtocolVersion);
-  out.reply.set_request_id(command.request_id());
-  out.reply.set_ok(!failure);
-  if (failure) {
-    out.reply.set_code(failure->code);
-    out.reply.set_error(failure->message);
-  }
+  out.reply = make_reply(command.request_id(), failure);
   if (!out.deferred) *out.reply.mutable_state() = make_state(s);
   return out;
 }

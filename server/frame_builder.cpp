@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "codec.h"
 #include "compact_frame.h"
+#include "wire_encode.h"
 #include "topics.h"
 
 namespace sph::server {
@@ -79,7 +79,7 @@ double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& s
   SurfaceMeshSettings settings;
   settings.support_radius = sim.support_radius();
   settings.spacing = sim.spacing();
-  settings.grid_spacing = static_cast<float>(sim.parameters().mesh_spacing) * sim.support_radius();
+  settings.grid_spacing = static_cast<float>(s.server.mesh_spacing) * sim.support_radius();
   settings.box_size = sim.scene().box_size;
   settings.orientation = sim.orientation();
 

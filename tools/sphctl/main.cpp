@@ -78,15 +78,18 @@ struct WatchOptions {
   bool mesh = false;
   bool speed = false;
   bool state = false;
+  int compact_every = 0;  // 0: float32 frames; N: compact frames, every Nth
 };
 
 int watch(zmq::context_t& ctx, const std::string& pub, double timeout_s, const WatchOptions& o,
           const sph::net::ClientSecurity& security) {
   sph::net::Subscriber sub(ctx, pub, 16, security);
   // With --mesh only mesh frames are watched (and counted); otherwise particle frames.
-  const std::string_view counted =
-      o.mesh ? sph::net::kTopicMesh
-             : (o.speed ? sph::net::kTopicParticlesSpeed : sph::net::kTopicParticles);
+  const std::string counted =
+      o.mesh ? std::string(sph::net::kTopicMesh)
+      : o.compact_every > 0
+          ? sph::net::compact_topic(o.speed, o.compact_every)
+          : std::string(o.speed ? sph::net::kTopicParticlesSpeed : sph::net::kTopicParticles);
   sub.subscribe(counted);
   if (o.state) sub.subscribe(sph::net::kTopicState);
   const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
@@ -154,6 +157,10 @@ int main(int argc, char** argv) {
   watch_cmd->add_flag("--mesh", wo.mesh, "watch surface mesh frames (vertex, triangle counts)");
   watch_cmd->add_flag("--speed", wo.speed, "watch frames carrying per-particle speed");
   watch_cmd->add_flag("--state", wo.state, "also print state changes");
+  watch_cmd
+      ->add_option("--compact", wo.compact_every,
+                   "watch compact particle frames, every Nth published one (1, 2, 4, 8)")
+      ->check(CLI::IsMember({1, 2, 4, 8}));
 
   try {
     app.parse(argc, argv);
