@@ -110,7 +110,7 @@ void NetLoop::on_subscription() {
   send_wants();
 }
 
-std::uint8_t wants_from(const std::set<std::string>& subscriptions) {
+std::uint32_t wants_from(const std::set<std::string>& subscriptions) {
   // ZeroMQ matches by prefix: a subscription gets a topic when it is a prefix of it, so an empty
   // one gets every topic. Particle frames are cheap and are built for any subscription that gets
   // them; a mesh costs a surface reconstruction, so only a subscription that names the mesh topic
@@ -121,22 +121,27 @@ std::uint8_t wants_from(const std::set<std::string>& subscriptions) {
       if ((empty_counts || !s.empty()) && topic.starts_with(s)) return true;
     return false;
   };
-  std::uint8_t wants = 0;
+  std::uint32_t wants = 0;
   if (wanted(net::kTopicParticles, true)) wants |= tm::kWantPlain;
   if (wanted(net::kTopicParticlesSpeed, true)) wants |= tm::kWantSpeed;
   if (wanted(net::kTopicMesh, false)) wants |= tm::kWantMesh;
+  // Compact forms cost an encoding each: like meshes, only a subscription naming them asks.
+  for (bool speed : {false, true})
+    for (std::size_t j = 0; j < net::kCompactDividers.size(); ++j)
+      if (wanted(net::compact_topic(speed, net::kCompactDividers[j]), false))
+        wants |= tm::want_compact(speed, j);
   return wants;
 }
 
 void NetLoop::send_wants() {
-  std::uint8_t wants = wants_from(subscriptions_);
+  std::uint32_t wants = wants_from(subscriptions_);
   if (recorder_) {
     wants |= tm::kWantSpeed;
     if (recorder_->wants_mesh()) wants |= tm::kWantMesh;
   }
   if (wants == wants_) return;
   wants_ = wants;
-  tm::send(pair_, tm::kWants, zmq::message_t(&wants, 1));
+  tm::send(pair_, tm::kWants, tm::pack_u32(wants));
 }
 
 void NetLoop::on_simulation() {

@@ -62,6 +62,16 @@ TEST_F(Sphctl, PauseStepResumeRestart) {
   EXPECT_EQ(ctl({"restart"}).exit_code, 0);
 }
 
+TEST_F(Sphctl, WatchAsksForCompactFrames) {
+  auto r = ctl({"watch", "--frames", "3", "--compact", "2", "--speed"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto out = lines(r.out);
+  ASSERT_EQ(out.size(), 3u) << r.out;
+  for (const auto& l : out) EXPECT_EQ(l.rfind("compact/speed/2 frame ", 0), 0u) << l;
+  r = ctl({"watch", "--frames", "1", "--compact", "3"});
+  EXPECT_NE(r.exit_code, 0) << "a divider the server does not publish is refused";
+}
+
 TEST_F(Sphctl, WatchPrintsFramesAndJson) {
   auto r = ctl({"watch", "--frames", "3"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
