@@ -229,6 +229,9 @@ TEST_F(Replay, PausedReplayServesTheFirstFrameAndState) {
   ASSERT_TRUE(got.ok()) << got.error;
   EXPECT_TRUE(got.state.paused());
   EXPECT_NE(got.state.scene_name().find("(replay)"), std::string::npos);
+  // Only the recorded float32 topics are served: the State names no compact format, so a viewer
+  // that prefers compact frames asks for float32 ones (viewer_session.cpp, take_state).
+  EXPECT_EQ(got.state.compact_format_version(), 0u);
   EXPECT_EQ(got.state.frame(), frames[0].frame());
   net::Subscriber sub(ctx, replay.pub());
   sub.subscribe(net::kTopicParticles);  // plain: built from the recorded speed frames

@@ -89,6 +89,9 @@ v1::State Replay::current_state() {
     if (s.box_size_size() == 0)
       for (float b : frame_.box_size()) s.add_box_size(b);
   }
+  // A replay serves the recorded float32 topics only: naming no compact format makes clients that
+  // prefer compact frames (sph-viewer's default) ask for float32 ones.
+  s.set_compact_format_version(0);
   s.set_may_steer(true);
   return s;
 }
