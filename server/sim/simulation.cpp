@@ -95,6 +95,9 @@ struct Simulation::Impl {
   Eigen::Quaternionf orientation() const;
   void sanitize_input();
   SubstepResult substep(double cap, double remaining, StepStats& s);
+  // The stages' view of this simulation for one sub-step in `box` (which must outlive it); measures
+  // the surface calibration on the first sub-step with sigma > 0.
+  StageContext context(const Container& box);
   SubstepResult dfsph_substep(double cap, double remaining, StepStats& s);
   void finish_stats(StepStats& s) const;
 };
@@ -149,27 +152,31 @@ void Simulation::Impl::sanitize_input() {
   enforce_container(container(), particles);
 }
 
+StageContext Simulation::Impl::context(const Container& box) {
+  if (active.surface_tension > 0 && !surface) surface = surface_calibration(active.support_ratio);
+  const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
+  return StageContext{.particles = particles,
+                      .fields = fields,
+                      .grid = grid,
+                      .buffers = buffers,
+                      .order = order,
+                      .surface_accel = surface_accel,
+                      .kernels = kernels,
+                      .mass = mass,
+                      .params = active,
+                      .box = box,
+                      .ghosts = ghosts,
+                      .surface = surface_fields,
+                      .surface_weight = constants.weight,
+                      .surface_layer_length = constants.layer_length_h};
+}
+
 // One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.
 SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   if (solver_of(active) == Solver::dfsph) return dfsph_substep(cap, remaining, s);
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
-  if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
-  const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
-  StageContext ctx{.particles = particles,
-                   .fields = fields,
-                   .grid = grid,
-                   .buffers = buffers,
-                   .order = order,
-                   .surface_accel = surface_accel,
-                   .kernels = kernels,
-                   .mass = mass,
-                   .params = active,
-                   .box = box,
-                   .ghosts = ghosts,
-                   .surface = surface_fields,
-                   .surface_weight = constants.weight,
-                   .surface_layer_length = constants.layer_length_h};
+  StageContext ctx = context(box);
   const bool viscosity = active.viscosity > 0;
   auto timed = [&](Stage stage, auto&& run) {
     const auto t0 = Clock::now();
@@ -210,22 +217,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
 SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, StepStats& s) {
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
-  if (surface_tension && !surface) surface = surface_calibration(active.support_ratio);
-  const SurfaceCalibration constants = surface.value_or(SurfaceCalibration{});
-  StageContext ctx{.particles = particles,
-                   .fields = fields,
-                   .grid = grid,
-                   .buffers = buffers,
-                   .order = order,
-                   .surface_accel = surface_accel,
-                   .kernels = kernels,
-                   .mass = mass,
-                   .params = active,
-                   .box = box,
-                   .ghosts = ghosts,
-                   .surface = surface_fields,
-                   .surface_weight = constants.weight,
-                   .surface_layer_length = constants.layer_length_h};
+  StageContext ctx = context(box);
   auto timed = [&](Stage stage, auto&& run) {
     const auto t0 = Clock::now();
     run();
