@@ -72,6 +72,7 @@ std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   s.sim = std::move(next);
   s.in_effect = s.sim.parameters();
   s.server = server;
+  ++s.generation;
   return std::nullopt;
 }
 
@@ -106,6 +107,7 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
         case v1::Command::kRestart:
           s.sim.restart();
           s.in_effect = s.sim.parameters();
+          ++s.generation;
           out.changed = true;
           break;
         case v1::Command::kPause:

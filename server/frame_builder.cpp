@@ -1,6 +1,5 @@
 #include "frame_builder.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -73,8 +72,7 @@ void add_compact_speed(std::span<const float> speed, v1::CompactParticleFrame& f
   net::encode_compact_speeds(speed, frame);
 }
 
-double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& scratch,
-                        v1::MeshFrame& frame) {
+SurfaceMeshSettings mesh_settings(const SimState& s) {
   const Simulation& sim = s.sim;
   SurfaceMeshSettings settings;
   settings.support_radius = sim.support_radius();
@@ -82,20 +80,7 @@ double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& s
   settings.grid_spacing = static_cast<float>(s.server.mesh_spacing) * sim.support_radius();
   settings.box_size = sim.scene().box_size;
   settings.orientation = sim.orientation();
-
-  const auto t0 = std::chrono::steady_clock::now();
-  mesher.build(sim.particles().position_data(), sim.particles().size(), settings, scratch);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
-  frame.Clear();
-  frame.set_protocol_version(net::kProtocolVersion);
-  frame.set_frame(sim.frame());
-  frame.set_sim_time(sim.time());
-  net::fill_mesh(scratch, frame);
-  net::fill_orientation(sim.orientation(), *frame.mutable_orientation());
-  frame.set_mesh_ms(ms);
-  return ms;
+  return settings;
 }
 
 zmq::message_t serialise(const google::protobuf::MessageLite& message) {

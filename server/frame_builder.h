@@ -28,10 +28,9 @@ void build_compact_frame(const SimState& s, const v1::ParticleFrame& header,
                          v1::CompactParticleFrame& frame);
 void add_compact_speed(std::span<const float> speed, v1::CompactParticleFrame& frame);
 
-// Builds the surface mesh of the current particles and the frame that carries it; returns the
-// build time in ms (marching cubes only, not the packing).
-double build_mesh_frame(const SimState& s, SurfaceMesher& mesher, SurfaceMesh& scratch,
-                        v1::MeshFrame& frame);
+// The mesher's settings for the current scene and the server table's mesh_spacing (the mesh
+// itself is built on the mesh worker, server/mesh_worker.h).
+SurfaceMeshSettings mesh_settings(const SimState& s);
 
 zmq::message_t serialise(const google::protobuf::MessageLite& message);
 

@@ -14,22 +14,26 @@ namespace sph::server {
 namespace tm = thread_msg;
 
 NetLoop::NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair,
-                 const ServerConfig& config, const net::ServerSecurity* security)
+                 zmq::socket_t mesh_pair, const ServerConfig& config,
+                 const net::ServerSecurity* security)
     : router_(std::move(router)),
       xpub_(std::move(xpub)),
       pair_(std::move(pair)),
+      mesh_pair_(std::move(mesh_pair)),
       config_(config),
       security_(security) {}
 
 void NetLoop::run(const std::atomic<bool>& stop) {
-  std::array<zmq::pollitem_t, 3> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
+  std::array<zmq::pollitem_t, 4> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
                                         {xpub_.handle(), 0, ZMQ_POLLIN, 0},
-                                        {pair_.handle(), 0, ZMQ_POLLIN, 0}}};
+                                        {pair_.handle(), 0, ZMQ_POLLIN, 0},
+                                        {mesh_pair_.handle(), 0, ZMQ_POLLIN, 0}}};
   send_wants();  // a recording wants frames before any subscriber comes
   while (!stop.load(std::memory_order_relaxed)) {
     // A short timeout so that a stop request is seen within a tenth of a second.
     zmq::poll(items.data(), items.size(), std::chrono::milliseconds(100));
     if (items[2].revents & ZMQ_POLLIN) on_simulation();
+    if (items[3].revents & ZMQ_POLLIN) on_mesh_worker();
     if (items[1].revents & ZMQ_POLLIN) on_subscription();
     if (items[0].revents & ZMQ_POLLIN) on_command();
   }
@@ -144,6 +148,37 @@ void NetLoop::send_wants() {
   tm::send(pair_, tm::kWants, tm::pack_u32(wants));
 }
 
+void NetLoop::forward(zmq::message_t& topic, zmq::message_t& body) {
+  if (recorder_ && recorder_->wants(topic.to_string_view()))
+    recorder_->push(topic.to_string_view(), body);
+  if (recorder_ && !recorder_->wants(net::kTopicState)) {
+    // The recording has ended (size limit or a failed write): frames only for subscribers.
+    recorder_ = nullptr;
+    send_wants();
+  }
+  // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow
+  // viewer loses frames and slows nobody.
+  std::array<zmq::message_t, 2> out{std::move(topic), std::move(body)};
+  zmq::send_multipart(xpub_, out, zmq::send_flags::dontwait);
+}
+
+void NetLoop::on_mesh_worker() {
+  for (int burst = 0; burst < 16; ++burst) {
+    // What the simulation thread sent before the worker sent this (a new generation above all)
+    // is taken first, so that a mesh of an old scene is never forwarded after the new State.
+    on_simulation();
+    std::vector<zmq::message_t> parts;
+    if (!zmq::recv_multipart(mesh_pair_, std::back_inserter(parts), zmq::recv_flags::dontwait))
+      return;
+    std::uint64_t generation = 0;
+    if (parts.size() != 4 || parts[0].to_string_view() != tm::kWorkerPublish ||
+        !tm::unpack_u64(parts[1], generation))
+      continue;
+    if (generation < generation_) continue;  // built from particles of an earlier scene
+    forward(parts[2], parts[3]);
+  }
+}
+
 void NetLoop::on_simulation() {
   for (int burst = 0; burst < 256; ++burst) {
     std::vector<zmq::message_t> parts;
@@ -153,20 +188,14 @@ void NetLoop::on_simulation() {
       last_state_ = parts[1].to_string();
       continue;
     }
+    if (tag == tm::kGeneration && parts.size() == 2) {
+      tm::unpack_u64(parts[1], generation_);
+      continue;
+    }
     if (parts.size() != 3) continue;
     if (tag == tm::kPublish) {
       if (parts[1].to_string_view() == net::kTopicState) last_state_ = parts[2].to_string();
-      if (recorder_ && recorder_->wants(parts[1].to_string_view()))
-        recorder_->push(parts[1].to_string_view(), parts[2]);
-      if (recorder_ && !recorder_->wants(net::kTopicState)) {
-        // The recording has ended (size limit or a failed write): frames only for subscribers.
-        recorder_ = nullptr;
-        send_wants();
-      }
-      // XPUB drops messages for a subscriber whose queue is full (its high-water mark): a slow
-      // viewer loses frames and slows nobody.
-      std::array<zmq::message_t, 2> out{std::move(parts[1]), std::move(parts[2])};
-      zmq::send_multipart(xpub_, out, zmq::send_flags::dontwait);
+      forward(parts[1], parts[2]);
     } else if (tag == tm::kReply) {
       std::uint64_t ticket = 0;
       if (!tm::unpack_u64(parts[1], ticket)) continue;

@@ -25,8 +25,9 @@ std::uint32_t wants_from(const std::set<std::string>& subscriptions);
 class NetLoop {
  public:
   // `security` (may be null: everyone steers) tells watch-only clients from steering ones.
-  NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, const ServerConfig& config,
-          const net::ServerSecurity* security = nullptr);
+  // `mesh_pair`: the network end of the mesh worker's pair (server/mesh_worker.h).
+  NetLoop(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t pair, zmq::socket_t mesh_pair,
+          const ServerConfig& config, const net::ServerSecurity* security = nullptr);
   void run(const std::atomic<bool>& stop);
   // Also hands what it publishes to `recorder` (may be null), and asks for the topics it records.
   void set_recorder(rec::Recorder* recorder) { recorder_ = recorder; }
@@ -35,6 +36,8 @@ class NetLoop {
   void on_command();
   void on_subscription();
   void on_simulation();
+  void on_mesh_worker();
+  void forward(zmq::message_t& topic, zmq::message_t& body);  // to the recorder and the XPUB
   void reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id, v1::ErrorCode code,
                  const std::string& error, bool may_steer = true);
   void send_wants();
@@ -42,7 +45,9 @@ class NetLoop {
   zmq::socket_t router_;
   zmq::socket_t xpub_;
   zmq::socket_t pair_;
+  zmq::socket_t mesh_pair_;
   ServerConfig config_;
+  std::uint64_t generation_ = 0;  // the latest scene generation the simulation thread announced
 
   std::uint64_t next_ticket_ = 1;
   std::map<std::uint64_t, std::vector<zmq::message_t>> pending_;  // ticket -> reply envelope

@@ -12,9 +12,11 @@ namespace sph::server {
 
 struct Server::Loops {
   Loops(zmq::socket_t router, zmq::socket_t xpub, zmq::socket_t net_pair, zmq::socket_t sim_pair,
-        const SceneDesc& scene, const ServerConfig& config, const net::ServerSecurity* security)
-      : net(std::move(router), std::move(xpub), std::move(net_pair), config, security),
-        sim(std::move(sim_pair), scene, config) {}
+        zmq::socket_t net_mesh_pair, zmq::socket_t mesh_pair, const SceneDesc& scene,
+        const ServerConfig& config, const net::ServerSecurity* security)
+      : net(std::move(router), std::move(xpub), std::move(net_pair), std::move(net_mesh_pair),
+            config, security),
+        sim(std::move(sim_pair), std::move(mesh_pair), scene, config) {}
   NetLoop net;
   SimLoop sim;
 };
@@ -79,8 +81,14 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
   zmq::socket_t sim_pair(context_, zmq::socket_type::pair);
   net_pair.bind(pair_endpoint);
   sim_pair.connect(pair_endpoint);
+  // And the mesh worker's own pair (server/mesh_worker.h).
+  zmq::socket_t net_mesh_pair(context_, zmq::socket_type::pair);
+  zmq::socket_t mesh_pair(context_, zmq::socket_type::pair);
+  net_mesh_pair.bind(pair_endpoint + "-mesh");
+  mesh_pair.connect(pair_endpoint + "-mesh");
   loops_ = std::make_unique<Loops>(std::move(router), std::move(xpub), std::move(net_pair),
-                                   std::move(sim_pair), scene, config, security_.get());
+                                   std::move(sim_pair), std::move(net_mesh_pair),
+                                   std::move(mesh_pair), scene, config, security_.get());
   if (!config.record.path.empty()) {
     // A recording that cannot start is reported and the server serves without it: the run
     // matters more than its copy (docs/recording.md).

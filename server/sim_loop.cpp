@@ -27,14 +27,29 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-SimLoop::SimLoop(zmq::socket_t pair, const SceneDesc& scene, const ServerConfig& config)
-    : pair_(std::move(pair)), state_(scene, config.max_particles, config.parameters), config_(config) {
+SimLoop::SimLoop(zmq::socket_t pair, zmq::socket_t mesh_pair, const SceneDesc& scene,
+                 const ServerConfig& config)
+    : pair_(std::move(pair)),
+      state_(scene, config.max_particles, config.parameters),
+      config_(config),
+      mesh_pair_(std::move(mesh_pair)) {
   state_.paused = config.start_paused;
 }
+
+SimLoop::~SimLoop() = default;  // the worker joins before its socket closes
 
 void SimLoop::run(const std::atomic<bool>& stop) {
   // OpenMP's thread count belongs to the calling thread, so set it here, not in main.
   if (config_.threads > 0) omp_set_num_threads(config_.threads);
+  // The worker thread is the only user of mesh_pair_ from here on (thread creation is the memory
+  // barrier ZeroMQ asks for when a socket changes threads).
+  mesh_worker_ = std::make_unique<MeshWorker>(
+      [this](std::uint64_t generation, std::string_view topic, zmq::message_t body) {
+        tm::send(mesh_pair_, tm::kWorkerPublish, tm::pack_u64(generation),
+                 zmq::message_t(topic.data(), topic.size()), std::move(body));
+      },
+      config_.threads);
+  mesh_worker_->set_generation(state_.generation);
   const auto now = Clock::now();
   next_frame_ = next_mesh_ = rate_window_start_ = now;
   reset_pacing();
@@ -91,7 +106,9 @@ void SimLoop::recover(const std::string& what) {
 }
 
 SimLoop::Clock::time_point SimLoop::next_wake() const {
-  return (wants_ & tm::kWantMesh) ? std::min(next_frame_, next_mesh_) : next_frame_;
+  // A mesh due while the worker still builds the last one waits for the next frame tick.
+  const bool mesh = (wants_ & tm::kWantMesh) && mesh_worker_ && mesh_worker_->idle();
+  return mesh ? std::min(next_frame_, next_mesh_) : next_frame_;
 }
 
 void SimLoop::update_step_rate(Clock::time_point now) {
@@ -150,7 +167,14 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
     send_reply(ticket, reply);
     return;
   }
+  const std::uint64_t generation = state_.generation;
   CommandOutcome outcome = server::handle_command(command, state_);
+  if (state_.generation != generation) {
+    // A restart or a new scene: meshes of the old particles are stale from now on. The network
+    // thread hears of it before the State that announces the change.
+    if (mesh_worker_) mesh_worker_->set_generation(state_.generation);
+    tm::send(pair_, tm::kGeneration, tm::pack_u64(state_.generation));
+  }
   if (outcome.deferred) {
     state_.step_ticket = ticket;
     state_.step_request_id = command.request_id();
@@ -188,20 +212,36 @@ void SimLoop::publish_due(Clock::time_point now) {
     next_frame_ += period_of(config_.publish_rate);
     if (next_frame_ < now) next_frame_ = now + period_of(config_.publish_rate);
     ++sequence_;
+    if (mesh_worker_) {
+      state_.mesh_frames = mesh_worker_->frames();
+      if (wants_ & tm::kWantMesh) state_.mesh_ms = mesh_worker_->last_ms();
+    }
     if (wants_ & (tm::kWantPlain | tm::kWantSpeed | tm::kWantCompactAny)) {
       const auto t0 = Clock::now();
       publish_particles();
       state_.publish_ms = ms_since(t0);
     }
   }
-  if ((wants_ & tm::kWantMesh) && now >= next_mesh_) {
+  if ((wants_ & tm::kWantMesh) && now >= next_mesh_ && mesh_worker_ && mesh_worker_->idle()) {
     const auto period = period_of(state_.server.mesh_rate);
     next_mesh_ += period;
     if (next_mesh_ < now) next_mesh_ = now + period;
-    state_.mesh_ms = build_mesh_frame(state_, mesher_, mesh_, mesh_frame_);
-    ++state_.mesh_frames;
-    publish(net::kTopicMesh, serialise(mesh_frame_));
+    offer_mesh();
   }
+}
+
+void SimLoop::offer_mesh() {
+  // Only the copy happens here (12 bytes a particle); the marching cubes run on the worker.
+  MeshSnapshot& snap = mesh_worker_->snapshot();
+  const Simulation& sim = state_.sim;
+  snap.generation = state_.generation;
+  snap.frame = sim.frame();
+  snap.sim_time = sim.time();
+  const float* xyz = sim.particles().position_data();
+  snap.positions.assign(xyz, xyz + 3 * sim.particles().size());
+  snap.settings = mesh_settings(state_);
+  snap.plain = true;
+  mesh_worker_->submit();
 }
 
 void SimLoop::publish_particles() {

@@ -1,15 +1,18 @@
 // The simulation thread: steps the fluid as fast as it can (or paced to real time), applies
-// commands between two steps, and hands particle frames, meshes, state and replies to the network
-// thread at their own rates. It never waits for a client.
+// commands between two steps, and hands particle frames, state and replies to the network thread
+// at their own rates, and snapshots of the particles to the mesh worker (server/mesh_worker.h),
+// which builds meshes beside it. It never waits for a client or for a mesh.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 #include <zmq.hpp>
 
+#include "mesh_worker.h"
 #include "server_config.h"
 #include "sim_state.h"
 #include "sph/surface_mesh.h"
@@ -18,8 +21,11 @@ namespace sph::server {
 
 class SimLoop {
  public:
-  // `pair`: this thread's end of the inproc pair to the network thread.
-  SimLoop(zmq::socket_t pair, const SceneDesc& scene, const ServerConfig& config);
+  // `pair`: this thread's end of the inproc pair to the network thread; `mesh_pair`: the mesh
+  // worker's end of its own pair to the network thread (used by the worker thread only).
+  SimLoop(zmq::socket_t pair, zmq::socket_t mesh_pair, const SceneDesc& scene,
+          const ServerConfig& config);
+  ~SimLoop();
   void run(const std::atomic<bool>& stop);
 
  private:
@@ -33,6 +39,7 @@ class SimLoop {
   void handle_command(std::uint64_t ticket, const zmq::message_t& body);
   void step_once();
   void publish_due(Clock::time_point now);
+  void offer_mesh();  // a snapshot to the mesh worker, when it is idle
   void publish_particles();
   void publish(std::string_view topic, zmq::message_t body);
   void publish_state();
@@ -48,12 +55,11 @@ class SimLoop {
   std::uint32_t wants_ = 0;
   std::uint64_t sequence_ = 0;  // publish ticks (ParticleFrame.sequence)
 
-  SurfaceMesher mesher_;
-  SurfaceMesh mesh_;
+  zmq::socket_t mesh_pair_;
+  std::unique_ptr<MeshWorker> mesh_worker_;  // from run() on
   v1::ParticleFrame frame_;  // reused: its buffers keep their capacity between frames
   v1::CompactParticleFrame compact_;
   std::vector<float> speeds_;
-  v1::MeshFrame mesh_frame_;
 
   Clock::time_point next_frame_;
   Clock::time_point next_mesh_;

@@ -21,6 +21,8 @@ struct SimState {
   ServerParameters server;  // the server's table: mesh spacing and rate
   bool paused = false;
   std::uint64_t revision = 1;  // grows with every change
+  // Grows with every restart and new scene: snapshots taken before it are stale (MeshWorker).
+  std::uint64_t generation = 1;
   std::size_t max_particles;
 
   // A "step N" in progress: steps still to take and the request to answer when they are done.

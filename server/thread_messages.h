@@ -20,6 +20,13 @@ inline constexpr std::string_view kReply = "reply";  // sim -> net: [reply][tick
 // sim -> net: [snap][State]: the latest state, at most at the publish rate, so that the network
 // thread answers get_state at once even while a long step runs.
 inline constexpr std::string_view kSnapshot = "snap";
+// sim -> net: [gen][uint64]: the scene generation (SimState::generation) after a restart or a new
+// scene, sent before the State that announces it.
+inline constexpr std::string_view kGeneration = "gen";
+// mesh worker -> net, on the worker's own pair: [wpub][uint64 generation][topic][body]. The
+// network thread drops it when its generation is older than the latest kGeneration it has seen,
+// so nothing built from a snapshot of an old scene follows the State of the new one.
+inline constexpr std::string_view kWorkerPublish = "wpub";
 
 // What the subscribers want, from the publish socket's subscription events: the float32 forms,
 // the mesh, and each compact form at each rate divider (net::kCompactDividers, in order).

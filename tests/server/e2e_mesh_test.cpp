@@ -60,3 +60,76 @@ TEST(ServerMesh, MeshesOnlyWhileSomeoneSubscribes) {
 
 }  // namespace
 }  // namespace sph::test
+
+namespace sph::test {
+namespace {
+
+// Meshes are built on their own thread from a snapshot (server/mesh_worker.h): a mesh that takes
+// longer than the mesh period does not hold up the steps. On the simulation thread every step
+// would be followed by a mesh build (one step between consecutive meshes); beside it, many steps
+// pass while one mesh is built.
+TEST(ServerMesh, StepsGoOnWhileAMeshIsBuilt) {
+  // A fine mesh grid (0.1 h) over a few thousand particles: a build far slower than a step.
+  ServerProcess server(kServerBin, {"--threads", "1", "--set", "particle_count=3000", "--set",
+                                    "mesh_rate=120", "--set", "mesh_spacing=0.1"});
+  zmq::context_t ctx;
+  net::Subscriber meshes(ctx, server.pub(), 16);
+  meshes.subscribe(net::kTopicMesh);
+  std::vector<std::uint64_t> frames;
+  double slowest = 0, fastest = 1e9;
+  while (frames.size() < 6) {
+    auto m = wait_for(
+        meshes, [](const net::Published& p) { return p.mesh() != nullptr; }, Millis(30000));
+    ASSERT_TRUE(m) << "mesh " << frames.size() << " did not arrive";
+    frames.push_back(m->mesh()->frame());
+    slowest = std::max(slowest, m->mesh()->mesh_ms());
+    fastest = std::min(fastest, m->mesh()->mesh_ms());
+  }
+  // The premise: each build takes longer than the 8.3 ms mesh period.
+  ASSERT_GT(fastest, 1000.0 / 120) << "meshes too quick for this test to tell";
+  std::uint64_t most = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    ASSERT_GT(frames[i], frames[i - 1]) << "meshes out of order or repeated";
+    most = std::max(most, frames[i] - frames[i - 1]);
+  }
+  EXPECT_GE(most, 3u) << "no more than " << most
+                      << " steps between two meshes: stepping waits for the mesher (mesh_ms "
+                      << fastest << "-" << slowest << ")";
+}
+
+// After a restart, no mesh of the old particles follows the State that announces it: the
+// restart's State comes first, then only meshes of the new scene (its frame counter starts at 0).
+TEST(ServerMesh, NoStaleMeshAfterARestart) {
+  ServerProcess server(kServerBin, {"--threads", "1", "--set", "particle_count=3000", "--set",
+                                    "mesh_rate=120", "--set", "mesh_spacing=0.15"});
+  zmq::context_t ctx;
+  net::Subscriber sub(ctx, server.pub(), 1000);
+  sub.subscribe(net::kTopicMesh);
+  sub.subscribe(net::kTopicState);
+  net::CommandClient client(ctx, server.cmd(), Millis(20000));
+  for (int round = 0; round < 3; ++round) {
+    // Let the old scene run far enough that its frame numbers exceed anything the new one
+    // reaches before its first mesh.
+    auto before = wait_for(sub, [](const net::Published& p) {
+      return p.mesh() != nullptr && p.mesh()->frame() >= 40;
+    }, Millis(60000));
+    ASSERT_TRUE(before) << "no mesh of the running scene";
+    const auto r = client.restart();
+    ASSERT_TRUE(r.ok()) << r.error;
+    const std::uint64_t revision = r.state.revision();
+    auto announced = wait_for(sub, [&](const net::Published& p) {
+      return p.state() && p.state()->revision() >= revision;
+    }, Millis(20000));
+    ASSERT_TRUE(announced);
+    // Every mesh from here on belongs to the new scene.
+    auto first = wait_for(sub, [](const net::Published& p) { return p.mesh() != nullptr; },
+                          Millis(20000));
+    ASSERT_TRUE(first);
+    EXPECT_LT(first->mesh()->frame(), 20u)
+        << "round " << round << ": a mesh of frame " << first->mesh()->frame()
+        << " (the old scene) came after the restart's State";
+  }
+}
+
+}  // namespace
+}  // namespace sph::test
