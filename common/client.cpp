@@ -187,6 +187,14 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
     if (auto err = check_particle_frame(frame)) return fail(*err);
     out.body = std::move(frame);
     out.compact = true;
+  } else if (topic == kTopicCompactMesh) {
+    v1::CompactMeshFrame compact;
+    if (!compact.ParseFromArray(data, size)) return fail("does not parse as CompactMeshFrame");
+    v1::MeshFrame frame;
+    if (auto err = decode_compact_mesh(compact, frame)) return fail(*err);
+    if (auto err = check_mesh_frame(frame)) return fail(*err);
+    out.body = std::move(frame);
+    out.compact = true;
   } else if (topic == kTopicMesh) {
     v1::MeshFrame frame;
     if (!frame.ParseFromArray(data, size)) return fail("does not parse as MeshFrame");

@@ -86,7 +86,7 @@ struct Published {
   std::string topic;
   std::variant<v1::ParticleFrame, v1::MeshFrame, v1::State> body;
   std::size_t bytes = 0;  // size of the serialised body on the wire
-  bool compact = false;   // a compact topic's frame, decoded into the float32 layout
+  bool compact = false;   // a compact topic's frame or mesh, decoded into the float32 layout
   const v1::ParticleFrame* particles() const { return std::get_if<v1::ParticleFrame>(&body); }
   const v1::MeshFrame* mesh() const { return std::get_if<v1::MeshFrame>(&body); }
   const v1::State* state() const { return std::get_if<v1::State>(&body); }

@@ -158,15 +158,15 @@ std::string encode_positions(std::span<const float> xyz, const BoxFrame& box, fl
 
 std::optional<std::string> decode_positions(std::string_view bytes, std::size_t n,
                                             const BoxFrame& box, float step,
-                                            std::vector<float>& xyz) {
+                                            std::vector<float>& xyz, std::string_view what) {
   xyz.clear();
-  if (!box_ok(box)) return std::string("positions: box size or orientation not positive finite");
+  const std::string name(what);
+  if (!box_ok(box)) return name + ": box size or orientation not positive finite";
   if (!(std::isfinite(step) && step > 0))
-    return "positions: grid step " + std::to_string(step) + " is not positive finite";
-  if (n > std::numeric_limits<std::size_t>::max() / 6)
-    return std::string("positions: particle count too large");
+    return name + ": grid step " + std::to_string(step) + " is not positive finite";
+  if (n > std::numeric_limits<std::size_t>::max() / 6) return name + ": count too large";
   std::string raw;
-  if (auto err = decompress("positions", bytes, n * 6, raw)) return err;
+  if (auto err = decompress(what, bytes, n * 6, raw)) return err;
   step = clamp_step(box, step);
   const Rotation r = rotation_of(box.orientation);
   float half[3];
@@ -184,6 +184,120 @@ std::optional<std::string> decode_positions(std::string_view bytes, std::size_t 
     }
     for (int j = 0; j < 3; ++j)
       xyz[3 * i + j] = r.m[j][0] * c[0] + r.m[j][1] * c[1] + r.m[j][2] * c[2];
+  }
+  return std::nullopt;
+}
+
+void oct_encode(const float n[3], std::int16_t out[2]) {
+  const float l1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+  float u = 0, v = 0;
+  if (std::isfinite(l1) && l1 > 0) {
+    u = n[0] / l1;
+    v = n[1] / l1;
+    if (n[2] < 0) {  // the lower half folded over the upper
+      const float fu = (1 - std::abs(v)) * (u >= 0 ? 1.0f : -1.0f);
+      const float fv = (1 - std::abs(u)) * (v >= 0 ? 1.0f : -1.0f);
+      u = fu;
+      v = fv;
+    }
+  }
+  out[0] = static_cast<std::int16_t>(std::round(std::clamp(u, -1.0f, 1.0f) * 32767.0f));
+  out[1] = static_cast<std::int16_t>(std::round(std::clamp(v, -1.0f, 1.0f) * 32767.0f));
+}
+
+void oct_decode(const std::int16_t in[2], float n[3]) {
+  float u = std::max(in[0] / 32767.0f, -1.0f), v = std::max(in[1] / 32767.0f, -1.0f);
+  const float z = 1 - std::abs(u) - std::abs(v);
+  if (z < 0) {
+    const float fu = (1 - std::abs(v)) * (u >= 0 ? 1.0f : -1.0f);
+    const float fv = (1 - std::abs(u)) * (v >= 0 ? 1.0f : -1.0f);
+    u = fu;
+    v = fv;
+  }
+  const float len = std::sqrt(u * u + v * v + z * z);  // >= 1/sqrt(3) on the octahedron
+  n[0] = u / len;
+  n[1] = v / len;
+  n[2] = z / len;
+}
+
+std::string encode_normals(std::span<const float> xyz) {
+  const std::size_t n = xyz.size() / 3;
+  std::string raw(n * 4, '\0');
+  auto* planes = reinterpret_cast<std::uint8_t*>(raw.data());
+  std::uint16_t prev[2] = {0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int16_t q[2];
+    oct_encode(&xyz[3 * i], q);
+    for (int k = 0; k < 2; ++k) {
+      const auto value = static_cast<std::uint16_t>(q[k]);
+      const std::uint16_t z = zigzag16(static_cast<std::uint16_t>(value - prev[k]));
+      prev[k] = value;
+      planes[(2 * k) * n + i] = static_cast<std::uint8_t>(z & 0xff);
+      planes[(2 * k + 1) * n + i] = static_cast<std::uint8_t>(z >> 8);
+    }
+  }
+  return compress(raw);
+}
+
+std::optional<std::string> decode_normals(std::string_view bytes, std::size_t n,
+                                          std::vector<float>& xyz) {
+  xyz.clear();
+  if (n > std::numeric_limits<std::size_t>::max() / 12)
+    return std::string("normals: vertex count too large");
+  std::string raw;
+  if (auto err = decompress("normals", bytes, n * 4, raw)) return err;
+  const auto* planes = reinterpret_cast<const std::uint8_t*>(raw.data());
+  xyz.resize(3 * n);
+  std::uint16_t prev[2] = {0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int16_t q[2];
+    for (int k = 0; k < 2; ++k) {
+      const auto z = static_cast<std::uint16_t>(planes[(2 * k) * n + i] |
+                                                (planes[(2 * k + 1) * n + i] << 8));
+      prev[k] = static_cast<std::uint16_t>(prev[k] + unzigzag16(z));
+      q[k] = static_cast<std::int16_t>(prev[k]);
+    }
+    oct_decode(q, &xyz[3 * i]);
+  }
+  return std::nullopt;
+}
+
+std::string encode_indices(std::span<const std::uint32_t> indices) {
+  const std::size_t n = indices.size();
+  std::string raw(n * 4, '\0');
+  auto* planes = reinterpret_cast<std::uint8_t*>(raw.data());
+  std::uint32_t prev = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto d = static_cast<std::int32_t>(indices[i] - prev);
+    const std::uint32_t z =
+        (static_cast<std::uint32_t>(d) << 1) ^ static_cast<std::uint32_t>(d >> 31);
+    prev = indices[i];
+    for (int b = 0; b < 4; ++b) planes[b * n + i] = static_cast<std::uint8_t>(z >> (8 * b));
+  }
+  return compress(raw);
+}
+
+std::optional<std::string> decode_indices(std::string_view bytes, std::size_t count,
+                                          std::size_t vertex_count,
+                                          std::vector<std::uint32_t>& indices) {
+  indices.clear();
+  if (count > std::numeric_limits<std::size_t>::max() / 4)
+    return std::string("indices: count too large");
+  std::string raw;
+  if (auto err = decompress("indices", bytes, count * 4, raw)) return err;
+  const auto* planes = reinterpret_cast<const std::uint8_t*>(raw.data());
+  indices.resize(count);
+  std::uint32_t prev = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t z = 0;
+    for (int b = 0; b < 4; ++b) z |= static_cast<std::uint32_t>(planes[b * count + i]) << (8 * b);
+    prev += (z >> 1) ^ (0u - (z & 1u));
+    if (prev >= vertex_count) {
+      indices.clear();
+      return "indices: index " + std::to_string(prev) + " at " + std::to_string(i) +
+             " names no vertex (" + std::to_string(vertex_count) + " vertices)";
+    }
+    indices[i] = prev;
   }
   return std::nullopt;
 }

@@ -55,11 +55,12 @@ inline constexpr int kCompactZstdLevel = 1;
 // limit if finer). Returns the compressed bytes.
 std::string encode_positions(std::span<const float> xyz, const BoxFrame& box, float step);
 // Decodes into `xyz` (3n floats, world frame). Returns an error message naming what was wrong
-// (and leaves `xyz` empty) for bytes that are not a zstd frame, decode to another size than n
-// particles need, or a step or box that is not positive and finite.
+// (`what`: the array's name in it) and leaves `xyz` empty, for bytes that are not a zstd frame,
+// decode to another size than n points need, or a step or box that is not positive and finite.
 std::optional<std::string> decode_positions(std::string_view bytes, std::size_t n,
                                             const BoxFrame& box, float step,
-                                            std::vector<float>& xyz);
+                                            std::vector<float>& xyz,
+                                            std::string_view what = "positions");
 
 // Speeds (n values, m/s, non-negative). `max_speed` receives the range used (the largest value,
 // 0 when all are 0 or n is 0).
@@ -70,5 +71,32 @@ std::optional<std::string> decode_speeds(std::string_view bytes, std::size_t n, 
 // Largest error of a decoded position along any world axis for `step` (what tests and netbench
 // check against): sqrt(3) * step / 2 plus float rounding at the box's scale.
 float position_error_bound(const BoxFrame& box, float step);
+
+// --- Meshes --------------------------------------------------------------------------------------
+// Vertices go through encode_positions (the grid fixed to the box; the mesher emits vertices block
+// by block, so consecutive vertices are close and their differences short).
+//
+// Normals: the octahedral map (Meyer, Sorkine-Hornung et al. 2010, "On floating-point normal
+// vectors"; compared with other layouts by Cigolle, Donow, Evangelakos, Mara, McGuire & Sharpe
+// 2014, "A Survey of Efficient Representations for Independent Unit Vectors", JCGT 3(2)): the unit
+// sphere projected onto the octahedron |x| + |y| + |z| = 1, its lower half folded over the upper,
+// gives a point of the square [-1, 1]^2, stored as two signed 16-bit values (q = round(32767 u)).
+// Then the same differences, byte planes and zstd frame as positions. The decoded normal is unit
+// length within float rounding and within kNormalErrorBound radians of the encoded one.
+inline constexpr float kNormalErrorBound = 1e-4f;
+void oct_encode(const float n[3], std::int16_t out[2]);
+void oct_decode(const std::int16_t in[2], float n[3]);
+std::string encode_normals(std::span<const float> xyz);
+// Refuses bytes that are not a zstd frame of n normals.
+std::optional<std::string> decode_normals(std::string_view bytes, std::size_t n,
+                                          std::vector<float>& xyz);
+
+// Triangle indices: each index minus the one before it (triangles use vertices made just before
+// them, so the differences are small), zigzag-mapped to 32 bits, four byte planes, zstd. Decoding
+// refuses an index that names no vertex (>= vertex_count).
+std::string encode_indices(std::span<const std::uint32_t> indices);
+std::optional<std::string> decode_indices(std::string_view bytes, std::size_t count,
+                                          std::size_t vertex_count,
+                                          std::vector<std::uint32_t>& indices);
 
 }  // namespace sph::net

@@ -25,6 +25,15 @@ float encode_compact_positions(std::span<const float> xyz, float spacing,
                                v1::CompactParticleFrame& out);
 void encode_compact_speeds(std::span<const float> speed, v1::CompactParticleFrame& out);
 
+// A mesh into `out`, whose header (frame, time, box, orientation, mesh_ms) the caller sets first:
+// vertices on the grid position_step(box, grid_spacing), normals octahedral, indices delta-coded.
+void encode_compact_mesh(std::span<const float> vertices, std::span<const float> normals,
+                         std::span<const std::uint32_t> indices, float grid_spacing,
+                         v1::CompactMeshFrame& out);
+// Decodes into a float32 MeshFrame; returns what was wrong (another format version, a corrupt or
+// truncated array, an index naming no vertex) and leaves `out` cleared.
+std::optional<std::string> decode_compact_mesh(const v1::CompactMeshFrame& in, v1::MeshFrame& out);
+
 // Decodes into a float32 frame (positions, and speed when the frame has it). Returns what was
 // wrong (another format version, a corrupt or truncated array, counts that do not match) and
 // leaves `out` cleared.

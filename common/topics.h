@@ -31,6 +31,11 @@ inline constexpr std::uint32_t kCompactFormatVersion = 1;
 inline constexpr std::string_view kTopicCompactPrefix = "compact/";
 inline constexpr std::array<int, 4> kCompactDividers = {1, 2, 4, 8};
 
+// Compact meshes (CompactMeshFrame): one topic, at the mesh rate; State.compact_mesh_format_version
+// names the version (0 from a server without them, which a viewer then asks for "mesh").
+inline constexpr std::uint32_t kCompactMeshFormatVersion = 1;
+inline constexpr std::string_view kTopicCompactMesh = "compact/mesh";
+
 inline std::string compact_topic(bool speed, int divider) {
   return std::string(kTopicCompactPrefix) + (speed ? "speed/" : "plain/") + std::to_string(divider);
 }

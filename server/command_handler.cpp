@@ -16,6 +16,7 @@ v1::State make_state(const SimState& s) {
   out.set_protocol_version(net::kProtocolVersion);
   out.set_revision(s.revision);
   out.set_compact_format_version(net::kCompactFormatVersion);
+  out.set_compact_mesh_format_version(net::kCompactMeshFormatVersion);
   out.set_paused(s.paused);
   out.set_scene_name(s.sim.scene().name);
   net::fill_parameters(s.sim.parameters(), s.in_effect, s.server, out);

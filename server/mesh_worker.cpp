@@ -5,6 +5,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "compact_frame.h"
 #include "frame_builder.h"
 #include "topics.h"
 #include "wire_encode.h"
@@ -97,6 +98,18 @@ void MeshWorker::build_and_send() {
     net::fill_orientation(s.settings.orientation, *frame_.mutable_orientation());
     frame_.set_mesh_ms(ms);
     send_(s.generation, net::kTopicMesh, serialise(frame_));
+  }
+  if (s.compact) {
+    // Encoded here, once for every subscriber of the compact mesh.
+    compact_.Clear();
+    compact_.set_frame(s.frame);
+    compact_.set_sim_time(s.sim_time);
+    net::fill_orientation(s.settings.orientation, *compact_.mutable_orientation());
+    for (int k = 0; k < 3; ++k) compact_.add_box_size(s.settings.box_size[k]);
+    compact_.set_mesh_ms(ms);
+    net::encode_compact_mesh(mesh_.vertices, mesh_.normals, mesh_.indices, s.settings.grid_spacing,
+                             compact_);
+    send_(s.generation, net::kTopicCompactMesh, serialise(compact_));
   }
   frames_.fetch_add(1);
 }

@@ -81,6 +81,7 @@ class MeshWorker {
   SurfaceMesher mesher_;
   SurfaceMesh mesh_;
   v1::MeshFrame frame_;
+  v1::CompactMeshFrame compact_;
 
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;

@@ -134,6 +134,7 @@ std::uint32_t wants_from(const std::set<std::string>& subscriptions) {
     for (std::size_t j = 0; j < net::kCompactDividers.size(); ++j)
       if (wanted(net::compact_topic(speed, net::kCompactDividers[j]), false))
         wants |= tm::want_compact(speed, j);
+  if (wanted(net::kTopicCompactMesh, false)) wants |= tm::kWantCompactMesh;
   return wants;
 }
 

@@ -107,7 +107,7 @@ void SimLoop::recover(const std::string& what) {
 
 SimLoop::Clock::time_point SimLoop::next_wake() const {
   // A mesh due while the worker still builds the last one waits for the next frame tick.
-  const bool mesh = (wants_ & tm::kWantMesh) && mesh_worker_ && mesh_worker_->idle();
+  const bool mesh = (wants_ & tm::kWantAnyMesh) && mesh_worker_ && mesh_worker_->idle();
   return mesh ? std::min(next_frame_, next_mesh_) : next_frame_;
 }
 
@@ -148,8 +148,8 @@ void SimLoop::handle(std::vector<zmq::message_t>& parts) {
   if (tag == tm::kWants && parts.size() == 2 && parts[1].size() == sizeof wants_) {
     const std::uint32_t before = wants_;
     tm::unpack_u32(parts[1], wants_);
-    if ((wants_ & tm::kWantMesh) && !(before & tm::kWantMesh)) next_mesh_ = Clock::now();
-    if (!(wants_ & tm::kWantMesh)) state_.mesh_ms = 0;  // nobody wants meshes: none are built
+    if ((wants_ & tm::kWantAnyMesh) && !(before & tm::kWantAnyMesh)) next_mesh_ = Clock::now();
+    if (!(wants_ & tm::kWantAnyMesh)) state_.mesh_ms = 0;  // nobody wants meshes: none are built
     if (!(wants_ & tm::kWantCompactAny)) state_.compact_ms = 0;
   } else if (tag == tm::kCommand && parts.size() == 3) {
     std::uint64_t ticket = 0;
@@ -214,7 +214,7 @@ void SimLoop::publish_due(Clock::time_point now) {
     ++sequence_;
     if (mesh_worker_) {
       state_.mesh_frames = mesh_worker_->frames();
-      if (wants_ & tm::kWantMesh) state_.mesh_ms = mesh_worker_->last_ms();
+      if (wants_ & tm::kWantAnyMesh) state_.mesh_ms = mesh_worker_->last_ms();
     }
     if (wants_ & (tm::kWantPlain | tm::kWantSpeed | tm::kWantCompactAny)) {
       const auto t0 = Clock::now();
@@ -222,7 +222,7 @@ void SimLoop::publish_due(Clock::time_point now) {
       state_.publish_ms = ms_since(t0);
     }
   }
-  if ((wants_ & tm::kWantMesh) && now >= next_mesh_ && mesh_worker_ && mesh_worker_->idle()) {
+  if ((wants_ & tm::kWantAnyMesh) && now >= next_mesh_ && mesh_worker_ && mesh_worker_->idle()) {
     const auto period = period_of(state_.server.mesh_rate);
     next_mesh_ += period;
     if (next_mesh_ < now) next_mesh_ = now + period;
@@ -240,7 +240,8 @@ void SimLoop::offer_mesh() {
   const float* xyz = sim.particles().position_data();
   snap.positions.assign(xyz, xyz + 3 * sim.particles().size());
   snap.settings = mesh_settings(state_);
-  snap.plain = true;
+  snap.plain = wants_ & tm::kWantMesh;
+  snap.compact = wants_ & tm::kWantCompactMesh;
   mesh_worker_->submit();
 }
 

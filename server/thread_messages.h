@@ -29,13 +29,16 @@ inline constexpr std::string_view kGeneration = "gen";
 inline constexpr std::string_view kWorkerPublish = "wpub";
 
 // What the subscribers want, from the publish socket's subscription events: the float32 forms,
-// the mesh, and each compact form at each rate divider (net::kCompactDividers, in order).
+// the mesh, each compact form at each rate divider (net::kCompactDividers, in order) and the
+// compact mesh.
 enum WantBits : std::uint32_t { kWantPlain = 1, kWantSpeed = 2, kWantMesh = 4 };
 inline constexpr int kCompactFirstBit = 3;
 inline constexpr std::uint32_t want_compact(bool speed, std::size_t divider_index) {
   return 1u << (kCompactFirstBit + (speed ? 4 : 0) + divider_index);
 }
 inline constexpr std::uint32_t kWantCompactAny = 0xffu << kCompactFirstBit;
+inline constexpr std::uint32_t kWantCompactMesh = 1u << (kCompactFirstBit + 8);  // "compact/mesh"
+inline constexpr std::uint32_t kWantAnyMesh = kWantMesh | kWantCompactMesh;
 
 inline zmq::message_t pack_u32(std::uint32_t value) {
   return zmq::message_t(&value, sizeof value);

@@ -32,11 +32,13 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed) {
   return viewer_topics(mode == DrawMode::mesh, colour_by_speed && mode != DrawMode::surface);
 }
 
-std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice) {
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice,
+                                    bool compact_mesh) {
   if (!choice.compact) return viewer_topics(mode, colour_by_speed);
   std::set<std::string> topics{std::string(net::kTopicState)};
   topics.insert(net::compact_topic(colour_by_speed && mode != DrawMode::surface, choice.divider));
-  if (mode == DrawMode::mesh) topics.insert(std::string(net::kTopicMesh));
+  if (mode == DrawMode::mesh)
+    topics.insert(std::string(compact_mesh ? net::kTopicCompactMesh : net::kTopicMesh));
   return topics;
 }
 
@@ -72,7 +74,8 @@ ViewerSession::~ViewerSession() = default;
 void ViewerSession::resubscribe() {
   FrameChoice effective = choice_;
   effective.compact = compact_subscribed();
-  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_, effective));
+  subscriber_.set_topics(
+      viewer_topics(draw_mode_, colour_by_speed_, effective, !server_lacks_compact_mesh_));
   link_.compact = effective.compact;
   link_.divider = effective.compact ? choice_.divider : 1;
   last_sequence_.reset();  // a new stream: its first frame starts the count afresh
@@ -206,7 +209,10 @@ void ViewerSession::take_published(Clock::time_point now) {
       ++particle_generation_;
     }
   }
-  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible()) {
+  // The compact mesh arrives decoded into the float32 layout; either topic fills the mesh.
+  for (std::string_view topic : {net::kTopicMesh, net::kTopicCompactMesh}) {
+    auto m = latest.find(std::string(topic));
+    if (m == latest.end() || !mesh_visible()) continue;
     if (auto* frame = std::get_if<sph::v1::MeshFrame>(&m->second.body)) {
       mesh_ = std::move(*frame);
       ++mesh_generation_;
@@ -229,14 +235,23 @@ std::string ViewerSession::subscribed_particle_topic() const {
 void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
   // A server whose State names no compact format we read (an older one, or a newer format) gets
   // asked for float32 frames instead, and the HUD says why.
+  // Compact meshes likewise (a server may offer compact frames but no compact meshes).
   const bool lacks = state.compact_format_version() != net::kCompactFormatVersion;
-  if (choice_.compact && lacks != server_lacks_compact_) {
+  const bool lacks_mesh = state.compact_mesh_format_version() != net::kCompactMeshFormatVersion;
+  if (choice_.compact && (lacks != server_lacks_compact_ || lacks_mesh != server_lacks_compact_mesh_)) {
     server_lacks_compact_ = lacks;
-    link_.note = lacks ? "server offers compact frames v" +
-                             std::to_string(state.compact_format_version()) +
-                             " (0: none), this viewer reads v" +
-                             std::to_string(net::kCompactFormatVersion) + ": receiving float32"
-                       : "";
+    server_lacks_compact_mesh_ = lacks_mesh;
+    if (lacks)
+      link_.note = "server offers compact frames v" +
+                   std::to_string(state.compact_format_version()) + " (0: none), this viewer reads v" +
+                   std::to_string(net::kCompactFormatVersion) + ": receiving float32";
+    else if (lacks_mesh)
+      link_.note = "server offers compact meshes v" +
+                   std::to_string(state.compact_mesh_format_version()) +
+                   " (0: none), this viewer reads v" +
+                   std::to_string(net::kCompactMeshFormatVersion) + ": float32 meshes";
+    else
+      link_.note.clear();
     resubscribe();
   }
   // The state topic of one server is in order, so a revision going backwards there means a new

@@ -50,8 +50,10 @@ struct FrameChoice {
   bool auto_rate = false;
 };
 // The topics for a drawing mode and frame choice; with compact frames the particle topic is
-// net::compact_topic(speeds, divider).
-std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice);
+// net::compact_topic(speeds, divider) and the mesh the compact mesh (net::kTopicCompactMesh)
+// unless `compact_mesh` is false (a server that publishes none).
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice,
+                                    bool compact_mesh = true);
 
 // What the link delivers, for the HUD.
 struct LinkStats {
@@ -158,6 +160,7 @@ class ViewerSession {
 
   FrameChoice choice_;
   bool server_lacks_compact_ = false;  // its State says it publishes no compact frames we read
+  bool server_lacks_compact_mesh_ = false;  // nor compact meshes we read
   LinkStats link_;
   std::optional<std::uint64_t> last_sequence_;
   Clock::time_point bytes_window_start_{};

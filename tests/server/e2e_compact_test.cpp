@@ -136,3 +136,52 @@ TEST(ServerCompact, OldTopicsCarryWhatTheyAlwaysDidAndTheStateNamesTheFormat) {
 
 }  // namespace
 }  // namespace sph::test
+
+namespace sph::test {
+namespace {
+
+// The compact mesh: encoded on the mesh worker from the same build as the float32 mesh, so a
+// subscriber to both gets the same meshes, the compact one smaller and within its bounds.
+TEST(ServerCompact, CompactMeshesMatchTheFloatMeshOfTheSameBuild) {
+  ServerProcess server(kServerBin, small_server({"--set", "particle_count=2000", "--set",
+                                                 "mesh_rate=10"}));
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  const auto st = client.get_state();
+  ASSERT_TRUE(st.ok()) << st.error;
+  EXPECT_EQ(st.state.compact_mesh_format_version(), net::kCompactMeshFormatVersion);
+  net::Subscriber sub(ctx, server.pub(), 64);
+  sub.subscribe(net::kTopicMesh);
+  sub.subscribe(net::kTopicCompactMesh);
+  std::map<std::uint64_t, net::Published> plain, compact;
+  std::optional<std::uint64_t> both;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!both && std::chrono::steady_clock::now() < deadline) {
+    auto m = sub.poll(Millis(100));
+    if (!m || !m->mesh()) continue;
+    const std::uint64_t f = m->mesh()->frame();
+    (m->compact ? compact : plain).insert_or_assign(f, *m);
+    if (plain.count(f) && compact.count(f)) both = f;
+  }
+  ASSERT_TRUE(both) << plain.size() << " float meshes, " << compact.size() << " compact";
+  EXPECT_EQ(sub.dropped(), 0u) << sub.last_drop_reason();
+  const v1::MeshFrame& a = *plain[*both].mesh();
+  const v1::MeshFrame& b = *compact[*both].mesh();
+  ASSERT_EQ(a.vertex_count(), b.vertex_count());
+  ASSERT_EQ(a.triangle_count(), b.triangle_count());
+  EXPECT_EQ(a.indices(), b.indices());
+  const auto* va = reinterpret_cast<const float*>(a.vertices().data());
+  const auto* vb = reinterpret_cast<const float*>(b.vertices().data());
+  float worst = 0;
+  for (std::size_t i = 0; i < 3 * a.vertex_count(); ++i)
+    worst = std::max(worst, std::abs(va[i] - vb[i]));
+  // Grid step spacing / 64 of a mesh cell (mesh_spacing h/2 = one particle spacing at h = 2d).
+  const float box_edge = st.state.box_size(0);
+  EXPECT_LE(worst, box_edge / 1000) << "vertex error";
+  EXPECT_GT(worst, 0.0f) << "the compact vertices are exactly the float ones: not quantized?";
+  EXPECT_LT(compact[*both].bytes * 3, plain[*both].bytes)
+      << compact[*both].bytes << " compact bytes against " << plain[*both].bytes;
+}
+
+}  // namespace
+}  // namespace sph::test

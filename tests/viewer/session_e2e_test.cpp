@@ -289,7 +289,10 @@ TEST(ViewerTopics, CompactFramesTakeTheCompactTopicOfTheChosenRate) {
   EXPECT_EQ(viewer_topics(DrawMode::particles, false, every2), (S{"state", "compact/plain/2"}));
   EXPECT_EQ(viewer_topics(DrawMode::particles, true, every2), (S{"state", "compact/speed/2"}));
   EXPECT_EQ(viewer_topics(DrawMode::surface, true, every2), (S{"state", "compact/plain/2"}));
-  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2), (S{"state", "compact/plain/2", "mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2),
+            (S{"state", "compact/plain/2", "compact/mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2, /*compact_mesh=*/false),
+            (S{"state", "compact/plain/2", "mesh"}));
   EXPECT_EQ(viewer_topics(DrawMode::mesh, true, FrameChoice{}),
             viewer_topics(DrawMode::mesh, true));
 }
@@ -319,6 +322,24 @@ TEST(ViewerSession, AsksForCompactFramesAndDrawsTheirDecodedPositions) {
   session.set_frame_choice(FrameChoice{});
   EXPECT_EQ(session.topics().count(std::string(net::kTopicParticlesSpeed)), 1u);
   EXPECT_FALSE(session.link().compact);
+}
+
+TEST(ViewerSession, CompactFramesBringCompactMeshes) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--set", "mesh_rate=20"});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{true, 1, false};
+  ViewerSession session(settings);
+  session.set_draw_mode(DrawMode::mesh);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicCompactMesh)), 1u);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 0u);
+  ASSERT_TRUE(eventually([&] { return session.mesh() != nullptr; }, 20s,
+                         [&] { session.update(); }));
+  const auto* mesh = session.mesh();
+  EXPECT_GT(mesh->triangle_count(), 0u);
+  EXPECT_EQ(mesh->vertices().size(), mesh->vertex_count() * 12u);
+  EXPECT_EQ(mesh->normals().size(), mesh->vertex_count() * 12u);
+  EXPECT_FALSE(net::check_mesh_frame(*mesh)) << "decoded mesh fails the float checks";
+  EXPECT_TRUE(session.link().note.empty()) << session.link().note;
 }
 
 TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -262,6 +263,87 @@ std::vector<double> set_latency(Server& server, zmq::context_t& ctx, int repeats
   return out;
 }
 
+// --- Meshes beside the steps ---------------------------------------------------------------------
+
+// Receives meshes on its own thread and keeps their build times (MeshFrame.mesh_ms).
+class MeshSubscriber {
+ public:
+  MeshSubscriber(zmq::context_t& ctx, const std::string& endpoint) : sub_(ctx, endpoint, 4) {
+    sub_.subscribe(sph::net::kTopicMesh);
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        auto m = sub_.poll(std::chrono::milliseconds(50));
+        if (!m || !m->mesh()) continue;
+        std::lock_guard lock(mutex_);
+        ms_.push_back(m->mesh()->mesh_ms());
+      }
+    });
+  }
+  ~MeshSubscriber() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::vector<double> build_ms() {
+    std::lock_guard lock(mutex_);
+    return ms_;
+  }
+
+ private:
+  sph::net::Subscriber sub_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::vector<double> ms_;
+  std::thread thread_;
+};
+
+// The step rate without and with one mesh subscriber, in alternating windows, and the mesh build
+// time. Meshes are built on the server's mesh worker (server/mesh_worker.h) beside the steps.
+int mesh_bench(std::size_t n, double window, int threads, int rounds, double mesh_rate) {
+  ServerConfig config;
+  config.pub_endpoint = "tcp://127.0.0.1:*";
+  config.cmd_endpoint = "tcp://127.0.0.1:*";
+  config.threads = threads;
+  config.max_particles = n * 2;
+  config.parameters.mesh_rate = mesh_rate;
+  Server server(scene_with(n), config);
+  server.start();
+  zmq::context_t ctx;
+  std::vector<double> without, with, mesh_ms;
+  std::printf("\n== meshes beside the steps: %zu particles, mesh_rate %.0f Hz, %d rounds of "
+              "%.0f s windows ==\n",
+              n, mesh_rate, rounds, window);
+  for (int round = 0; round < rounds; ++round) {
+    const RateResult a = step_rate(server, ctx, 0, window);
+    without.push_back(a.steps_per_second);
+    double got = 0;
+    {
+      MeshSubscriber meshes(ctx, server.pub_endpoint());
+      const RateResult b = step_rate(server, ctx, 0, window);
+      with.push_back(b.steps_per_second);
+      const auto ms = meshes.build_ms();
+      got = static_cast<double>(ms.size());
+      mesh_ms.insert(mesh_ms.end(), ms.begin(), ms.end());
+    }
+    std::printf("round %d: %.3f steps/s without a mesh subscriber, %.3f with one (%.0f meshes "
+                "received)\n",
+                round, a.steps_per_second, with.back(), got);
+    std::fflush(stdout);
+  }
+  const auto mmm = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    char line[96];
+    if (v.empty()) return std::string("none");
+    std::snprintf(line, sizeof line, "%.3f / %.3f / %.3f", v.front(), v[v.size() / 2], v.back());
+    return std::string(line);
+  };
+  std::printf("steps/s without meshes (min / median / max): %s\n", mmm(without).c_str());
+  std::printf("steps/s with one mesh subscriber:           %s\n", mmm(with).c_str());
+  std::printf("mesh build ms (min / median / max of %zu):   %s\n", mesh_ms.size(),
+              mmm(mesh_ms).c_str());
+  server.stop();
+  return 0;
+}
+
 // --- Limited links ------------------------------------------------------------------------------
 
 const char* form_topic(int form, std::string& storage) {
@@ -406,13 +488,17 @@ constexpr const char* kUsage =
     "                limits that namespace's own loopback (tc qdisc ... tbf), runs server and\n"
     "                subscriber on 127.0.0.1 inside it and removes it afterwards; the machine's\n"
     "                own interfaces are not touched. Uses the last --particles count.\n"
-    "  --link-seconds  seconds per form and rate (8); --rate: the server's publish rate (30)\n";
+    "  --link-seconds  seconds per form and rate (8); --rate: the server's publish rate (30)\n"
+    "  --mesh ROUNDS   step rate without and with one mesh subscriber in ROUNDS pairs of\n"
+    "                windows (--window), and the mesh build time; uses the last --particles\n"
+    "                count, --mesh-rate HZ (the server's mesh_rate, default its own)\n";
 
 int main(int argc, char** argv) {
   std::vector<std::size_t> counts{10000, 100000};
   std::vector<std::size_t> link_rates;
   double window = 6, flow = 0.2, link_seconds = 8, rate_hz = 30, child_mbit = 0;
-  int threads = 0;
+  int threads = 0, mesh_rounds = 0;
+  double mesh_rate = sph::server::ServerParameters{}.mesh_rate;
   bool forms_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -431,6 +517,10 @@ int main(int argc, char** argv) {
       link_rates = parse_list(argv[++i]);
     } else if (arg == "--link-seconds" && has_value) {
       link_seconds = std::atof(argv[++i]);
+    } else if (arg == "--mesh" && has_value) {
+      mesh_rounds = std::atoi(argv[++i]);
+    } else if (arg == "--mesh-rate" && has_value) {
+      mesh_rate = std::atof(argv[++i]);
     } else if (arg == "--rate" && has_value) {
       rate_hz = std::atof(argv[++i]);
     } else if (arg == "--link-child" && has_value) {  // internal: run inside the namespace
@@ -449,6 +539,7 @@ int main(int argc, char** argv) {
   }
   if (child_mbit > 0)
     return link_child(child_mbit, counts.back(), flow, link_seconds, rate_hz, threads);
+  if (mesh_rounds > 0) return mesh_bench(counts.back(), window, threads, mesh_rounds, mesh_rate);
   if (!link_rates.empty())
     return link_bench(link_rates, counts.back(), flow, link_seconds, rate_hz, threads);
   std::printf("netbench: %u hardware threads; window %.1f s per step-rate figure\n",
