@@ -168,6 +168,13 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
     last_drop_reason_ = topic + ": " + reason;
     return std::nullopt;
   };
+  // A message of another protocol version is refused, not read as if it were ours: the reason
+  // names both versions, for a viewer's HUD or sphctl to show.
+  const auto version_fail = [&](std::uint32_t version) -> std::optional<Published> {
+    return fail("protocol version " + std::to_string(version) + ", this client speaks " +
+                std::to_string(kProtocolVersion) +
+                " (update the client or the server so that they match)");
+  };
   const void* data = body.data();
   const int size = static_cast<int>(body.size());
   bool compact_speed = false;
@@ -175,6 +182,7 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
   if (topic == kTopicParticles || topic == kTopicParticlesSpeed) {
     v1::ParticleFrame frame;
     if (!frame.ParseFromArray(data, size)) return fail("does not parse as ParticleFrame");
+    if (frame.protocol_version() != kProtocolVersion) return version_fail(frame.protocol_version());
     if (auto err = check_particle_frame(frame)) return fail(*err);
     out.body = std::move(frame);
   } else if (parse_compact_topic(topic, compact_speed, compact_divider)) {
@@ -198,11 +206,13 @@ std::optional<Published> Subscriber::decode(std::string topic, const zmq::messag
   } else if (topic == kTopicMesh) {
     v1::MeshFrame frame;
     if (!frame.ParseFromArray(data, size)) return fail("does not parse as MeshFrame");
+    if (frame.protocol_version() != kProtocolVersion) return version_fail(frame.protocol_version());
     if (auto err = check_mesh_frame(frame)) return fail(*err);
     out.body = std::move(frame);
   } else if (topic == kTopicState) {
     v1::State state;
     if (!state.ParseFromArray(data, size)) return fail("does not parse as State");
+    if (state.protocol_version() != kProtocolVersion) return version_fail(state.protocol_version());
     out.body = std::move(state);
   } else {
     return fail("unknown topic");

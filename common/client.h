@@ -110,7 +110,8 @@ class Subscriber {
   const std::set<std::string>& topics() const { return topics_; }
 
   // The next message, waiting at most `timeout` (0: do not wait). Messages with an unknown topic,
-  // bytes that do not parse, or arrays that do not match their counts are dropped and counted.
+  // bytes that do not parse, another protocol version, or arrays that do not match their counts
+  // are dropped and counted.
   // Compact frames ("compact/..." topics) arrive decoded as ParticleFrame with `compact` set; a
   // corrupt, truncated or other-version one is dropped with its reason (last_drop_reason).
   std::optional<Published> poll(Millis timeout = Millis(0));

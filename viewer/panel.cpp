@@ -117,6 +117,12 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
   ImGui::Text("Frames       %s, every %d%s", link.compact ? "compact" : "float32", link.divider,
               link.compact && session.frame_choice().auto_rate ? " (auto)" : "");
   if (!link.note.empty()) ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "%s", link.note.c_str());
+  // Messages the subscriber refused (another protocol version, a corrupt compact frame): the count
+  // and the latest reason, so that a mismatched server is named rather than shown as silence.
+  if (session.dropped_messages() > 0)
+    ImGui::TextColored({0.95f, 0.5f, 0.3f, 1}, "Refused      %llu messages: %s",
+                       static_cast<unsigned long long>(session.dropped_messages()),
+                       session.last_drop_reason().c_str());
   ImGui::End();
 }
 

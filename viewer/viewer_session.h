@@ -124,6 +124,7 @@ class ViewerSession {
   // one succeeded (a refused set is kept by its slider, Slider::error).
   const std::string& last_command_error() const { return last_command_error_; }
   std::uint64_t dropped_messages() const { return subscriber_.dropped(); }
+  const std::string& last_drop_reason() const { return subscriber_.last_drop_reason(); }
   const LinkStats& link() const { return link_; }
   const FrameChoice& frame_choice() const { return choice_; }
   void set_frame_choice(const FrameChoice& choice);

@@ -2,7 +2,7 @@
 # start the real sph-server (and sphctl) binaries on ephemeral loopback ports.
 add_executable(server_unit_tests codec_test.cpp endpoint_test.cpp command_handler_test.cpp
   protobuf_log_test.cpp net_wants_test.cpp compact_codec_test.cpp mesh_worker_test.cpp
-  compact_mesh_test.cpp)
+  compact_mesh_test.cpp version_test.cpp)
 target_link_libraries(server_unit_tests PRIVATE sph_server_core GTest::gtest_main)
 gtest_discover_tests(server_unit_tests)
 

@@ -32,6 +32,8 @@
 #include "command_handler.h"
 #include "compact_frame.h"
 #include "frame_builder.h"
+#include "mesh_worker.h"
+#include "wire_encode.h"
 #include "server.h"
 #include "topics.h"
 
@@ -296,6 +298,56 @@ class MeshSubscriber {
   std::thread thread_;
 };
 
+// Bytes of the float32 and the compact mesh of the flowing dam break, the compact encoding's time
+// (on the mesh worker, not the simulation thread) and a client's decode.
+void mesh_cost(std::size_t n, double flow_s, int repeats) {
+  SimState state(scene_with(n), n * 2, sph::server::ServerParameters{});
+  while (state.sim.time() < flow_s) state.sim.step();
+  sph::server::MeshSnapshot snap;
+  const float* xyz = state.sim.particles().position_data();
+  snap.positions.assign(xyz, xyz + 3 * state.sim.particles().size());
+  snap.settings = sph::server::mesh_settings(state);
+  sph::SurfaceMesher mesher;
+  sph::SurfaceMesh mesh;
+  std::vector<double> build, encode, decode;
+  std::size_t plain_bytes = 0, compact_bytes = 0;
+  for (int i = 0; i < repeats; ++i) {
+    build.push_back(sph::server::build_mesh(snap, mesher, mesh));
+    sph::v1::MeshFrame plain;
+    plain.set_protocol_version(sph::net::kProtocolVersion);
+    sph::net::fill_mesh(mesh, plain);
+    plain_bytes = plain.ByteSizeLong();
+    const auto a = Clock::now();
+    sph::v1::CompactMeshFrame c;
+    for (int k = 0; k < 3; ++k) c.add_box_size(snap.settings.box_size[k]);
+    sph::net::encode_compact_mesh(mesh.vertices, mesh.normals, mesh.indices,
+                                  snap.settings.grid_spacing, c);
+    const std::string bytes = c.SerializeAsString();
+    encode.push_back(ms(Clock::now() - a));
+    compact_bytes = bytes.size();
+    const auto b = Clock::now();
+    sph::v1::CompactMeshFrame parsed;
+    parsed.ParseFromString(bytes);
+    sph::v1::MeshFrame back;
+    if (auto err = sph::net::decode_compact_mesh(parsed, back)) {
+      std::cerr << "netbench: compact mesh does not decode: " << *err << "\n";
+      std::exit(1);
+    }
+    decode.push_back(ms(Clock::now() - b));
+  }
+  std::printf("\n== mesh of %zu particles at t = %.3f s (mesh_spacing %.2f h): %zu vertices, %zu "
+              "triangles ==\n",
+              state.sim.particles().size(), state.sim.time(), state.server.mesh_spacing,
+              mesh.vertex_count(), mesh.triangle_count());
+  std::printf("mesh bytes: float32 %zu, compact %zu (%.1fx smaller, %.2f bytes/vertex)\n",
+              plain_bytes, compact_bytes, double(plain_bytes) / std::max<std::size_t>(1, compact_bytes),
+              double(compact_bytes) / std::max<std::size_t>(1, mesh.vertex_count()));
+  std::printf("marching cubes %.2f ms, compact encode+serialise %.2f ms, client decode %.2f ms "
+              "(medians of %d)\n",
+              median(build), median(encode), median(decode), repeats);
+  std::fflush(stdout);
+}
+
 // The step rate without and with one mesh subscriber, in alternating windows, and the mesh build
 // time. Meshes are built on the server's mesh worker (server/mesh_worker.h) beside the steps.
 int mesh_bench(std::size_t n, double window, int threads, int rounds, double mesh_rate) {
@@ -539,7 +591,10 @@ int main(int argc, char** argv) {
   }
   if (child_mbit > 0)
     return link_child(child_mbit, counts.back(), flow, link_seconds, rate_hz, threads);
-  if (mesh_rounds > 0) return mesh_bench(counts.back(), window, threads, mesh_rounds, mesh_rate);
+  if (mesh_rounds > 0) {
+    mesh_cost(counts.back(), flow, 10);
+    return mesh_bench(counts.back(), window, threads, mesh_rounds, mesh_rate);
+  }
   if (!link_rates.empty())
     return link_bench(link_rates, counts.back(), flow, link_seconds, rate_hz, threads);
   std::printf("netbench: %u hardware threads; window %.1f s per step-rate figure\n",
