@@ -360,8 +360,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({1, 2, 4, 8}))
       ->capture_default_str();
   app.add_flag("--fixed-rate", o.fixed_rate,
-               "compact frames: keep --every even when frames are missed (otherwise the viewer "
-               "halves its rate while the link drops frames and raises it after a quiet spell)");
+               "keep --encoding and --every even when frames are missed (otherwise the viewer "
+               "halves its rate while the link drops frames and raises it after a quiet spell, "
+               "and float32 frames that are missed give way to compact ones)");
   app.add_option("--max-fps", o.max_fps, "frame rate cap, 0 for none")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

@@ -116,12 +116,27 @@ void ViewerSession::count_link(const net::Published& msg, Clock::time_point now)
 }
 
 void ViewerSession::adapt_rate(Clock::time_point now) {
-  if (!choice_.auto_rate || !compact_subscribed()) return;
+  // Float32 frames that the link drops give way to compact ones (lower precision, a quarter of
+  // the bytes); compact frames that it drops, to every second frame (a lower rate).
+  if (!choice_.auto_rate) return;
+  const bool float32 = !choice_.compact && !server_lacks_compact_;
+  if (!float32 && !compact_subscribed()) return;
   if (rate_window_start_ == Clock::time_point{}) rate_window_start_ = last_miss_ = now;
   if (now - rate_window_start_ < settings_.rate_window) return;
   const std::uint64_t expected = window_received_ + window_missed_;
   const bool lossy =
       expected >= 4 && window_missed_ > settings_.miss_share * static_cast<double>(expected);
+  if (float32) {
+    rate_window_start_ = now;
+    window_received_ = window_missed_ = 0;
+    if (!lossy) return;
+    choice_.compact = true;
+    choice_.divider = 1;
+    last_miss_ = now;
+    link_.note = "float32 frames were missed: receiving compact frames (--fixed-rate keeps float32)";
+    resubscribe();
+    return;
+  }
   int divider = choice_.divider;
   if (lossy && divider < net::kCompactDividers.back()) {
     divider *= 2;  // the link cannot carry this rate: ask for half as many frames
@@ -238,10 +253,12 @@ void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
   // Compact meshes likewise (a server may offer compact frames but no compact meshes).
   const bool lacks = state.compact_format_version() != net::kCompactFormatVersion;
   const bool lacks_mesh = state.compact_mesh_format_version() != net::kCompactMeshFormatVersion;
-  if (choice_.compact && (lacks != server_lacks_compact_ || lacks_mesh != server_lacks_compact_mesh_)) {
+  if (lacks != server_lacks_compact_ || lacks_mesh != server_lacks_compact_mesh_) {
     server_lacks_compact_ = lacks;
     server_lacks_compact_mesh_ = lacks_mesh;
-    if (lacks)
+    if (!choice_.compact)
+      ;  // float32 chosen: nothing to say, but adapt_rate knows whether compact is on offer
+    else if (lacks)
       link_.note = "server offers compact frames v" +
                    std::to_string(state.compact_format_version()) + " (0: none), this viewer reads v" +
                    std::to_string(net::kCompactFormatVersion) + ": receiving float32";
@@ -252,7 +269,7 @@ void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
                    std::to_string(net::kCompactMeshFormatVersion) + ": float32 meshes";
     else
       link_.note.clear();
-    resubscribe();
+    if (choice_.compact) resubscribe();
   }
   // The state topic of one server is in order, so a revision going backwards there means a new
   // server; a reply may be overtaken by a published state and is then simply stale. may_steer is

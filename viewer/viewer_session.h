@@ -42,8 +42,9 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed);
 
 // How the particle frames travel: float32 (exact) or compact (common/compact_codec.h), and for
 // compact frames every Nth published frame (net::kCompactDividers). With auto_rate the session
-// doubles N while it misses frames and halves it again after a quiet spell (FrameChoice is the
-// start).
+// lowers what it asks for while it misses frames: float32 gives way to compact frames (for good:
+// precision is not raised again), compact frames double N, and N is halved again after a quiet
+// spell (FrameChoice is the start).
 struct FrameChoice {
   bool compact = false;
   int divider = 1;

@@ -366,5 +366,26 @@ TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
   EXPECT_EQ(session.topics().count(net::compact_topic(false, 1)), 0u);
 }
 
+TEST(ViewerSession, FloatFramesThatAreMissedGiveWayToCompactOnes) {
+  // As above, with float32 frames: the session lowers the precision first.
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--rate", "1000",
+                                    "--subscriber-queue", "1", "--set", "particle_count=20000"});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{false, 1, true};
+  settings.rate_window = 1000ms;
+  ViewerSession session(settings);
+  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 30s,
+                         [&] { session.update(); }));
+  EXPECT_FALSE(session.link().compact);
+  bool lowered = false;
+  for (int round = 0; round < 5 && !lowered; ++round) {
+    std::this_thread::sleep_for(3s);
+    lowered = eventually([&] { return session.link().compact; }, 3s, [&] { session.update(); });
+  }
+  EXPECT_TRUE(lowered) << session.link().frames_missed << " frames missed";
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicParticles)), 0u);
+  EXPECT_NE(session.link().note.find("compact"), std::string::npos) << session.link().note;
+}
+
 }  // namespace
 }  // namespace sph::viewer
