@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "codec.h"
 #include "compact_frame.h"
 #include "sph/surface_mesh.h"
 #include "topics.h"
@@ -216,6 +217,31 @@ TEST(CompactMesh, CorruptTruncatedOrForeignMeshesAreRefusedWithAReason) {
   t = good;
   t.clear_box_size();
   expect(refusal(t), "box size");
+}
+
+// Bytes flipped at random through every array: each mutated mesh is either refused with a reason
+// or decodes into arrays that pass the float checks (counts match, every index names a vertex).
+TEST(CompactMesh, MutatedMeshesAreRefusedOrConsistent) {
+  const v1::CompactMeshFrame good = encode(sample_mesh());
+  std::mt19937 rng(11);
+  int refused = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    auto t = good;
+    std::string* arrays[3] = {t.mutable_vertices(), t.mutable_normals(), t.mutable_indices()};
+    std::string& a = *arrays[trial % 3];
+    const int flips = 1 + static_cast<int>(rng() % 4);
+    for (int f = 0; f < flips && !a.empty(); ++f) a[rng() % a.size()] ^= static_cast<char>(1 + rng() % 255);
+    if (trial % 7 == 0 && !a.empty()) a.resize(rng() % a.size());
+    v1::MeshFrame out;
+    const auto err = decode_compact_mesh(t, out);
+    if (err) {
+      ++refused;
+      EXPECT_FALSE(err->empty());
+      continue;
+    }
+    EXPECT_FALSE(check_mesh_frame(out)) << "trial " << trial << ": " << *check_mesh_frame(out);
+  }
+  EXPECT_GT(refused, 0);
 }
 
 }  // namespace
