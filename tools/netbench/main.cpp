@@ -8,6 +8,9 @@
 //   - the time from a `set` command to the first frame computed with the new value.
 //   - with --link 20,100 (root only): frames per second a subscriber receives over a link limited
 //     to each rate, in a network namespace netbench makes for it and removes afterwards.
+//   - with --mesh ROUNDS: the float32 and compact mesh's bytes, the marching cubes' and the compact
+//     encoding's time, then the step rate without and with one mesh subscriber (meshes are built
+//     on the server's mesh worker, server/mesh_worker.h) in alternating windows.
 // Usage: netbench --help
 // Timings on a shared machine are noisy: run it more than once and compare.
 #include <algorithm>
