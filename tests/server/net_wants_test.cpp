@@ -42,8 +42,13 @@ TEST(NetWants, CompactFormsOnlyWhenNamed) {
   // subscription asks for none (an encoding each, like the mesh), the float32 ones still come.
   EXPECT_EQ(wants({net::compact_topic(false, 2)}), tm::want_compact(false, 1));
   EXPECT_EQ(wants({net::compact_topic(true, 8)}), tm::want_compact(true, 3));
-  EXPECT_EQ(wants({"compact/"}), tm::kWantCompactAny);
+  EXPECT_EQ(wants({"compact/"}), tm::kWantCompactAny | tm::kWantCompactMesh);
   EXPECT_EQ(wants({""}) & tm::kWantCompactAny, 0u);
+  // The compact mesh likewise: only a subscription naming it, and not the float32 mesh's.
+  EXPECT_EQ(wants({std::string(net::kTopicCompactMesh)}), tm::kWantCompactMesh);
+  EXPECT_EQ(wants({""}) & tm::kWantCompactMesh, 0u);
+  EXPECT_EQ(wants({std::string(net::kTopicMesh)}), tm::kWantMesh);
+  EXPECT_EQ(wants({net::compact_topic(true, 1)}) & tm::kWantCompactMesh, 0u);
   EXPECT_EQ(wants({"particles/", net::compact_topic(false, 1)}),
             tm::kWantPlain | tm::kWantSpeed | tm::want_compact(false, 0));
 }
