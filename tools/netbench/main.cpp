@@ -367,21 +367,30 @@ int mesh_bench(std::size_t n, double window, int threads, int rounds, double mes
   std::printf("\n== meshes beside the steps: %zu particles, mesh_rate %.0f Hz, %d rounds of "
               "%.0f s windows ==\n",
               n, mesh_rate, rounds, window);
+  // The dam break's steps grow dearer as it flows (more sub-steps), so odd rounds measure with
+  // the mesh subscriber first: the drift then favours neither side.
   for (int round = 0; round < rounds; ++round) {
-    const RateResult a = step_rate(server, ctx, 0, window);
-    without.push_back(a.steps_per_second);
     double got = 0;
-    {
+    const auto without_meshes = [&] {
+      without.push_back(step_rate(server, ctx, 0, window).steps_per_second);
+    };
+    const auto with_meshes = [&] {
       MeshSubscriber meshes(ctx, server.pub_endpoint());
-      const RateResult b = step_rate(server, ctx, 0, window);
-      with.push_back(b.steps_per_second);
+      with.push_back(step_rate(server, ctx, 0, window).steps_per_second);
       const auto ms = meshes.build_ms();
       got = static_cast<double>(ms.size());
       mesh_ms.insert(mesh_ms.end(), ms.begin(), ms.end());
+    };
+    if (round % 2 == 0) {
+      without_meshes();
+      with_meshes();
+    } else {
+      with_meshes();
+      without_meshes();
     }
-    std::printf("round %d: %.3f steps/s without a mesh subscriber, %.3f with one (%.0f meshes "
-                "received)\n",
-                round, a.steps_per_second, with.back(), got);
+    std::printf("round %d (%s first): %.3f steps/s without a mesh subscriber, %.3f with one "
+                "(%.0f meshes received)\n",
+                round, round % 2 ? "with" : "without", without.back(), with.back(), got);
     std::fflush(stdout);
   }
   const auto mmm = [](std::vector<double> v) {
@@ -393,6 +402,10 @@ int mesh_bench(std::size_t n, double window, int threads, int rounds, double mes
   };
   std::printf("steps/s without meshes (min / median / max): %s\n", mmm(without).c_str());
   std::printf("steps/s with one mesh subscriber:           %s\n", mmm(with).c_str());
+  std::vector<double> ratio;
+  for (std::size_t i = 0; i < with.size() && i < without.size(); ++i)
+    if (without[i] > 0) ratio.push_back(with[i] / without[i]);
+  std::printf("with / without, per round:                  %s\n", mmm(ratio).c_str());
   std::printf("mesh build ms (min / median / max of %zu):   %s\n", mesh_ms.size(),
               mmm(mesh_ms).c_str());
   server.stop();
