@@ -15,32 +15,6 @@
 #include "security_cli.h"
 #include "server.h"
 
-namespace {
-
-// Parses "name=value" overrides given with --set.
-std::map<std::string, double> parse_overrides(const std::vector<std::string>& items) {
-  std::map<std::string, double> out;
-  for (const std::string& item : items) {
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw std::runtime_error("--set " + item + ": expected name=value");
-    const std::string value = item.substr(eq + 1);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size())
-      throw std::runtime_error("--set " + item + ": '" + value + "' is not a number");
-    out[item.substr(0, eq)] = v;
-  }
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   sph::server::install_protobuf_log_limiter();
   sph::server::ServerConfig config;
@@ -108,9 +82,10 @@ int main(int argc, char** argv) {
                                ? sph::default_scene()
                                : sph::load_scene_file(scene_path, &config.parameters);
     if (!overrides.empty()) {
-      if (auto err = sph::server::apply_values(parse_overrides(overrides), scene.params,
-                                               config.parameters))
-        throw std::runtime_error("--set: " + *err);
+      std::map<std::string, double> values;
+      auto err = sph::server::parse_assignments(overrides, values);
+      if (!err) err = sph::server::apply_values(values, scene.params, config.parameters);
+      if (err) throw std::runtime_error("--set " + *err);
     }
     config.start_paused = start_paused;
     sph::server::Server server(scene, config);

@@ -1,6 +1,7 @@
 #include "server_parameters.h"
 
 #include <array>
+#include <exception>
 
 namespace sph::server {
 namespace {
@@ -57,6 +58,33 @@ std::optional<std::string> apply_values(const std::map<std::string, double>& val
   }
   sim = next_sim;
   server = next_server;
+  return std::nullopt;
+}
+
+std::optional<std::string> parse_assignments(const std::vector<std::string>& items,
+                                             std::map<std::string, double>& values) {
+  for (const std::string& item : items) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) return item + ": expected name=value";
+    const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
+    double value = 0;
+    if (find_parameter(name)) {
+      if (auto err = parse_parameter(name, text, value)) return *err;
+    } else {
+      std::size_t used = 0;
+      try {
+        value = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != text.size()) {
+        if (!find_server_parameter(name))
+          return "unknown parameter '" + name + "' (known: " + all_parameter_names() + ")";
+        return item + ": '" + text + "' is not a number";
+      }
+    }
+    values[name] = value;
+  }
   return std::nullopt;
 }
 

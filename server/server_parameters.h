@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "sph/parameters.h"
 
@@ -37,5 +38,11 @@ std::optional<std::string> check_any_parameter(std::string_view name, double val
 // non-finite or out-of-range value (in name order) it returns the error and changes nothing.
 std::optional<std::string> apply_values(const std::map<std::string, double>& values,
                                         Parameters& sim, ServerParameters& server);
+
+// Reads "name=value" items as a user writes them on a command line (--set): the value a number
+// or, for a choice, one of its names ("solver=dfsph"). Returns the error naming the bad item, or
+// fills values.
+std::optional<std::string> parse_assignments(const std::vector<std::string>& items,
+                                             std::map<std::string, double>& values);
 
 }  // namespace sph::server

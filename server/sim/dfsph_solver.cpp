@@ -23,7 +23,7 @@ constexpr float kWarmDivergence = 0.5f;
 // on the alternating mode (the error of a column at rest grew 1.9 times per iteration;
 // tests/sim/dfsph_test.cpp). Jacobi converges for omega lambda < 2 over the eigenvalues lambda of
 // D^-1 A; IISPH (Ihmsen et al. 2014) relaxes by 0.5 for the same reason.
-constexpr float kRelaxation = 0.5f;
+constexpr float kRelaxation = 0.7f;
 
 // A particle with fewer neighbours (itself and ghosts included) than this fraction of a full
 // lattice neighbourhood, 4/3 pi (h/d)^3, is at the free surface: the divergence solve leaves it
@@ -32,16 +32,14 @@ constexpr float kRelaxation = 0.5f;
 constexpr double kSparseFraction = 0.6;
 
 // The pair geometry every loop shares: with d = x_i - x_j and r^2 = |d|^2,
-//   m grad W_ij = G s(r^2) d,  G = m gradient_coef,
-//   s = (h^2 - r^2)^2 outside r*, core_slope / r inside (DensityKernel::gradient), 0 beyond h.
-// Branch-free for the vector loops; tiny keeps 1/r finite in the self pair (d = 0 there).
+//   m grad W_ij = G s(r^2) d,  G = m gradient_coef,  s = CubicSplineKernel::slope(r^2),
+// written branch-free for the vector loops.
 struct PairShape {
-  float h2, core2, core_slope, tiny;
-  explicit PairShape(const DensityKernel& w)
-      : h2(w.h2), core2(w.core2), core_slope(w.core_slope), tiny(1e-12f * w.h2) {}
+  float h2, inv_h;
+  explicit PairShape(const CubicSplineKernel& w) : h2(w.h2), inv_h(w.inv_h) {}
   float operator()(float r2) const {
-    const float t = h2 - r2;
-    const float s = r2 < core2 ? core_slope / std::sqrt(r2 + tiny) : t * t;
+    const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
+    const float s = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
     return r2 < h2 ? s : 0.0f;
   }
 };
@@ -59,8 +57,8 @@ template <class Each>
 double density_rate(StageContext& ctx, Each&& each) {
   double total = 0;
   FluidFields& f = ctx.fields;
-  const PairShape shape(ctx.kernels.density);
-  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
+  const PairShape shape(ctx.kernels.cubic);
+  const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
   const auto columns = position_velocity(f, ctx.ghosts.fields);
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
     const auto [cx, cy, cz, cvx, cvy, cvz] = buf.gather(ctx.grid, c, ctx.ghosts.cell_start, columns);
@@ -89,8 +87,8 @@ double density_rate(StageContext& ctx, Each&& each) {
 void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
-  const PairShape shape(ctx.kernels.density);
-  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
+  const PairShape shape(ctx.kernels.cubic);
+  const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
   const std::array columns{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
                            column(f, g, &FluidFields::z), Column{df.q.data(), df.ghost_q.data()}};
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
@@ -208,14 +206,46 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 
 }  // namespace
 
+void compute_density(StageContext& ctx, const CubicSplineKernel& w) {
+  Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  const float h2 = w.h2, inv_h = w.inv_h;
+  const float scale = ctx.mass * w.value_coef;
+  const FluidFields& g = ctx.ghosts.fields;
+  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    const auto [cx, cy, cz] =
+        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
+                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
+                              column(f, g, &FluidFields::z)});
+    const std::size_t m = buf.size();
+    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+      float sum = 0;
+#pragma omp simd reduction(+ : sum)
+      for (std::size_t j = 0; j < m; ++j) {
+        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        const float q = std::sqrt(r2) * inv_h, t = 1 - q;
+        const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
+        sum += r2 < h2 ? wq : 0.0f;
+      }
+      const float rho = scale * sum;  // > 0: the particle itself always counts
+      ps.density[i] = rho;
+      f.inv_density[i] = 1.0f / rho;
+      f.pressure_density[i] = 0;
+    }
+  });
+  ctx.ghosts.copy_from_sources(f);
+}
+
 void compute_alpha(StageContext& ctx, DfsphFields& df) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   df.resize(ps.size());
   velocities_to_fields(ctx);
-  const PairShape shape(ctx.kernels.density);
-  const float G = ctx.mass * ctx.kernels.density.gradient_coef;
-  const float h2 = ctx.kernels.density.h2;
+  const PairShape shape(ctx.kernels.cubic);
+  const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
+  const float h2 = ctx.kernels.cubic.h2;
   const double ratio = ctx.params.support_ratio;
   const float sparse_below = float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
   const FluidFields& g = ctx.ghosts.fields;

@@ -11,9 +11,9 @@
 // slip). The fluid plus its images is then a symmetric fluid on which the solves act as on an
 // unbounded one: no boundary particles are needed and the wall's pressure is the image's.
 //
-// Notation (2017 paper, Sect. 4): kernel gradients are the density kernel's (kernels.h:
-// DensityKernel), the gradient of the density sum itself, so that the solves and the density
-// agree; all particles have the same mass m.
+// Notation (2017 paper, Sect. 4): density and kernel gradients use the cubic spline
+// (kernels.h: CubicSplineKernel), the kernel of the papers, so that the solves and the density
+// agree; all particles have the same mass m (calibrated to that kernel: fluid_fill.h).
 #pragma once
 
 #include "stages.h"
@@ -41,6 +41,11 @@ struct DfsphFields {
     sparse.resize(n);
   }
 };
+
+// rho_i = sum_j m W_ij with the cubic spline (kernels.h: CubicSplineKernel), over fluid and
+// ghosts; fills the particles' density and fields.inv_density (pressure_density 0: the solves
+// carry the pressure), and the ghosts' copies.
+void compute_density(StageContext& ctx, const CubicSplineKernel& w);
 
 // alpha_i = rho_i / (|sum_j m grad W_ij|^2 + sum_j |m grad W_ij|^2) (2015, eq. 11; the 2017
 // paper's factor without the rho_i), over fluid and ghost neighbours; 0 where the denominator

@@ -124,17 +124,4 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested) {
   return out;
 }
 
-float calibrated_mass(float rest_density, const Eigen::Vector3f& cell,
-                      const DensityKernel& kernel) {
-  const Eigen::Vector3i reach =
-      (Eigen::Vector3f::Constant(kernel.h).cwiseQuotient(cell)).array().ceil().cast<int>();
-  double sum = 0;
-  for (int k = -reach.z(); k <= reach.z(); ++k)
-    for (int j = -reach.y(); j <= reach.y(); ++j)
-      for (int i = -reach.x(); i <= reach.x(); ++i)
-        sum += kernel.value(
-            cell.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k))).squaredNorm());
-  return float(rest_density / sum);
-}
-
 }  // namespace sph

@@ -28,9 +28,21 @@ double fluid_volume(const SceneDesc& scene);
 // actual count is whatever the lattice holds (at least one particle).
 FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
 
-// m = rho0 / sum_j W(|x_j|) (the density kernel) over an infinite lattice of these spacings, the
-// particle itself included, so that the density summation gives exactly rho0 inside a fluid at
-// rest. (m = rho0 d^3 would give about 1.01 rho0 at h = 2d.)
-float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const DensityKernel& kernel);
+// m = rho0 / sum_j W(|x_j|) (the solver's density kernel: DensityKernel for Müller's solver,
+// CubicSplineKernel for DFSPH) over an infinite lattice of these spacings, the particle itself
+// included, so that the density summation gives exactly rho0 inside a fluid at rest.
+// (m = rho0 d^3 would give about 1.01 rho0 with DensityKernel at h = 2d.)
+template <class Kernel>
+float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const Kernel& kernel) {
+  const Eigen::Vector3i reach =
+      (Eigen::Vector3f::Constant(kernel.h).cwiseQuotient(cell)).array().ceil().template cast<int>();
+  double sum = 0;
+  for (int k = -reach.z(); k <= reach.z(); ++k)
+    for (int j = -reach.y(); j <= reach.y(); ++j)
+      for (int i = -reach.x(); i <= reach.x(); ++i)
+        sum += kernel.value(
+            cell.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k))).squaredNorm());
+  return float(rest_density / sum);
+}
 
 }  // namespace sph

@@ -123,13 +123,52 @@ struct ViscosityKernel {
   float laplacian(float r) const { return r >= h ? 0.0f : laplacian_coef * (h - r); }
 };
 
+// The cubic B-spline of Monaghan & Lattanzio 1985 in the normalisation with support h (q = r/h):
+// W = 8/(pi h^3) (6 q^3 - 6 q^2 + 1) for q <= 1/2, 16/(pi h^3) (1 - q)^3 for q <= 1. The DFSPH
+// solver's kernel for density and pressure (dfsph_solver.h), as in Bender & Koschier 2017: its
+// gradient, unlike poly6's, peaks at r = h/3 (2/3 of the spacing at h = 2 d), which keeps the
+// Jacobi iteration of the solves convergent without relaxation.
+struct CubicSplineKernel {
+  float h = 0, h2 = 0, inv_h = 0;
+  float value_coef = 0;     // 8/(pi h^3)
+  float gradient_coef = 0;  // 48/(pi h^4)
+
+  explicit CubicSplineKernel(float support)
+      : h(support), h2(support * support), inv_h(1.0f / support) {
+    value_coef = float(8.0 / (std::numbers::pi * std::pow(double(support), 3)));
+    gradient_coef = float(48.0 / (std::numbers::pi * std::pow(double(support), 4)));
+  }
+  // W / value_coef, from r^2.
+  float shape(float r2) const {
+    if (r2 >= h2) return 0;
+    const float q = std::sqrt(r2) * inv_h;
+    if (q <= 0.5f) return 6 * q * q * (q - 1) + 1;
+    const float t = 1 - q;
+    return 2 * t * t * t;
+  }
+  float value(float r2) const { return value_coef * shape(r2); }
+  // grad W = gradient_coef slope(r^2) r_vec with slope = (3q - 2)/h for q <= 1/2 (finite at
+  // r = 0, where the gradient vanishes with r_vec) and -(1 - q)^2 / r beyond; 0 outside.
+  float slope(float r2) const {
+    if (r2 >= h2) return 0;
+    const float r = std::sqrt(r2), q = r * inv_h;
+    if (q <= 0.5f) return (3 * q - 2) * inv_h;
+    const float t = 1 - q;
+    return -t * t / r;
+  }
+  Eigen::Vector3f gradient(const Eigen::Vector3f& r) const {
+    return gradient_coef * slope(r.squaredNorm()) * r;
+  }
+};
+
 struct Kernels {
   Poly6Kernel poly6;      // colour field
   DensityKernel density;  // density and pressure
   SpikyKernel spiky;
   ViscosityKernel viscosity;
+  CubicSplineKernel cubic;  // DFSPH's density and pressure
   explicit Kernels(float support)
-      : poly6(support), density(support), spiky(support), viscosity(support) {}
+      : poly6(support), density(support), spiky(support), viscosity(support), cubic(support) {}
 };
 
 }  // namespace sph

@@ -85,7 +85,11 @@ struct Simulation::Impl {
   std::optional<SurfaceCalibration> surface;  // measured by the first sub-step with sigma > 0
   DfsphFields dfsph;
   std::vector<Eigen::Vector3f> velocity_before;  // DFSPH: after the divergence-free solve
-  float h = 0, d = 0, mass = 0;
+  float h = 0, d = 0;
+  // The particle mass, calibrated per solver to its density kernel (fluid_fill.h): switching the
+  // solver keeps the particles and takes the other solver's mass, so that either sums rho0 at rest.
+  float mueller_mass = 0, dfsph_mass = 0;
+  float mass() const { return solver_of(active) == Solver::dfsph ? dfsph_mass : mueller_mass; }
   double time = 0, angle = 0;
   std::uint64_t frame = 0, guard_events = 0;
   StepStats stats;
@@ -109,7 +113,8 @@ void Simulation::Impl::rebuild() {
   d = lattice.spacing;
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
-  mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
+  mueller_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
+  dfsph_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.cubic);
   surface.reset();
   particles.resize(lattice.position.size());
   particles.position = std::move(lattice.position);
@@ -162,7 +167,7 @@ StageContext Simulation::Impl::context(const Container& box) {
                       .order = order,
                       .surface_accel = surface_accel,
                       .kernels = kernels,
-                      .mass = mass,
+                      .mass = mass(),
                       .params = active,
                       .box = box,
                       .ghosts = ghosts,
@@ -228,7 +233,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   const std::size_t n = particles.size();
 
   timed(Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(Stage::density, [&] { compute_density(ctx); });
+  timed(Stage::density, [&] { compute_density(ctx, kernels.cubic); });
 
   // The step (2017, Sect. 4.4): CFL on the largest speed, dt <= 0.4 d / v_max, and the distance
   // the last accelerations move a particle within 0.4 d; the viscous and surface tension limits
@@ -303,7 +308,7 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   s.density_error_mean = n > 0 ? err_sum / double(n) : 0;
   s.density_error_max = n > 0 ? err_max : 0;
   s.max_speed = std::sqrt(v2max);
-  s.kinetic_energy = 0.5 * mass * ke;
+  s.kinetic_energy = 0.5 * mass() * ke;
   s.particles_outside = count_outside(container(), particles);
   s.guard_events = guard_events;
   s.solver = int(active.solver);
@@ -403,7 +408,7 @@ float Simulation::spacing() const {
   return impl_->d;
 }
 float Simulation::particle_mass() const {
-  return impl_->mass;
+  return impl_->mass();
 }
 
 }  // namespace sph

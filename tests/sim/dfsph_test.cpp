@@ -46,8 +46,8 @@ struct Cluster {
   }
   // side^3 particles at spacing d = h/2, positions jittered by jitter*d, velocities by speed.
   Cluster(int side, float jitter, float speed, unsigned seed = 5) {
-    const float h = kernels.density.h, d = h / 2;
-    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.density);
+    const float h = kernels.cubic.h, d = h / 2;
+    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.cubic);
     params.solver = double(Solver::dfsph);
     box.half_size = Eigen::Vector3f::Constant(10.0f);
     buffers.resize(std::size_t(std::max(1, omp_get_max_threads())));
@@ -64,14 +64,14 @@ struct Cluster {
         }
     StageContext c = ctx();
     sort_by_cell(c);
-    compute_density(c);
+    compute_density(c, kernels.cubic);
     compute_alpha(c, df);
   }
   // sum_j m (v_i - v_j) . grad W_ij by the scalar kernel, in double.
   double rate(std::size_t i) const {
     double sum = 0;
     for (std::size_t j = 0; j < ps.size(); ++j) {
-      const Eigen::Vector3f g = kernels.density.gradient(ps.position[i] - ps.position[j]);
+      const Eigen::Vector3f g = kernels.cubic.gradient(ps.position[i] - ps.position[j]);
       sum += mass * double((ps.velocity[i] - ps.velocity[j]).dot(g));
     }
     return sum;
@@ -92,7 +92,7 @@ TEST(Dfsph, AlphaMatchesTheDirectSum) {
     double squares = 0;
     for (std::size_t j = 0; j < c.ps.size(); ++j) {
       const Eigen::Vector3d g =
-          (c.mass * c.kernels.density.gradient(c.ps.position[i] - c.ps.position[j])).cast<double>();
+          (c.mass * c.kernels.cubic.gradient(c.ps.position[i] - c.ps.position[j])).cast<double>();
       sum += g;
       squares += g.squaredNorm();
     }
@@ -102,6 +102,27 @@ TEST(Dfsph, AlphaMatchesTheDirectSum) {
     ++checked;
   }
   EXPECT_EQ(checked, 216);
+}
+
+// The solver's density pass against the direct sum of the cubic spline, and rho0 inside a
+// lattice at rest (the mass calibrated to that kernel).
+TEST(Dfsph, DensityIsTheCubicSplineSum) {
+  Cluster c(6, 0.2f, 0.0f);
+  for (std::size_t i = 0; i < c.ps.size(); ++i) {
+    double sum = 0;
+    for (std::size_t j = 0; j < c.ps.size(); ++j)
+      sum += c.mass * c.kernels.cubic.value((c.ps.position[i] - c.ps.position[j]).squaredNorm());
+    EXPECT_NEAR(c.ps.density[i], sum, 2e-4 * sum) << "particle " << i;
+  }
+  Cluster lattice(7, 0.0f, 0.0f);
+  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3 * lattice.kernels.cubic.h / 2);
+  int found = 0;
+  for (std::size_t i = 0; i < lattice.ps.size(); ++i)
+    if ((lattice.ps.position[i] - centre).norm() < 1e-5f) {
+      EXPECT_NEAR(lattice.ps.density[i], 1000.0f, 0.01f);
+      ++found;
+    }
+  EXPECT_EQ(found, 1);
 }
 
 TEST(Dfsph, LoneParticleHasNoAlpha) {
@@ -132,7 +153,7 @@ TEST(Dfsph, DivergenceSolveLowersTheDivergenceAndKeepsMomentum) {
 TEST(Dfsph, DensitySolveReachesItsTolerance) {
   // A cluster squeezed by an inward velocity field: the predicted density after dt is too high.
   Cluster c(8, 0.05f, 0.0f);
-  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.cubic.h / 2);
   for (std::size_t i = 0; i < c.ps.size(); ++i)
     c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
   StageContext ctx = c.ctx();
@@ -153,7 +174,7 @@ TEST(Dfsph, WarmStartCutsIterations) {
   // The same compression solved twice from the same state: the second time starting from the
   // first solve's stiffness needs fewer corrections.
   auto squeeze = [](Cluster& c) {
-    const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+    const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.cubic.h / 2);
     for (std::size_t i = 0; i < c.ps.size(); ++i)
       c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
   };

@@ -72,6 +72,34 @@ TEST(Kernels, LaplacianSignsAndValues) {
   EXPECT_NEAR(k.poly6.laplacian(float(r2)), expect, 1e-4 * std::abs(expect));
 }
 
+// The cubic spline (DFSPH's kernel) integrates to one (a radial quadrature, exact to 1e-4) and
+// its gradient is the derivative of its value, on both branches (q < 1/2 and q > 1/2).
+TEST(Kernels, CubicSplineIntegratesToOneAndItsGradientIsItsSlope) {
+  const float h = 0.1f;
+  const CubicSplineKernel w(h);
+  double integral = 0;
+  const int steps = 20000;
+  for (int k = 0; k < steps; ++k) {
+    const double r = (k + 0.5) * h / steps;
+    integral += 4 * std::numbers::pi * r * r * w.value(float(r * r)) * h / steps;
+  }
+  EXPECT_NEAR(integral, 1.0, 1e-4);
+  EXPECT_EQ(w.value(h * h), 0.0f);
+  EXPECT_NEAR(w.value(0), 8 / (std::numbers::pi * h * h * h), 1e-3 * w.value(0));
+  const float e = 1e-4f;
+  for (const Eigen::Vector3f r : {Eigen::Vector3f(0.02f, -0.01f, 0.015f),    // q = 0.27
+                                  Eigen::Vector3f(0.05f, -0.04f, 0.03f)}) {  // q = 0.71
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3f dp = r, dm = r;
+      dp[a] += e;
+      dm[a] -= e;
+      const double fd = (double(w.value(dp.squaredNorm())) - w.value(dm.squaredNorm())) / (2 * e);
+      EXPECT_NEAR(w.gradient(r)[a], fd, 2e-3 * std::abs(fd) + 1e-1) << "q = " << r.norm() / h;
+    }
+  }
+  EXPECT_EQ(w.gradient(Eigen::Vector3f::Zero()), Eigen::Vector3f::Zero());
+}
+
 TEST(Kernels, Poly6GradientMatchesFiniteDifferences) {
   const float h = 0.1f;
   const Poly6Kernel w(h);

@@ -46,8 +46,8 @@ struct Parameters {
   // DFSPH (dfsph_solver.h): the constant-density solve stops when the mean density error
   // |rho* - rho0|/rho0 over the particles where it acts is below this; the divergence-free solve
   // when the mean |D rho/Dt| dt/rho0 is; neither takes more than dfsph_max_iterations corrections.
-  double dfsph_density_tolerance = 0.002;
-  double dfsph_divergence_tolerance = 0.01;
+  double dfsph_density_tolerance = 0.0002;
+  double dfsph_divergence_tolerance = 0.001;
   double dfsph_max_iterations = 100;
   // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
   // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
