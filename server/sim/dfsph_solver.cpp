@@ -51,34 +51,31 @@ std::array<Column, 6> position_velocity(const FluidFields& f, const FluidFields&
           column(f, g, &F::vx), column(f, g, &F::vy), column(f, g, &F::vz)};
 }
 
-// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), from fields.v*.
-// Returns the sum of each(i, D rho_i/Dt) over the particles.
+// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), from fields.v* and
+// the ghosts' velocities, over the sub-step's pairs. Returns the sum of each(i, D rho_i/Dt).
 template <class Each>
-double density_rate(StageContext& ctx, Each&& each) {
+double density_rate(StageContext& ctx, const PairList& pl, Each&& each) {
+  const FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
   double total = 0;
-  FluidFields& f = ctx.fields;
-  const PairShape shape(ctx.kernels.cubic);
-  const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
-  const auto columns = position_velocity(f, ctx.ghosts.fields);
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    const auto [cx, cy, cz, cvx, cvy, cvz] = buf.gather(ctx.grid, c, ctx.ghosts.cell_start, columns);
-    const std::size_t m = buf.size();
-    double cell_sum = 0;
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
-      float sum = 0;
+#pragma omp parallel for schedule(static) reduction(+ : total)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
+    float sum = 0;
+    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
 #pragma omp simd reduction(+ : sum)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        sum += shape(r2) * ((vxi - cvx[j]) * dx + (vyi - cvy[j]) * dy + (vzi - cvz[j]) * dz);
-      }
-      cell_sum += each(i, G * sum);
+    for (std::uint32_t k = a; k < b; ++k) {
+      const std::uint32_t j = pl.j[k];
+      sum += (vxi - f.vx[j]) * pl.gx[k] + (vyi - f.vy[j]) * pl.gy[k] + (vzi - f.vz[j]) * pl.gz[k];
     }
-#pragma omp atomic
-    total += cell_sum;
-  });
+#pragma omp simd reduction(+ : sum)
+    for (std::uint32_t k = b; k < e; ++k) {
+      const std::uint32_t j = pl.j[k];
+      sum += (vxi - g.vx[j]) * pl.gx[k] + (vyi - g.vy[j]) * pl.gy[k] + (vzi - g.vz[j]) * pl.gz[k];
+    }
+    total += each(std::uint32_t(i), sum);
+  }
   return total;
 }
 
@@ -86,29 +83,27 @@ double density_rate(StageContext& ctx, Each&& each) {
 // into q), over fluid and ghosts (ghost_q: their source's q).
 void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
-  const FluidFields& g = ctx.ghosts.fields;
-  const PairShape shape(ctx.kernels.cubic);
-  const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
-  const std::array columns{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
-                           column(f, g, &FluidFields::z), Column{df.q.data(), df.ghost_q.data()}};
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    const auto [cx, cy, cz, cq] = buf.gather(ctx.grid, c, ctx.ghosts.cell_start, columns);
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i], qi = df.q[i];
-      float ax = 0, ay = 0, az = 0;
+  const PairList& pl = df.pairs;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const float qi = df.q[i];
+    float ax = 0, ay = 0, az = 0;
+    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
 #pragma omp simd reduction(+ : ax, ay, az)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float w = shape(r2) * (qi + cq[j]);
-        ax += w * dx, ay += w * dy, az += w * dz;
-      }
-      f.vx[i] -= G * ax;
-      f.vy[i] -= G * ay;
-      f.vz[i] -= G * az;
+    for (std::uint32_t k = a; k < b; ++k) {
+      const float w = qi + df.q[pl.j[k]];
+      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
     }
-  });
+#pragma omp simd reduction(+ : ax, ay, az)
+    for (std::uint32_t k = b; k < e; ++k) {
+      const float w = qi + df.ghost_q[pl.j[k]];
+      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
+    }
+    f.vx[i] -= ax;
+    f.vy[i] -= ay;
+    f.vz[i] -= az;
+  }
 }
 
 void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
@@ -177,7 +172,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     std::fill(kappa.begin(), kappa.end(), 0.0f);
   }
   for (;;) {
-    const double sum = density_rate(ctx, [&](std::uint32_t i, float rate) {
+    const double sum = density_rate(ctx, df.pairs, [&](std::uint32_t i, float rate) {
       const float s = measure(i, rate);
       df.source[i] = s;
       return s > 0 || kappa[i] > 0 ? double(std::abs(s)) : 0.0;
@@ -240,39 +235,75 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w) {
 
 void compute_alpha(StageContext& ctx, DfsphFields& df) {
   Particles& ps = ctx.particles;
-  FluidFields& f = ctx.fields;
-  df.resize(ps.size());
+  const FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const std::size_t n = ps.size();
+  df.resize(n);
   velocities_to_fields(ctx);
   const PairShape shape(ctx.kernels.cubic);
   const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
   const float h2 = ctx.kernels.cubic.h2;
   const double ratio = ctx.params.support_ratio;
-  const float sparse_below = float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
-  const FluidFields& g = ctx.ghosts.fields;
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    const auto [cx, cy, cz] =
-        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
-                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
-                              column(f, g, &FluidFields::z)});
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float gx = 0, gy = 0, gz = 0, sq = 0, count = 0;
-#pragma omp simd reduction(+ : gx, gy, gz, sq, count)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float s = shape(r2);
-        gx += s * dx, gy += s * dy, gz += s * dz;
-        sq += s * s * r2;
-        count += r2 < h2 ? 1.0f : 0.0f;
+  const float sparse_below =
+      float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
+  const NeighbourGrid& grid = ctx.grid;
+  const std::span<const std::uint32_t> ghost_starts = ctx.ghosts.cell_start;
+  PairList& pl = df.pairs;
+  pl.start.assign(n + 1, 0);
+  pl.ghost_begin.resize(n);
+  const int cells = grid.cell_count();
+
+  // Count pass (fill = false): start[i + 1] = the pairs of i. Fill pass: the pairs from start[i],
+  // the fluid's first, and alpha from their gradients.
+  auto pass = [&](bool fill) {
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int c = 0; c < cells; ++c) {
+      if (grid.cell_end(c) == grid.cell_begin(c)) continue;
+      std::array<IndexRange, 9> fr, gr;
+      const int nf = grid.neighbour_ranges(c, fr);
+      const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, gr);
+      for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
+        const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+        std::uint32_t k = fill ? pl.start[i] : 0;
+        float sx = 0, sy = 0, sz = 0, sq = 0;
+        auto visit = [&](const FluidFields& src, std::uint32_t j) {
+          const float dx = xi - src.x[j], dy = yi - src.y[j], dz = zi - src.z[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          if (!(r2 < h2)) return;
+          if (fill) {
+            const float w = G * shape(r2);
+            const float gx = w * dx, gy = w * dy, gz = w * dz;
+            pl.j[k] = j;
+            pl.gx[k] = gx, pl.gy[k] = gy, pl.gz[k] = gz;
+            sx += gx, sy += gy, sz += gz;
+            sq += gx * gx + gy * gy + gz * gz;
+          }
+          ++k;
+        };
+        for (int r = 0; r < nf; ++r)
+          for (std::uint32_t j = fr[r].begin; j < fr[r].end; ++j)
+            if (j != i) visit(f, j);
+        if (fill) pl.ghost_begin[i] = k;
+        for (int r = 0; r < ng; ++r)
+          for (std::uint32_t j = gr[r].begin; j < gr[r].end; ++j) visit(g, j);
+        if (!fill) {
+          pl.start[i + 1] = k;
+          continue;
+        }
+        // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
+        const float denominator = sx * sx + sy * sy + sz * sz + sq;
+        const std::uint32_t count = k - pl.start[i] + 1;  // the particle itself included
+        df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
+        df.sparse[i] = float(count) < sparse_below ? 1 : 0;
       }
-      // 2015, eq. 11: the i-th row's diagonal of the Jacobi step; G^2 taken out of both sums.
-      const float denominator = G * G * (gx * gx + gy * gy + gz * gz + sq);
-      df.alpha[i] = count > 1.5f && denominator > 0 ? ps.density[i] / denominator : 0.0f;
-      df.sparse[i] = count < sparse_below ? 1 : 0;
     }
-  });
+  };
+  pass(false);
+  for (std::size_t i = 0; i < n; ++i) pl.start[i + 1] += pl.start[i];
+  const std::size_t pairs = pl.start[n];
+  for (auto* v : {&pl.gx, &pl.gy, &pl.gz}) v->resize(pairs);
+  pl.j.resize(pairs);
+  pass(true);
 }
 
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,

@@ -27,8 +27,18 @@ struct SolveResult {
   bool capped = false;  // stopped by the iteration cap above the tolerance
 };
 
+// The pairs of one sub-step, built once with alpha and used by every iteration of both solves
+// (their passes then read no positions and evaluate no kernel): particle i's neighbours within h
+// are [start[i], ghost_begin[i]) in the fluid and [ghost_begin[i], start[i + 1]) among the wall
+// ghosts, each with m grad W_ij (the particle itself is left out: its gradient is zero).
+struct PairList {
+  std::vector<std::uint32_t> start, ghost_begin, j;
+  std::vector<float> gx, gy, gz;
+};
+
 // Per-particle scratch of the solves, in grid order (refilled every sub-step).
 struct DfsphFields {
+  PairList pairs;
   std::vector<float> alpha;  // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
   std::vector<float> q;       // this correction's kappa_i dt / rho_i (fluid); ghosts: ghost_q
@@ -49,8 +59,9 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w);
 
 // alpha_i = rho_i / (|sum_j m grad W_ij|^2 + sum_j |m grad W_ij|^2) (2015, eq. 11; the 2017
 // paper's factor without the rho_i), over fluid and ghost neighbours; 0 where the denominator
-// vanishes (a lone particle: no neighbour to push against). Needs density (compute_density) and
-// fills fields.vx/vy/vz from the particles' velocities and the ghosts' (free slip).
+// vanishes (a lone particle: no neighbour to push against). Builds the sub-step's PairList. Needs
+// density (compute_density) and fills fields.vx/vy/vz from the particles' velocities and the
+// ghosts' (free slip).
 void compute_alpha(StageContext& ctx, DfsphFields& df);
 
 // Divergence-free solve (2017, Algorithm 2 lines 11-15; eqs. 8-9): kappa^v_i = (1/dt) (D rho_i/Dt)
