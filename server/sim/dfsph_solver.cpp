@@ -31,6 +31,10 @@ constexpr float kRelaxation = 0.7f;
 // the same with a fixed count of 20 at h = 2 d; 0.6 of 33.5 is that count).
 constexpr double kSparseFraction = 0.6;
 
+// The iterations' passes over the pair list cost about 10 ns per particle: below this many
+// particles a parallel region's start and barrier cost more than the pass.
+constexpr std::ptrdiff_t kParallelBelow = 4000;
+
 // The pair geometry every loop shares: with d = x_i - x_j and r^2 = |d|^2,
 //   m grad W_ij = G s(r^2) d,  G = m gradient_coef,  s = CubicSplineKernel::slope(r^2),
 // written branch-free for the vector loops.
@@ -59,7 +63,7 @@ double density_rate(StageContext& ctx, const PairList& pl, Each&& each) {
   const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
   double total = 0;
-#pragma omp parallel for schedule(static) reduction(+ : total)
+#pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
     float sum = 0;
@@ -85,7 +89,7 @@ void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const PairList& pl = df.pairs;
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const float qi = df.q[i];
     float ax = 0, ay = 0, az = 0;

@@ -141,6 +141,10 @@ Container Simulation::Impl::container() const {
   box.angular_velocity = float(active.rotation_speed) * scene.rotation_axis.normalized();
   box.restitution = float(active.restitution);
   box.margin = std::max(1e-4f * h, 1e-6f * box.half_size.maxCoeff());
+  // DFSPH's walls are the mirror images, and the cubic spline's gradient vanishes at r = 0: a
+  // particle the collision put on the wall plane would sit on its own image, which then pushes it
+  // nowhere. A quarter spacing keeps the image at d/2, near the gradient's peak (h/3 = 2d/3).
+  if (solver_of(active) == Solver::dfsph) box.margin = std::max(box.margin, 0.25f * d);
   return box;
 }
 
