@@ -104,9 +104,16 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   std::vector<double> t{0.0}, q{quadrupole_deformation(p.position)}, ke{1.0};
   const double end = t0 + config.periods * period;
   double next_report = t0 + period / 2;
+  // The drop's drift: the speed of its centre of mass (the mean velocity: the masses are equal),
+  // which the l = 2 start sets to zero. The surface force is not pairwise, so it need not stay
+  // there (README, "Numerics").
+  double drift_max = 0;
   while (sim.time() < end - 1e-12) {
     run.step();
     if (run.health().non_finite) break;
+    Eigen::Vector3d mean_v = Eigen::Vector3d::Zero();
+    for (const auto& v : sim.particles().velocity) mean_v += v.cast<double>();
+    drift_max = std::max(drift_max, mean_v.norm() / static_cast<double>(p.size()));
     t.push_back(sim.time() - t0);
     q.push_back(quadrupole_deformation(sim.particles().position));
     ke.push_back(mode_ke > 0 ? sim.last_stats().kinetic_energy / mode_ke : 0.0);
@@ -132,6 +139,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   for (std::size_t i = 1; i < ke.size(); ++i) ke_mean += ke[i] / double(ke.size() - 1);
   out.measures.push_back({"run_ke_over_mode_ke", ke_mean});
   out.measures.push_back({"run_ke_max_over_mode_ke", *std::max_element(ke.begin(), ke.end())});
+  out.measures.push_back({"drift_speed_max", drift_max});
   out.measures.push_back({"omega_theory", omega_th});
   out.measures.push_back({"h", sim.support_radius()});
   if (out.health.non_finite || t.size() < 8) {

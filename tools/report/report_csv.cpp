@@ -63,7 +63,7 @@ void write_dt_limits_csv(const std::string& path, const std::vector<DtLimitRow>&
 void write_stages_csv(const std::string& path, const std::vector<StageTiming>& rows) {
   auto out = open_csv(path);
   out << "scene,variant,particles,steps,sigma,mu,rotation,ms_per_step,substeps_per_step,"
-         "ms_per_substep,mesh_build_ms";
+         "ms_per_substep,mesh_build_ms,surface_accel_rms,viscous_accel_rms";
   for (int k = 0; k < kStageCount; ++k) {
     const std::string name(to_string(static_cast<Stage>(k)));
     out << ',' << name << "_ran," << name << "_ms_per_step";
@@ -72,7 +72,8 @@ void write_stages_csv(const std::string& path, const std::vector<StageTiming>& r
   for (const auto& r : rows) {
     out << r.scene << ',' << r.variant << ',' << r.particles << ',' << r.steps << ',' << r.sigma
         << ',' << r.mu << ',' << r.rotation << ',' << r.ms_per_step << ',' << r.substeps_per_step
-        << ',' << r.ms_per_substep << ',' << r.mesh_ms;
+        << ',' << r.ms_per_substep << ',' << r.mesh_ms << ',' << r.surface_accel_rms << ','
+        << r.viscous_accel_rms;
     for (int k = 0; k < kStageCount; ++k) out << ',' << r.ran[k] << ',' << r.stage_ms_per_step[k];
     out << '\n';
   }

@@ -49,8 +49,9 @@ void validation_section(std::ostream& md, const Report& r) {
         "tends to grad p, so s should be near 1; Mueller's (p_i + p_j) / (2 rho_j) tends to half "
         "of it and gave s = 2.1-2.35 (before commit \"Pressure force tends to grad p\").\n\n"
         "| particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
-        "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) |\n"
-        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) | "
+        "put back by the walls (d) |\n"
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "still_water") continue;
     md << "| " << c.particles << " | " << to_string(c.policy) << " | "
@@ -60,10 +61,11 @@ void validation_section(std::ostream& md, const Report& r) {
        << num(c.measure("bottom_compression")) << " | "
        << num(c.measure("bottom_compression_expected")) << " | "
        << num(c.measure("max_speed_settled")) << " | " << num(c.measure("rms_speed_settled"))
-       << " |\n";
+       << " | " << num(c.measure("wall_penetration_over_d")) << " |\n";
   }
   md << "\n### Dam break details\n\n| particles | dt policy | front RMS (Z) | Z at T = 3.33 | "
-        "data | largest compression | series |\n|---:|---|---:|---:|---:|---:|---|\n";
+        "data | largest compression | put back by the walls (d) | series |\n"
+        "|---:|---|---:|---:|---:|---:|---:|---|\n";
   for (const auto& run : r.dam_break_runs) {
     for (const auto& c : r.cases) {
       if (c.case_name != "dam_break" || c.requested_particles != run.particles ||
@@ -71,19 +73,24 @@ void validation_section(std::ostream& md, const Report& r) {
         continue;
       md << "| " << c.particles << " | " << to_string(c.policy) << " | " << num(c.error) << " | "
          << num(c.measure("Z_at_last_reference_T")) << " | " << num(c.measure("Z_reference_last"))
-         << " | " << num(c.health.max_density_error) << " | `" << run.series_file << "` |\n";
+         << " | " << num(c.health.max_density_error) << " | "
+         << num(c.measure("wall_penetration_over_d")) << " | `" << run.series_file << "` |\n";
     }
   }
   md << "\n### Droplet details\n\n| particles | dt policy | omega measured (rad/s) | omega theory "
         "| relative error | fit R^2 | KE after relaxing / mode KE | mean KE in run / mode KE "
-        "|\n|---:|---|---:|---:|---:|---:|---:|---:|\n";
+        "| largest KE / mode KE | relaxed inner pressure / (2 sigma/R) | drift of the centre of "
+        "mass (mm/s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "droplet") continue;
     md << "| " << c.particles << " | " << to_string(c.policy) << " | "
        << num(c.measure("omega_measured")) << " | " << num(c.measure("omega_theory")) << " | "
        << num(c.error) << " | " << num(c.measure("fit_r_squared")) << " | "
        << num(c.measure("relaxed_ke_over_mode_ke")) << " | "
-       << num(c.measure("run_ke_over_mode_ke")) << " |\n";
+       << num(c.measure("run_ke_over_mode_ke")) << " | "
+       << num(c.measure("run_ke_max_over_mode_ke")) << " | "
+       << num(c.measure("laplace_pressure_ratio")) << " | "
+       << num(1e3 * c.measure("drift_speed_max")) << " |\n";
   }
   md << "\n";
   for (const auto& plot : r.plots) md << "![" << plot << "](" << plot << ")\n\n";
@@ -151,14 +158,19 @@ void stages_section(std::ostream& md, const Report& r) {
   md << "## What a scene leaves out\n\n"
         "Each shipped scene (scenes/*.json) as shipped and with every optional stage on (a "
         "feature the scene leaves off gets the table default: sigma 0.0728 N/m, mu 0.5 Pa s, "
-        "rotation 0.5 rad/s). Stages ran = the library's StepStats::stage_ran. The two variants "
+        "rotation 0.5 rad/s). Stages ran = the library's StepStats::stage_ran; a stage left out "
+        "must also have taken no time. The terms' effect: from the state the shipped scene has "
+        "reached, one 0.1 ms step with the term and one without it; the RMS over the particles "
+        "of the difference of their accelerations is what the term adds (0 if its code did "
+        "nothing; n/a where the variant has the term off). The two variants "
         "step in turn (so both see the same load from other jobs) and the times are medians "
         "over the timed steps after 2 warm-up steps. The surface mesh is the server's stage, "
         "built only while a viewer subscribes; its cost is one marching-cubes build of the final "
         "state, paid mesh_rate times per second of wall time, not per step.\n\n"
         "| scene | variant | particles | sigma | mu | rotation | stages ran | ms/step | "
-        "sub-steps/step | ms/sub-step | mesh build (ms) |\n"
-        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|\n";
+        "sub-steps/step | ms/sub-step | mesh build (ms) | surface tension adds (m/s^2 RMS) | "
+        "viscosity adds (m/s^2 RMS) |\n"
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& t : r.stages) {
     std::string ran;
     for (int k = 0; k < kStageCount; ++k)
@@ -167,7 +179,9 @@ void stages_section(std::ostream& md, const Report& r) {
     md << "| " << t.scene << " | " << t.variant << " | " << t.particles << " | " << num(t.sigma)
        << " | " << num(t.mu) << " | " << num(t.rotation) << " | " << ran << " | "
        << num(t.ms_per_step) << " | " << num(t.substeps_per_step) << " | " << num(t.ms_per_substep)
-       << " | " << (t.mesh_ms >= 0 ? num(t.mesh_ms) : "n/a") << " |\n";
+       << " | " << (t.mesh_ms >= 0 ? num(t.mesh_ms) : "n/a") << " | "
+       << (t.surface_accel_rms >= 0 ? num(t.surface_accel_rms) : "n/a") << " | "
+       << (t.viscous_accel_rms >= 0 ? num(t.viscous_accel_rms) : "n/a") << " |\n";
   }
   md << "\nPer-stage times (ms per step) are in `stages.csv`.\n\n";
 }

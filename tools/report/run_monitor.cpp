@@ -85,6 +85,8 @@ const StepStats& RunMonitor::step() {
   health_.guard_events = s.guard_events;
   health_.max_outside_reported = std::max(health_.max_outside_reported, s.particles_outside);
   if (std::isfinite(s.max_speed)) health_.max_speed = std::max(health_.max_speed, s.max_speed);
+  if (std::isfinite(s.wall_penetration_max))
+    health_.max_wall_penetration = std::max(health_.max_wall_penetration, s.wall_penetration_max);
   check();
   step_compression_.push_back(last_compression_);
   return s;

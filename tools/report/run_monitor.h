@@ -29,6 +29,10 @@ struct Health {
   double cpu_s = 0;                // process CPU seconds (all threads) inside step(): less
                                    // sensitive than wall time to other jobs on the machine
   double max_speed = 0;            // m/s, largest seen
+  // The farthest the boundary stage put a particle back inside the box, m
+  // (StepStats::wall_penetration_max): how far the walls let the fluid through. The count of
+  // particles outside cannot show that, as the boundary stage clamps every one back first.
+  double max_wall_penetration = 0;
   double mean_dt() const { return substeps > 0 ? sim_time / substeps : 0.0; }
 };
 

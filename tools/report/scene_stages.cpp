@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <ostream>
+#include <stdexcept>
 
 #include "scene_loader.h"
 #include "server_parameters.h"
@@ -55,7 +56,10 @@ struct Timed {
     t.ms_per_step = median(step_ms);
     t.ms_per_substep = median(substep_ms);
     t.substeps_per_step = median(substeps);
-    for (int k = 0; k < kStageCount; ++k) t.stage_ms_per_step[k] = median(stage_ms[k]);
+    for (int k = 0; k < kStageCount; ++k) {
+      t.stage_ms_per_step[k] = median(stage_ms[k]);
+      for (double ms : stage_ms[k]) t.stage_ms_total[k] += ms;
+    }
     t.mesh_ms = time_mesh();
     return t;
   }
@@ -83,6 +87,15 @@ struct Timed {
   }
 };
 
+// The variant's optional terms by their effect, on the flow the shipped scene has reached.
+void measure_effects(StageTiming& t, const SceneDesc& variant, const Particles& state) {
+  const Parameters& p = variant.params;
+  if (p.surface_tension > 0)
+    t.surface_accel_rms = measure_term_effect(variant, state, Term::surface_tension, p.surface_tension);
+  if (p.viscosity > 0)
+    t.viscous_accel_rms = measure_term_effect(variant, state, Term::viscosity, p.viscosity);
+}
+
 // The two variants step in turn, so that both see the same load from other jobs.
 std::pair<StageTiming, StageTiming> time_pair(const SceneDesc& shipped, const SceneDesc& all_on,
                                               int steps) {
@@ -91,10 +104,40 @@ std::pair<StageTiming, StageTiming> time_pair(const SceneDesc& shipped, const Sc
     a.step(i >= kWarmupSteps);
     b.step(i >= kWarmupSteps);
   }
-  return {a.finish(), b.finish()};
+  std::pair<StageTiming, StageTiming> out{a.finish(), b.finish()};
+  measure_effects(out.first, shipped, a.sim.particles());
+  measure_effects(out.second, all_on, a.sim.particles());
+  return out;
 }
 
 }  // namespace
+
+double measure_term_effect(const SceneDesc& scene, const Particles& state, Term term, double value) {
+  SceneDesc with = scene;
+  Parameters& p = with.params;
+  p.adaptive_time_step = 0;  // one sub-step, the same in both
+  p.time_step = 1e-4;
+  p.rotation_speed = 0;  // the walls stay where the state is
+  (term == Term::surface_tension ? p.surface_tension : p.viscosity) = value;
+  SceneDesc without = with;
+  (term == Term::surface_tension ? without.params.surface_tension : without.params.viscosity) = 0;
+  Simulation on(with), off(without);
+  for (Simulation* sim : {&on, &off}) {
+    Particles& q = sim->particles_mutable();
+    if (q.size() != state.size())
+      throw std::logic_error("measure_term_effect: the scene seeds " + std::to_string(q.size()) +
+                             " particles, the state has " + std::to_string(state.size()));
+    q.position = state.position;
+    q.velocity = state.velocity;
+    sim->step();
+  }
+  // Both sort the same positions into the same order, so index i is one particle in both.
+  const auto& a = on.particles().accel;
+  const auto& b = off.particles().accel;
+  double sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]).cast<double>().squaredNorm();
+  return a.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(a.size()));
+}
 
 std::vector<StageTiming> measure_scene_stages(const std::string& scene_dir, bool quick,
                                               std::ostream& progress) {

@@ -126,6 +126,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
         {"rms_speed_settled", rms_speed_late / samples},
         {"max_speed_over_sqrt_gH", max_speed_late / sqrt_gh},
         {"h", sim.support_radius()},
+        {"wall_penetration_over_d", out.health.max_wall_penetration / sim.spacing()},
     };
   } catch (const std::exception& e) {
     out.ok = false;

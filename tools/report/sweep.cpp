@@ -117,7 +117,9 @@ std::vector<std::string> setup_lines(const Plan& plan) {
       << " Pa s (water), sigma = 0 (Weber ~2000), clamp p >= 0, restitution 0.3, box walls (no "
          "wall particles); front = largest x of a particle within 2d of the floor with two "
          "others within 2d behind it, plus d/2; H likewise at the back wall; run to T = "
-      << c.end_T << ".";
+      << c.end_T
+      << ". Put back by the walls (here and in still water): the farthest the boundary stage "
+         "moved a particle back inside the box over the run, in spacings d.";
     lines.push_back(s.str());
     s.str("");
   }
@@ -134,7 +136,8 @@ std::vector<std::string> setup_lines(const Plan& plan) {
          "moment sum(2z^2 - x^2 - y^2)/sum(r^2). Also listed: the relaxed drop's mean pressure "
          "within R/2 of its centre over the Young-Laplace 2 sigma/R (laplace_pressure_ratio), and "
          "its kinetic energy over the mode's, after relaxing and as the mean over the run (well "
-         "above 1: the drop boils).";
+         "above 1: the drop boils), and the largest speed of its centre of mass over the run (its "
+         "drift; the l = 2 start has none).";
     lines.push_back(s.str());
   }
   lines.push_back(
