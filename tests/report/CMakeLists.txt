@@ -1,6 +1,6 @@
 # The report's measures (synthetic data), its child-process runner, the quick stability suite
 # against the real solver, and the quick sweep with its thresholds (sph-report --quick --check).
-add_executable(report_measures_tests measures_test.cpp child_process_test.cpp)
+add_executable(report_measures_tests measures_test.cpp child_process_test.cpp thresholds_test.cpp)
 target_link_libraries(report_measures_tests PRIVATE sph_report GTest::gtest_main)
 gtest_discover_tests(report_measures_tests DISCOVERY_TIMEOUT 30)
 

@@ -5,7 +5,6 @@
 
 #include "child_outcome.h"
 #include "stability.h"
-#include "sweep.h"
 
 namespace sph::report {
 namespace {
@@ -52,64 +51,6 @@ TEST(StabilityResult, KeyValueRoundTrip) {
   EXPECT_EQ(back.health.guard_events, 7u);
   EXPECT_EQ(back.health.substeps, 99);
   EXPECT_FALSE(back.stable());
-}
-
-TEST(Thresholds, FailedRunsAndWrongStagesAreCaught) {
-  Report report;
-  CaseResult bad;
-  bad.case_name = "dam_break";
-  bad.particles = 2000;
-  bad.error = 5.0;  // the front far from the data
-  report.cases.push_back(bad);
-  StageTiming t;
-  t.scene = "x";
-  t.sigma = 0;
-  t.ran[static_cast<int>(Stage::colour_field)] = true;  // ran although sigma = 0
-  t.mu = 0.5;
-  report.stages.push_back(t);
-  const auto failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 2u);
-  EXPECT_NE(failures[0].find("front RMS"), std::string::npos) << failures[0];
-  EXPECT_NE(failures[1].find("colour-field"), std::string::npos) << failures[1];
-}
-
-TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
-  // Müller's colour-field force at 2000 particles: the fit can land near omega_th by chance, but
-  // the kinetic energy is ~1000x the mode's and the inner pressure 3.6x 2 sigma/R.
-  Report report;
-  CaseResult drop;
-  drop.case_name = "droplet";
-  drop.particles = 2007;
-  drop.error = 0.06;
-  drop.measures = {{"run_ke_over_mode_ke", 1143.0},
-                   {"run_ke_max_over_mode_ke", 2100.0},
-                   {"laplace_pressure_ratio", 3.6}};
-  report.cases.push_back(drop);
-  auto failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 3u);
-  EXPECT_NE(failures[0].find("boils"), std::string::npos) << failures[0];
-  EXPECT_NE(failures[1].find("heats up"), std::string::npos) << failures[1];
-  EXPECT_NE(failures[2].find("2 sigma/R"), std::string::npos) << failures[2];
-  // The continuum surface force's run passes; a drop that heats up late fails on its largest
-  // kinetic energy though its mean is fine; too weak a force fails on the pressure.
-  report.cases[0].measures = {{"run_ke_over_mode_ke", 1.45},
-                              {"run_ke_max_over_mode_ke", 2.6},
-                              {"laplace_pressure_ratio", 1.10}};
-  EXPECT_TRUE(check_thresholds(report, true).empty());
-  report.cases[0].measures[1].second = 40;
-  failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 1u);
-  EXPECT_NE(failures[0].find("heats up"), std::string::npos) << failures[0];
-  report.cases[0].measures[1].second = 2.6;
-  report.cases[0].measures[2].second = 0.5;
-  failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 1u);
-  EXPECT_NE(failures[0].find("2 sigma/R"), std::string::npos) << failures[0];
-  report.cases[0].measures[2].second = 1.10;
-  report.cases[0].error = 0.5;  // frequency far off
-  failures = check_thresholds(report, true);
-  ASSERT_EQ(failures.size(), 1u);
-  EXPECT_NE(failures[0].find("frequency error"), std::string::npos) << failures[0];
 }
 
 }  // namespace

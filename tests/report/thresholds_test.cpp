@@ -1,0 +1,223 @@
+// The --check gates on synthetic results: a run at the measured figures passes, and each figure
+// moved past its gate (a wrong force, a boiling drop, a stage that does nothing, a stability case
+// cut short) fails with a sentence that names it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "sweep.h"
+
+namespace sph::report {
+namespace {
+
+// The quick run's figures (README, "What holds these figures").
+CaseResult still_water() {
+  CaseResult c;
+  c.case_name = "still_water";
+  c.particles = 468;
+  c.error = 0.0459;
+  c.measures = {{"pressure_scale", 1.071},       {"pressure_shape_rms", 0.021},
+                {"bottom_compression_rel_error", 0.103}, {"max_speed_settled", 0.110},
+                {"wall_penetration_over_d", 0.0}};
+  return c;
+}
+
+CaseResult dam_break(int particles = 637, double front_rms = 0.266) {
+  CaseResult c;
+  c.case_name = "dam_break";
+  c.particles = particles;
+  c.error = front_rms;
+  c.measures = {{"wall_penetration_over_d", 0.022}};
+  return c;
+}
+
+CaseResult droplet() {
+  CaseResult c;
+  c.case_name = "droplet";
+  c.particles = 461;
+  c.error = 0.105;
+  c.measures = {{"fit_r_squared", 0.986},        {"run_ke_over_mode_ke", 2.45},
+                {"run_ke_max_over_mode_ke", 3.45}, {"laplace_pressure_ratio", 1.63},
+                {"drift_speed_max", 0.0124}};
+  return c;
+}
+
+void set(CaseResult& c, const std::string& name, double value) {
+  for (auto& [key, v] : c.measures)
+    if (key == name) v = value;
+}
+
+// The only failure, and that it names `what`.
+void expect_one_failure(const Report& r, bool quick, const std::string& what) {
+  const auto f = check_thresholds(r, quick);
+  ASSERT_EQ(f.size(), 1u) << (f.empty() ? "no failure" : f[0]);
+  EXPECT_NE(f[0].find(what), std::string::npos) << f[0];
+}
+
+Report quick_report() {
+  Report r;
+  r.cases = {still_water(), dam_break(), droplet()};
+  return r;
+}
+
+TEST(Thresholds, TheQuickRunsFiguresPass) {
+  EXPECT_TRUE(check_thresholds(quick_report(), true).empty());
+}
+
+TEST(Thresholds, AMissingMeasureFails) {
+  Report r = quick_report();
+  r.cases[2].measures.pop_back();  // no drift measured
+  expect_one_failure(r, true, "drift");
+}
+
+TEST(Thresholds, WrongPressureFailsTheStillWater) {
+  // A pressure force 20% weak: the column carries 1.25 times the pressure and is compressed more.
+  Report r = quick_report();
+  set(r.cases[0], "pressure_scale", 1.3);
+  expect_one_failure(r, true, "pressure scale");
+  r = quick_report();
+  set(r.cases[0], "bottom_compression_rel_error", 0.25);
+  expect_one_failure(r, true, "bottom compression");
+  r = quick_report();
+  r.cases[0].error = 0.07;
+  expect_one_failure(r, true, "pressure RMS");
+  r = quick_report();
+  set(r.cases[0], "max_speed_settled", 0.2);
+  expect_one_failure(r, true, "settled speed");
+}
+
+TEST(Thresholds, TheQuickRunIsHeldAtItsOwnFigureWhereItDiffers) {
+  // 0.16 is above the full sweep's bottom-compression gate (0.15) but within the quick run's own.
+  Report r = quick_report();
+  set(r.cases[0], "bottom_compression_rel_error", 0.16);
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+  expect_one_failure(r, false, "bottom compression");
+  // The front: 0.32 passes the full sweep's 0.40 at 1000 particles and more; the quick run's
+  // 637 particles are held at 0.30.
+  r = quick_report();
+  r.cases[1].error = 0.32;
+  expect_one_failure(r, true, "front RMS");
+}
+
+TEST(Thresholds, AWallThatLetsTheFluidThroughFails) {
+  Report r = quick_report();
+  set(r.cases[1], "wall_penetration_over_d", 0.5);
+  expect_one_failure(r, true, "put back by the walls");
+}
+
+TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
+  // Müller's colour-field force at 2000 particles: the fit can land near omega_th by chance, but
+  // the kinetic energy is ~1000x the mode's and the inner pressure 3.6x 2 sigma/R.
+  Report r = quick_report();
+  set(r.cases[2], "run_ke_over_mode_ke", 1143);
+  set(r.cases[2], "run_ke_max_over_mode_ke", 2100);
+  set(r.cases[2], "laplace_pressure_ratio", 3.6);
+  const auto f = check_thresholds(r, true);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_NE(f[0].find("boils"), std::string::npos) << f[0];
+  EXPECT_NE(f[1].find("heats up"), std::string::npos) << f[1];
+  EXPECT_NE(f[2].find("2 sigma/R"), std::string::npos) << f[2];
+}
+
+TEST(Thresholds, EachDropletFigureHasItsGate) {
+  const std::pair<const char*, double> moved[] = {
+      {"run_ke_max_over_mode_ke", 5},  // heats up late though its mean is fine
+      {"laplace_pressure_ratio", 1.96},  // sigma 20% high: 1.2 x 1.63
+      {"laplace_pressure_ratio", 1.30},  // sigma 20% low
+      {"fit_r_squared", 0.9},
+      {"drift_speed_max", 0.02},
+  };
+  for (const auto& [name, value] : moved) {
+    Report r = quick_report();
+    set(r.cases[2], name, value);
+    EXPECT_EQ(check_thresholds(r, true).size(), 1u) << name << " = " << value;
+  }
+  Report r = quick_report();
+  r.cases[2].error = 0.2;  // sigma 20% low: omega 10% lower still
+  expect_one_failure(r, true, "frequency error");
+}
+
+TEST(Thresholds, TheFullSweepHoldsTheFiguresAtTheirResolutions) {
+  // At 2000 particles the relaxed drop carries 1.12-1.24 of 2 sigma/R, not the 1.63 of 461, and
+  // drifts at most 4 mm/s.
+  Report r;
+  CaseResult drop = droplet();
+  drop.particles = 2007;
+  set(drop, "laplace_pressure_ratio", 1.12);
+  set(drop, "drift_speed_max", 0.004);
+  r.cases = {drop};
+  EXPECT_TRUE(check_thresholds(r, false).empty());
+  set(r.cases[0], "laplace_pressure_ratio", 1.63);
+  expect_one_failure(r, false, "2 sigma/R");
+  set(r.cases[0], "laplace_pressure_ratio", 1.12);
+  set(r.cases[0], "drift_speed_max", 0.0124);
+  expect_one_failure(r, false, "drift");
+}
+
+TEST(Thresholds, TheDamBreakFrontMustStayFlatAcrossResolutions) {
+  // Flat: 0.25 at 1000 particles to 0.33 at 16000. Growing, as with a pressure gradient that is
+  // not the density kernel's: 0.33 to 0.79 (each run below 0.40 but the 8000 one).
+  Report r;
+  r.cases = {dam_break(1024, 0.25), dam_break(16000, 0.33)};
+  EXPECT_TRUE(check_thresholds(r, false).empty());
+  r.cases = {dam_break(1024, 0.24), dam_break(4000, 0.395)};
+  expect_one_failure(r, false, "not flat");
+  // Runs below 1000 particles are not part of it (the quick run has only one).
+  r.cases = {dam_break(637, 0.05), dam_break(2000, 0.27)};
+  EXPECT_TRUE(check_thresholds(r, false).empty());
+}
+
+TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
+  StabilityResult s;
+  s.name = "stiff_x10000_limits_on";
+  s.must_be_stable = true;
+  s.density_bound = 1;
+  s.requested_time = 0.005;
+  s.health.sim_time = 0.005;
+  Report r;
+  r.stability = {s};
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+  r.stability[0].health.sim_time = 0.0007;  // the sub-step cap left it behind
+  expect_one_failure(r, true, "simulated");
+  r.stability[0].health.sim_time = 0.005;
+  r.stability[0].failure = "CPU budget of 8 s reached after 3 steps";
+  expect_one_failure(r, true, "CPU budget");
+  // A study case may break.
+  r.stability[0].must_be_stable = false;
+  r.stability[0].health.non_finite = true;
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+}
+
+StageTiming stage(double sigma, double mu) {
+  StageTiming t;
+  t.scene = "x";
+  t.variant = "as shipped";
+  t.sigma = sigma;
+  t.mu = mu;
+  for (int k : {0, 1, 3, 4, 5}) t.ran[k] = true, t.stage_ms_total[k] = 1;
+  const int cf = static_cast<int>(Stage::colour_field);
+  if (sigma > 0) t.ran[cf] = true, t.stage_ms_total[cf] = 1, t.surface_accel_rms = 0.003;
+  if (mu > 0) t.viscous_accel_rms = 0.1;
+  return t;
+}
+
+TEST(Thresholds, AStageIsJudgedByItsCostAndItsEffect) {
+  Report r;
+  r.stages = {stage(0, 5), stage(0.0728, 5)};
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+  const int cf = static_cast<int>(Stage::colour_field);
+  // Left out but its clock ran (its flag not set: the flag alone would pass).
+  r.stages[0].stage_ms_total[cf] = 0.2;
+  expect_one_failure(r, true, "colour-field stage ran");
+  // On, flagged as run, but it added nothing.
+  r.stages = {stage(0, 5), stage(0.0728, 5)};
+  r.stages[1].surface_accel_rms = 0;
+  expect_one_failure(r, true, "did nothing");
+  // The viscosity loop skipped.
+  r.stages = {stage(0, 5), stage(0.0728, 5)};
+  r.stages[0].viscous_accel_rms = 1e-7;
+  expect_one_failure(r, true, "its loop did nothing");
+}
+
+}  // namespace
+}  // namespace sph::report
