@@ -189,11 +189,7 @@ TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
 }
 
 StageTiming stage(double sigma, double mu) {
-  StageTiming t;
-  t.scene = "x";
-  t.variant = "as shipped";
-  t.sigma = sigma;
-  t.mu = mu;
+  StageTiming t{.scene = "x", .variant = "as shipped", .sigma = sigma, .mu = mu};
   for (int k : {0, 1, 3, 4, 5}) t.ran[k] = true, t.stage_ms_total[k] = 1;
   const int cf = static_cast<int>(Stage::colour_field);
   if (sigma > 0) t.ran[cf] = true, t.stage_ms_total[cf] = 1, t.surface_accel_rms = 0.003;
