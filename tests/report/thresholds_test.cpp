@@ -27,7 +27,7 @@ CaseResult dam_break(int particles = 637, double front_rms = 0.266) {
   c.case_name = "dam_break";
   c.particles = particles;
   c.error = front_rms;
-  c.measures = {{"wall_penetration_over_d", 0.022}};
+  c.measures = {{"wall_penetration_over_d", 0.022}, {"Z_at_last_reference_T", 4.50}};
   return c;
 }
 
@@ -138,29 +138,38 @@ TEST(Thresholds, EachDropletFigureHasItsGate) {
 }
 
 TEST(Thresholds, TheFullSweepHoldsTheFiguresAtTheirResolutions) {
-  // At 2000 particles the relaxed drop carries 1.12-1.24 of 2 sigma/R, not the 1.63 of 461, and
-  // drifts at most 4 mm/s.
+  // At 2007 particles the relaxed drop carries 1.12 of 2 sigma/R, not the 1.63 of 461 (R = 1.6
+  // h), and drifts at 3.3 mm/s.
   Report r;
   CaseResult drop = droplet();
   drop.particles = 2007;
   set(drop, "laplace_pressure_ratio", 1.12);
-  set(drop, "drift_speed_max", 0.004);
+  set(drop, "drift_speed_max", 0.0033);
   r.cases = {drop};
   EXPECT_TRUE(check_thresholds(r, false).empty());
   set(r.cases[0], "laplace_pressure_ratio", 1.63);
   expect_one_failure(r, false, "2 sigma/R");
   set(r.cases[0], "laplace_pressure_ratio", 1.12);
-  set(r.cases[0], "drift_speed_max", 0.0124);
+  set(r.cases[0], "drift_speed_max", 0.025);
   expect_one_failure(r, false, "drift");
+  // The dam-break front at 637 particles is held by the quick run's gate only.
+  r.cases = {dam_break(637, 0.33)};
+  EXPECT_TRUE(check_thresholds(r, false).empty());
+  expect_one_failure(r, true, "front RMS");
+  r.cases = {dam_break(2000, 0.39)};
+  expect_one_failure(r, false, "front RMS");
+  r.cases = {dam_break(2000, 0.27)};
+  set(r.cases[0], "Z_at_last_reference_T", 4.11);  // on the data: the walls are free-slip, the
+  expect_one_failure(r, false, "front Z");         // front runs ahead of it
 }
 
 TEST(Thresholds, TheDamBreakFrontMustStayFlatAcrossResolutions) {
   // Flat: 0.25 at 1000 particles to 0.33 at 16000. Growing, as with a pressure gradient that is
-  // not the density kernel's: 0.33 to 0.79 (each run below 0.40 but the 8000 one).
+  // not the density kernel's (0.33 at 1k to 0.79 at 8k): here 0.24 to 0.375, each below 0.38.
   Report r;
   r.cases = {dam_break(1024, 0.25), dam_break(16000, 0.33)};
   EXPECT_TRUE(check_thresholds(r, false).empty());
-  r.cases = {dam_break(1024, 0.24), dam_break(4000, 0.395)};
+  r.cases = {dam_break(1024, 0.24), dam_break(4000, 0.375)};
   expect_one_failure(r, false, "not flat");
   // Runs below 1000 particles are not part of it (the quick run has only one).
   r.cases = {dam_break(637, 0.05), dam_break(2000, 0.27)};

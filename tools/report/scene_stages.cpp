@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <ostream>
 #include <stdexcept>
 
@@ -87,13 +89,13 @@ struct Timed {
   }
 };
 
-// The variant's optional terms by their effect, on the flow the shipped scene has reached.
-void measure_effects(StageTiming& t, const SceneDesc& variant, const Particles& state) {
+// The variant's optional terms by their effect.
+void measure_effects(StageTiming& t, const SceneDesc& variant) {
   const Parameters& p = variant.params;
   if (p.surface_tension > 0)
-    t.surface_accel_rms = measure_term_effect(variant, state, Term::surface_tension, p.surface_tension);
+    t.surface_accel_rms = measure_term_effect(variant, Term::surface_tension, p.surface_tension);
   if (p.viscosity > 0)
-    t.viscous_accel_rms = measure_term_effect(variant, state, Term::viscosity, p.viscosity);
+    t.viscous_accel_rms = measure_term_effect(variant, Term::viscosity, p.viscosity);
 }
 
 // The two variants step in turn, so that both see the same load from other jobs.
@@ -105,35 +107,41 @@ std::pair<StageTiming, StageTiming> time_pair(const SceneDesc& shipped, const Sc
     b.step(i >= kWarmupSteps);
   }
   std::pair<StageTiming, StageTiming> out{a.finish(), b.finish()};
-  measure_effects(out.first, shipped, a.sim.particles());
-  measure_effects(out.second, all_on, a.sim.particles());
+  measure_effects(out.first, shipped);
+  measure_effects(out.second, all_on);
   return out;
 }
 
 }  // namespace
 
-double measure_term_effect(const SceneDesc& scene, const Particles& state, Term term, double value) {
+double measure_term_effect(const SceneDesc& scene, Term term, double value) {
   SceneDesc with = scene;
+  with.name = scene.name + "_term_probe";
+  with.blocks.clear();
+  with.spheres.clear();
+  const float radius = 0.25f * scene.box_size.minCoeff();
+  with.spheres.push_back({Eigen::Vector3f::Zero(), radius, Eigen::Vector3f::Zero()});
   Parameters& p = with.params;
+  p.gravity = 0;
+  p.rotation_speed = 0;
   p.adaptive_time_step = 0;  // one sub-step, the same in both
   p.time_step = 1e-4;
-  p.rotation_speed = 0;  // the walls stay where the state is
   (term == Term::surface_tension ? p.surface_tension : p.viscosity) = value;
   SceneDesc without = with;
   (term == Term::surface_tension ? without.params.surface_tension : without.params.viscosity) = 0;
+  constexpr float kShear = 0.1f;  // m/s
   Simulation on(with), off(without);
   for (Simulation* sim : {&on, &off}) {
     Particles& q = sim->particles_mutable();
-    if (q.size() != state.size())
-      throw std::logic_error("measure_term_effect: the scene seeds " + std::to_string(q.size()) +
-                             " particles, the state has " + std::to_string(state.size()));
-    q.position = state.position;
-    q.velocity = state.velocity;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      q.velocity[i] = Eigen::Vector3f(
+          kShear * std::sin(std::numbers::pi_v<float> * q.position[i].z() / radius), 0, 0);
     sim->step();
   }
-  // Both sort the same positions into the same order, so index i is one particle in both.
+  // Both seed and sort the same positions, so index i is one particle in both.
   const auto& a = on.particles().accel;
   const auto& b = off.particles().accel;
+  if (a.size() != b.size()) throw std::logic_error("measure_term_effect: the two probes differ");
   double sum = 0;
   for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]).cast<double>().squaredNorm();
   return a.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(a.size()));

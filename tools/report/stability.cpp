@@ -174,7 +174,9 @@ std::vector<StabilityCase> stability_cases(bool quick) {
       {"stiff_x100_limits_on", "", true, false},
       {"stiff_x10000_limits_on", "", true, false},
       {"stiff_x100_limits_off", "", false, false},
-      {"stiff_x10000_limits_off", "", false, false},
+      // A study that always runs into its CPU budget (the guard halves the step thousands of
+      // times): left out of --quick, where it was a tenth of the run and is not a gate.
+      {"stiff_x10000_limits_off", "", false, true},
       {"time_step_max", "", true, false},
       {"viscosity_zero", "", true, false},
       {"viscosity_max", "", true, false},

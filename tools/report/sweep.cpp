@@ -57,7 +57,7 @@ Plan make_plan(const SweepOptions& o) {
     drop.periods = 2.0;
     add_runs(plan.still, still, {500}, 0);
     add_runs(plan.dam, dam, {600}, 0);
-    add_runs(plan.drop, drop, {500}, 0);  // at 300 the error (0.33) nears its limit
+    add_runs(plan.drop, drop, {500}, 0);  // 461 particles, the smallest the README states
     plan.dt_stiffness = {1e5};
     plan.dt_particles = 600;
     plan.dt_steps = 150;

@@ -1,10 +1,12 @@
 // What --check holds the results to: the figures the README states ("Where it stands"), each at
-// the figure plus a margin for run-to-run noise, at the resolutions it was measured at. The runs
-// are deterministic (the same figures at 1, 2 and 3 threads), so the noise is taken from what a
-// small change of the run does: the adaptive and the fixed time-step policy at the same particle
-// count. The figures and the spreads are in docs/report/report.md (the full sweep) and the README;
-// the quick run's own figures, where it cannot reach the README's resolution or run length, are
-// in the README too ("What holds these figures").
+// the figure plus a margin, at the resolutions it was measured at. The runs are deterministic (the
+// same figures at 1, 2 and 3 threads and over repeated runs), so the noise is taken from what a
+// small change of the run does: the spread between the adaptive and the fixed time-step policy at
+// one particle count. Margin = 1.5 times that spread, and at least 5% of the figure where the
+// spread is smaller. The figures are the full sweep's (docs/report/report.md) and, where the
+// quick run cannot reach the README's resolution or run length, the quick run's own (its three
+// runs give the same figures; its fixed-policy twin gives the spread); the README lists both
+// ("What holds these figures").
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -28,86 +30,96 @@ struct Gate {
   const char* what;                  // what the value is, for the message
 };
 
-constexpr double kNone = HUGE_VAL;
 constexpr int kAny = 1 << 30;
 
-// Margins: "spread" = |adaptive - fixed| at one particle count.
+// In the comments: full = the full sweep's figures over the counts gated, quick = the quick run's
+// (fixed = its fixed-policy twin), spread = |adaptive - fixed|.
 constexpr Gate kGates[] = {
-    // Still water. Full sweep, 468-4225 particles: pressure RMS 0.026-0.048 of rho0 g H (spread
-    // up to 0.011), 0.06 = the README's 5% plus about the spread.
-    {"still_water", "error", 0, 0.06, Sweep::both, 0, kAny, "pressure RMS / (rho0 g H)"},
-    // Fitted scale s in p = s rho0 g (H - y): 1.04-1.08 (spread <= 0.017); quick 1.071 (fixed:
-    // 1.062). Mueller's half pressure force gave 2.1-2.35; a pressure force 20% weak gives 1.3.
-    {"still_water", "pressure_scale", 1.0, 1.12, Sweep::both, 0, kAny,
+    // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045 (spread up to
+    // 0.012), quick 0.046 (fixed 0.038). Fitted scale s in p = s rho0 g (H - y): full 1.044-1.070
+    // (spread 0.014), quick 1.071 (1.062); Mueller's half pressure force gave 2.1-2.35, a
+    // pressure force 20% weak gives about 1.3. Shape RMS (what the scale leaves): 0.009-0.021.
+    {"still_water", "error", 0, 0.063, Sweep::both, 0, kAny, "pressure RMS / (rho0 g H)"},
+    {"still_water", "pressure_scale", 1.02, 1.09, Sweep::both, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))"},
-    // What is left of the profile after the scale: 0.008-0.021.
-    {"still_water", "pressure_shape_rms", 0, 0.05, Sweep::both, 0, kAny,
+    {"still_water", "pressure_shape_rms", 0, 0.04, Sweep::both, 0, kAny,
      "pressure shape RMS (after the scale)"},
-    // Bottom compression against g H / k. Full sweep: 0.010-0.096 (spread up to 0.061, at 468
-    // particles); 0.15 = the README's 10% plus about the spread at 1000 particles and up.
+    // Bottom compression against g H / k: full 0.007-0.065 (spread up to 0.054, at 468).
+    // Quick (468 particles, the profile averaged over 0.05 s, not 0.1): 0.103 (fixed 0.054),
+    // outside the README's 10%: gated at its own figure.
     {"still_water", "bottom_compression_rel_error", 0, 0.15, Sweep::full, 0, kAny,
      "bottom compression error against g H / k"},
-    // Quick (468 particles, profile averaged over only 0.05 s): 0.103 (fixed: 0.054); not within
-    // the README's 10%, gated at its own figure plus the spread.
     {"still_water", "bottom_compression_rel_error", 0, 0.18, Sweep::quick, 0, kAny,
      "bottom compression error against g H / k"},
-    // Largest speed after settling, m/s, in the 0.19 m column: 0.058-0.152 (spread up to 0.037);
-    // quick 0.110 (fixed 0.113). 0.18 = the README's 0.15 plus about the spread.
-    {"still_water", "max_speed_settled", 0, 0.18, Sweep::both, 0, kAny,
+    // Largest speed after settling in the 0.19 m column, m/s: full 0.062-0.133 (spread up to
+    // 0.030), quick 0.110 (0.113; the full sweep's spread at 468 particles: 0.024).
+    {"still_water", "max_speed_settled", 0, 0.18, Sweep::full, 0, kAny,
      "largest settled speed (m/s)"},
-    // Walls: how far the boundary stage put a particle back, in spacings d. 0-0.03 d measured; a
-    // wall the fluid passes through lets it in by d or more. tests/sim holds 0.15 d at 2000.
-    {"still_water", "wall_penetration_over_d", 0, 0.1, Sweep::both, 0, kAny,
+    {"still_water", "max_speed_settled", 0, 0.15, Sweep::quick, 0, kAny,
+     "largest settled speed (m/s)"},
+    // The walls: the farthest the boundary stage put a particle back, in spacings d. Dam break:
+    // full 0.026-0.054 (spread up to 0.021), quick 0.022 (0.029); still water below 0.001. A
+    // wall the fluid passes lets it in by about d. (tests/sim holds 0.15 d at 2000 particles.)
+    {"still_water", "wall_penetration_over_d", 0, 0.09, Sweep::both, 0, kAny,
      "farthest put back by the walls (d)"},
-    {"dam_break", "wall_penetration_over_d", 0, 0.1, Sweep::both, 0, kAny,
+    {"dam_break", "wall_penetration_over_d", 0, 0.09, Sweep::both, 0, kAny,
      "farthest put back by the walls (d)"},
 
-    // Dam break against Martin & Moyce's front. Full sweep, 1024-16000 particles: 0.25-0.35
-    // (spread up to 0.02); 0.40 = the figure plus 2.5 times it.
-    {"dam_break", "error", 0, 0.40, Sweep::full, 1000, kAny, "front RMS of Z"},
-    // Quick (637 particles): 0.266 (fixed: 0.250); 0.30 = the figure plus twice the spread.
-    {"dam_break", "error", 0, 0.30, Sweep::quick, 0, kAny, "front RMS of Z"},
+    // Dam break against Martin & Moyce's front, 1024-16000 particles: front RMS of Z full
+    // 0.248-0.358 (spread up to 0.012); the front at their last T = 3.33: Z = 4.50-4.65 (spread
+    // 0.016; the data: 4.11). Quick (637 particles, below the README's 1k): 0.266 (fixed 0.250)
+    // and Z = 4.50 (4.46).
+    {"dam_break", "error", 0, 0.38, Sweep::full, 1000, kAny, "front RMS of Z"},
+    {"dam_break", "error", 0, 0.29, Sweep::quick, 0, kAny, "front RMS of Z"},
+    {"dam_break", "Z_at_last_reference_T", 4.47, 4.68, Sweep::full, 1000, kAny,
+     "front Z at T = 3.33"},
+    {"dam_break", "Z_at_last_reference_T", 4.43, 4.56, Sweep::quick, 0, kAny,
+     "front Z at T = 3.33"},
 
-    // Droplet, l = 2 frequency against Rayleigh's. Full sweep, 461-3911 particles: 0.03-0.11
-    // (spread up to 0.01); quick (461 particles, 2 periods) 0.105 (fixed 0.100).
-    {"droplet", "error", 0, 0.13, Sweep::both, 0, kAny, "frequency error |omega/omega_th - 1|"},
-    // Sinusoid fit: R^2 0.94-0.99 (spread up to 0.007); quick 0.986 (fixed 0.990).
-    {"droplet", "fit_r_squared", 0.925, 1, Sweep::full, 0, kAny, "fit R^2"},
-    {"droplet", "fit_r_squared", 0.97, 1, Sweep::quick, 0, kAny, "fit R^2"},
-    // The drop stays calm: mean kinetic energy over the mode's 1.4-2.7, largest 2.1-6.2 (spread
-    // up to 0.6); quick 2.45 and 3.45 (fixed 2.46, 3.54). Mueller's force boiled: 580-2200.
-    {"droplet", "run_ke_over_mode_ke", 0, 3.2, Sweep::both, 0, kAny,
+    // Droplet, 461-3911 particles. The l = 2 frequency against Rayleigh's: full 0.021-0.109
+    // (spread up to 0.007); quick (461 particles over 2 periods, not 2.5) 0.105 (fixed 0.100).
+    {"droplet", "error", 0, 0.12, Sweep::full, 0, kAny, "frequency error |omega/omega_th - 1|"},
+    {"droplet", "error", 0, 0.113, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|"},
+    // The sinusoid fit's R^2: full 0.963-0.997 (spread up to 0.008), quick 0.986 (0.990).
+    {"droplet", "fit_r_squared", 0.95, 1, Sweep::full, 0, kAny, "fit R^2"},
+    {"droplet", "fit_r_squared", 0.974, 1, Sweep::quick, 0, kAny, "fit R^2"},
+    // The drop stays calm: kinetic energy over the mode's, mean full 1.47-2.56 (spread up to
+    // 0.21), quick 2.45 (2.46); largest full 2.15-6.34 (spread up to 1.14), quick 3.45 (3.54).
+    // Mueller's colour-field force boiled: 580-2200.
+    {"droplet", "run_ke_over_mode_ke", 0, 2.9, Sweep::full, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)"},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 7.5, Sweep::full, 0, kAny,
+    {"droplet", "run_ke_over_mode_ke", 0, 2.6, Sweep::quick, 0, kAny,
+     "mean kinetic energy over the mode's (the drop boils above)"},
+    {"droplet", "run_ke_max_over_mode_ke", 0, 8.1, Sweep::full, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)"},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 4.5, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 3.7, Sweep::quick, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)"},
-    // The relaxed drop's inner pressure over 2 sigma / R (the same in both policies: the drop
-    // relaxes before the policy applies). 1000-3911 particles: 1.12-1.24. At 461 (R = 1.6 h) the
-    // surface layer is a large part of the drop: 1.63, in the quick run too. A sigma 20% off
-    // moves it by 20%.
-    {"droplet", "laplace_pressure_ratio", 1.0, 1.35, Sweep::both, 1000, kAny,
+    // The relaxed drop's inner pressure over 2 sigma / R (no spread: the drop relaxes before the
+    // policy applies): 1.122-1.238 at 1021-3911 particles; 1.631 at 461 (R = 1.6 h: the surface
+    // layer is much of the drop), in the quick run too. A sigma 20% off moves it by 20%.
+    {"droplet", "laplace_pressure_ratio", 1.06, 1.30, Sweep::both, 1000, kAny,
      "relaxed inner pressure over 2 sigma/R"},
-    {"droplet", "laplace_pressure_ratio", 1.45, 1.8, Sweep::both, 0, 999,
+    {"droplet", "laplace_pressure_ratio", 1.55, 1.71, Sweep::both, 0, 999,
      "relaxed inner pressure over 2 sigma/R"},
-    // The free drop's drift (its centre of mass), m/s: the surface force is not pairwise.
-    // 2007 particles: up to 4 mm/s (README). At 461 the drift is larger: 12.4 mm/s (fixed 12.6).
-    {"droplet", "drift_speed_max", 0, 0.005, Sweep::full, 1000, kAny,
+    // The free drop's drift (its centre of mass; the surface force is not pairwise), m/s:
+    // 3.3-10.9 mm/s at 1021-3911 particles (spread up to 5.0), 12.4 (fixed 12.7) at 461, in
+    // the quick run too.
+    {"droplet", "drift_speed_max", 0, 0.019, Sweep::both, 1000, kAny,
      "drift of the centre of mass (m/s)"},
-    {"droplet", "drift_speed_max", 0, 0.015, Sweep::both, 0, 999,
+    {"droplet", "drift_speed_max", 0, 0.0133, Sweep::both, 0, 999,
      "drift of the centre of mass (m/s)"},
 };
 
-// Dam break across resolutions: the front RMS stays flat (README: 0.25-0.35 from 1k to 16k).
-// A pressure gradient that is not the density kernel's made it grow with resolution, 0.30-0.37 at
-// 1k to 0.64-0.79 at 8k. Largest minus smallest front RMS of one policy over the runs at 1000
-// particles and more; measured 0.10.
-constexpr double kDamFlatness = 0.15;
+// Dam break across resolutions: the front RMS stays flat (README). A pressure gradient that was
+// not the density kernel's made it grow with resolution, 0.30-0.37 at 1k to 0.64-0.79 at 8k.
+// Largest minus smallest front RMS of one policy over the runs at 1000 particles and more:
+// 0.098 (adaptive) and 0.108 (fixed) from 1k to 16k; spread up to 0.012.
+constexpr double kDamFlatness = 0.13;
 
 // A stage the scene leaves out takes no time; a term that is on adds an acceleration, measured by
-// its effect (scene_stages.h). The smallest measured: surface tension 6e-4 m/s^2 RMS on the
-// rotating tank, viscosity 4e-3 on the droplet scene; round-off between the two runs is
-// about 1e-6.
+// its effect on a probe where it must act (scene_stages.h: measure_term_effect). The smallest is
+// viscosity on the droplet scene (mu = 0.05 Pa s), nu (pi/R)^2 U = 8e-4 m/s^2 inside the ball;
+// the round-off between the two runs is about 1e-6.
 constexpr double kTermEffectFloor = 1e-4;  // m/s^2
 
 void expect(std::vector<std::string>& failures, bool ok, const std::string& what) {
@@ -143,9 +155,9 @@ void check_case(std::vector<std::string>& f, const CaseResult& c, bool quick) {
     const std::string m = g.measure;
     const double v = m == "error" ? c.error : c.measure(m);
     const bool ok = std::isfinite(v) && v >= g.lo && v <= g.hi;
-    std::string range = g.lo == 0 ? "above " + fmt(g.hi)
-                        : g.hi == kNone ? "below " + fmt(g.lo)
-                                        : "outside [" + fmt(g.lo) + ", " + fmt(g.hi) + "]";
+    const std::string range = !std::isfinite(v) ? "(not measured)"
+                              : v > g.hi        ? "above " + fmt(g.hi)
+                                                : "below " + fmt(g.lo);
     expect(f, ok, label(c) + ": " + g.what + " " + fmt(v) + " " + range);
   }
 }
