@@ -17,8 +17,7 @@ CaseResult still_water() {
   c.particles = 468;
   c.error = 0.0459;
   c.measures = {{"pressure_scale", 1.071},       {"pressure_shape_rms", 0.021},
-                {"bottom_compression_rel_error", 0.103}, {"max_speed_settled", 0.110},
-                {"wall_penetration_over_d", 0.0}};
+                {"bottom_compression_rel_error", 0.103}, {"max_speed_settled", 0.110}};
   return c;
 }
 
@@ -27,7 +26,7 @@ CaseResult dam_break(int particles = 637, double front_rms = 0.266) {
   c.case_name = "dam_break";
   c.particles = particles;
   c.error = front_rms;
-  c.measures = {{"wall_penetration_over_d", 0.022}, {"Z_at_last_reference_T", 4.50}};
+  c.measures = {{"Z_at_last_reference_T", 4.50}};
   return c;
 }
 
@@ -97,12 +96,6 @@ TEST(Thresholds, TheQuickRunIsHeldAtItsOwnFigureWhereItDiffers) {
   r = quick_report();
   r.cases[1].error = 0.32;
   expect_one_failure(r, true, "front RMS");
-}
-
-TEST(Thresholds, AWallThatLetsTheFluidThroughFails) {
-  Report r = quick_report();
-  set(r.cases[1], "wall_penetration_over_d", 0.5);
-  expect_one_failure(r, true, "put back by the walls");
 }
 
 TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {

@@ -57,13 +57,11 @@ constexpr Gate kGates[] = {
      "largest settled speed (m/s)"},
     {"still_water", "max_speed_settled", 0, 0.15, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)"},
-    // The walls: the farthest the boundary stage put a particle back, in spacings d. Dam break:
-    // full 0.026-0.054 (spread up to 0.021), quick 0.022 (0.029); still water below 0.001. A
-    // wall the fluid passes lets it in by about d. (tests/sim holds 0.15 d at 2000 particles.)
-    {"still_water", "wall_penetration_over_d", 0, 0.09, Sweep::both, 0, kAny,
-     "farthest put back by the walls (d)"},
-    {"dam_break", "wall_penetration_over_d", 0, 0.09, Sweep::both, 0, kAny,
-     "farthest put back by the walls (d)"},
+    // The walls' put-back (wall_penetration_over_d, in the tables) is not gated: a particle
+    // moves about 0.01 h per sub-step under the sound limit, so walls without their ghosts (the
+    // collision alone) put particles back by 0.023 d in the quick dam break, as far as with
+    // them. The walls are held by the still-water pressure and the dam-break front instead,
+    // which both miss their gates without the ghosts.
 
     // Dam break against Martin & Moyce's front, 1024-16000 particles: front RMS of Z full
     // 0.248-0.358 (spread up to 0.012); the front at their last T = 3.33: Z = 4.50-4.65 (spread
