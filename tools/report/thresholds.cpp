@@ -38,7 +38,7 @@ constexpr Gate kGates[] = {
     // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045 (spread up to
     // 0.012), quick 0.046 (fixed 0.038). Fitted scale s in p = s rho0 g (H - y): full 1.044-1.070
     // (spread 0.014), quick 1.071 (1.062); Mueller's half pressure force gave 2.1-2.35, a
-    // pressure force 20% weak gives about 1.3. Shape RMS (what the scale leaves): 0.009-0.021.
+    // pressure force 20% weak gave 1.35. Shape RMS (what the scale leaves): 0.009-0.021.
     {"still_water", "error", 0, 0.063, Sweep::both, 0, kAny, "pressure RMS / (rho0 g H)"},
     {"still_water", "pressure_scale", 1.02, 1.09, Sweep::both, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))"},
@@ -116,8 +116,9 @@ constexpr double kDamFlatness = 0.13;
 
 // A stage the scene leaves out takes no time; a term that is on adds an acceleration, measured by
 // its effect on a probe where it must act (scene_stages.h: measure_term_effect). The smallest is
-// viscosity on the droplet scene (mu = 0.05 Pa s), nu (pi/R)^2 U = 8e-4 m/s^2 inside the ball;
-// the round-off between the two runs is about 1e-6.
+// viscosity on the droplet scene (mu = 0.05 Pa s): measured 7e-4 m/s^2 RMS at the quick run's
+// 2000 particles, 8e-4 at the scene's 8000 (nu (pi/R)^2 U = 8e-4 inside the ball). A stage whose
+// result is lost gives exactly 0.
 constexpr double kTermEffectFloor = 1e-4;  // m/s^2
 
 void expect(std::vector<std::string>& failures, bool ok, const std::string& what) {
