@@ -24,14 +24,16 @@ void compute_density(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const DensityKernel& w = ctx.kernels.density;
-  const float h2 = w.h2, core2 = w.core2;
-  const float self_correction = w.cusp(0.0f) - h2 * h2 * h2;  // the particle's own term, r = 0
   const float scale = ctx.mass * w.value_coef;
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
   const bool clamp = ctx.params.clamp_negative_pressure != 0;
   const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    // The vector loops' constants are locals of the body (docs/design.md, "Pair loops": a
+    // captured reference is reloaded in every lane by GCC's omp simd, as a gather).
+    const float h2 = w.h2, core2 = w.core2;
+    const float self_correction = w.cusp(0.0f) - h2 * h2 * h2;  // the particle's own term, r = 0
     const auto [cx, cy, cz] =
         buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
                    std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),

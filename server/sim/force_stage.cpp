@@ -11,7 +11,6 @@ template <bool kViscosity>
 void force_loop(StageContext& ctx, bool with_surface_tension) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
-  const float h = ctx.kernels.viscosity.h, h2 = h * h;  // all kernels share h
   // Pressure force density -sum_j m (p_i + p_j)/rho_j grad W(r_ij), i.e. the pair term
   // -m_i m_j (p_i + p_j)/(rho_i rho_j) grad W_ij: antisymmetric, so momentum is conserved.
   // Two departures from Muller et al. 2003 (docs/design.md, "Numerics", with the measurements):
@@ -24,13 +23,15 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   // constant |grad W| inside, so particles closer than r* still push apart.
   const DensityKernel& w = ctx.kernels.density;
   const float pressure_scale = -ctx.mass * w.gradient_coef;
-  const float core2 = w.core2, core_peak = w.core_slope;
-  const float tiny = 1e-12f * h2;  // keeps 1/r finite in lanes that are masked off
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
   const FluidFields& g = ctx.ghosts.fields;
   for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
+    // Locals of the body, not captured references (see compute_density).
+    const float h = ctx.kernels.viscosity.h, h2 = h * h;  // all kernels share h
+    const float core2 = w.core2, core_peak = w.core_slope;
+    const float tiny = 1e-12f * h2;  // keeps 1/r finite in lanes that are masked off
     using F = FluidFields;
     auto col = [&](std::vector<float> F::*member) { return column(f, g, member); };
     // The viscosity-free variant gathers only the five columns it reads; its velocity slots are
