@@ -73,6 +73,56 @@ class CandidateBuffer {
   }
   std::size_t size() const { return size_; }
 
+  // For the neighbour-list build (density_stage.cpp): the positions of cell c's candidates, fluid
+  // then ghosts as gather() lays them out, with each candidate's index in the NeighbourList
+  // index space (fluid j as j, ghost k as fluid_count + k). All four columns are padded to a
+  // multiple of `block` entries with positions `far` (no particle within h of them) and index
+  // pad_index; size() is then the padded count.
+  struct Positions {
+    const float *x, *y, *z;
+    const std::uint32_t* index;
+  };
+  Positions gather_positions(const NeighbourGrid& grid, int c,
+                             std::span<const std::uint32_t> ghost_starts, const FluidFields& fluid,
+                             const FluidFields& ghosts, std::uint32_t fluid_count,
+                             std::size_t block, float far, std::uint32_t pad_index) {
+    std::array<IndexRange, 9> fluid_ranges, ghost_ranges;
+    const int nf = grid.neighbour_ranges(c, fluid_ranges);
+    const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost_ranges);
+    std::size_t total = 0;
+    for (int r = 0; r < nf; ++r) total += fluid_ranges[r].end - fluid_ranges[r].begin;
+    for (int r = 0; r < ng; ++r) total += ghost_ranges[r].end - ghost_ranges[r].begin;
+    const std::size_t padded = (total + block - 1) / block * block;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (columns_[k].size() < padded) columns_[k].resize(std::max(padded, 2 * columns_[k].size()));
+    if (indices_.size() < padded) indices_.resize(std::max(padded, 2 * indices_.size()));
+    float *x = columns_[0].data(), *y = columns_[1].data(), *z = columns_[2].data();
+    std::uint32_t* index = indices_.data();
+    std::size_t at = 0;
+    const auto take = [&](const FluidFields& from, IndexRange r, std::uint32_t shift) {
+      const std::uint32_t len = r.end - r.begin;
+      std::memcpy(x + at, from.x.data() + r.begin, len * sizeof(float));
+      std::memcpy(y + at, from.y.data() + r.begin, len * sizeof(float));
+      std::memcpy(z + at, from.z.data() + r.begin, len * sizeof(float));
+      const std::uint32_t first = r.begin + shift;
+      for (std::uint32_t q = 0; q < len; ++q) index[at + q] = first + q;
+      at += len;
+    };
+    for (int r = 0; r < nf; ++r) take(fluid, fluid_ranges[r], 0);
+    for (int r = 0; r < ng; ++r) take(ghosts, ghost_ranges[r], fluid_count);
+    for (; at < padded; ++at) {
+      x[at] = y[at] = z[at] = far;
+      index[at] = pad_index;
+    }
+    size_ = padded;
+    return {x, y, z, index};
+  }
+  // Per-thread scratch of at least `count` indices (valid until the next call).
+  std::uint32_t* scratch(std::size_t count) {
+    if (scratch_.size() < count) scratch_.resize(std::max(count, 2 * scratch_.size()));
+    return scratch_.data();
+  }
+
  private:
   static float* copy(float* dst, const float* src, IndexRange r) {
     const std::size_t len = r.end - r.begin;
@@ -80,6 +130,7 @@ class CandidateBuffer {
     return dst + len;
   }
   std::array<std::vector<float>, kMaxColumns> columns_;
+  std::vector<std::uint32_t> indices_, scratch_;
   std::size_t size_ = 0;
 };
 

@@ -81,6 +81,8 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3f> surface_accel;
   Kernels kernels{1.0f};
   WallGhosts ghosts;
+  NeighbourList neighbours;
+  std::vector<PairRecord> records;
   SurfaceFields surface_fields;
   std::optional<SurfaceCalibration> surface;  // measured by the first sub-step with sigma > 0
   DfsphFields dfsph;
@@ -168,7 +170,9 @@ StageContext Simulation::Impl::context(const Container& box) {
                       .ghosts = ghosts,
                       .surface = surface_fields,
                       .surface_weight = constants.weight,
-                      .surface_layer_length = constants.layer_length_h};
+                      .surface_layer_length = constants.layer_length_h,
+                      .neighbours = &neighbours,
+                      .records = &records};
 }
 
 // One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.

@@ -10,6 +10,7 @@
 #include "container.h"
 #include "kernels.h"
 #include "neighbour_grid.h"
+#include "neighbour_list.h"
 #include "sph/parameters.h"
 #include "sph/particles.h"
 #include "wall_ghosts.h"
@@ -42,6 +43,10 @@ struct StageContext {
   SurfaceFields& surface;
   float surface_weight;        // weight for the missing gas side (surface_calibration.h)
   float surface_layer_length;  // |n| h of a flat face's outer layer (surface_calibration.h)
+  // Where compute_density puts the sub-step's neighbour lists (neighbour_list.h), which
+  // compute_forces reads; null in set-ups that run no force pass (none are built then).
+  NeighbourList* neighbours = nullptr;
+  std::vector<PairRecord>* records = nullptr;  // compute_forces' packed neighbour attributes
 };
 
 // Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the
@@ -50,7 +55,8 @@ void sort_by_cell(StageContext& ctx);
 
 // rho_i = m sum_j W(r_ij) (kernels.h: DensityKernel, poly6 with a cusp inside h/sqrt(5)) (self and
 // wall ghosts included); p_i = k (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is
-// on. Fills inv_density and pressure_density for the later gathers.
+// on. Fills inv_density and pressure_density for the later gathers, and ctx.neighbours (when set)
+// with every particle's neighbours within h.
 void compute_density(StageContext& ctx);
 
 // Continuum surface force on the colour field c = sum_j (m/rho0) W_poly6: n = grad c; in the
