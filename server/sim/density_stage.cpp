@@ -109,7 +109,7 @@ void candidate_pass(const CandidateBuffer::Positions& cand, std::size_t m, const
 void sort_by_cell(StageContext& ctx) {
   Particles& ps = ctx.particles;
   ctx.grid.build(ps.position, ctx.kernels.poly6.h, ctx.order);
-  ps.reorder(ctx.order);
+  ps.reorder(ctx.order, ctx.reorder_scratch);
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   ctx.fields.resize(ps.size());
   FluidFields& f = ctx.fields;

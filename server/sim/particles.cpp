@@ -2,18 +2,23 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace sph {
 namespace {
 
-// new[i] = old[order[i]]; the scratch vector is swapped in, so the old storage is released.
-template <class T>
-void permute(std::vector<T>& values, std::span<const std::uint32_t> order) {
-  std::vector<T> out(order.size());
+// out[i] = values[order[i]] for every array at once (one parallel loop), then the arrays swap
+// their storage with out's.
+template <class... T>
+void permute(std::span<const std::uint32_t> order, std::pair<std::vector<T>*, std::vector<T>*>... arrays) {
+  (arrays.second->resize(order.size()), ...);
   const std::ptrdiff_t n = std::ptrdiff_t(order.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t i = 0; i < n; ++i) out[i] = values[order[i]];
-  values.swap(out);
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::uint32_t from = order[i];
+    (((*arrays.second)[i] = (*arrays.first)[from]), ...);
+  }
+  (arrays.first->swap(*arrays.second), ...);
 }
 
 }  // namespace
@@ -28,19 +33,19 @@ void Particles::resize(std::size_t n) {
   dfsph_divergence_kappa.resize(n, 0.0f);
 }
 
-void Particles::reorder(std::span<const std::uint32_t> order) {
+void Particles::reorder(std::span<const std::uint32_t> order, Particles* scratch) {
   if (order.size() != size())
     throw std::invalid_argument("Particles::reorder: permutation has " +
                                 std::to_string(order.size()) + " entries for " +
                                 std::to_string(size()) + " particles");
+  Particles local;
+  Particles& out = scratch != nullptr && scratch != this ? *scratch : local;
   // Every attribute array is permuted here and nowhere else, so they cannot drift apart.
-  permute(position, order);
-  permute(velocity, order);
-  permute(accel, order);
-  permute(density, order);
-  permute(pressure, order);
-  permute(dfsph_density_kappa, order);
-  permute(dfsph_divergence_kappa, order);
+  permute(order, std::pair{&position, &out.position}, std::pair{&velocity, &out.velocity},
+          std::pair{&accel, &out.accel}, std::pair{&density, &out.density},
+          std::pair{&pressure, &out.pressure},
+          std::pair{&dfsph_density_kappa, &out.dfsph_density_kappa},
+          std::pair{&dfsph_divergence_kappa, &out.dfsph_divergence_kappa});
 }
 
 }  // namespace sph

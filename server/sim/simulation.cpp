@@ -83,6 +83,7 @@ struct Simulation::Impl {
   WallGhosts ghosts;
   NeighbourList neighbours;
   std::vector<PairRecord> records;
+  Particles reorder_scratch;
   SurfaceFields surface_fields;
   std::optional<SurfaceCalibration> surface;  // measured by the first sub-step with sigma > 0
   DfsphFields dfsph;
@@ -172,7 +173,8 @@ StageContext Simulation::Impl::context(const Container& box) {
                       .surface_weight = constants.weight,
                       .surface_layer_length = constants.layer_length_h,
                       .neighbours = &neighbours,
-                      .records = &records};
+                      .records = &records,
+                      .reorder_scratch = &reorder_scratch};
 }
 
 // One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.

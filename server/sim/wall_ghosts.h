@@ -43,9 +43,13 @@ struct WallGhosts {
   void copy_from_sources(const FluidFields& fluid);
 
  private:
-  std::vector<Eigen::Vector3f> scratch_position_, scratch_velocity_;
-  std::vector<std::uint32_t> scratch_source_, scratch_cell_;
-  std::vector<std::uint8_t> scratch_flips_;
+  struct Draft {  // a ghost before the sort by cell
+    Eigen::Vector3f position, velocity;
+    std::uint32_t source, cell;
+    std::uint8_t flips;
+  };
+  std::vector<std::vector<Draft>> drafts_;     // per thread
+  std::vector<std::uint32_t> thread_counts_;  // threads x cells, for the parallel scatter
 };
 
 }  // namespace sph

@@ -25,8 +25,10 @@ struct Particles {
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);
   void clear() { resize(0); }
-  // Applies the permutation new[i] = old[order[i]] to every array.
-  void reorder(std::span<const std::uint32_t> order);
+  // Applies the permutation new[i] = old[order[i]] to every array. With scratch, the new arrays
+  // are built in scratch's storage and the old ones are left there for the next call, so that a
+  // reorder every sub-step allocates (and page-faults) nothing once scratch has grown.
+  void reorder(std::span<const std::uint32_t> order, Particles* scratch = nullptr);
   const float* position_data() const { return position.empty() ? nullptr : position[0].data(); }
 };
 
