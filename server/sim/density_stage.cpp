@@ -147,11 +147,12 @@ void compute_density(StageContext& ctx) {
     const std::size_t m = buf.size();
     const std::uint32_t begin = ctx.grid.cell_begin(c), end = ctx.grid.cell_end(c);
     NeighbourList::Writer* writer = lists ? &lists->writer(omp_get_thread_num()) : nullptr;
-    constexpr int kGroup = 4;  // particles per candidate pass
+    constexpr int kGroup = 4;  // particles per candidate pass (the cell's last: 2, 1)
     const std::size_t stride = m + kBlock;
     std::uint32_t* scratch = writer ? buf.scratch(kGroup * stride) : nullptr;
-    for (std::uint32_t i0 = begin; i0 < end; i0 += kGroup) {
-      const int group = int(std::min<std::uint32_t>(kGroup, end - i0));
+    for (std::uint32_t i0 = begin; i0 < end;) {
+      const std::uint32_t left = end - i0;
+      const int group = left >= 4 ? 4 : left >= 2 ? 2 : 1;
       DensitySums sums[kGroup];
       const auto pass = [&]<int P>() {
         if (writer)
@@ -161,7 +162,6 @@ void compute_density(StageContext& ctx) {
       };
       switch (group) {
         case 4: pass.template operator()<4>(); break;
-        case 3: pass.template operator()<3>(); break;
         case 2: pass.template operator()<2>(); break;
         default: pass.template operator()<1>(); break;
       }
@@ -197,6 +197,7 @@ void compute_density(StageContext& ctx) {
         f.inv_density[i] = 1.0f / rho;
         f.pressure_density[i] = p_i / rho;
       }
+      i0 += std::uint32_t(group);
     }
   });
   if (lists != nullptr) lists->finish();

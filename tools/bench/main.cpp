@@ -3,6 +3,7 @@
 // second and the time per stage. Figures are wall-clock on a possibly shared machine: run it
 // with OMP_NUM_THREADS set and report the load alongside.
 #include <omp.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -22,8 +23,17 @@ struct Result {
   int steps = 0;
   long substeps = 0;
   double seconds = 0;
+  double cpu_seconds = 0;  // CPU time of the process (all threads) over the timed steps
   std::array<double, sph::kStageCount> stage_ms{};
 };
+
+// CPU seconds of the whole process, all threads: on a shared machine the wall time includes the
+// time the threads waited for a core, the CPU time does not.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 double load_average() {
   std::ifstream f("/proc/loadavg");
@@ -42,6 +52,7 @@ Result run(long particles, int steps, int warmup, bool surface_tension, double s
   Result r;
   r.particles = sim.particles().size();
   r.steps = steps;
+  const double cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) {
     const sph::StepStats& s = sim.step();
@@ -49,6 +60,7 @@ Result run(long particles, int steps, int warmup, bool surface_tension, double s
     for (int i = 0; i < sph::kStageCount; ++i) r.stage_ms[i] += s.stage_ms[i];
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_seconds = process_cpu_seconds() - cpu0;
   return r;
 }
 
@@ -139,10 +151,12 @@ int main(int argc, char** argv) {
       if (json) {
         std::printf(
             "{\"particles\": %zu, \"steps\": %d, \"substeps\": %ld, \"seconds\": %.4f, "
-            "\"particle_steps_per_s\": %.0f, \"threads\": %d, \"load_average\": %.2f, "
+            "\"particle_steps_per_s\": %.0f, \"cpu_seconds\": %.4f, "
+            "\"particle_steps_per_cpu_s\": %.0f, \"threads\": %d, \"load_average\": %.2f, "
             "\"ms_per_substep\": {\"neighbours\": %.3f, \"density\": %.3f, \"colour_field\": "
             "%.3f, \"forces\": %.3f, \"integrate\": %.3f, \"boundary\": %.3f}}\n",
-            r.particles, r.steps, r.substeps, r.seconds, rate, omp_get_max_threads(),
+            r.particles, r.steps, r.substeps, r.seconds, rate, r.cpu_seconds,
+            double(r.particles) * double(r.substeps) / r.cpu_seconds, omp_get_max_threads(),
             load_average(), ms(sph::Stage::neighbours), ms(sph::Stage::density),
             ms(sph::Stage::colour_field), ms(sph::Stage::forces), ms(sph::Stage::integrate),
             ms(sph::Stage::boundary));
