@@ -44,7 +44,8 @@ inline Column column(const FluidFields& fluid, const FluidFields& ghosts,
 template <std::size_t N>
 using Gathered = std::array<const float*, N>;
 
-class CandidateBuffer {
+// Aligned to a cache line so that two threads' buffers (neighbours in a vector) share none.
+class alignas(64) CandidateBuffer {
  public:
   static constexpr std::size_t kMaxColumns = 8;
 

@@ -41,7 +41,8 @@ class NeighbourList {
 
   // Building, in three steps: start(); from each OpenMP thread, append() each particle's list
   // to that thread's writer; then finish().
-  class Writer {
+  // One cache line or more each, so that two threads' writers never share one.
+  class alignas(64) Writer {
    public:
     // Particle i's list is the `count` indices at src; src must be readable up to count rounded
     // up to kPadding (what lies beyond count there is replaced by the padding).
