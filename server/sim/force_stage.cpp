@@ -15,24 +15,32 @@ namespace {
 // with nothing to give; the loops mask it out by r < h like any pair beyond h.
 constexpr float kFar = 1e15f;
 
-// The packed attributes of every index of the neighbour lists (neighbour_list.h: PairRecord).
-void pack_records(const FluidFields& f, const FluidFields& g, std::size_t n, std::size_t ghosts,
-                  bool velocities, std::vector<PairRecord>& records) {
+// The packed attributes of every index of the neighbour lists (neighbour_list.h: PairRecord):
+// the fluid's velocities straight from the particles, the ghosts' from their fields.
+void pack_records(const Particles& ps, const FluidFields& f, const FluidFields& g,
+                  std::size_t ghosts, bool velocities, std::vector<PairRecord>& records) {
+  const std::size_t n = ps.size();
   records.resize(n + ghosts + 1);
   const std::ptrdiff_t total = std::ptrdiff_t(n + ghosts);
 #pragma omp parallel for schedule(static) if (total > 20000)
   for (std::ptrdiff_t j = 0; j < total; ++j) {
-    const bool fluid = std::size_t(j) < n;
-    const FluidFields& src = fluid ? f : g;
-    const std::size_t k = fluid ? std::size_t(j) : std::size_t(j) - n;
     PairRecord& r = records[std::size_t(j)];
-    r.x = src.x[k], r.y = src.y[k], r.z = src.z[k];
-    r.inv_density = src.inv_density[k];
-    r.pressure_density = src.pressure_density[k];
-    if (velocities)
-      r.vx = src.vx[k], r.vy = src.vy[k], r.vz = src.vz[k];
-    else
-      r.vx = r.vy = r.vz = 0;
+    if (std::size_t(j) < n) {
+      r.x = f.x[j], r.y = f.y[j], r.z = f.z[j];
+      r.inv_density = f.inv_density[j];
+      r.pressure_density = f.pressure_density[j];
+      const Eigen::Vector3f v = velocities ? ps.velocity[j] : Eigen::Vector3f::Zero();
+      r.vx = v.x(), r.vy = v.y(), r.vz = v.z();
+    } else {
+      const std::size_t k = std::size_t(j) - n;
+      r.x = g.x[k], r.y = g.y[k], r.z = g.z[k];
+      r.inv_density = g.inv_density[k];
+      r.pressure_density = g.pressure_density[k];
+      if (velocities)
+        r.vx = g.vx[k], r.vy = g.vy[k], r.vz = g.vz[k];
+      else
+        r.vx = r.vy = r.vz = 0;
+    }
   }
   records.back() = PairRecord{kFar, kFar, kFar, 0, 0, 0, 0, 0};
 }
@@ -194,18 +202,8 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
 void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension) {
   if (ctx.neighbours == nullptr || ctx.records == nullptr)
     throw std::logic_error("compute_forces: the StageContext has no neighbour lists to read");
-  Particles& ps = ctx.particles;
-  FluidFields& f = ctx.fields;
-  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-  if (with_viscosity) {
-#pragma omp parallel for schedule(static) if (n > 20000)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      f.vx[i] = ps.velocity[i].x();
-      f.vy[i] = ps.velocity[i].y();
-      f.vz[i] = ps.velocity[i].z();
-    }
-  }
-  pack_records(f, ctx.ghosts.fields, ps.size(), ctx.ghosts.size(), with_viscosity, *ctx.records);
+  pack_records(ctx.particles, ctx.fields, ctx.ghosts.fields, ctx.ghosts.size(), with_viscosity,
+               *ctx.records);
   if (with_viscosity)
     force_loop<true>(ctx, with_surface_tension);
   else

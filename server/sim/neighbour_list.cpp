@@ -23,7 +23,6 @@ void NeighbourList::start(std::uint32_t fluid, std::uint32_t ghosts, int threads
                                 " threads (1 to 255 are supported)");
   fluid_ = fluid;
   ghosts_ = ghosts;
-  begin_.resize(fluid);
   count_.resize(fluid);
   offset_.resize(fluid);
   thread_.resize(fluid);
@@ -40,11 +39,8 @@ void NeighbourList::start(std::uint32_t fluid, std::uint32_t ghosts, int threads
 }
 
 void NeighbourList::finish() {
-  std::vector<const std::uint32_t*> base(writers_.size());
-  for (std::size_t t = 0; t < writers_.size(); ++t) base[t] = writers_[t].storage_.get();
-  const std::ptrdiff_t n = std::ptrdiff_t(fluid_);
-#pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t i = 0; i < n; ++i) begin_[i] = base[thread_[i]] + offset_[i];
+  base_.resize(writers_.size());
+  for (std::size_t t = 0; t < writers_.size(); ++t) base_[t] = writers_[t].storage_.get();
 }
 
 std::size_t NeighbourList::pair_count() const {

@@ -30,9 +30,9 @@ class NeighbourList {
   std::uint32_t ghost_count() const { return ghosts_; }
   std::uint32_t dummy() const { return fluid_ + ghosts_; }
   // The neighbours of fluid particle i (self included), without the padding.
-  std::span<const std::uint32_t> of(std::uint32_t i) const { return {begin_[i], count_[i]}; }
+  std::span<const std::uint32_t> of(std::uint32_t i) const { return {padded(i), count_[i]}; }
   // The same list with its padding: padded_count(i) is a multiple of kPadding, >= count.
-  const std::uint32_t* padded(std::uint32_t i) const { return begin_[i]; }
+  const std::uint32_t* padded(std::uint32_t i) const { return base_[thread_[i]] + offset_[i]; }
   std::uint32_t padded_count(std::uint32_t i) const {
     return (count_[i] + kPadding - 1) / kPadding * kPadding;
   }
@@ -40,7 +40,7 @@ class NeighbourList {
   std::size_t pair_count() const;
 
   // Building, in three steps: start(); from each OpenMP thread, append() each particle's list
-  // to that thread's writer; then finish().
+  // to that thread's writer; then finish() (serial: it notes where each writer's storage is).
   // One cache line or more each, so that two threads' writers never share one.
   class alignas(64) Writer {
    public:
@@ -77,7 +77,7 @@ class NeighbourList {
 
  private:
   std::uint32_t fluid_ = 0, ghosts_ = 0;
-  std::vector<const std::uint32_t*> begin_;  // per particle, valid after finish()
+  std::vector<const std::uint32_t*> base_;  // per writer, its storage (set by finish())
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> offset_;       // per particle, into its writer's storage
   std::vector<std::uint8_t> thread_;        // per particle, the writer that holds it
