@@ -16,6 +16,7 @@ v1::State make_state(const SimState& s) {
   out.set_protocol_version(net::kProtocolVersion);
   out.set_revision(s.revision);
   out.set_compact_format_version(net::kCompactFormatVersion);
+  out.set_compact_mesh_format_version(net::kCompactMeshFormatVersion);
   out.set_paused(s.paused);
   out.set_scene_name(s.sim.scene().name);
   net::fill_parameters(s.sim.parameters(), s.in_effect, s.server, out);
@@ -72,6 +73,7 @@ std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   s.sim = std::move(next);
   s.in_effect = s.sim.parameters();
   s.server = server;
+  ++s.generation;
   return std::nullopt;
 }
 
@@ -106,6 +108,7 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
         case v1::Command::kRestart:
           s.sim.restart();
           s.in_effect = s.sim.parameters();
+          ++s.generation;
           out.changed = true;
           break;
         case v1::Command::kPause:

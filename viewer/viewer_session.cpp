@@ -32,11 +32,13 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed) {
   return viewer_topics(mode == DrawMode::mesh, colour_by_speed && mode != DrawMode::surface);
 }
 
-std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice) {
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice,
+                                    bool compact_mesh) {
   if (!choice.compact) return viewer_topics(mode, colour_by_speed);
   std::set<std::string> topics{std::string(net::kTopicState)};
   topics.insert(net::compact_topic(colour_by_speed && mode != DrawMode::surface, choice.divider));
-  if (mode == DrawMode::mesh) topics.insert(std::string(net::kTopicMesh));
+  if (mode == DrawMode::mesh)
+    topics.insert(std::string(compact_mesh ? net::kTopicCompactMesh : net::kTopicMesh));
   return topics;
 }
 
@@ -72,7 +74,8 @@ ViewerSession::~ViewerSession() = default;
 void ViewerSession::resubscribe() {
   FrameChoice effective = choice_;
   effective.compact = compact_subscribed();
-  subscriber_.set_topics(viewer_topics(draw_mode_, colour_by_speed_, effective));
+  subscriber_.set_topics(
+      viewer_topics(draw_mode_, colour_by_speed_, effective, !server_lacks_compact_mesh_));
   link_.compact = effective.compact;
   link_.divider = effective.compact ? choice_.divider : 1;
   last_sequence_.reset();  // a new stream: its first frame starts the count afresh
@@ -113,12 +116,27 @@ void ViewerSession::count_link(const net::Published& msg, Clock::time_point now)
 }
 
 void ViewerSession::adapt_rate(Clock::time_point now) {
-  if (!choice_.auto_rate || !compact_subscribed()) return;
+  // Float32 frames that the link drops give way to compact ones (lower precision, a quarter of
+  // the bytes); compact frames that it drops, to every second frame (a lower rate).
+  if (!choice_.auto_rate) return;
+  const bool float32 = !choice_.compact && !server_lacks_compact_;
+  if (!float32 && !compact_subscribed()) return;
   if (rate_window_start_ == Clock::time_point{}) rate_window_start_ = last_miss_ = now;
   if (now - rate_window_start_ < settings_.rate_window) return;
   const std::uint64_t expected = window_received_ + window_missed_;
   const bool lossy =
       expected >= 4 && window_missed_ > settings_.miss_share * static_cast<double>(expected);
+  if (float32) {
+    rate_window_start_ = now;
+    window_received_ = window_missed_ = 0;
+    if (!lossy) return;
+    choice_.compact = true;
+    choice_.divider = 1;
+    last_miss_ = now;
+    link_.note = "float32 frames were missed: receiving compact frames (--fixed-rate keeps float32)";
+    resubscribe();
+    return;
+  }
   int divider = choice_.divider;
   if (lossy && divider < net::kCompactDividers.back()) {
     divider *= 2;  // the link cannot carry this rate: ask for half as many frames
@@ -206,7 +224,10 @@ void ViewerSession::take_published(Clock::time_point now) {
       ++particle_generation_;
     }
   }
-  if (auto m = latest.find(std::string(net::kTopicMesh)); m != latest.end() && mesh_visible()) {
+  // The compact mesh arrives decoded into the float32 layout; either topic fills the mesh.
+  for (std::string_view topic : {net::kTopicMesh, net::kTopicCompactMesh}) {
+    auto m = latest.find(std::string(topic));
+    if (m == latest.end() || !mesh_visible()) continue;
     if (auto* frame = std::get_if<sph::v1::MeshFrame>(&m->second.body)) {
       mesh_ = std::move(*frame);
       ++mesh_generation_;
@@ -229,15 +250,26 @@ std::string ViewerSession::subscribed_particle_topic() const {
 void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
   // A server whose State names no compact format we read (an older one, or a newer format) gets
   // asked for float32 frames instead, and the HUD says why.
+  // Compact meshes likewise (a server may offer compact frames but no compact meshes).
   const bool lacks = state.compact_format_version() != net::kCompactFormatVersion;
-  if (choice_.compact && lacks != server_lacks_compact_) {
+  const bool lacks_mesh = state.compact_mesh_format_version() != net::kCompactMeshFormatVersion;
+  if (lacks != server_lacks_compact_ || lacks_mesh != server_lacks_compact_mesh_) {
     server_lacks_compact_ = lacks;
-    link_.note = lacks ? "server offers compact frames v" +
-                             std::to_string(state.compact_format_version()) +
-                             " (0: none), this viewer reads v" +
-                             std::to_string(net::kCompactFormatVersion) + ": receiving float32"
-                       : "";
-    resubscribe();
+    server_lacks_compact_mesh_ = lacks_mesh;
+    if (!choice_.compact)
+      ;  // float32 chosen: nothing to say, but adapt_rate knows whether compact is on offer
+    else if (lacks)
+      link_.note = "server offers compact frames v" +
+                   std::to_string(state.compact_format_version()) + " (0: none), this viewer reads v" +
+                   std::to_string(net::kCompactFormatVersion) + ": receiving float32";
+    else if (lacks_mesh)
+      link_.note = "server offers compact meshes v" +
+                   std::to_string(state.compact_mesh_format_version()) +
+                   " (0: none), this viewer reads v" +
+                   std::to_string(net::kCompactMeshFormatVersion) + ": float32 meshes";
+    else
+      link_.note.clear();
+    if (choice_.compact) resubscribe();
   }
   // The state topic of one server is in order, so a revision going backwards there means a new
   // server; a reply may be overtaken by a published state and is then simply stale. may_steer is

@@ -42,16 +42,19 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed);
 
 // How the particle frames travel: float32 (exact) or compact (common/compact_codec.h), and for
 // compact frames every Nth published frame (net::kCompactDividers). With auto_rate the session
-// doubles N while it misses frames and halves it again after a quiet spell (FrameChoice is the
-// start).
+// lowers what it asks for while it misses frames: float32 gives way to compact frames (for good:
+// precision is not raised again), compact frames double N, and N is halved again after a quiet
+// spell (FrameChoice is the start).
 struct FrameChoice {
   bool compact = false;
   int divider = 1;
   bool auto_rate = false;
 };
 // The topics for a drawing mode and frame choice; with compact frames the particle topic is
-// net::compact_topic(speeds, divider).
-std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice);
+// net::compact_topic(speeds, divider) and the mesh the compact mesh (net::kTopicCompactMesh)
+// unless `compact_mesh` is false (a server that publishes none).
+std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const FrameChoice& choice,
+                                    bool compact_mesh = true);
 
 // What the link delivers, for the HUD.
 struct LinkStats {
@@ -122,6 +125,7 @@ class ViewerSession {
   // one succeeded (a refused set is kept by its slider, Slider::error).
   const std::string& last_command_error() const { return last_command_error_; }
   std::uint64_t dropped_messages() const { return subscriber_.dropped(); }
+  const std::string& last_drop_reason() const { return subscriber_.last_drop_reason(); }
   const LinkStats& link() const { return link_; }
   const FrameChoice& frame_choice() const { return choice_; }
   void set_frame_choice(const FrameChoice& choice);
@@ -158,6 +162,7 @@ class ViewerSession {
 
   FrameChoice choice_;
   bool server_lacks_compact_ = false;  // its State says it publishes no compact frames we read
+  bool server_lacks_compact_mesh_ = false;  // nor compact meshes we read
   LinkStats link_;
   std::optional<std::uint64_t> last_sequence_;
   Clock::time_point bytes_window_start_{};

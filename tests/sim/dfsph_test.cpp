@@ -9,6 +9,7 @@
 #include "dfsph_solver.h"
 #include "fluid_fill.h"
 #include "sph/parameters.h"
+#include "sph/simulation.h"
 
 namespace sph {
 namespace {
@@ -46,8 +47,8 @@ struct Cluster {
   }
   // side^3 particles at spacing d = h/2, positions jittered by jitter*d, velocities by speed.
   Cluster(int side, float jitter, float speed, unsigned seed = 5) {
-    const float h = kernels.density.h, d = h / 2;
-    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.density);
+    const float h = kernels.cubic.h, d = h / 2;
+    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.cubic);
     params.solver = double(Solver::dfsph);
     box.half_size = Eigen::Vector3f::Constant(10.0f);
     buffers.resize(std::size_t(std::max(1, omp_get_max_threads())));
@@ -64,14 +65,14 @@ struct Cluster {
         }
     StageContext c = ctx();
     sort_by_cell(c);
-    compute_density(c);
+    compute_density(c, kernels.cubic);
     compute_alpha(c, df);
   }
   // sum_j m (v_i - v_j) . grad W_ij by the scalar kernel, in double.
   double rate(std::size_t i) const {
     double sum = 0;
     for (std::size_t j = 0; j < ps.size(); ++j) {
-      const Eigen::Vector3f g = kernels.density.gradient(ps.position[i] - ps.position[j]);
+      const Eigen::Vector3f g = kernels.cubic.gradient(ps.position[i] - ps.position[j]);
       sum += mass * double((ps.velocity[i] - ps.velocity[j]).dot(g));
     }
     return sum;
@@ -92,7 +93,7 @@ TEST(Dfsph, AlphaMatchesTheDirectSum) {
     double squares = 0;
     for (std::size_t j = 0; j < c.ps.size(); ++j) {
       const Eigen::Vector3d g =
-          (c.mass * c.kernels.density.gradient(c.ps.position[i] - c.ps.position[j])).cast<double>();
+          (c.mass * c.kernels.cubic.gradient(c.ps.position[i] - c.ps.position[j])).cast<double>();
       sum += g;
       squares += g.squaredNorm();
     }
@@ -102,6 +103,27 @@ TEST(Dfsph, AlphaMatchesTheDirectSum) {
     ++checked;
   }
   EXPECT_EQ(checked, 216);
+}
+
+// The solver's density pass against the direct sum of the cubic spline, and rho0 inside a
+// lattice at rest (the mass calibrated to that kernel).
+TEST(Dfsph, DensityIsTheCubicSplineSum) {
+  Cluster c(6, 0.2f, 0.0f);
+  for (std::size_t i = 0; i < c.ps.size(); ++i) {
+    double sum = 0;
+    for (std::size_t j = 0; j < c.ps.size(); ++j)
+      sum += c.mass * c.kernels.cubic.value((c.ps.position[i] - c.ps.position[j]).squaredNorm());
+    EXPECT_NEAR(c.ps.density[i], sum, 2e-4 * sum) << "particle " << i;
+  }
+  Cluster lattice(7, 0.0f, 0.0f);
+  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3 * lattice.kernels.cubic.h / 2);
+  int found = 0;
+  for (std::size_t i = 0; i < lattice.ps.size(); ++i)
+    if ((lattice.ps.position[i] - centre).norm() < 1e-5f) {
+      EXPECT_NEAR(lattice.ps.density[i], 1000.0f, 0.01f);
+      ++found;
+    }
+  EXPECT_EQ(found, 1);
 }
 
 TEST(Dfsph, LoneParticleHasNoAlpha) {
@@ -132,7 +154,7 @@ TEST(Dfsph, DivergenceSolveLowersTheDivergenceAndKeepsMomentum) {
 TEST(Dfsph, DensitySolveReachesItsTolerance) {
   // A cluster squeezed by an inward velocity field: the predicted density after dt is too high.
   Cluster c(8, 0.05f, 0.0f);
-  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+  const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.cubic.h / 2);
   for (std::size_t i = 0; i < c.ps.size(); ++i)
     c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
   StageContext ctx = c.ctx();
@@ -153,7 +175,7 @@ TEST(Dfsph, WarmStartCutsIterations) {
   // The same compression solved twice from the same state: the second time starting from the
   // first solve's stiffness needs fewer corrections.
   auto squeeze = [](Cluster& c) {
-    const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.density.h / 2);
+    const Eigen::Vector3f centre = Eigen::Vector3f::Constant(3.5f * c.kernels.cubic.h / 2);
     for (std::size_t i = 0; i < c.ps.size(); ++i)
       c.ps.velocity[i] = -2.0f * (c.ps.position[i] - centre);
   };
@@ -189,6 +211,56 @@ TEST(Dfsph, BadSolverSettingsAreRefused) {
   EXPECT_TRUE(check_parameter("wall_slip", 1.5).has_value());
   EXPECT_FALSE(check_parameter("dfsph_max_iterations", 50).has_value());
   EXPECT_EQ(choice_name("solver", 1), "dfsph");
+}
+
+}  // namespace
+}  // namespace sph
+
+namespace sph {
+namespace {
+
+// A column at rest under DFSPH (Bender & Koschier 2017) in a closed box: it must stay at rest
+// (no creeping speed), its density at the solver's tolerance, and its pressure hydrostatic,
+// p = rho0 g (H - y), on average over the last 0.2 s (a single step's pressure carries the solve's
+// residual, which at the tolerance is a smooth mode: docs/design.md, "DFSPH").
+TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.2f, 0.6f, 0.2f};
+  scene.blocks = {FluidBlock{{-0.1f, -0.3f, -0.1f}, {0.1f, 0.0f, 0.1f}, {0, 0, 0}}};
+  scene.params.particle_count = 3000;
+  scene.params.surface_tension = 0;
+  scene.params.rotation_speed = 0;
+  scene.params.solver = double(Solver::dfsph);
+  Simulation sim(scene);
+  const Particles& ps = sim.particles();
+  const double g = scene.params.gravity, rho0 = scene.params.rest_density;
+  const double floor = -0.3, H = 0.3;
+  double scale_sum = 0, worst_rms = 0, worst_density = 0;
+  int samples = 0;
+  while (sim.time() < 0.6) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.particles_outside, 0);
+    if (sim.time() < 0.4) continue;
+    double v2 = 0, pn = 0, pd = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      v2 += ps.velocity[i].squaredNorm();
+      worst_density = std::max(worst_density, double(ps.density[i]) / rho0 - 1);
+      const double depth = H - (ps.position[i].y() - floor);
+      if (depth < 0.3 * H) continue;  // the solve's pressure near the free surface is noise
+      const double hydro = rho0 * g * depth;
+      pn += ps.pressure[i] * hydro;
+      pd += hydro * hydro;
+    }
+    worst_rms = std::max(worst_rms, std::sqrt(v2 / double(ps.size())));
+    scale_sum += pn / pd;
+    ++samples;
+  }
+  ASSERT_GT(samples, 10);
+  // Measured (3211 particles, 2 threads): RMS speed 0.009-0.011 m/s, density at most 0.03%
+  // above rho0, mean pressure scale 0.96-0.99.
+  EXPECT_LT(worst_rms, 0.01 * std::sqrt(g * H));
+  EXPECT_LT(worst_density, 0.005);
+  EXPECT_NEAR(scale_sum / samples, 1.0, 0.08);
 }
 
 }  // namespace

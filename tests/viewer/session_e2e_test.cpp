@@ -289,7 +289,10 @@ TEST(ViewerTopics, CompactFramesTakeTheCompactTopicOfTheChosenRate) {
   EXPECT_EQ(viewer_topics(DrawMode::particles, false, every2), (S{"state", "compact/plain/2"}));
   EXPECT_EQ(viewer_topics(DrawMode::particles, true, every2), (S{"state", "compact/speed/2"}));
   EXPECT_EQ(viewer_topics(DrawMode::surface, true, every2), (S{"state", "compact/plain/2"}));
-  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2), (S{"state", "compact/plain/2", "mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2),
+            (S{"state", "compact/plain/2", "compact/mesh"}));
+  EXPECT_EQ(viewer_topics(DrawMode::mesh, false, every2, /*compact_mesh=*/false),
+            (S{"state", "compact/plain/2", "mesh"}));
   EXPECT_EQ(viewer_topics(DrawMode::mesh, true, FrameChoice{}),
             viewer_topics(DrawMode::mesh, true));
 }
@@ -321,6 +324,24 @@ TEST(ViewerSession, AsksForCompactFramesAndDrawsTheirDecodedPositions) {
   EXPECT_FALSE(session.link().compact);
 }
 
+TEST(ViewerSession, CompactFramesBringCompactMeshes) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--set", "mesh_rate=20"});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{true, 1, false};
+  ViewerSession session(settings);
+  session.set_draw_mode(DrawMode::mesh);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicCompactMesh)), 1u);
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 0u);
+  ASSERT_TRUE(eventually([&] { return session.mesh() != nullptr; }, 20s,
+                         [&] { session.update(); }));
+  const auto* mesh = session.mesh();
+  EXPECT_GT(mesh->triangle_count(), 0u);
+  EXPECT_EQ(mesh->vertices().size(), mesh->vertex_count() * 12u);
+  EXPECT_EQ(mesh->normals().size(), mesh->vertex_count() * 12u);
+  EXPECT_FALSE(net::check_mesh_frame(*mesh)) << "decoded mesh fails the float checks";
+  EXPECT_TRUE(session.link().note.empty()) << session.link().note;
+}
+
 TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
   // Many frames a second, a server queue of one message per subscriber, and a viewer that stops
   // reading for a while: the link (here the viewer itself) cannot keep up, frames are missed, and
@@ -343,6 +364,27 @@ TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
   EXPECT_TRUE(lowered) << session.link().frames_missed << " frames missed";
   EXPECT_GT(session.link().frames_missed, 0u);
   EXPECT_EQ(session.topics().count(net::compact_topic(false, 1)), 0u);
+}
+
+TEST(ViewerSession, FloatFramesThatAreMissedGiveWayToCompactOnes) {
+  // As above, with float32 frames: the session lowers the precision first.
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--rate", "1000",
+                                    "--subscriber-queue", "1", "--set", "particle_count=20000"});
+  SessionSettings settings = settings_for(server.endpoints);
+  settings.frames = FrameChoice{false, 1, true};
+  settings.rate_window = 1000ms;
+  ViewerSession session(settings);
+  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 30s,
+                         [&] { session.update(); }));
+  EXPECT_FALSE(session.link().compact);
+  bool lowered = false;
+  for (int round = 0; round < 5 && !lowered; ++round) {
+    std::this_thread::sleep_for(3s);
+    lowered = eventually([&] { return session.link().compact; }, 3s, [&] { session.update(); });
+  }
+  EXPECT_TRUE(lowered) << session.link().frames_missed << " frames missed";
+  EXPECT_EQ(session.topics().count(std::string(net::kTopicParticles)), 0u);
+  EXPECT_NE(session.link().note.find("compact"), std::string::npos) << session.link().note;
 }
 
 }  // namespace

@@ -8,6 +8,9 @@
 //   - the time from a `set` command to the first frame computed with the new value.
 //   - with --link 20,100 (root only): frames per second a subscriber receives over a link limited
 //     to each rate, in a network namespace netbench makes for it and removes afterwards.
+//   - with --mesh ROUNDS: the float32 and compact mesh's bytes, the marching cubes' and the compact
+//     encoding's time, then the step rate without and with one mesh subscriber (meshes are built
+//     on the server's mesh worker, server/mesh_worker.h) in alternating windows.
 // Usage: netbench --help
 // Timings on a shared machine are noisy: run it more than once and compare.
 #include <algorithm>
@@ -16,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -31,6 +35,8 @@
 #include "command_handler.h"
 #include "compact_frame.h"
 #include "frame_builder.h"
+#include "mesh_worker.h"
+#include "wire_encode.h"
 #include "server.h"
 #include "topics.h"
 
@@ -262,6 +268,150 @@ std::vector<double> set_latency(Server& server, zmq::context_t& ctx, int repeats
   return out;
 }
 
+// --- Meshes beside the steps ---------------------------------------------------------------------
+
+// Receives meshes on its own thread and keeps their build times (MeshFrame.mesh_ms).
+class MeshSubscriber {
+ public:
+  MeshSubscriber(zmq::context_t& ctx, const std::string& endpoint) : sub_(ctx, endpoint, 4) {
+    sub_.subscribe(sph::net::kTopicMesh);
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        auto m = sub_.poll(std::chrono::milliseconds(50));
+        if (!m || !m->mesh()) continue;
+        std::lock_guard lock(mutex_);
+        ms_.push_back(m->mesh()->mesh_ms());
+      }
+    });
+  }
+  ~MeshSubscriber() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::vector<double> build_ms() {
+    std::lock_guard lock(mutex_);
+    return ms_;
+  }
+
+ private:
+  sph::net::Subscriber sub_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::vector<double> ms_;
+  std::thread thread_;
+};
+
+// Bytes of the float32 and the compact mesh of the flowing dam break, the compact encoding's time
+// (on the mesh worker, not the simulation thread) and a client's decode.
+void mesh_cost(std::size_t n, double flow_s, int repeats) {
+  SimState state(scene_with(n), n * 2, sph::server::ServerParameters{});
+  while (state.sim.time() < flow_s) state.sim.step();
+  sph::server::MeshSnapshot snap;
+  const float* xyz = state.sim.particles().position_data();
+  snap.positions.assign(xyz, xyz + 3 * state.sim.particles().size());
+  snap.settings = sph::server::mesh_settings(state);
+  sph::SurfaceMesher mesher;
+  sph::SurfaceMesh mesh;
+  std::vector<double> build, encode, decode;
+  std::size_t plain_bytes = 0, compact_bytes = 0;
+  for (int i = 0; i < repeats; ++i) {
+    build.push_back(sph::server::build_mesh(snap, mesher, mesh));
+    sph::v1::MeshFrame plain;
+    plain.set_protocol_version(sph::net::kProtocolVersion);
+    sph::net::fill_mesh(mesh, plain);
+    plain_bytes = plain.ByteSizeLong();
+    const auto a = Clock::now();
+    sph::v1::CompactMeshFrame c;
+    for (int k = 0; k < 3; ++k) c.add_box_size(snap.settings.box_size[k]);
+    sph::net::encode_compact_mesh(mesh.vertices, mesh.normals, mesh.indices,
+                                  snap.settings.grid_spacing, c);
+    const std::string bytes = c.SerializeAsString();
+    encode.push_back(ms(Clock::now() - a));
+    compact_bytes = bytes.size();
+    const auto b = Clock::now();
+    sph::v1::CompactMeshFrame parsed;
+    parsed.ParseFromString(bytes);
+    sph::v1::MeshFrame back;
+    if (auto err = sph::net::decode_compact_mesh(parsed, back)) {
+      std::cerr << "netbench: compact mesh does not decode: " << *err << "\n";
+      std::exit(1);
+    }
+    decode.push_back(ms(Clock::now() - b));
+  }
+  std::printf("\n== mesh of %zu particles at t = %.3f s (mesh_spacing %.2f h): %zu vertices, %zu "
+              "triangles ==\n",
+              state.sim.particles().size(), state.sim.time(), state.server.mesh_spacing,
+              mesh.vertex_count(), mesh.triangle_count());
+  std::printf("mesh bytes: float32 %zu, compact %zu (%.1fx smaller, %.2f bytes/vertex)\n",
+              plain_bytes, compact_bytes, double(plain_bytes) / std::max<std::size_t>(1, compact_bytes),
+              double(compact_bytes) / std::max<std::size_t>(1, mesh.vertex_count()));
+  std::printf("marching cubes %.2f ms, compact encode+serialise %.2f ms, client decode %.2f ms "
+              "(medians of %d)\n",
+              median(build), median(encode), median(decode), repeats);
+  std::fflush(stdout);
+}
+
+// The step rate without and with one mesh subscriber, in alternating windows, and the mesh build
+// time. Meshes are built on the server's mesh worker (server/mesh_worker.h) beside the steps.
+int mesh_bench(std::size_t n, double window, int threads, int rounds, double mesh_rate) {
+  ServerConfig config;
+  config.pub_endpoint = "tcp://127.0.0.1:*";
+  config.cmd_endpoint = "tcp://127.0.0.1:*";
+  config.threads = threads;
+  config.max_particles = n * 2;
+  config.parameters.mesh_rate = mesh_rate;
+  Server server(scene_with(n), config);
+  server.start();
+  zmq::context_t ctx;
+  std::vector<double> without, with, mesh_ms;
+  std::printf("\n== meshes beside the steps: %zu particles, mesh_rate %.0f Hz, %d rounds of "
+              "%.0f s windows ==\n",
+              n, mesh_rate, rounds, window);
+  // The dam break's steps grow dearer as it flows (more sub-steps), so odd rounds measure with
+  // the mesh subscriber first: the drift then favours neither side.
+  for (int round = 0; round < rounds; ++round) {
+    double got = 0;
+    const auto without_meshes = [&] {
+      without.push_back(step_rate(server, ctx, 0, window).steps_per_second);
+    };
+    const auto with_meshes = [&] {
+      MeshSubscriber meshes(ctx, server.pub_endpoint());
+      with.push_back(step_rate(server, ctx, 0, window).steps_per_second);
+      const auto ms = meshes.build_ms();
+      got = static_cast<double>(ms.size());
+      mesh_ms.insert(mesh_ms.end(), ms.begin(), ms.end());
+    };
+    if (round % 2 == 0) {
+      without_meshes();
+      with_meshes();
+    } else {
+      with_meshes();
+      without_meshes();
+    }
+    std::printf("round %d (%s first): %.3f steps/s without a mesh subscriber, %.3f with one "
+                "(%.0f meshes received)\n",
+                round, round % 2 ? "with" : "without", without.back(), with.back(), got);
+    std::fflush(stdout);
+  }
+  const auto mmm = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    char line[96];
+    if (v.empty()) return std::string("none");
+    std::snprintf(line, sizeof line, "%.3f / %.3f / %.3f", v.front(), v[v.size() / 2], v.back());
+    return std::string(line);
+  };
+  std::printf("steps/s without meshes (min / median / max): %s\n", mmm(without).c_str());
+  std::printf("steps/s with one mesh subscriber:           %s\n", mmm(with).c_str());
+  std::vector<double> ratio;
+  for (std::size_t i = 0; i < with.size() && i < without.size(); ++i)
+    if (without[i] > 0) ratio.push_back(with[i] / without[i]);
+  std::printf("with / without, per round:                  %s\n", mmm(ratio).c_str());
+  std::printf("mesh build ms (min / median / max of %zu):   %s\n", mesh_ms.size(),
+              mmm(mesh_ms).c_str());
+  server.stop();
+  return 0;
+}
+
 // --- Limited links ------------------------------------------------------------------------------
 
 const char* form_topic(int form, std::string& storage) {
@@ -406,13 +556,17 @@ constexpr const char* kUsage =
     "                limits that namespace's own loopback (tc qdisc ... tbf), runs server and\n"
     "                subscriber on 127.0.0.1 inside it and removes it afterwards; the machine's\n"
     "                own interfaces are not touched. Uses the last --particles count.\n"
-    "  --link-seconds  seconds per form and rate (8); --rate: the server's publish rate (30)\n";
+    "  --link-seconds  seconds per form and rate (8); --rate: the server's publish rate (30)\n"
+    "  --mesh ROUNDS   step rate without and with one mesh subscriber in ROUNDS pairs of\n"
+    "                windows (--window), and the mesh build time; uses the last --particles\n"
+    "                count, --mesh-rate HZ (the server's mesh_rate, default its own)\n";
 
 int main(int argc, char** argv) {
   std::vector<std::size_t> counts{10000, 100000};
   std::vector<std::size_t> link_rates;
   double window = 6, flow = 0.2, link_seconds = 8, rate_hz = 30, child_mbit = 0;
-  int threads = 0;
+  int threads = 0, mesh_rounds = 0;
+  double mesh_rate = sph::server::ServerParameters{}.mesh_rate;
   bool forms_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -431,6 +585,10 @@ int main(int argc, char** argv) {
       link_rates = parse_list(argv[++i]);
     } else if (arg == "--link-seconds" && has_value) {
       link_seconds = std::atof(argv[++i]);
+    } else if (arg == "--mesh" && has_value) {
+      mesh_rounds = std::atoi(argv[++i]);
+    } else if (arg == "--mesh-rate" && has_value) {
+      mesh_rate = std::atof(argv[++i]);
     } else if (arg == "--rate" && has_value) {
       rate_hz = std::atof(argv[++i]);
     } else if (arg == "--link-child" && has_value) {  // internal: run inside the namespace
@@ -449,6 +607,10 @@ int main(int argc, char** argv) {
   }
   if (child_mbit > 0)
     return link_child(child_mbit, counts.back(), flow, link_seconds, rate_hz, threads);
+  if (mesh_rounds > 0) {
+    mesh_cost(counts.back(), flow, 10);
+    return mesh_bench(counts.back(), window, threads, mesh_rounds, mesh_rate);
+  }
   if (!link_rates.empty())
     return link_bench(link_rates, counts.back(), flow, link_seconds, rate_hz, threads);
   std::printf("netbench: %u hardware threads; window %.1f s per step-rate figure\n",
