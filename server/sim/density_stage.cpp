@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "stages.h"
 
@@ -120,9 +121,15 @@ void sort_by_cell(StageContext& ctx) {
     f.z[i] = ps.position[i].z();
   }
   ctx.ghosts.build(ps, ctx.box, ctx.kernels.poly6.h, ctx.grid, float(ctx.params.wall_slip));
+  if (ctx.neighbours != nullptr) ctx.neighbours->invalidate();
 }
 
-void compute_density(StageContext& ctx) {
+namespace {
+
+// The candidate pass over every cell: with kDensity, the density stage (compute_density); without,
+// only the neighbour lists (build_neighbour_lists).
+template <bool kDensity>
+void candidate_cells(StageContext& ctx) {
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const DensityKernel& w = ctx.kernels.density;
@@ -168,6 +175,7 @@ void compute_density(StageContext& ctx) {
       for (int p = 0; p < group; ++p) {
         const std::uint32_t i = i0 + std::uint32_t(p);
         if (writer) writer->append(i, scratch + p * stride, sums[p].count);
+        if constexpr (!kDensity) continue;
         // Poly6 for every pair in the candidate pass; the cusp inside r* (DensityKernel) as a
         // correction afterwards. The particle itself is always inside, at a known correction;
         // other pairs that close are rare (none at rest, where the spacing is h/2 > r*), so this
@@ -201,7 +209,17 @@ void compute_density(StageContext& ctx) {
     }
   });
   if (lists != nullptr) lists->finish();
-  ctx.ghosts.copy_from_sources(f);
+  if constexpr (kDensity) ctx.ghosts.copy_from_sources(f);
+}
+
+}  // namespace
+
+void compute_density(StageContext& ctx) { candidate_cells<true>(ctx); }
+
+void build_neighbour_lists(StageContext& ctx) {
+  if (ctx.neighbours == nullptr)
+    throw std::logic_error("build_neighbour_lists: the StageContext has no NeighbourList");
+  candidate_cells<false>(ctx);
 }
 
 }  // namespace sph

@@ -202,6 +202,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
 void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension) {
   if (ctx.neighbours == nullptr || ctx.records == nullptr)
     throw std::logic_error("compute_forces: the StageContext has no neighbour lists to read");
+  // The lists of this sub-step's compute_density, or, when its density came from elsewhere, made
+  // here.
+  if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
   pack_records(ctx.particles, ctx.fields, ctx.ghosts.fields, ctx.ghosts.size(), with_viscosity,
                *ctx.records);
   if (with_viscosity)

@@ -23,6 +23,7 @@ void NeighbourList::start(std::uint32_t fluid, std::uint32_t ghosts, int threads
                                 " threads (1 to 255 are supported)");
   fluid_ = fluid;
   ghosts_ = ghosts;
+  current_ = false;
   count_.resize(fluid);
   offset_.resize(fluid);
   thread_.resize(fluid);
@@ -41,6 +42,7 @@ void NeighbourList::start(std::uint32_t fluid, std::uint32_t ghosts, int threads
 void NeighbourList::finish() {
   base_.resize(writers_.size());
   for (std::size_t t = 0; t < writers_.size(); ++t) base_[t] = writers_[t].storage_.get();
+  current_ = true;
 }
 
 std::size_t NeighbourList::pair_count() const {

@@ -38,6 +38,10 @@ class NeighbourList {
   }
   // Sum of the list lengths (self pairs included, padding not).
   std::size_t pair_count() const;
+  // Whether the lists describe the particles as they are: set by finish(), cleared by invalidate()
+  // (sort_by_cell, which moves the particles and remakes the ghosts).
+  bool current() const { return current_; }
+  void invalidate() { current_ = false; }
 
   // Building, in three steps: start(); from each OpenMP thread, append() each particle's list
   // to that thread's writer; then finish() (serial: it notes where each writer's storage is).
@@ -77,6 +81,7 @@ class NeighbourList {
 
  private:
   std::uint32_t fluid_ = 0, ghosts_ = 0;
+  bool current_ = false;
   std::vector<const std::uint32_t*> base_;  // per writer, its storage (set by finish())
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> offset_;       // per particle, into its writer's storage

@@ -60,6 +60,10 @@ void sort_by_cell(StageContext& ctx);
 // with every particle's neighbours within h.
 void compute_density(StageContext& ctx);
 
+// Only the neighbour lists of compute_density, into ctx.neighbours (which must be set): for a
+// sub-step whose density came from elsewhere (DFSPH's cubic spline) before compute_forces.
+void build_neighbour_lists(StageContext& ctx);
+
 // Continuum surface force on the colour field c = sum_j (m/rho0) W_poly6: n = grad c; in the
 // outermost layer (|n| h between 0.3 and 0.8 of a flat face's, ramped; and |n| >
 // surface_threshold) kappa = -div(n/|n|), and f = w sigma kappa n with w = surface_weight.
@@ -72,7 +76,8 @@ void compute_surface_tension(StageContext& ctx);
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
 //   f_pressure  = -sum_j m (p_i + p_j)/rho_j grad W(r_ij), W the density kernel (force_stage.cpp)
 //   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
-// with the wall ghosts among the j.
+// with the wall ghosts among the j, over the neighbour lists of ctx.neighbours (compute_density's,
+// or made here by build_neighbour_lists when they are not current).
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.
 void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension);
 

@@ -119,12 +119,8 @@ TEST(NeighbourList, HoldsExactlyThePairsWithinHIncludingWallGhosts) {
   EXPECT_GT(ghost_pairs, n);  // the corner's particles see many images
 }
 
-TEST(NeighbourList, DensityAndAccelerationsMatchTheDirectSums) {
-  Corner c(9, 0.45f, 4);
-  StageContext ctx = c.ctx();
-  sort_by_cell(ctx);
-  compute_density(ctx);
-  compute_forces(ctx, true, false);
+// The density and accelerations the stages left in c against the direct sums over all pairs.
+void expect_direct_sums(const Corner& c) {
   const std::uint32_t n = std::uint32_t(c.ps.size());
   const DensityKernel& w = c.kernels.density;
   const ViscosityKernel& visc = c.kernels.viscosity;
@@ -156,6 +152,39 @@ TEST(NeighbourList, DensityAndAccelerationsMatchTheDirectSums) {
   EXPECT_GT(close_pairs, 10) << "the cluster should test the core's second pass";
   EXPECT_LT(worst_rho, 1e-5);
   EXPECT_LT(worst_a, 1e-4 * largest_a) << "largest |a| " << largest_a;
+}
+
+TEST(NeighbourList, DensityAndAccelerationsMatchTheDirectSums) {
+  Corner c(9, 0.45f, 4);
+  StageContext ctx = c.ctx();
+  sort_by_cell(ctx);
+  compute_density(ctx);
+  compute_forces(ctx, true, false);
+  expect_direct_sums(c);
+}
+
+// A sub-step whose density pass built no lists (DFSPH's): compute_forces must not read the last
+// sub-step's, which name other particles since the sort.
+TEST(NeighbourList, ForcesMakeTheirOwnListsWhenTheDensityPassMadeNone) {
+  Corner c(9, 0.45f, 6);
+  StageContext ctx = c.ctx();
+  sort_by_cell(ctx);
+  compute_density(ctx);
+  compute_forces(ctx, true, false);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1, 1);
+  const float d = c.kernels.density.h / 2;
+  for (auto& x : c.ps.position)
+    x = (x + 0.3f * d * Eigen::Vector3f(u(rng), u(rng), u(rng)))
+            .cwiseMax(-c.box.half_size + Eigen::Vector3f::Constant(0.01f * d));
+  sort_by_cell(ctx);
+  StageContext without = c.ctx();
+  without.neighbours = nullptr;
+  compute_density(without);
+  EXPECT_FALSE(c.lists.current());
+  compute_forces(ctx, true, false);
+  EXPECT_TRUE(c.lists.current());
+  expect_direct_sums(c);
 }
 
 TEST(NeighbourList, ForcesWithoutListsAreRefused) {
