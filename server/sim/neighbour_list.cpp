@@ -10,7 +10,9 @@
 namespace sph {
 
 void NeighbourList::Writer::grow(std::size_t need) {
-  const std::size_t capacity = std::max(need, 2 * capacity_);
+  // At least the share of a full neighbourhood's lists (about 40 entries a particle at h = 2 d)
+  // that this writer is likely to hold, so that the first sub-step does not grow it many times.
+  const std::size_t capacity = std::max({need, 2 * capacity_, std::size_t(share_hint_)});
   auto grown = std::make_unique_for_overwrite<std::uint32_t[]>(capacity);
   if (used_ > 0) std::memcpy(grown.get(), storage_.get(), used_ * sizeof(std::uint32_t));
   storage_ = std::move(grown);
@@ -31,6 +33,7 @@ void NeighbourList::start(std::uint32_t fluid, std::uint32_t ghosts, int threads
   for (std::size_t t = 0; t < writers_.size(); ++t) {
     Writer& w = writers_[t];
     w.used_ = 0;
+    w.share_hint_ = std::size_t(fluid) / std::size_t(threads) * 48 + 1024;
     w.dummy_ = dummy();
     w.thread_index_ = std::uint8_t(t);
     w.offset_ = offset_.data();

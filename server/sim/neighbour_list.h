@@ -67,7 +67,7 @@ class NeighbourList {
     friend class NeighbourList;
     void grow(std::size_t need);
     std::unique_ptr<std::uint32_t[]> storage_;
-    std::size_t capacity_ = 0, used_ = 0;
+    std::size_t capacity_ = 0, used_ = 0, share_hint_ = 0;
     std::uint32_t dummy_ = 0;
     std::uint8_t thread_index_ = 0;
     std::uint32_t* offset_ = nullptr;  // the list's per-particle arrays
