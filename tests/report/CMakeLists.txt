@@ -10,5 +10,6 @@ gtest_discover_tests(report_stability_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIME
 
 add_test(NAME report_quick_sweep
          COMMAND sph-report --quick --check --out ${CMAKE_CURRENT_BINARY_DIR}/quick)
-# About 80 CPU seconds; the generous limit is for a machine loaded by other jobs.
+# 45-97 s wall, 36-66 CPU seconds over three runs at a load average of 4.5-6 (README, "What holds
+# these figures"); the generous limit is for a machine loaded by other jobs.
 set_tests_properties(report_quick_sweep PROPERTIES TIMEOUT 900)
