@@ -10,6 +10,7 @@
 #include "container.h"
 #include "kernels.h"
 #include "neighbour_grid.h"
+#include "neighbour_list.h"
 #include "sph/parameters.h"
 #include "sph/particles.h"
 #include "wall_ghosts.h"
@@ -42,6 +43,11 @@ struct StageContext {
   SurfaceFields& surface;
   float surface_weight;        // weight for the missing gas side (surface_calibration.h)
   float surface_layer_length;  // |n| h of a flat face's outer layer (surface_calibration.h)
+  // Where compute_density puts the sub-step's neighbour lists (neighbour_list.h), which
+  // compute_forces reads; null in set-ups that run no force pass (none are built then).
+  NeighbourList* neighbours = nullptr;
+  std::vector<PairRecord>* records = nullptr;  // compute_forces' packed neighbour attributes
+  Particles* reorder_scratch = nullptr;  // sort_by_cell's storage for Particles::reorder
 };
 
 // Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the
@@ -50,8 +56,13 @@ void sort_by_cell(StageContext& ctx);
 
 // rho_i = m sum_j W(r_ij) (kernels.h: DensityKernel, poly6 with a cusp inside h/sqrt(5)) (self and
 // wall ghosts included); p_i = k (rho_i - rho0), clamped to p >= 0 when clamp_negative_pressure is
-// on. Fills inv_density and pressure_density for the later gathers.
+// on. Fills inv_density and pressure_density for the later gathers, and ctx.neighbours (when set)
+// with every particle's neighbours within h.
 void compute_density(StageContext& ctx);
+
+// Only the neighbour lists of compute_density, into ctx.neighbours (which must be set): for a
+// sub-step whose density came from elsewhere (DFSPH's cubic spline) before compute_forces.
+void build_neighbour_lists(StageContext& ctx);
 
 // Continuum surface force on the colour field c = sum_j (m/rho0) W_poly6: n = grad c; in the
 // outermost layer (|n| h between 0.3 and 0.8 of a flat face's, ramped; and |n| >
@@ -65,7 +76,8 @@ void compute_surface_tension(StageContext& ctx);
 // a_i = (f_pressure + f_viscosity + f_surface)/rho_i + g, with
 //   f_pressure  = -sum_j m (p_i + p_j)/rho_j grad W(r_ij), W the density kernel (force_stage.cpp)
 //   f_viscosity =  mu sum_j m (v_j - v_i)/rho_j lap W_visc(r_ij)       (only when with_viscosity)
-// with the wall ghosts among the j.
+// with the wall ghosts among the j, over the neighbour lists of ctx.neighbours (compute_density's,
+// or made here by build_neighbour_lists when they are not current).
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.
 void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension);
 
