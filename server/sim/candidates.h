@@ -26,6 +26,21 @@ struct FluidFields {
   }
 };
 
+// The candidates of cell c: the (up to 9) index ranges over the 27 cells around it, of the fluid
+// (on grid's own cells) and of the wall ghosts (binned on the same cells by ghost_starts; empty:
+// none), and how many candidates they hold.
+struct CellRanges {
+  std::array<IndexRange, 9> fluid, ghost;
+  int fluid_count = 0, ghost_count = 0;
+  std::size_t total = 0;
+  CellRanges(const NeighbourGrid& grid, int c, std::span<const std::uint32_t> ghost_starts) {
+    fluid_count = grid.neighbour_ranges(c, fluid);
+    ghost_count = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost);
+    for (int r = 0; r < fluid_count; ++r) total += fluid[r].end - fluid[r].begin;
+    for (int r = 0; r < ghost_count; ++r) total += ghost[r].end - ghost[r].begin;
+  }
+};
+
 // One source array of a gather: the fluid's values and, where wall ghosts take part, the ghosts'.
 struct Column {
   const float* fluid = nullptr;
@@ -55,12 +70,8 @@ class alignas(64) CandidateBuffer {
   Gathered<N> gather(const NeighbourGrid& grid, int c, std::span<const std::uint32_t> ghost_starts,
                      const std::array<Column, N>& columns) {
     static_assert(N <= kMaxColumns);
-    std::array<IndexRange, 9> fluid_ranges, ghost_ranges;
-    const int nf = grid.neighbour_ranges(c, fluid_ranges);
-    const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost_ranges);
-    std::size_t total = 0;
-    for (int r = 0; r < nf; ++r) total += fluid_ranges[r].end - fluid_ranges[r].begin;
-    for (int r = 0; r < ng; ++r) total += ghost_ranges[r].end - ghost_ranges[r].begin;
+    const CellRanges ranges(grid, c, ghost_starts);
+    const auto& [fluid_ranges, ghost_ranges, nf, ng, total] = ranges;
     size_ = total;
     Gathered<N> out{};
     for (std::size_t k = 0; k < N; ++k) {
@@ -87,12 +98,8 @@ class alignas(64) CandidateBuffer {
                              std::span<const std::uint32_t> ghost_starts, const FluidFields& fluid,
                              const FluidFields& ghosts, std::uint32_t fluid_count,
                              std::size_t block, float far, std::uint32_t pad_index) {
-    std::array<IndexRange, 9> fluid_ranges, ghost_ranges;
-    const int nf = grid.neighbour_ranges(c, fluid_ranges);
-    const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, ghost_ranges);
-    std::size_t total = 0;
-    for (int r = 0; r < nf; ++r) total += fluid_ranges[r].end - fluid_ranges[r].begin;
-    for (int r = 0; r < ng; ++r) total += ghost_ranges[r].end - ghost_ranges[r].begin;
+    const CellRanges ranges(grid, c, ghost_starts);
+    const auto& [fluid_ranges, ghost_ranges, nf, ng, total] = ranges;
     const std::size_t padded = (total + block - 1) / block * block;
     for (std::size_t k = 0; k < 3; ++k)
       if (columns_[k].size() < padded) columns_[k].resize(std::max(padded, 2 * columns_[k].size()));

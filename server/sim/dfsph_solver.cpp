@@ -263,9 +263,10 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
 #pragma omp parallel for schedule(dynamic, 16)
     for (int c = 0; c < cells; ++c) {
       if (grid.cell_end(c) == grid.cell_begin(c)) continue;
-      std::array<IndexRange, 9> fr, gr;
-      const int nf = grid.neighbour_ranges(c, fr);
-      const int ng = ghost_starts.empty() ? 0 : grid.neighbour_ranges(c, ghost_starts, gr);
+      const CellRanges ranges(grid, c, ghost_starts);
+      const auto& fr = ranges.fluid;
+      const auto& gr = ranges.ghost;
+      const int nf = ranges.fluid_count, ng = ranges.ghost_count;
       for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
         const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
         std::uint32_t k = fill ? pl.start[i] : 0;

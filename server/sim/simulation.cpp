@@ -68,6 +68,15 @@ std::string_view to_string(Stage stage) {
   return "unknown";
 }
 
+// Runs one stage of a sub-step, adding its wall time to the step's statistics.
+template <class Run>
+void timed(StepStats& s, Stage stage, Run&& run) {
+  const auto t0 = Clock::now();
+  run();
+  s.stage_ms[int(stage)] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  s.stage_ran[int(stage)] = true;
+}
+
 struct Simulation::Impl {
   SceneDesc scene;
   Parameters requested;  // as last set
@@ -193,20 +202,14 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   const bool surface_tension = active.surface_tension > 0;
   StageContext ctx = context(box);
   const bool viscosity = active.viscosity > 0;
-  auto timed = [&](Stage stage, auto&& run) {
-    const auto t0 = Clock::now();
-    run();
-    s.stage_ms[int(stage)] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    s.stage_ran[int(stage)] = true;
-  };
 
-  timed(Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(Stage::density, [&] { compute_density(ctx); });
-  if (surface_tension) timed(Stage::colour_field, [&] { compute_surface_tension(ctx); });
-  timed(Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
+  timed(s, Stage::neighbours, [&] { sort_by_cell(ctx); });
+  timed(s, Stage::density, [&] { compute_density(ctx); });
+  if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
+  timed(s, Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
 
   SubstepResult result{.dt = std::min(cap, remaining), .accepted = true};
-  timed(Stage::integrate, [&] {
+  timed(s, Stage::integrate, [&] {
     if (active.adaptive_time_step != 0) {
       const MotionBounds mb = motion_bounds(particles);
       const double limit = stability_limits(active, h, mb.max_speed, mb.max_accel).smallest();
@@ -218,7 +221,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   });
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * result.dt, 2 * std::numbers::pi);
-  timed(Stage::boundary, [&] {  // at the new angle
+  timed(s, Stage::boundary, [&] {  // at the new angle
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
   });
@@ -233,17 +236,11 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   const Container box = container();
   const bool surface_tension = active.surface_tension > 0;
   StageContext ctx = context(box);
-  auto timed = [&](Stage stage, auto&& run) {
-    const auto t0 = Clock::now();
-    run();
-    s.stage_ms[int(stage)] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    s.stage_ran[int(stage)] = true;
-  };
   const int max_iterations = int(active.dfsph_max_iterations);
   const std::size_t n = particles.size();
 
-  timed(Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(Stage::density, [&] { compute_density(ctx, kernels.cubic); });
+  timed(s, Stage::neighbours, [&] { sort_by_cell(ctx); });
+  timed(s, Stage::density, [&] { compute_density(ctx, kernels.cubic); });
 
   // The step (2017, Sect. 4.4): CFL on the largest speed, dt <= 0.4 d / v_max, and the distance
   // the last accelerations move a particle within 0.4 d; the viscous and surface tension limits
@@ -261,22 +258,22 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   const double dt = result.dt;
 
   SolveResult divergence, density;
-  timed(Stage::divergence_solve, [&] {
+  timed(s, Stage::divergence_solve, [&] {
     compute_alpha(ctx, dfsph);
     divergence = divergence_solve(ctx, dfsph, dt, active.dfsph_divergence_tolerance,
                                   max_iterations, true);
     // Viscosity sees the wall's slip; the solves saw free-slip images.
     ghosts.refresh_velocities(fields, box, float(active.wall_slip));
   });
-  if (surface_tension) timed(Stage::colour_field, [&] { compute_surface_tension(ctx); });
-  timed(Stage::forces, [&] {
+  if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
+  timed(s, Stage::forces, [&] {
     // Non-pressure accelerations only: compute_forces with zero pressure everywhere.
     std::fill(particles.pressure.begin(), particles.pressure.end(), 0.0f);
     std::fill(fields.pressure_density.begin(), fields.pressure_density.end(), 0.0f);
     std::fill(ghosts.fields.pressure_density.begin(), ghosts.fields.pressure_density.end(), 0.0f);
     compute_forces(ctx, active.viscosity > 0, surface_tension);
   });
-  timed(Stage::density_solve, [&] {
+  timed(s, Stage::density_solve, [&] {
     velocity_before = particles.velocity;
     const float fdt = float(dt);
     for (std::size_t i = 0; i < n; ++i) particles.velocity[i] += fdt * particles.accel[i];
@@ -293,12 +290,12 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   s.solver_divergence_error = divergence.error;
   s.iteration_cap_hits += int(density.capped) + int(divergence.capped);
 
-  timed(Stage::integrate, [&] {
+  timed(s, Stage::integrate, [&] {
     result.accepted = integrate(particles, float(dt), 0.5f * scene.box_size.minCoeff());
   });
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
-  timed(Stage::boundary, [&] { enforce_container(container(), particles); });
+  timed(s, Stage::boundary, [&] { enforce_container(container(), particles); });
   return result;
 }
 
