@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "codec.h"
-#include "compact_frame.h"
 #include "commands.h"
+#include "compact_frame.h"
 #include "topics.h"
 
 namespace sph::net {
@@ -89,14 +89,24 @@ CommandResult CommandClient::send(v1::Command command) {
   }
 }
 
-CommandResult CommandClient::get_state() { return send(commands::get_state()); }
+CommandResult CommandClient::get_state() {
+  return send(commands::get_state());
+}
 CommandResult CommandClient::set(const std::map<std::string, double>& values) {
   return send(commands::set(values));
 }
-CommandResult CommandClient::restart() { return send(commands::restart()); }
-CommandResult CommandClient::pause() { return send(commands::pause()); }
-CommandResult CommandClient::resume() { return send(commands::resume()); }
-CommandResult CommandClient::step(std::uint32_t count) { return send(commands::step(count)); }
+CommandResult CommandClient::restart() {
+  return send(commands::restart());
+}
+CommandResult CommandClient::pause() {
+  return send(commands::pause());
+}
+CommandResult CommandClient::resume() {
+  return send(commands::resume());
+}
+CommandResult CommandClient::step(std::uint32_t count) {
+  return send(commands::step(count));
+}
 CommandResult CommandClient::load_scene_json(std::string json) {
   return send(commands::load_scene_json(std::move(json)));
 }

@@ -102,8 +102,8 @@ std::optional<std::string> decompress(std::string_view what, std::string_view by
   thread_local std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dctx(ZSTD_createDCtx(),
                                                                          &ZSTD_freeDCtx);
   raw.resize(expected);
-  const std::size_t n = ZSTD_decompressDCtx(dctx.get(), raw.data(), raw.size(), bytes.data(),
-                                            bytes.size());
+  const std::size_t n =
+      ZSTD_decompressDCtx(dctx.get(), raw.data(), raw.size(), bytes.data(), bytes.size());
   if (ZSTD_isError(n))
     return std::string(what) + ": corrupt zstd frame (" + ZSTD_getErrorName(n) + ")";
   if (n != expected)
@@ -177,8 +177,8 @@ std::optional<std::string> decode_positions(std::string_view bytes, std::size_t 
   for (std::size_t i = 0; i < n; ++i) {
     float c[3];
     for (int k = 0; k < 3; ++k) {
-      const auto z = static_cast<std::uint16_t>(planes[(2 * k) * n + i] |
-                                                (planes[(2 * k + 1) * n + i] << 8));
+      const auto z =
+          static_cast<std::uint16_t>(planes[(2 * k) * n + i] | (planes[(2 * k + 1) * n + i] << 8));
       prev[k] = static_cast<std::uint16_t>(prev[k] + unzigzag16(z));
       c[k] = prev[k] * step - half[k];
     }
@@ -252,8 +252,8 @@ std::optional<std::string> decode_normals(std::string_view bytes, std::size_t n,
   for (std::size_t i = 0; i < n; ++i) {
     std::int16_t q[2];
     for (int k = 0; k < 2; ++k) {
-      const auto z = static_cast<std::uint16_t>(planes[(2 * k) * n + i] |
-                                                (planes[(2 * k + 1) * n + i] << 8));
+      const auto z =
+          static_cast<std::uint16_t>(planes[(2 * k) * n + i] | (planes[(2 * k + 1) * n + i] << 8));
       prev[k] = static_cast<std::uint16_t>(prev[k] + unzigzag16(z));
       q[k] = static_cast<std::int16_t>(prev[k]);
     }

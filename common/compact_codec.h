@@ -1,7 +1,7 @@
-// Compact particle arrays for slow links (docs/design.md, Protocol, "Compact frames"): positions quantized on
-// a grid fixed to the box, speeds quantized against the frame's largest speed, both delta-coded
-// along the particle order and compressed with zstd. Plain arrays in, plain arrays out: the
-// server encodes from its particle arrays, clients decode into the float32 layout the plain
+// Compact particle arrays for slow links (docs/design.md, Protocol, "Compact frames"): positions
+// quantized on a grid fixed to the box, speeds quantized against the frame's largest speed, both
+// delta-coded along the particle order and compressed with zstd. Plain arrays in, plain arrays out:
+// the server encodes from its particle arrays, clients decode into the float32 layout the plain
 // topics carry, so a viewer draws either form the same way.
 //
 // Positions, encode:

@@ -4,10 +4,10 @@
 #include <new>
 #include <string>
 
-#include "wire_encode.h"
 #include "reply.h"
 #include "scene_loader.h"
 #include "topics.h"
+#include "wire_encode.h"
 
 namespace sph::server {
 

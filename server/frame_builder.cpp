@@ -4,8 +4,8 @@
 #include <cstring>
 
 #include "compact_frame.h"
-#include "wire_encode.h"
 #include "topics.h"
+#include "wire_encode.h"
 
 namespace sph::server {
 

@@ -9,11 +9,11 @@
 #include <iostream>
 #include <map>
 
-#include "wire_encode.h"
 #include "protobuf_log.h"
 #include "scene_loader.h"
 #include "security_cli.h"
 #include "server.h"
+#include "wire_encode.h"
 
 int main(int argc, char** argv) {
   sph::server::install_protobuf_log_limiter();

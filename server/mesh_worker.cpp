@@ -19,7 +19,8 @@ double build_mesh(const MeshSnapshot& s, SurfaceMesher& mesher, SurfaceMesh& out
 }
 
 MeshWorker::MeshWorker(Send send, int omp_threads, Build build)
-    : send_(std::move(send)), build_(build ? std::move(build) : Build(build_mesh)),
+    : send_(std::move(send)),
+      build_(build ? std::move(build) : Build(build_mesh)),
       omp_threads_(omp_threads) {
   thread_ = std::thread([this] { run(); });
 }

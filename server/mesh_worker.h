@@ -44,8 +44,8 @@ class MeshWorker {
   // cubes (SurfaceMesher); tests pass one that waits for them.
   using Build = std::function<double(const MeshSnapshot&, SurfaceMesher&, SurfaceMesh& out)>;
   // Hands a finished message to the network thread; called on the worker thread only.
-  using Send = std::function<void(std::uint64_t generation, std::string_view topic,
-                                  zmq::message_t body)>;
+  using Send =
+      std::function<void(std::uint64_t generation, std::string_view topic, zmq::message_t body)>;
 
   // `omp_threads`: the OpenMP team size for the mesher (0: the OpenMP default).
   explicit MeshWorker(Send send, int omp_threads = 0, Build build = {});
@@ -66,9 +66,9 @@ class MeshWorker {
   // The scene generation in force; results of older snapshots are dropped.
   void set_generation(std::uint64_t generation) { generation_.store(generation); }
 
-  double last_ms() const { return last_ms_.load(); }                // last build, marching cubes
-  std::uint64_t frames() const { return frames_.load(); }           // meshes published
-  std::uint64_t dropped_stale() const { return stale_.load(); }     // results of older scenes
+  double last_ms() const { return last_ms_.load(); }             // last build, marching cubes
+  std::uint64_t frames() const { return frames_.load(); }        // meshes published
+  std::uint64_t dropped_stale() const { return stale_.load(); }  // results of older scenes
 
  private:
   void run();

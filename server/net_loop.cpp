@@ -4,8 +4,8 @@
 #include <iterator>
 #include <zmq_addon.hpp>
 
-#include "sph.pb.h"
 #include "reply.h"
+#include "sph.pb.h"
 #include "thread_messages.h"
 #include "topics.h"
 
@@ -87,8 +87,7 @@ void NetLoop::on_command() {
 }
 
 void NetLoop::reply_now(std::vector<zmq::message_t> envelope, std::uint64_t request_id,
-                        v1::ErrorCode code,
-                        const std::string& error, bool may_steer) {
+                        v1::ErrorCode code, const std::string& error, bool may_steer) {
   v1::Reply reply = make_reply(request_id, ReplyError{code, error});
   if (!last_state_.empty()) reply.mutable_state()->ParseFromString(last_state_);
   if (!may_steer) reply.mutable_state()->set_may_steer(false);

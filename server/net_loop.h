@@ -14,8 +14,8 @@
 
 #include "recorder.h"
 #include "security.h"
-#include "sph.pb.h"
 #include "server_config.h"
+#include "sph.pb.h"
 
 namespace sph::server {
 

@@ -98,7 +98,9 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
       options.mesh = config.record.mesh;
       options.writer.zstd_level = config.record.zstd_level;
       options.writer.size_limit = config.record.size_limit;
-      options.log = [](const std::string& line) { std::cerr << "sph-server: " << line << std::endl; };
+      options.log = [](const std::string& line) {
+        std::cerr << "sph-server: " << line << std::endl;
+      };
       recorder_ = std::make_unique<rec::Recorder>(std::move(options));
       loops_->net.set_recorder(recorder_.get());
     } catch (const rec::RecordingError& e) {

@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "server_parameters.h"
-#include "sph/simulation.h"
 #include "sph.pb.h"
+#include "sph/simulation.h"
 
 namespace sph::server {
 

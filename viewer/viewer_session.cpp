@@ -133,7 +133,8 @@ void ViewerSession::adapt_rate(Clock::time_point now) {
     choice_.compact = true;
     choice_.divider = 1;
     last_miss_ = now;
-    link_.note = "float32 frames were missed: receiving compact frames (--fixed-rate keeps float32)";
+    link_.note =
+        "float32 frames were missed: receiving compact frames (--fixed-rate keeps float32)";
     resubscribe();
     return;
   }
@@ -260,8 +261,9 @@ void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
       ;  // float32 chosen: nothing to say, but adapt_rate knows whether compact is on offer
     else if (lacks)
       link_.note = "server offers compact frames v" +
-                   std::to_string(state.compact_format_version()) + " (0: none), this viewer reads v" +
-                   std::to_string(net::kCompactFormatVersion) + ": receiving float32";
+                   std::to_string(state.compact_format_version()) +
+                   " (0: none), this viewer reads v" + std::to_string(net::kCompactFormatVersion) +
+                   ": receiving float32";
     else if (lacks_mesh)
       link_.note = "server offers compact meshes v" +
                    std::to_string(state.compact_mesh_format_version()) +
@@ -305,7 +307,8 @@ void ViewerSession::take_replies(Clock::time_point now) {
 void ViewerSession::commit_slider(std::size_t i) {
   auto request = sliders_.commit(i);
   if (!request) return;
-  commands_->submit(CommandPurpose::set, sph::net::commands::set(request->parameter, request->value),
+  commands_->submit(CommandPurpose::set,
+                    sph::net::commands::set(request->parameter, request->value),
                     request->parameter);
 }
 

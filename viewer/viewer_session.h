@@ -58,12 +58,12 @@ std::set<std::string> viewer_topics(DrawMode mode, bool colour_by_speed, const F
 
 // What the link delivers, for the HUD.
 struct LinkStats {
-  double bytes_per_second = 0;     // every topic, over the last whole second
+  double bytes_per_second = 0;      // every topic, over the last whole second
   std::uint64_t frames_missed = 0;  // particle frames of the subscribed rate that never came
   std::uint64_t frames_received = 0;
-  bool compact = false;             // the particle topic now subscribed is compact
-  int divider = 1;                  // and its rate divider
-  std::string note;                 // e.g. why compact frames are off; empty when nothing to say
+  bool compact = false;  // the particle topic now subscribed is compact
+  int divider = 1;       // and its rate divider
+  std::string note;      // e.g. why compact frames are off; empty when nothing to say
 };
 
 struct SessionSettings {
@@ -161,7 +161,7 @@ class ViewerSession {
   std::string last_command_error_;
 
   FrameChoice choice_;
-  bool server_lacks_compact_ = false;  // its State says it publishes no compact frames we read
+  bool server_lacks_compact_ = false;       // its State says it publishes no compact frames we read
   bool server_lacks_compact_mesh_ = false;  // nor compact meshes we read
   LinkStats link_;
   std::optional<std::uint64_t> last_sequence_;

@@ -55,7 +55,8 @@ inline Column column(const FluidFields& fluid, const FluidFields& ghosts,
 
 // A gather's result: one pointer per requested column, in the order the columns were given, each
 // to size() contiguous candidate values. Callers bind them by name in the same statement:
-//   const auto [cx, cy, cz] = buf.gather(grid, c, ghost_starts, std::array{cx_col, cy_col, cz_col});
+//   const auto [cx, cy, cz] = buf.gather(grid, c, ghost_starts, std::array{cx_col, cy_col,
+//   cz_col});
 template <std::size_t N>
 using Gathered = std::array<const float*, N>;
 

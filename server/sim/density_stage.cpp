@@ -34,7 +34,7 @@ inline float lane_sum(__m512 v) {
 
 // What the candidate pass gives of one particle.
 struct DensitySums {
-  float sum = 0;           // sum_j (h^2 - r^2)^3 over r < h (poly6 without its coefficient)
+  float sum = 0;            // sum_j (h^2 - r^2)^3 over r < h (poly6 without its coefficient)
   std::uint32_t close = 0;  // candidates inside r* (the particle itself included)
   std::uint32_t count = 0;  // neighbours written to its list
 };
@@ -72,7 +72,8 @@ void candidate_pass(const CandidateBuffer::Positions& cand, std::size_t m, const
       close[p] += unsigned(_mm_popcnt_u32(_mm512_cmp_ps_mask(r2, C2, _CMP_LT_OQ)));
       if constexpr (kLists) {
         const __m512i index = _mm512_loadu_si512(cand.index + j);
-        _mm512_storeu_si512(lists + p * stride + count[p], _mm512_maskz_compress_epi32(near, index));
+        _mm512_storeu_si512(lists + p * stride + count[p],
+                            _mm512_maskz_compress_epi32(near, index));
         count[p] += unsigned(_mm_popcnt_u32(near));
       }
     }
@@ -148,9 +149,10 @@ void candidate_cells(StageContext& ctx) {
     // reloaded in every lane by GCC's omp simd, as a gather).
     const DensityKernel kernel = w;
     const float h2 = kernel.h2, core2 = kernel.core2;
-    const float self_correction = kernel.cusp(0.0f) - h2 * h2 * h2;  // the particle's own term, r = 0
-    const CandidateBuffer::Positions cand = buf.gather_positions(
-        ctx.grid, c, ctx.ghosts.cell_start, f, g, n, kBlock, kFar, pad_index);
+    const float self_correction =
+        kernel.cusp(0.0f) - h2 * h2 * h2;  // the particle's own term, r = 0
+    const CandidateBuffer::Positions cand =
+        buf.gather_positions(ctx.grid, c, ctx.ghosts.cell_start, f, g, n, kBlock, kFar, pad_index);
     const std::size_t m = buf.size();
     const std::uint32_t begin = ctx.grid.cell_begin(c), end = ctx.grid.cell_end(c);
     NeighbourList::Writer* writer = lists ? &lists->writer(omp_get_thread_num()) : nullptr;
@@ -168,9 +170,15 @@ void candidate_cells(StageContext& ctx) {
           candidate_pass<P, false>(cand, m, f, i0, h2, core2, nullptr, stride, sums);
       };
       switch (group) {
-        case 4: pass.template operator()<4>(); break;
-        case 2: pass.template operator()<2>(); break;
-        default: pass.template operator()<1>(); break;
+        case 4:
+          pass.template operator()<4>();
+          break;
+        case 2:
+          pass.template operator()<2>();
+          break;
+        default:
+          pass.template operator()<1>();
+          break;
       }
       for (int p = 0; p < group; ++p) {
         const std::uint32_t i = i0 + std::uint32_t(p);
@@ -214,7 +222,9 @@ void candidate_cells(StageContext& ctx) {
 
 }  // namespace
 
-void compute_density(StageContext& ctx) { candidate_cells<true>(ctx); }
+void compute_density(StageContext& ctx) {
+  candidate_cells<true>(ctx);
+}
 
 void build_neighbour_lists(StageContext& ctx) {
   if (ctx.neighbours == nullptr)

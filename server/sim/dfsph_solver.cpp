@@ -136,7 +136,8 @@ void fields_to_velocities(StageContext& ctx) {
   const FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t i = 0; i < n; ++i) ps.velocity[i] = Eigen::Vector3f(f.vx[i], f.vy[i], f.vz[i]);
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    ps.velocity[i] = Eigen::Vector3f(f.vx[i], f.vy[i], f.vz[i]);
 }
 
 // The iteration both solves share (2017, Algorithms 2 and 3), as a projected Jacobi iteration
@@ -320,10 +321,9 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
   std::vector<float>& kappa = ctx.particles.dfsph_divergence_kappa;
   for (std::size_t i = 0; i < kappa.size(); ++i)
     if (df.sparse[i]) kappa[i] = 0;
-  SolveResult r = iterate(ctx, df, kappa, dt, kWarmDivergence, 1.0f, dt / rho0, tol,
-                          max_iterations, warm, [&](std::uint32_t i, float rate) {
-                            return df.sparse[i] ? 0.0f : rate;
-                          });
+  SolveResult r =
+      iterate(ctx, df, kappa, dt, kWarmDivergence, 1.0f, dt / rho0, tol, max_iterations, warm,
+              [&](std::uint32_t i, float rate) { return df.sparse[i] ? 0.0f : rate; });
   fields_to_velocities(ctx);
   return r;
 }
@@ -336,9 +336,8 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
   // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
   const float rho0 = float(ctx.params.rest_density);
   const float fdt = float(dt);
-  SolveResult r = iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
-                          1.0 / rho0, tol, max_iterations, warm,
-                          [&](std::uint32_t i, float rate) {
+  SolveResult r = iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt, 1.0 / rho0,
+                          tol, max_iterations, warm, [&](std::uint32_t i, float rate) {
                             return ps.density[i] + fdt * rate - rho0;
                           });
   fields_to_velocities(ctx);

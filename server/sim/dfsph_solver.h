@@ -22,8 +22,8 @@ namespace sph {
 
 // What one solve did.
 struct SolveResult {
-  int iterations = 0;  // velocity corrections applied (the warm start not counted)
-  double error = 0;    // the mean error reached (see the solves)
+  int iterations = 0;   // velocity corrections applied (the warm start not counted)
+  double error = 0;     // the mean error reached (see the solves)
   bool capped = false;  // stopped by the iteration cap above the tolerance
 };
 
@@ -39,7 +39,7 @@ struct PairList {
 // Per-particle scratch of the solves, in grid order (refilled every sub-step).
 struct DfsphFields {
   PairList pairs;
-  std::vector<float> alpha;  // alpha_i, eq. (11) of the 2015 paper
+  std::vector<float> alpha;   // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
   std::vector<float> q;       // this correction's kappa_i dt / rho_i (fluid); ghosts: ghost_q
   std::vector<float> ghost_q;

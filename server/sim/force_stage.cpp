@@ -96,12 +96,12 @@ ForceSums pair_sums(const NeighbourList& lists, const PairRecord* records, std::
     const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
     const __m256 near = _mm256_cmp_ps(r2, H2, _CMP_LT_OQ);
     const __m256 t = _mm256_sub_ps(H2, r2);  // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
-    const __m256 wp =
-        _mm256_and_ps(near, _mm256_mul_ps(_mm256_fmadd_ps(pi, inv_rho_j, p_rho_j), _mm256_mul_ps(t, t)));
+    const __m256 wp = _mm256_and_ps(
+        near, _mm256_mul_ps(_mm256_fmadd_ps(pi, inv_rho_j, p_rho_j), _mm256_mul_ps(t, t)));
     px = _mm256_fmadd_ps(wp, dx, px), py = _mm256_fmadd_ps(wp, dy, py);
     pz = _mm256_fmadd_ps(wp, dz, pz);
-    const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(r2, C2, _CMP_LT_OQ),
-                                        _mm256_cmp_ps(r2, zero, _CMP_GT_OQ));
+    const __m256 inside =
+        _mm256_and_ps(_mm256_cmp_ps(r2, C2, _CMP_LT_OQ), _mm256_cmp_ps(r2, zero, _CMP_GT_OQ));
     close += __builtin_popcount(unsigned(_mm256_movemask_ps(inside)));
     if constexpr (kViscosity) {
       const __m256 vxj = _mm256_permute2f128_ps(s1, s5, 0x31);

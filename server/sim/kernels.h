@@ -93,8 +93,8 @@ struct DensityKernel {
 
 // grad W_spiky(r) = -45/(pi h^6) (h - r)^2 r_vec/r, Müller et al. (2003)'s pressure kernel. The
 // solver does not use it (it is not the gradient of the density kernel; docs/design.md,
-// "Numerics", and force_stage.cpp); the kernel tests and comparisons do. Its direction is undefined at r = 0, so that pair contributes
-// nothing (two coincident particles push each other nowhere).
+// "Numerics", and force_stage.cpp); the kernel tests and comparisons do. Its direction is undefined
+// at r = 0, so that pair contributes nothing (two coincident particles push each other nowhere).
 struct SpikyKernel {
   float h = 0, h2 = 0;
   float gradient_coef = 0;  // -45/(pi h^6)

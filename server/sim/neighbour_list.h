@@ -84,8 +84,8 @@ class NeighbourList {
   bool current_ = false;
   std::vector<const std::uint32_t*> base_;  // per writer, its storage (set by finish())
   std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> offset_;       // per particle, into its writer's storage
-  std::vector<std::uint8_t> thread_;        // per particle, the writer that holds it
+  std::vector<std::uint32_t> offset_;  // per particle, into its writer's storage
+  std::vector<std::uint8_t> thread_;   // per particle, the writer that holds it
   std::vector<Writer> writers_;
 };
 

@@ -10,7 +10,8 @@ namespace {
 // out[i] = values[order[i]] for every array at once (one parallel loop), then the arrays swap
 // their storage with out's.
 template <class... T>
-void permute(std::span<const std::uint32_t> order, std::pair<std::vector<T>*, std::vector<T>*>... arrays) {
+void permute(std::span<const std::uint32_t> order,
+             std::pair<std::vector<T>*, std::vector<T>*>... arrays) {
   (arrays.second->resize(order.size()), ...);
   const std::ptrdiff_t n = std::ptrdiff_t(order.size());
 #pragma omp parallel for schedule(static) if (n > 20000)

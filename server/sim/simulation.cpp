@@ -13,9 +13,9 @@
 #include "dfsph_solver.h"
 #include "fluid_fill.h"
 #include "integrate_stage.h"
+#include "sph/time_step_limits.h"
 #include "stages.h"
 #include "surface_calibration.h"
-#include "sph/time_step_limits.h"
 #include "wall_ghosts.h"
 
 namespace sph {
@@ -214,8 +214,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
       const MotionBounds mb = motion_bounds(particles);
       const double limit = stability_limits(active, h, mb.max_speed, mb.max_accel).smallest();
       // Equal sub-steps: ceil(remaining / limit) of them, rather than a sliver at the end.
-      if (limit < result.dt)
-        result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
+      if (limit < result.dt) result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
     }
     result.accepted = integrate(particles, float(result.dt), 0.5f * scene.box_size.minCoeff());
   });
@@ -260,8 +259,8 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   SolveResult divergence, density;
   timed(s, Stage::divergence_solve, [&] {
     compute_alpha(ctx, dfsph);
-    divergence = divergence_solve(ctx, dfsph, dt, active.dfsph_divergence_tolerance,
-                                  max_iterations, true);
+    divergence =
+        divergence_solve(ctx, dfsph, dt, active.dfsph_divergence_tolerance, max_iterations, true);
     // Viscosity sees the wall's slip; the solves saw free-slip images.
     ghosts.refresh_velocities(fields, box, float(active.wall_slip));
   });

@@ -47,7 +47,7 @@ struct StageContext {
   // compute_forces reads; null in set-ups that run no force pass (none are built then).
   NeighbourList* neighbours = nullptr;
   std::vector<PairRecord>* records = nullptr;  // compute_forces' packed neighbour attributes
-  Particles* reorder_scratch = nullptr;  // sort_by_cell's storage for Particles::reorder
+  Particles* reorder_scratch = nullptr;        // sort_by_cell's storage for Particles::reorder
 };
 
 // Neighbours: sort the particles by cell (Particles::reorder), fill fields.x/y/z and build the

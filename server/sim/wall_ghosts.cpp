@@ -43,8 +43,7 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
       if (!any) continue;
       // Velocity relative to the walls, in the box frame (the walls turn with omega x r).
       const Eigen::Vector3f v = ps.velocity[i];
-      const Eigen::Vector3f u =
-          box_from_world * (moving ? Eigen::Vector3f(v - omega.cross(x)) : v);
+      const Eigen::Vector3f u = box_from_world * (moving ? Eigen::Vector3f(v - omega.cross(x)) : v);
       // Every combination of (keep, mirror...) per axis except keeping all three.
       for (int cz = 0; cz <= count[2]; ++cz)
         for (int cy = 0; cy <= count[1]; ++cy)
@@ -74,7 +73,8 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
       for (int c = 0; c < cells; ++c) {
         cell_start[std::size_t(c)] = running;
         for (int u = 0; u < nt; ++u) {
-          std::uint32_t& slot = thread_counts_[std::size_t(u) * std::size_t(cells) + std::size_t(c)];
+          std::uint32_t& slot =
+              thread_counts_[std::size_t(u) * std::size_t(cells) + std::size_t(c)];
           const std::uint32_t here = slot;
           slot = running;
           running += here;

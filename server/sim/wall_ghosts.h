@@ -7,10 +7,11 @@
 // mirrored relative to the wall: the normal component reversed, the tangential one scaled by
 // 2 wall_slip - 1 (1: kept, free slip; 0: reversed, no slip: the velocity then interpolates to
 // zero at the wall, and the viscosity term drags the fluid along the wall as a no-slip wall does;
-// the same image construction as Morris, Fox & Zhu 1997 for a flat wall). The fluid plus its images is a symmetric fluid, so
-// the walls add no force the fluid itself would not make (Libersky et al. 1993; Colagrossi &
-// Landrini 2003 use the same mirrored ghosts), and a fluid at rest on the lattice with d/2
-// between its outer layer and the walls sees exactly the neighbours an interior particle sees.
+// the same image construction as Morris, Fox & Zhu 1997 for a flat wall). The fluid plus its images
+// is a symmetric fluid, so the walls add no force the fluid itself would not make (Libersky et al.
+// 1993; Colagrossi & Landrini 2003 use the same mirrored ghosts), and a fluid at rest on the
+// lattice with d/2 between its outer layer and the walls sees exactly the neighbours an interior
+// particle sees.
 #pragma once
 
 #include <cstdint>
@@ -48,7 +49,7 @@ struct WallGhosts {
     std::uint32_t source, cell;
     std::uint8_t flips;
   };
-  std::vector<std::vector<Draft>> drafts_;     // per thread
+  std::vector<std::vector<Draft>> drafts_;    // per thread
   std::vector<std::uint32_t> thread_counts_;  // threads x cells, for the parallel scatter
 };
 

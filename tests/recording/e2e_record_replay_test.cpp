@@ -22,8 +22,7 @@ namespace fs = std::filesystem;
 const std::string kReplayBin = SPH_REPLAY_BIN;
 
 fs::path temp_dir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("sph_rec_e2e_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("sph_rec_e2e_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
@@ -34,7 +33,8 @@ std::string slurp(const fs::path& path) {
 }
 
 // The server with its standard error going to `log` (ServerProcess reads only the listening line).
-std::unique_ptr<ServerProcess> server_logging_to(const fs::path& log, std::vector<std::string> args) {
+std::unique_ptr<ServerProcess> server_logging_to(const fs::path& log,
+                                                 std::vector<std::string> args) {
   const fs::path script = temp_dir() / ("server_" + log.filename().string() + ".sh");
   {
     std::ofstream out(script);
@@ -144,8 +144,8 @@ TEST(ServerRecord, FullDiskIsReportedAndTheServerServes) {
 TEST(ServerRecord, SizeLimitEndsTheRecordingAndTheServerGoesOn) {
   const fs::path dir = temp_dir();
   const fs::path file = dir / "limited.sphrec", log = dir / "limited.log";
-  auto server = server_logging_to(log, small_server({"--record", file.string(), "--record-limit",
-                                                     "0.05", "--rate", "100"}));
+  auto server = server_logging_to(
+      log, small_server({"--record", file.string(), "--record-limit", "0.05", "--rate", "100"}));
   ASSERT_TRUE(wait_until([&] { return slurp(log).find("size limit") != std::string::npos; }))
       << slurp(log);
   zmq::context_t ctx;
@@ -188,9 +188,9 @@ TEST(SphctlRecord, RecordsForSecondsStartingWithTheState) {
 
 TEST(SphctlRecord, NoPublisherIsExitCodeThree) {
   const fs::path file = temp_dir() / "nobody.sphrec";
-  const auto result = run_program(kSphctlBin, {"--cmd", "tcp://127.0.0.1:1", "--pub",
-                                               "tcp://127.0.0.1:1", "--timeout", "0.5", "record",
-                                               file.string()});
+  const auto result =
+      run_program(kSphctlBin, {"--cmd", "tcp://127.0.0.1:1", "--pub", "tcp://127.0.0.1:1",
+                               "--timeout", "0.5", "record", file.string()});
   EXPECT_EQ(result.exit_code, 3) << result.err;
   EXPECT_NE(result.err.find("nothing published"), std::string::npos) << result.err;
 }
@@ -279,8 +279,8 @@ TEST_F(Replay, StepAndSeekLandOnTheRecordedFrames) {
 TEST_F(Replay, LiveOnlyCommandsSayThisIsAReplay) {
   ServerProcess replay(kReplayBin, {file_->string(), "--paused"});
   net::CommandClient client(ctx, replay.cmd());
-  for (const auto& r : {client.set({{"viscosity", 0.5}}), client.restart(),
-                        client.load_scene_json("{}")}) {
+  for (const auto& r :
+       {client.set({{"viscosity", 0.5}}), client.restart(), client.load_scene_json("{}")}) {
     EXPECT_EQ(r.status, net::CommandStatus::server_error);
     EXPECT_EQ(r.code, v1::NOT_LIVE);
     EXPECT_NE(r.error.find("this is a replay"), std::string::npos) << r.error;
@@ -312,8 +312,8 @@ TEST_F(Replay, PlaysAtTheRecordedPaceAndFasterWithSpeed) {
 
 TEST_F(Replay, SphctlWatchAndSpeedWorkAgainstIt) {
   ServerProcess replay(kReplayBin, {file_->string(), "--loop"});
-  auto r = run_program(kSphctlBin, {"--pub", replay.pub(), "--timeout", "5", "watch", "--frames",
-                                    "3", "--speed"});
+  auto r = run_program(
+      kSphctlBin, {"--pub", replay.pub(), "--timeout", "5", "watch", "--frames", "3", "--speed"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(std::count(r.out.begin(), r.out.end(), '\n'), 3);
   r = run_program(kSphctlBin, {"--cmd", replay.cmd(), "--timeout", "5", "speed", "2"});
@@ -344,8 +344,8 @@ TEST_F(Replay, CutRecordingIsReplayedAndForeignFilesAreRefused) {
     std::ofstream out(foreign);
     out << "{\"this\": \"is json\"}\n";
   }
-  auto r = run_program(kReplayBin, {foreign.string(), "--pub", "tcp://127.0.0.1:*", "--cmd",
-                                    "tcp://127.0.0.1:*"});
+  auto r = run_program(
+      kReplayBin, {foreign.string(), "--pub", "tcp://127.0.0.1:*", "--cmd", "tcp://127.0.0.1:*"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is not an sph recording"), std::string::npos) << r.err;
   const fs::path stub = dir / "stub.sphrec";
@@ -353,8 +353,8 @@ TEST_F(Replay, CutRecordingIsReplayedAndForeignFilesAreRefused) {
     std::ofstream out(stub, std::ios::binary);
     out.write(bytes.data(), 40);  // the header and a few bytes of the first record
   }
-  r = run_program(kReplayBin, {stub.string(), "--pub", "tcp://127.0.0.1:*", "--cmd",
-                               "tcp://127.0.0.1:*"});
+  r = run_program(kReplayBin,
+                  {stub.string(), "--pub", "tcp://127.0.0.1:*", "--cmd", "tcp://127.0.0.1:*"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("holds no whole record"), std::string::npos) << r.err;
 }

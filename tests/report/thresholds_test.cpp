@@ -16,8 +16,10 @@ CaseResult still_water() {
   c.case_name = "still_water";
   c.particles = 468;
   c.error = 0.0459;
-  c.measures = {{"pressure_scale", 1.071},       {"pressure_shape_rms", 0.021},
-                {"bottom_compression_rel_error", 0.103}, {"max_speed_settled", 0.110}};
+  c.measures = {{"pressure_scale", 1.071},
+                {"pressure_shape_rms", 0.021},
+                {"bottom_compression_rel_error", 0.103},
+                {"max_speed_settled", 0.110}};
   return c;
 }
 
@@ -35,8 +37,10 @@ CaseResult droplet() {
   c.case_name = "droplet";
   c.particles = 461;
   c.error = 0.105;
-  c.measures = {{"fit_r_squared", 0.986},        {"run_ke_over_mode_ke", 2.45},
-                {"run_ke_max_over_mode_ke", 3.45}, {"laplace_pressure_ratio", 1.63},
+  c.measures = {{"fit_r_squared", 0.986},
+                {"run_ke_over_mode_ke", 2.45},
+                {"run_ke_max_over_mode_ke", 3.45},
+                {"laplace_pressure_ratio", 1.63},
                 {"drift_speed_max", 0.0124}};
   return c;
 }
@@ -114,11 +118,10 @@ TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
 
 TEST(Thresholds, EachDropletFigureHasItsGate) {
   const std::pair<const char*, double> moved[] = {
-      {"run_ke_max_over_mode_ke", 5},  // heats up late though its mean is fine
+      {"run_ke_max_over_mode_ke", 5},    // heats up late though its mean is fine
       {"laplace_pressure_ratio", 1.96},  // sigma 20% high: 1.2 x 1.63
       {"laplace_pressure_ratio", 1.30},  // sigma 20% low
-      {"fit_r_squared", 0.9},
-      {"drift_speed_max", 0.02},
+      {"fit_r_squared", 0.9},           {"drift_speed_max", 0.02},
   };
   for (const auto& [name, value] : moved) {
     Report r = quick_report();

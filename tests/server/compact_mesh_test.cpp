@@ -56,8 +56,8 @@ TEST(CompactMesh, OctahedralNormalsStayWithinTheirBound) {
   float worst = 0, worst_len = 0;
   for (std::size_t i = 0; i < normals.size(); i += 3) {
     worst = std::max(worst, angle(&normals[i], &back[i]));
-    const float len = std::sqrt(back[i] * back[i] + back[i + 1] * back[i + 1] +
-                                back[i + 2] * back[i + 2]);
+    const float len =
+        std::sqrt(back[i] * back[i] + back[i + 1] * back[i + 1] + back[i + 2] * back[i + 2]);
     worst_len = std::max(worst_len, std::abs(len - 1));
   }
   EXPECT_LE(worst, kNormalErrorBound) << "radians";
@@ -105,7 +105,8 @@ Sample sample_mesh() {
   s.settings.support_radius = 2 * d;
   s.settings.grid_spacing = d;
   s.settings.box_size = {0.5f, 0.4f, 0.3f};
-  s.settings.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()));
+  s.settings.orientation =
+      Eigen::Quaternionf(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()));
   std::vector<float> xyz;
   for (int i = 0; i < 12; ++i)
     for (int j = 0; j < 9; ++j)
@@ -230,7 +231,8 @@ TEST(CompactMesh, MutatedMeshesAreRefusedOrConsistent) {
     std::string* arrays[3] = {t.mutable_vertices(), t.mutable_normals(), t.mutable_indices()};
     std::string& a = *arrays[trial % 3];
     const int flips = 1 + static_cast<int>(rng() % 4);
-    for (int f = 0; f < flips && !a.empty(); ++f) a[rng() % a.size()] ^= static_cast<char>(1 + rng() % 255);
+    for (int f = 0; f < flips && !a.empty(); ++f)
+      a[rng() % a.size()] ^= static_cast<char>(1 + rng() % 255);
     if (trial % 7 == 0 && !a.empty()) a.resize(rng() % a.size());
     v1::MeshFrame out;
     const auto err = decode_compact_mesh(t, out);

@@ -34,8 +34,10 @@ float largest_difference(const std::string& a, const std::string& b) {
 }
 
 // Frames of two topics published at the same tick, by sequence; until `pairs` ticks have both.
-std::map<std::uint64_t, std::map<std::string, v1::ParticleFrame>> paired(
-    net::Subscriber& sub, const std::string& a, const std::string& b, int pairs) {
+std::map<std::uint64_t, std::map<std::string, v1::ParticleFrame>> paired(net::Subscriber& sub,
+                                                                         const std::string& a,
+                                                                         const std::string& b,
+                                                                         int pairs) {
   std::map<std::uint64_t, std::map<std::string, v1::ParticleFrame>> by_seq;
   int complete = 0;
   const auto deadline = Clock::now() + std::chrono::seconds(10);
@@ -143,8 +145,8 @@ namespace {
 // The compact mesh: encoded on the mesh worker from the same build as the float32 mesh, so a
 // subscriber to both gets the same meshes, the compact one smaller and within its bounds.
 TEST(ServerCompact, CompactMeshesMatchTheFloatMeshOfTheSameBuild) {
-  ServerProcess server(kServerBin, small_server({"--set", "particle_count=2000", "--set",
-                                                 "mesh_rate=10"}));
+  ServerProcess server(kServerBin,
+                       small_server({"--set", "particle_count=2000", "--set", "mesh_rate=10"}));
   zmq::context_t ctx;
   net::CommandClient client(ctx, server.cmd());
   const auto st = client.get_state();

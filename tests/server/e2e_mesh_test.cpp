@@ -110,20 +110,21 @@ TEST(ServerMesh, NoStaleMeshAfterARestart) {
   for (int round = 0; round < 3; ++round) {
     // Let the old scene run far enough that its frame numbers exceed anything the new one
     // reaches before its first mesh.
-    auto before = wait_for(sub, [](const net::Published& p) {
-      return p.mesh() != nullptr && p.mesh()->frame() >= 40;
-    }, Millis(60000));
+    auto before = wait_for(
+        sub, [](const net::Published& p) { return p.mesh() != nullptr && p.mesh()->frame() >= 40; },
+        Millis(60000));
     ASSERT_TRUE(before) << "no mesh of the running scene";
     const auto r = client.restart();
     ASSERT_TRUE(r.ok()) << r.error;
     const std::uint64_t revision = r.state.revision();
-    auto announced = wait_for(sub, [&](const net::Published& p) {
-      return p.state() && p.state()->revision() >= revision;
-    }, Millis(20000));
+    auto announced = wait_for(
+        sub,
+        [&](const net::Published& p) { return p.state() && p.state()->revision() >= revision; },
+        Millis(20000));
     ASSERT_TRUE(announced);
     // Every mesh from here on belongs to the new scene.
-    auto first = wait_for(sub, [](const net::Published& p) { return p.mesh() != nullptr; },
-                          Millis(20000));
+    auto first = wait_for(
+        sub, [](const net::Published& p) { return p.mesh() != nullptr; }, Millis(20000));
     ASSERT_TRUE(first);
     EXPECT_LT(first->mesh()->frame(), 20u)
         << "round " << round << ": a mesh of frame " << first->mesh()->frame()

@@ -13,9 +13,13 @@ namespace {
 
 namespace tm = thread_msg;
 
-std::uint32_t wants(std::set<std::string> subscriptions) { return wants_from(subscriptions); }
+std::uint32_t wants(std::set<std::string> subscriptions) {
+  return wants_from(subscriptions);
+}
 
-TEST(NetWants, NoSubscriptionWantsNothing) { EXPECT_EQ(wants({}), 0); }
+TEST(NetWants, NoSubscriptionWantsNothing) {
+  EXPECT_EQ(wants({}), 0);
+}
 
 TEST(NetWants, EmptySubscriptionWantsParticlesButNoMesh) {
   const std::uint32_t w = wants({""});

@@ -203,8 +203,8 @@ TEST(Dfsph, BadSolverSettingsAreRefused) {
   EXPECT_TRUE(check_parameter("solver", 2).has_value());
   EXPECT_TRUE(check_parameter("solver", 0.5).has_value());
   EXPECT_TRUE(check_parameter("dfsph_density_tolerance", 0).has_value());
-  EXPECT_TRUE(
-      check_parameter("dfsph_density_tolerance", std::numeric_limits<double>::quiet_NaN()).has_value());
+  EXPECT_TRUE(check_parameter("dfsph_density_tolerance", std::numeric_limits<double>::quiet_NaN())
+                  .has_value());
   EXPECT_TRUE(check_parameter("dfsph_divergence_tolerance", 0).has_value());
   EXPECT_TRUE(check_parameter("dfsph_max_iterations", 0).has_value());
   EXPECT_TRUE(check_parameter("dfsph_max_iterations", 2.5).has_value());

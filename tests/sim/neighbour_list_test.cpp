@@ -80,8 +80,8 @@ struct Corner {
     const std::uint32_t n = std::uint32_t(ps.size());
     const FluidFields& src = j < n ? fields : ghosts.fields;
     const std::uint32_t k = j < n ? j : j - n;
-    const Eigen::Vector3d v = j < n ? ps.velocity[k].cast<double>()
-                                    : Eigen::Vector3d(src.vx[k], src.vy[k], src.vz[k]);
+    const Eigen::Vector3d v =
+        j < n ? ps.velocity[k].cast<double>() : Eigen::Vector3d(src.vx[k], src.vy[k], src.vz[k]);
     return {Eigen::Vector3d(src.x[k], src.y[k], src.z[k]), v, src.inv_density[k],
             src.pressure_density[k]};
   }

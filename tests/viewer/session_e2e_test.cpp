@@ -304,8 +304,8 @@ TEST(ViewerSession, AsksForCompactFramesAndDrawsTheirDecodedPositions) {
   ViewerSession session(settings);
   session.set_colour_by_speed(true);
   EXPECT_EQ(session.topics().count(net::compact_topic(true, 1)), 1u);
-  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 15s,
-                         [&] { session.update(); }));
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 15s, [&] { session.update(); }));
   const auto* frame = session.particles();
   EXPECT_GT(frame->particle_count(), 0u);
   EXPECT_EQ(frame->positions().size(), frame->particle_count() * 12u);
@@ -332,8 +332,8 @@ TEST(ViewerSession, CompactFramesBringCompactMeshes) {
   session.set_draw_mode(DrawMode::mesh);
   EXPECT_EQ(session.topics().count(std::string(net::kTopicCompactMesh)), 1u);
   EXPECT_EQ(session.topics().count(std::string(net::kTopicMesh)), 0u);
-  ASSERT_TRUE(eventually([&] { return session.mesh() != nullptr; }, 20s,
-                         [&] { session.update(); }));
+  ASSERT_TRUE(
+      eventually([&] { return session.mesh() != nullptr; }, 20s, [&] { session.update(); }));
   const auto* mesh = session.mesh();
   EXPECT_GT(mesh->triangle_count(), 0u);
   EXPECT_EQ(mesh->vertices().size(), mesh->vertex_count() * 12u);
@@ -353,8 +353,8 @@ TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
   settings.frames = FrameChoice{true, 1, true};
   settings.rate_window = 1000ms;
   ViewerSession session(settings);
-  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 30s,
-                         [&] { session.update(); }));
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 30s, [&] { session.update(); }));
   EXPECT_EQ(session.link().divider, 1);
   bool lowered = false;
   for (int round = 0; round < 5 && !lowered; ++round) {
@@ -374,8 +374,8 @@ TEST(ViewerSession, FloatFramesThatAreMissedGiveWayToCompactOnes) {
   settings.frames = FrameChoice{false, 1, true};
   settings.rate_window = 1000ms;
   ViewerSession session(settings);
-  ASSERT_TRUE(eventually([&] { return session.particles() != nullptr; }, 30s,
-                         [&] { session.update(); }));
+  ASSERT_TRUE(
+      eventually([&] { return session.particles() != nullptr; }, 30s, [&] { session.update(); }));
   EXPECT_FALSE(session.link().compact);
   bool lowered = false;
   for (int round = 0; round < 5 && !lowered; ++round) {

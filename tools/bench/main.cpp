@@ -80,16 +80,15 @@ int run_realtime(double seconds, bool json, const std::string& solver_name) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double simulated = sim.time();
-  const std::string solver(
-      sph::choice_name("solver", sim.parameters().solver));
+  const std::string solver(sph::choice_name("solver", sim.parameters().solver));
   if (json) {
     std::printf(
         "{\"scene\": \"%s\", \"solver\": \"%s\", \"particles\": %zu, \"simulated_s\": %.4f, "
         "\"wall_s\": %.3f, \"realtime_factor\": %.4f, \"substeps_per_s\": %.1f, "
         "\"solver_iterations_per_s\": %.1f, \"threads\": %d, \"load_average\": %.2f}\n",
         scene.name.c_str(), solver.c_str(), sim.particles().size(), simulated, wall,
-        simulated / wall, double(substeps) / wall, double(iterations) / wall,
-        omp_get_max_threads(), load_average());
+        simulated / wall, double(substeps) / wall, double(iterations) / wall, omp_get_max_threads(),
+        load_average());
   } else {
     std::printf(
         "%s, %s, %zu particles, %d threads, load average %.2f: %.3f s simulated in %.2f s wall, "
@@ -133,8 +132,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  const double solver_value = solver.empty() ? sph::default_scene().params.solver
-                                             : double(solver == "dfsph");
+  const double solver_value =
+      solver.empty() ? sph::default_scene().params.solver : double(solver == "dfsph");
   if (particles > 0) sizes = {particles};
 
   try {

@@ -13,6 +13,7 @@
 //     on the server's mesh worker, server/mesh_worker.h) in alternating windows.
 // Usage: netbench --help
 // Timings on a shared machine are noisy: run it more than once and compare.
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -25,7 +26,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <unistd.h>
 
 #include <cmath>
 #include <zmq.hpp>
@@ -36,9 +36,9 @@
 #include "compact_frame.h"
 #include "frame_builder.h"
 #include "mesh_worker.h"
-#include "wire_encode.h"
 #include "server.h"
 #include "topics.h"
+#include "wire_encode.h"
 
 namespace {
 
@@ -69,7 +69,7 @@ struct FrameCost {
   std::size_t bytes_plain = 0, bytes_speed = 0;
   std::size_t bytes_compact = 0, bytes_compact_speed = 0;  // whole serialised messages
   std::size_t bytes_compact_positions = 0;                 // the positions array alone
-  double compact_ms = 0;        // compact positions + serialise (median)
+  double compact_ms = 0;                                   // compact positions + serialise (median)
   double compact_speed_ms = 0;  // extra for speeds (computing |v| included) + serialise (median)
   double decode_ms = 0;         // a client's decode of the compact frame with speed (median)
   float step_m = 0, error_bound_m = 0, error_max_m = 0;  // grid step, stated bound, measured
@@ -338,16 +338,19 @@ void mesh_cost(std::size_t n, double flow_s, int repeats) {
     }
     decode.push_back(ms(Clock::now() - b));
   }
-  std::printf("\n== mesh of %zu particles at t = %.3f s (mesh_spacing %.2f h): %zu vertices, %zu "
-              "triangles ==\n",
-              state.sim.particles().size(), state.sim.time(), state.server.mesh_spacing,
-              mesh.vertex_count(), mesh.triangle_count());
+  std::printf(
+      "\n== mesh of %zu particles at t = %.3f s (mesh_spacing %.2f h): %zu vertices, %zu "
+      "triangles ==\n",
+      state.sim.particles().size(), state.sim.time(), state.server.mesh_spacing,
+      mesh.vertex_count(), mesh.triangle_count());
   std::printf("mesh bytes: float32 %zu, compact %zu (%.1fx smaller, %.2f bytes/vertex)\n",
-              plain_bytes, compact_bytes, double(plain_bytes) / std::max<std::size_t>(1, compact_bytes),
+              plain_bytes, compact_bytes,
+              double(plain_bytes) / std::max<std::size_t>(1, compact_bytes),
               double(compact_bytes) / std::max<std::size_t>(1, mesh.vertex_count()));
-  std::printf("marching cubes %.2f ms, compact encode+serialise %.2f ms, client decode %.2f ms "
-              "(medians of %d)\n",
-              median(build), median(encode), median(decode), repeats);
+  std::printf(
+      "marching cubes %.2f ms, compact encode+serialise %.2f ms, client decode %.2f ms "
+      "(medians of %d)\n",
+      median(build), median(encode), median(decode), repeats);
   std::fflush(stdout);
 }
 
@@ -364,9 +367,10 @@ int mesh_bench(std::size_t n, double window, int threads, int rounds, double mes
   server.start();
   zmq::context_t ctx;
   std::vector<double> without, with, mesh_ms;
-  std::printf("\n== meshes beside the steps: %zu particles, mesh_rate %.0f Hz, %d rounds of "
-              "%.0f s windows ==\n",
-              n, mesh_rate, rounds, window);
+  std::printf(
+      "\n== meshes beside the steps: %zu particles, mesh_rate %.0f Hz, %d rounds of "
+      "%.0f s windows ==\n",
+      n, mesh_rate, rounds, window);
   // The dam break's steps grow dearer as it flows (more sub-steps), so odd rounds measure with
   // the mesh subscriber first: the drift then favours neither side.
   for (int round = 0; round < rounds; ++round) {
@@ -388,9 +392,10 @@ int mesh_bench(std::size_t n, double window, int threads, int rounds, double mes
       with_meshes();
       without_meshes();
     }
-    std::printf("round %d (%s first): %.3f steps/s without a mesh subscriber, %.3f with one "
-                "(%.0f meshes received)\n",
-                round, round % 2 ? "with" : "without", without.back(), with.back(), got);
+    std::printf(
+        "round %d (%s first): %.3f steps/s without a mesh subscriber, %.3f with one "
+        "(%.0f meshes received)\n",
+        round, round % 2 ? "with" : "without", without.back(), with.back(), got);
     std::fflush(stdout);
   }
   const auto mmm = [](std::vector<double> v) {
@@ -477,10 +482,11 @@ int link_child(double mbit, std::size_t n, double flow_s, double seconds, double
       last_seq = seq;
     }
     const double t = ms(Clock::now() - t0) / 1000;
-    std::printf("  %3.0f Mbit/s  %-16s %6.1f frames/s received, %8.0f bytes/frame, %6.2f Mbit/s, "
-                "%.1f frames/s missed (server publishes %.0f/s)\n",
-                mbit, topic.c_str(), frames / t, frames ? double(bytes) / frames : 0.0,
-                8e-6 * bytes / t, missed / t, rate_hz);
+    std::printf(
+        "  %3.0f Mbit/s  %-16s %6.1f frames/s received, %8.0f bytes/frame, %6.2f Mbit/s, "
+        "%.1f frames/s missed (server publishes %.0f/s)\n",
+        mbit, topic.c_str(), frames / t, frames ? double(bytes) / frames : 0.0, 8e-6 * bytes / t,
+        missed / t, rate_hz);
     std::fflush(stdout);
   }
   server.stop();
@@ -495,8 +501,8 @@ int run_command(const std::string& command) {
 
 // Makes a network namespace per rate, limits its own loopback with a token bucket, runs
 // link_child in it and removes it again. The machine's own interfaces are never touched.
-int link_bench(const std::vector<std::size_t>& rates, std::size_t n, double flow_s,
-               double seconds, double rate_hz, int threads) {
+int link_bench(const std::vector<std::size_t>& rates, std::size_t n, double flow_s, double seconds,
+               double rate_hz, int threads) {
   if (geteuid() != 0) {
     std::cerr << "netbench: --link needs root (it makes a network namespace and limits its "
                  "loopback with tc)\n";
@@ -516,10 +522,9 @@ int link_bench(const std::vector<std::size_t>& rates, std::size_t n, double flow
     if (run_command("ip netns add " + ns) != 0) return 1;
     // Token bucket: `mbit` on average; the burst exceeds loopback's 64 KiB packets (tbf drops a
     // packet larger than its burst).
-    const bool ok =
-        run_command("ip netns exec " + ns + " ip link set lo up") == 0 &&
-        run_command("ip netns exec " + ns + " tc qdisc add dev lo root tbf rate " +
-                    std::to_string(mbit) + "mbit burst 256kb latency 100ms") == 0;
+    const bool ok = run_command("ip netns exec " + ns + " ip link set lo up") == 0 &&
+                    run_command("ip netns exec " + ns + " tc qdisc add dev lo root tbf rate " +
+                                std::to_string(mbit) + "mbit burst 256kb latency 100ms") == 0;
     if (ok) {
       std::ostringstream cmd;
       cmd << "ip netns exec " << ns << " " << self << " --link-child " << mbit << " --particles "
@@ -640,10 +645,11 @@ int main(int argc, char** argv) {
         "compact encode+serialise: %.3f ms; speed adds %.3f ms; client decode (with speed) "
         "%.3f ms (medians of 20)\n",
         c.compact_ms, c.compact_speed_ms, c.decode_ms);
-    std::printf("step %.1f ms (median of the last 10 while flowing): compact encoding %.2f%%, "
-                "with speed %.2f%% of it\n",
-                c.step_ms, 100 * c.compact_ms / c.step_ms,
-                100 * (c.compact_ms + c.compact_speed_ms) / c.step_ms);
+    std::printf(
+        "step %.1f ms (median of the last 10 while flowing): compact encoding %.2f%%, "
+        "with speed %.2f%% of it\n",
+        c.step_ms, 100 * c.compact_ms / c.step_ms,
+        100 * (c.compact_ms + c.compact_speed_ms) / c.step_ms);
     std::printf("compact grid step %.3g mm; largest position error %.3g mm (bound %.3g mm)\n",
                 1e3 * c.step_m, 1e3 * c.error_max_m, 1e3 * c.error_bound_m);
     std::fflush(stdout);

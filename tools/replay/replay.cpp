@@ -31,8 +31,8 @@ Replay::Replay(const rec::RecordingReader& recording, const ReplayOptions& optio
     : recording_(recording), options_(options), context_(1), speed_(options.speed) {
   if (!(speed_ > 0 && std::isfinite(speed_)))
     throw std::runtime_error("speed must be a positive number");
-  if (auto problem =
-          net::check_server_security(options.security, {options.pub_endpoint, options.cmd_endpoint}))
+  if (auto problem = net::check_server_security(options.security,
+                                                {options.pub_endpoint, options.cmd_endpoint}))
     throw std::runtime_error(*problem);
   security_ = std::make_unique<net::ServerSecurity>(context_, options.security);
   xpub_ = zmq::socket_t(context_, zmq::socket_type::xpub);
@@ -176,13 +176,12 @@ std::optional<std::string> Replay::handle(const v1::Command& command, v1::ErrorC
     code = c;
     return std::optional<std::string>(std::move(message));
   };
-  const std::string live_only = " needs a live sph-server: this is a replay of " +
-                                recording_.path().filename().string();
+  const std::string live_only =
+      " needs a live sph-server: this is a replay of " + recording_.path().filename().string();
   if (command.protocol_version() != net::kProtocolVersion)
-    return fail(v1::VERSION_MISMATCH, "protocol version " +
-                                          std::to_string(command.protocol_version()) +
-                                          ", this replay speaks " +
-                                          std::to_string(net::kProtocolVersion));
+    return fail(v1::VERSION_MISMATCH,
+                "protocol version " + std::to_string(command.protocol_version()) +
+                    ", this replay speaks " + std::to_string(net::kProtocolVersion));
   switch (command.kind_case()) {
     case v1::Command::kGetState:
       return std::nullopt;
@@ -239,8 +238,7 @@ std::optional<std::string> Replay::handle(const v1::Command& command, v1::ErrorC
     case v1::Command::kSpeed: {
       const double x = command.speed().speed();
       if (!(x >= 0.01 && x <= 100))
-        return fail(v1::BAD_PARAMETER,
-                    "speed: " + std::to_string(x) + " out of range [0.01, 100]");
+        return fail(v1::BAD_PARAMETER, "speed: " + std::to_string(x) + " out of range [0.01, 100]");
       speed_ = x;
       rebase();
       return std::nullopt;
@@ -319,8 +317,8 @@ void Replay::run(const std::atomic<bool>& stop) {
     paused_ = true;
     publish_state();
   }
-  std::array<zmq::pollitem_t, 2> items{{{router_.handle(), 0, ZMQ_POLLIN, 0},
-                                        {xpub_.handle(), 0, ZMQ_POLLIN, 0}}};
+  std::array<zmq::pollitem_t, 2> items{
+      {{router_.handle(), 0, ZMQ_POLLIN, 0}, {xpub_.handle(), 0, ZMQ_POLLIN, 0}}};
   const auto idle_period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / options_.idle_rate));
   next_idle_ = Clock::now();
@@ -331,9 +329,9 @@ void Replay::run(const std::atomic<bool>& stop) {
       // Everything due now, at most a burst, so commands are never starved.
       int burst = 0;
       for (; burst < 64 && pos_ < records.size(); ++burst) {
-        const auto due = base_wall_ + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(
-                                              (records[pos_].wall_time - base_rec_) / speed_));
+        const auto due =
+            base_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                             (records[pos_].wall_time - base_rec_) / speed_));
         if (due > now) {
           wake = std::min(wake, due);
           break;

@@ -85,11 +85,10 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
     }
   }
   out.health = run.health();
-  out.measures = {
-      {"h", sim.support_radius()},
-      {"spacing", d},
-      {"final_T", sim.time() * time_scale},
-      {"wall_penetration_over_d", out.health.max_wall_penetration / d}};
+  out.measures = {{"h", sim.support_radius()},
+                  {"spacing", d},
+                  {"final_T", sim.time() * time_scale},
+                  {"wall_penetration_over_d", out.health.max_wall_penetration / d}};
   if (out.health.non_finite) {
     out.ok = false;
     out.note = "non-finite value at T = " + std::to_string(sim.time() * time_scale);

@@ -172,10 +172,10 @@ void check_dam_flatness(std::vector<std::string>& f, const Report& report) {
   for (const auto& [policy, e] : extremes) {
     const auto [lo, hi] = e;
     expect(f, hi->error - lo->error <= kDamFlatness,
-           "dam_break (" + to_string(policy) + "): front RMS not flat across resolutions: " +
-               fmt(lo->error) + " at " + std::to_string(lo->particles) + " particles, " +
-               fmt(hi->error) + " at " + std::to_string(hi->particles) + " (more than " +
-               fmt(kDamFlatness) + " apart)");
+           "dam_break (" + to_string(policy) +
+               "): front RMS not flat across resolutions: " + fmt(lo->error) + " at " +
+               std::to_string(lo->particles) + " particles, " + fmt(hi->error) + " at " +
+               std::to_string(hi->particles) + " (more than " + fmt(kDamFlatness) + " apart)");
   }
 }
 
@@ -194,9 +194,9 @@ void check_stages(std::vector<std::string>& f, const StageTiming& t) {
   const std::string who = t.scene + " (" + t.variant + ")";
   const int cf = static_cast<int>(Stage::colour_field);
   if (t.sigma == 0) {
-    expect(f, !t.ran[cf] && t.stage_ms_total[cf] == 0,
-           who + ": the colour-field stage ran (" + fmt(t.stage_ms_total[cf]) +
-               " ms) with sigma = 0");
+    expect(
+        f, !t.ran[cf] && t.stage_ms_total[cf] == 0,
+        who + ": the colour-field stage ran (" + fmt(t.stage_ms_total[cf]) + " ms) with sigma = 0");
   } else {
     expect(f, t.ran[cf], who + ": the colour-field stage did not run with sigma = " + fmt(t.sigma));
     expect(f, t.surface_accel_rms > kTermEffectFloor,

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
     std::printf("stages: %s%s\n", scene.params.viscosity > 0 ? "viscosity " : "",
                 scene.params.surface_tension > 0 ? "surface-tension" : "");
     const bool dfsph = sph::choice_name("solver", scene.params.solver) == "dfsph";
-    std::printf("solver %s\n", std::string(sph::choice_name("solver", scene.params.solver)).c_str());
+    std::printf("solver %s\n",
+                std::string(sph::choice_name("solver", scene.params.solver)).c_str());
     std::printf("%8s %9s %10s %4s %10s %10s %9s %9s %6s %5s%s\n", "frame", "time_s", "dt_s", "sub",
                 "rho_err", "rho_errmax", "vmax_m/s", "ms/step", "guard", "out",
                 dfsph ? "  it_div it_rho  err_div  err_rho capped" : "");

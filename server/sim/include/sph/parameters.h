@@ -39,7 +39,8 @@ struct Parameters {
                                     // ramp alone picks the surface, surface_tension_stage.cpp)
   double gravity = 9.81;            // m/s^2, along -y in the world frame
   double restitution = 0.3;         // normal velocity kept at a wall, 0..1
-  double adaptive_time_step = 1;    // 1: obey the stability limits; 0: the original program's fixed step
+  double adaptive_time_step =
+      1;  // 1: obey the stability limits; 0: the original program's fixed step
   double clamp_negative_pressure = 1;  // 1: p >= 0 (no tensile pull at the free surface)
   double support_ratio = 2.0;          // h / particle spacing (restart)
   double solver = 0;                   // Solver: 0 mueller2003, 1 dfsph
