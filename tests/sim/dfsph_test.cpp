@@ -10,41 +10,14 @@
 #include "fluid_fill.h"
 #include "sph/parameters.h"
 #include "sph/simulation.h"
+#include "stage_state.h"
 
 namespace sph {
 namespace {
 
 // A small perturbed lattice cluster in a large box, with everything a StageContext needs.
-struct Cluster {
-  Particles ps;
-  FluidFields fields;
-  NeighbourGrid grid;
-  std::vector<CandidateBuffer> buffers;
-  std::vector<std::uint32_t> order;
-  std::vector<Eigen::Vector3f> surface_accel;
-  Kernels kernels{0.1f};
-  Parameters params;
-  Container box;
-  WallGhosts ghosts;
-  SurfaceFields surface;
+struct Cluster : StageState {
   DfsphFields df;
-  float mass = 0;
-  StageContext ctx() {
-    return StageContext{.particles = ps,
-                        .fields = fields,
-                        .grid = grid,
-                        .buffers = buffers,
-                        .order = order,
-                        .surface_accel = surface_accel,
-                        .kernels = kernels,
-                        .mass = mass,
-                        .params = params,
-                        .box = box,
-                        .ghosts = ghosts,
-                        .surface = surface,
-                        .surface_weight = 0,
-                        .surface_layer_length = 1};
-  }
   // side^3 particles at spacing d = h/2, positions jittered by jitter*d, velocities by speed.
   Cluster(int side, float jitter, float speed, unsigned seed = 5) {
     const float h = kernels.cubic.h, d = h / 2;

@@ -9,41 +9,17 @@
 #include <set>
 
 #include "fluid_fill.h"
+#include "stage_state.h"
 #include "stages.h"
 
 namespace sph {
 namespace {
 
-struct Corner {
-  Particles ps;
-  FluidFields fields;
-  NeighbourGrid grid;
-  std::vector<CandidateBuffer> buffers;
-  std::vector<std::uint32_t> order;
-  std::vector<Eigen::Vector3f> surface_accel;
-  Kernels kernels{0.1f};
-  Parameters params;
-  Container box;
-  WallGhosts ghosts;
-  SurfaceFields surface;
+struct Corner : StageState {
   NeighbourList lists;
   std::vector<PairRecord> records;
-  float mass = 0;
   StageContext ctx() {
-    StageContext c{.particles = ps,
-                   .fields = fields,
-                   .grid = grid,
-                   .buffers = buffers,
-                   .order = order,
-                   .surface_accel = surface_accel,
-                   .kernels = kernels,
-                   .mass = mass,
-                   .params = params,
-                   .box = box,
-                   .ghosts = ghosts,
-                   .surface = surface,
-                   .surface_weight = 0,
-                   .surface_layer_length = 1};
+    StageContext c = StageState::ctx();
     c.neighbours = &lists;
     c.records = &records;
     return c;
