@@ -78,21 +78,22 @@ TEST(Thresholds, WrongPressureFailsTheStillWater) {
   set(r.cases[0], "bottom_compression_rel_error", 0.25);
   expect_one_failure(r, true, "bottom compression");
   r = quick_report();
-  r.cases[0].error = 0.07;
+  r.cases[0].error = 0.2;
   expect_one_failure(r, true, "pressure RMS");
+  // Without viscosity the column does not settle: 0.62 m/s.
   r = quick_report();
-  set(r.cases[0], "max_speed_settled", 0.2);
+  set(r.cases[0], "max_speed_settled", 0.6);
   expect_one_failure(r, true, "settled speed");
 }
 
 TEST(Thresholds, TheQuickRunIsHeldAtItsOwnFigureWhereItDiffers) {
-  // 0.16 is above the full sweep's bottom-compression gate (0.15) but within the quick run's own.
+  // A pressure RMS of 0.093 is within the full sweep's gate (0.096) but not the quick run's.
   Report r = quick_report();
-  set(r.cases[0], "bottom_compression_rel_error", 0.16);
-  EXPECT_TRUE(check_thresholds(r, true).empty());
-  expect_one_failure(r, false, "bottom compression");
-  // The front: 0.32 passes the full sweep's 0.40 at 1000 particles and more; the quick run's
-  // 637 particles are held at 0.30.
+  r.cases[0].error = 0.093;
+  EXPECT_TRUE(check_thresholds(r, false).empty());
+  expect_one_failure(r, true, "pressure RMS");
+  // The front: 0.32 passes the full sweep's 0.38 at 1000 particles and more; the quick run's
+  // 637 particles are held at 0.282.
   r = quick_report();
   r.cases[1].error = 0.32;
   expect_one_failure(r, true, "front RMS");
@@ -114,11 +115,11 @@ TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
 
 TEST(Thresholds, EachDropletFigureHasItsGate) {
   const std::pair<const char*, double> moved[] = {
-      {"run_ke_max_over_mode_ke", 5},  // heats up late though its mean is fine
-      {"laplace_pressure_ratio", 1.96},  // sigma 20% high: 1.2 x 1.63
-      {"laplace_pressure_ratio", 1.30},  // sigma 20% low
-      {"fit_r_squared", 0.9},
-      {"drift_speed_max", 0.02},
+      {"run_ke_max_over_mode_ke", 7},    // heats up late though its mean is fine
+      {"laplace_pressure_ratio", 2.23},  // the surface force's weight 20% high
+      {"laplace_pressure_ratio", 0.84},  // no viscosity in the relaxation
+      {"fit_r_squared", 0.85},
+      {"drift_speed_max", 0.037},  // a pressure pair term that is not antisymmetric
   };
   for (const auto& [name, value] : moved) {
     Report r = quick_report();
@@ -126,7 +127,7 @@ TEST(Thresholds, EachDropletFigureHasItsGate) {
     EXPECT_EQ(check_thresholds(r, true).size(), 1u) << name << " = " << value;
   }
   Report r = quick_report();
-  r.cases[2].error = 0.2;  // sigma 20% low: omega 10% lower still
+  r.cases[2].error = 0.41;  // the surface force's weight 20% low
   expect_one_failure(r, true, "frequency error");
 }
 

@@ -39,6 +39,7 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   scene.params.surface_tension = 0;
 
   Simulation sim(scene);
+  perturb_positions(sim, config.perturb_seed);
   out.particles = static_cast<int>(sim.particles().size());
   const double g = sim.parameters().gravity;
   const double time_scale = std::sqrt(2 * g / config.a);  // T = t * time_scale

@@ -43,6 +43,7 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   scene.params.support_ratio = config.support_ratio;
 
   Simulation sim(scene);
+  perturb_positions(sim, config.perturb_seed);
   out.particles = static_cast<int>(sim.particles().size());
   const double rho0 = sim.parameters().rest_density;
   const double omega_th = droplet_omega(config.surface_tension, rho0, config.radius);

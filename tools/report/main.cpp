@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
+  app.add_option("--perturb", opt.perturb_seed,
+                 "move every coordinate of the validation cases' initial positions by up to 4 "
+                 "float ulps, at random from this seed (0: not at all): how far round-off moves "
+                 "the figures");
   std::vector<std::string> notes;
   app.add_option("--note", notes, "a line for the report's head (e.g. the commit built)");
   // Child modes (used by the report itself to isolate crashes and hangs).

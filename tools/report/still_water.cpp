@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <ostream>
+#include <random>
 
 #include "validation.h"
 
@@ -24,6 +25,18 @@ double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Paramete
   params.adaptive_time_step = 0;
   params.time_step = fixed_time_step(params, h);
   return params.time_step;
+}
+
+void perturb_positions(Simulation& sim, unsigned seed) {
+  if (seed == 0) return;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> steps(-4, 4);
+  for (auto& x : sim.particles_mutable().position)
+    for (int a = 0; a < 3; ++a) {
+      const int k = steps(rng);
+      for (int i = 0; i < std::abs(k); ++i)
+        x[a] = std::nextafter(x[a], k > 0 ? HUGE_VALF : -HUGE_VALF);
+    }
 }
 
 double CaseResult::measure(const std::string& name) const {
@@ -52,6 +65,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
   scene.params.surface_tension = 0;  // hydrostatics has no surface term: the stage is left out
 
   Simulation sim(scene);
+  perturb_positions(sim, config.perturb_seed);
   out.particles = static_cast<int>(sim.particles().size());
   Parameters params = sim.parameters();
   out.fixed_dt = apply_dt_policy(config.policy, sim.support_radius(), params.time_step, params);

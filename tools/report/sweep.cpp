@@ -50,6 +50,7 @@ Plan make_plan(const SweepOptions& o) {
   StillWaterConfig still;
   DamBreakConfig dam;
   DropletConfig drop;
+  still.perturb_seed = dam.perturb_seed = drop.perturb_seed = o.perturb_seed;
   if (o.quick) {
     // Small and short: the whole quick report fits the test suite's 2-minute budget on 2 cores.
     still.settle_time = 0.4;  // long enough for the start's sloshing to die down (docs/design.md)

@@ -24,6 +24,7 @@ struct SweepOptions {
   // Overrides of the plan's particle counts and policies (empty: the plan's own).
   std::vector<int> still_counts, dam_counts, drop_counts;
   std::vector<DtPolicy> policies;
+  unsigned perturb_seed = 0;  // the validation cases' perturb_positions (0: none)
 };
 
 Report run_report(const SweepOptions& options, std::ostream& progress);

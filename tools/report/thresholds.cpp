@@ -1,12 +1,16 @@
 // What --check holds the results to: the figures the README states ("Where it stands"), each at
-// the figure plus a margin, at the resolutions it was measured at. The runs are deterministic (the
-// same figures at 1, 2 and 3 threads and over repeated runs), so the noise is taken from what a
-// small change of the run does: the spread between the adaptive and the fixed time-step policy at
-// one particle count. Margin = 1.5 times that spread, and at least 5% of the figure where the
-// spread is smaller. The figures are the full sweep's (docs/report/report.md) and, where the
-// quick run cannot reach the README's resolution or run length, the quick run's own (its three
-// runs give the same figures; its fixed-policy twin gives the spread); the README lists both
-// ("What holds these figures").
+// the figure plus 1.5 times its spread, at the resolutions it was measured at.
+//
+// The runs are deterministic (the same figures at 1, 2 and 3 threads and over repeated runs), but
+// the flows are chaotic: moving the initial positions by a few float ulps (--perturb) moves the
+// figures as much as a new summation order in a pair loop does. The spread is therefore measured
+// that way: the quick run with --perturb 0-5 at both time-step policies (twelve runs). The quick
+// run is gated at the median of its six adaptive runs plus 1.5 times the range of the twelve.
+// The full sweep has one run per particle count and policy (perturbed full sweeps cost too
+// much), so it is gated at the end of its measured range plus 1.5 times the quick run's range,
+// the spread at the lowest resolution; the relaxed drop's, which settles with resolution, was
+// measured at 1021, 2007 and 3911 particles too. The figures: docs/report/report.md (the full
+// sweep) and the README ("What holds these figures").
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -32,86 +36,90 @@ struct Gate {
 
 constexpr int kAny = 1 << 30;
 
-// In the comments: full = the full sweep's figures over the counts gated, quick = the quick run's
-// (fixed = its fixed-policy twin), spread = |adaptive - fixed|.
+// In the comments: full = the full sweep's range over the counts gated; quick = the twelve quick
+// runs' range, with the median of the adaptive six; r = that range.
 constexpr Gate kGates[] = {
-    // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045 (spread up to
-    // 0.012), quick 0.046 (fixed 0.038). Fitted scale s in p = s rho0 g (H - y): full 1.044-1.070
-    // (spread 0.014), quick 1.071 (1.062); Mueller's half pressure force gave 2.1-2.35, a
-    // pressure force 20% weak gave 1.35. Shape RMS (what the scale leaves): 0.009-0.021.
-    {"still_water", "error", 0, 0.063, Sweep::both, 0, kAny, "pressure RMS / (rho0 g H)"},
-    {"still_water", "pressure_scale", 1.02, 1.09, Sweep::both, 0, kAny,
+    // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045; quick
+    // 0.032-0.066, median 0.039 (r = 0.034). Fitted scale s in p = s rho0 g (H - y): full
+    // 1.044-1.070; quick 1.049-1.108, median 1.062 (r = 0.060). Mueller's half pressure force
+    // gave 2.1-2.35; a pressure force 20% weak gave 1.35. Shape RMS (what the scale leaves): full
+    // 0.009-0.021; quick 0.010-0.022, median 0.016 (r = 0.012).
+    {"still_water", "error", 0, 0.096, Sweep::full, 0, kAny, "pressure RMS / (rho0 g H)"},
+    {"still_water", "error", 0, 0.090, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)"},
+    {"still_water", "pressure_scale", 0.954, 1.16, Sweep::full, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))"},
-    {"still_water", "pressure_shape_rms", 0, 0.04, Sweep::both, 0, kAny,
+    {"still_water", "pressure_scale", 0.973, 1.152, Sweep::quick, 0, kAny,
+     "pressure scale s (p = s rho0 g (H - y))"},
+    {"still_water", "pressure_shape_rms", 0, 0.039, Sweep::full, 0, kAny,
      "pressure shape RMS (after the scale)"},
-    // Bottom compression against g H / k: full 0.007-0.065 (spread up to 0.054, at 468).
-    // Quick (468 particles, the profile averaged over 0.05 s, not 0.1): 0.103 (fixed 0.054),
-    // outside the README's 10%: gated at its own figure.
-    {"still_water", "bottom_compression_rel_error", 0, 0.15, Sweep::full, 0, kAny,
+    {"still_water", "pressure_shape_rms", 0, 0.034, Sweep::quick, 0, kAny,
+     "pressure shape RMS (after the scale)"},
+    // Bottom compression against g H / k: full 0.007-0.065; quick (profile averaged over 0.05 s,
+    // not 0.1) 0.007-0.110, median 0.055 (r = 0.103).
+    {"still_water", "bottom_compression_rel_error", 0, 0.22, Sweep::full, 0, kAny,
      "bottom compression error against g H / k"},
-    {"still_water", "bottom_compression_rel_error", 0, 0.18, Sweep::quick, 0, kAny,
+    {"still_water", "bottom_compression_rel_error", 0, 0.21, Sweep::quick, 0, kAny,
      "bottom compression error against g H / k"},
-    // Largest speed after settling in the 0.19 m column, m/s: full 0.062-0.133 (spread up to
-    // 0.030), quick 0.110 (0.113; the full sweep's spread at 468 particles: 0.024).
-    {"still_water", "max_speed_settled", 0, 0.18, Sweep::full, 0, kAny,
+    // Largest speed after settling in the 0.19 m column, m/s: full 0.062-0.133; quick
+    // 0.102-0.155, median 0.127 (r = 0.053).
+    {"still_water", "max_speed_settled", 0, 0.21, Sweep::full, 0, kAny,
      "largest settled speed (m/s)"},
-    {"still_water", "max_speed_settled", 0, 0.15, Sweep::quick, 0, kAny,
+    {"still_water", "max_speed_settled", 0, 0.206, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)"},
     // The walls' put-back (wall_penetration_over_d, in the tables) is not gated: a particle
     // moves about 0.01 h per sub-step under the sound limit, so walls without their ghosts (the
-    // collision alone) put particles back by 0.023 d in the quick dam break, as far as with
+    // collision alone) put particles back by 0.023 d in the quick dam break, 0.018 d with
     // them. The walls are held by the still-water pressure and the dam-break front instead,
     // which both miss their gates without the ghosts.
 
-    // Dam break against Martin & Moyce's front, 1024-16000 particles: front RMS of Z full
-    // 0.248-0.358 (spread up to 0.012); the front at their last T = 3.33: Z = 4.50-4.65 (spread
-    // 0.016; the data: 4.11). Quick (637 particles, below the README's 1k): 0.266 (fixed 0.250)
-    // and Z = 4.50 (4.46).
+    // Dam break against Martin & Moyce's front. Front RMS of Z: full 0.248-0.358 at 1024-16000
+    // particles; quick (637 particles, below the README's 1k) 0.247-0.263, median 0.258
+    // (r = 0.016). The front at their last T = 3.33: full Z = 4.50-4.65 (the data: 4.11); quick
+    // 4.457-4.494, median 4.481 (r = 0.037).
     {"dam_break", "error", 0, 0.38, Sweep::full, 1000, kAny, "front RMS of Z"},
-    {"dam_break", "error", 0, 0.29, Sweep::quick, 0, kAny, "front RMS of Z"},
-    {"dam_break", "Z_at_last_reference_T", 4.47, 4.68, Sweep::full, 1000, kAny,
+    {"dam_break", "error", 0, 0.282, Sweep::quick, 0, kAny, "front RMS of Z"},
+    {"dam_break", "Z_at_last_reference_T", 4.44, 4.71, Sweep::full, 1000, kAny,
      "front Z at T = 3.33"},
-    {"dam_break", "Z_at_last_reference_T", 4.43, 4.56, Sweep::quick, 0, kAny,
+    {"dam_break", "Z_at_last_reference_T", 4.425, 4.537, Sweep::quick, 0, kAny,
      "front Z at T = 3.33"},
 
-    // Droplet, 461-3911 particles. The l = 2 frequency against Rayleigh's: full 0.021-0.109
-    // (spread up to 0.007); quick (461 particles over 2 periods, not 2.5) 0.105 (fixed 0.100).
-    {"droplet", "error", 0, 0.12, Sweep::full, 0, kAny, "frequency error |omega/omega_th - 1|"},
-    {"droplet", "error", 0, 0.113, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|"},
-    // The sinusoid fit's R^2: full 0.963-0.997 (spread up to 0.008), quick 0.986 (0.990).
-    {"droplet", "fit_r_squared", 0.95, 1, Sweep::full, 0, kAny, "fit R^2"},
-    {"droplet", "fit_r_squared", 0.974, 1, Sweep::quick, 0, kAny, "fit R^2"},
-    // The drop stays calm: kinetic energy over the mode's, mean full 1.47-2.56 (spread up to
-    // 0.21), quick 2.45 (2.46); largest full 2.15-6.34 (spread up to 1.14), quick 3.45 (3.54).
+    // Droplet, 461-3911 particles. The l = 2 frequency against Rayleigh's: full 0.021-0.109;
+    // quick (461 particles over 2 periods, not 2.5) 0.052-0.133, median 0.108 (r = 0.081).
+    {"droplet", "error", 0, 0.23, Sweep::both, 0, kAny, "frequency error |omega/omega_th - 1|"},
+    // The sinusoid fit's R^2: full 0.963-0.997; quick 0.940-0.998, median 0.991 (r = 0.058).
+    {"droplet", "fit_r_squared", 0.875, 1, Sweep::full, 0, kAny, "fit R^2"},
+    {"droplet", "fit_r_squared", 0.904, 1, Sweep::quick, 0, kAny, "fit R^2"},
+    // The drop stays calm: kinetic energy over the mode's, mean full 1.47-2.56, quick 1.95-2.71,
+    // median 2.22 (r = 0.76); largest full 2.15-6.34, quick 2.70-4.21, median 3.30 (r = 1.51).
     // Mueller's colour-field force boiled: 580-2200.
-    {"droplet", "run_ke_over_mode_ke", 0, 2.9, Sweep::full, 0, kAny,
+    {"droplet", "run_ke_over_mode_ke", 0, 3.7, Sweep::full, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)"},
-    {"droplet", "run_ke_over_mode_ke", 0, 2.6, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_over_mode_ke", 0, 3.36, Sweep::quick, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)"},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 8.1, Sweep::full, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 8.6, Sweep::full, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)"},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 3.7, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 5.57, Sweep::quick, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)"},
-    // The relaxed drop's inner pressure over 2 sigma / R (no spread: the drop relaxes before the
-    // policy applies): 1.122-1.238 at 1021-3911 particles; 1.631 at 461 (R = 1.6 h: the surface
-    // layer is much of the drop), in the quick run too. A sigma 20% off moves it by 20%.
-    {"droplet", "laplace_pressure_ratio", 1.06, 1.30, Sweep::both, 1000, kAny,
+    // The relaxed drop's inner pressure over 2 sigma / R (before the policy applies, so the same
+    // at both): 1.122-1.238 at 1021-3911 particles, where relaxations from positions moved by
+    // 1 nm span 1.137-1.175 (1021), 1.120-1.122 (2007), 1.237-1.243 (3911); at 461 (R = 1.6 h,
+    // the surface layer is much of the drop) quick 1.539-1.713, median 1.621 (r = 0.174).
+    {"droplet", "laplace_pressure_ratio", 1.065, 1.30, Sweep::both, 1000, kAny,
      "relaxed inner pressure over 2 sigma/R"},
-    {"droplet", "laplace_pressure_ratio", 1.55, 1.71, Sweep::both, 0, 999,
+    {"droplet", "laplace_pressure_ratio", 1.36, 1.88, Sweep::both, 0, 999,
      "relaxed inner pressure over 2 sigma/R"},
-    // The free drop's drift (its centre of mass; the surface force is not pairwise), m/s:
-    // 3.3-10.9 mm/s at 1021-3911 particles (spread up to 5.0), 12.4 (fixed 12.7) at 461, in
-    // the quick run too.
-    {"droplet", "drift_speed_max", 0, 0.019, Sweep::both, 1000, kAny,
+    // The free drop's drift (its centre of mass; the surface force is not pairwise), m/s: full
+    // 3.3-10.9 mm/s at 1021-3911 particles; at 461 quick 8.4-14.6, median 12.8 (r = 6.2).
+    {"droplet", "drift_speed_max", 0, 0.020, Sweep::both, 1000, kAny,
      "drift of the centre of mass (m/s)"},
-    {"droplet", "drift_speed_max", 0, 0.0133, Sweep::both, 0, 999,
+    {"droplet", "drift_speed_max", 0, 0.022, Sweep::both, 0, 999,
      "drift of the centre of mass (m/s)"},
 };
 
 // Dam break across resolutions: the front RMS stays flat (README). A pressure gradient that was
 // not the density kernel's made it grow with resolution, 0.30-0.37 at 1k to 0.64-0.79 at 8k.
 // Largest minus smallest front RMS of one policy over the runs at 1000 particles and more:
-// 0.098 (adaptive) and 0.108 (fixed) from 1k to 16k; spread up to 0.012.
+// 0.098 (adaptive) and 0.108 (fixed) from 1k to 16k; plus 1.5 times the quick front's r.
 constexpr double kDamFlatness = 0.13;
 
 // A stage the scene leaves out takes no time; a term that is on adds an acceleration, measured by

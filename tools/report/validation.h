@@ -19,6 +19,11 @@ namespace sph::report {
 enum class DtPolicy { adaptive, fixed };
 std::string to_string(DtPolicy policy);
 
+// Moves every coordinate of every particle's initial position by up to 4 float ulps (random from
+// `seed`; 0: not at all). The runs are deterministic; a few seeds show how far round-off
+// (a compiler, another summation order) moves a case's figures (tools/report/thresholds.cpp).
+void perturb_positions(Simulation& sim, unsigned seed);
+
 // Sets params for the policy: fixed takes sph::fixed_time_step (adaptive off) and returns that
 // step; adaptive takes adaptive_step as the output interval and returns 0.
 double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Parameters& params);
@@ -40,6 +45,7 @@ struct CaseResult {
 
 struct StillWaterConfig {
   int particles = 2000;
+  unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
   double width = 0.1;         // column width and depth, m (the column fills the box's floor)
   double height = 0.2;        // H, m
@@ -50,6 +56,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
 
 struct DamBreakConfig {
   int particles = 4000;
+  unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
   double a = 0.05715;         // column width, m (Martin & Moyce's 2.25 in)
   double tank_length = 10.0;  // in units of a
@@ -71,6 +78,7 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
 
 struct DropletConfig {
   int particles = 2000;
+  unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
   double radius = 0.01;             // R, m
   double surface_tension = 0.0728;  // sigma, N/m (water)
