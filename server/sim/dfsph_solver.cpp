@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace sph {
@@ -23,7 +24,14 @@ constexpr float kWarmDivergence = 0.5f;
 // on the alternating mode (the error of a column at rest grew 1.9 times per iteration;
 // tests/sim/dfsph_test.cpp). Jacobi converges for omega lambda < 2 over the eigenvalues lambda of
 // D^-1 A; IISPH (Ihmsen et al. 2014) relaxes by 0.5 for the same reason.
+// Where the fluid strikes a wall, its mirror images move with it and the couplings grow further:
+// at 0.7 the iteration diverged there (a 3.7k-particle dam break hitting the far wall reached
+// 2.6 rho0 with both solves at their cap), while 0.5 everywhere lets a column at rest creep
+// (0.021 m/s). So a solve starts at 0.7 and halves its relaxation, down to kMinRelaxation,
+// whenever its error grew two iterations in a row (a diverging mode grows every iteration;
+// the active set's changes make single rises). Measured in the README's DFSPH section; tests/sim/dfsph_impact_test.cpp holds it.
 constexpr float kRelaxation = 0.7f;
+constexpr float kMinRelaxation = 0.2f;
 
 // A particle with fewer neighbours (itself and ghosts included) than this fraction of a full
 // lattice neighbourhood, 4/3 pi (h/d)^3, is at the free surface: the divergence solve leaves it
@@ -176,6 +184,9 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   } else {
     std::fill(kappa.begin(), kappa.end(), 0.0f);
   }
+  float omega = kRelaxation;
+  double last_error = std::numeric_limits<double>::infinity();
+  int growths = 0;  // consecutive iterations whose error grew
   for (;;) {
     const double sum = density_rate(ctx, df.pairs, [&](std::uint32_t i, float rate) {
       const float s = measure(i, rate);
@@ -188,10 +199,13 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
       result.capped = true;
       break;
     }
+    growths = result.error > last_error ? growths + 1 : 0;
+    if (growths >= 2) omega = std::max(omega * 0.5f, kMinRelaxation), growths = 0;
+    last_error = result.error;
 #pragma omp parallel for schedule(static) if (n > 20000)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const float q =
-          kRelaxation * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
+          omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);
       df.q[i] = (next - kappa[i]) * fdt;
       kappa[i] = next;

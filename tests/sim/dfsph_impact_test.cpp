@@ -1,0 +1,39 @@
+// DFSPH where the fluid strikes a wall: the built-in dam break (a block released at one side of
+// the 1 m cube) at 4000 particles meets the far wall at t = 0.25-0.3 s at 3.5-4 m/s. There the
+// mirror images move with the fluid and the Jacobi iteration's couplings are strongest; with a
+// fixed relaxation of 0.7 the iteration diverged (density 2.6 rho0; 112 of the 264 solves stopped at
+// their cap), and the solver halves its relaxation when its error keeps growing
+// (server/sim/dfsph_solver.cpp, kRelaxation). Measured with the guard: density at most 1.12 rho0,
+// 15 solves at the cap over the 0.4 s (sph-run --particles 4000 --seconds 0.4 --set solver=dfsph).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "sph/parameters.h"
+#include "sph/simulation.h"
+
+namespace sph {
+namespace {
+
+TEST(DfsphImpact, DamBreakStrikingTheFarWallStaysNearRestDensity) {
+  SceneDesc scene = default_scene();
+  scene.params.particle_count = 4000;
+  scene.params.solver = double(Solver::dfsph);
+  Simulation sim(scene);
+  double worst_density = 0, fastest = 0;
+  int caps = 0, solves = 0;
+  while (sim.time() < 0.4) {
+    const StepStats& s = sim.step();
+    worst_density = std::max(worst_density, s.density_error_max);
+    fastest = std::max(fastest, s.max_speed);
+    caps += s.iteration_cap_hits;
+    solves += 2 * s.substeps;
+  }
+  // The front must have reached the far wall at speed, or the case tests nothing.
+  EXPECT_GT(fastest, 3.0);
+  EXPECT_LT(worst_density, 0.3);
+  EXPECT_LT(caps, solves / 4) << caps << " of " << solves << " solves stopped at the cap";
+}
+
+}  // namespace
+}  // namespace sph
