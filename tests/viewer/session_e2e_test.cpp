@@ -315,7 +315,10 @@ TEST(ViewerSession, AsksForCompactFramesAndDrawsTheirDecodedPositions) {
   // The HUD's figures: bytes per second over whole seconds, frames counted by their ticks.
   ASSERT_TRUE(eventually([&] { return session.link().bytes_per_second > 0; }, 10s,
                          [&] { session.update(); }));
-  EXPECT_GT(session.link().frames_received, 5u);
+  // The count grows with the server's step rate, which a loaded machine slows: wait for it.
+  EXPECT_TRUE(eventually([&] { return session.link().frames_received > 5u; }, 20s,
+                         [&] { session.update(); }))
+      << session.link().frames_received << " frames";
   EXPECT_TRUE(session.link().note.empty()) << session.link().note;
 
   // Back to float32 at once when asked.
