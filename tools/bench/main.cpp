@@ -25,6 +25,7 @@ struct Result {
   double seconds = 0;
   double cpu_seconds = 0;  // CPU time of the process (all threads) over the timed steps
   std::array<double, sph::kStageCount> stage_ms{};
+  long density_iterations = 0, divergence_iterations = 0, cap_hits = 0;  // DFSPH's solves
 };
 
 // CPU seconds of the whole process, all threads: on a shared machine the wall time includes the
@@ -58,6 +59,9 @@ Result run(long particles, int steps, int warmup, bool surface_tension, double s
     const sph::StepStats& s = sim.step();
     r.substeps += s.substeps;
     for (int i = 0; i < sph::kStageCount; ++i) r.stage_ms[i] += s.stage_ms[i];
+    r.density_iterations += s.density_iterations;
+    r.divergence_iterations += s.divergence_iterations;
+    r.cap_hits += s.iteration_cap_hits;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu_seconds = process_cpu_seconds() - cpu0;
@@ -138,34 +142,50 @@ int main(int argc, char** argv) {
 
   try {
     if (!json)
-      std::printf("dam break, h = 2 d, %d threads, load average %.2f\n", omp_get_max_threads(),
-                  load_average());
+      std::printf("dam break, h = 2 d, solver %s, %d threads, load average %.2f\n",
+                  std::string(sph::choice_name("solver", solver_value)).c_str(),
+                  omp_get_max_threads(), load_average());
     for (long n : sizes) {
       const Result r = run(n, steps, warmup, surface_tension, solver_value);
       // A particle-step is one particle advanced by one sub-step (one pass of the pipeline).
       const double rate = double(r.particles) * double(r.substeps) / r.seconds;
       const double per = 1.0 / double(r.substeps);
       auto ms = [&](sph::Stage s) { return r.stage_ms[int(s)] * per; };
-      const double forces = ms(sph::Stage::colour_field) + ms(sph::Stage::forces);
+      // Every stage of the pipeline by its name (a stage the run left out shows 0), and the
+      // DFSPH solves' corrections per sub-step.
+      std::string stages_json, stages_text;
+      for (int i = 0; i < sph::kStageCount; ++i) {
+        const auto stage = sph::Stage(i);
+        const std::string name(sph::to_string(stage));
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s\"%s\": %.3f", i ? ", " : "", name.c_str(), ms(stage));
+        stages_json += buf;
+        if (r.stage_ms[i] > 0) {
+          std::snprintf(buf, sizeof buf, "  %s %.2f", name.c_str(), ms(stage));
+          stages_text += buf;
+        }
+      }
+      const double density_it = double(r.density_iterations) * per;
+      const double divergence_it = double(r.divergence_iterations) * per;
       if (json) {
         std::printf(
-            "{\"particles\": %zu, \"steps\": %d, \"substeps\": %ld, \"seconds\": %.4f, "
-            "\"particle_steps_per_s\": %.0f, \"cpu_seconds\": %.4f, "
+            "{\"particles\": %zu, \"solver\": \"%s\", \"steps\": %d, \"substeps\": %ld, "
+            "\"seconds\": %.4f, \"particle_steps_per_s\": %.0f, \"cpu_seconds\": %.4f, "
             "\"particle_steps_per_cpu_s\": %.0f, \"threads\": %d, \"load_average\": %.2f, "
-            "\"ms_per_substep\": {\"neighbours\": %.3f, \"density\": %.3f, \"colour_field\": "
-            "%.3f, \"forces\": %.3f, \"integrate\": %.3f, \"boundary\": %.3f}}\n",
-            r.particles, r.steps, r.substeps, r.seconds, rate, r.cpu_seconds,
+            "\"ms_per_substep\": {%s}, \"density_iterations_per_substep\": %.2f, "
+            "\"divergence_iterations_per_substep\": %.2f, \"iteration_cap_hits\": %ld}\n",
+            r.particles, std::string(sph::choice_name("solver", solver_value)).c_str(), r.steps,
+            r.substeps, r.seconds, rate, r.cpu_seconds,
             double(r.particles) * double(r.substeps) / r.cpu_seconds, omp_get_max_threads(),
-            load_average(), ms(sph::Stage::neighbours), ms(sph::Stage::density),
-            ms(sph::Stage::colour_field), ms(sph::Stage::forces), ms(sph::Stage::integrate),
-            ms(sph::Stage::boundary));
+            load_average(), stages_json.c_str(), density_it, divergence_it, r.cap_hits);
       } else {
-        std::printf(
-            "%7zu particles  %4ld sub-steps  %8.3f s  %11.0f particle-steps/s   ms per "
-            "sub-step: neighbours %.2f  density %.2f  forces %.2f  integrate %.2f  boundary "
-            "%.2f\n",
-            r.particles, r.substeps, r.seconds, rate, ms(sph::Stage::neighbours),
-            ms(sph::Stage::density), forces, ms(sph::Stage::integrate), ms(sph::Stage::boundary));
+        std::printf("%7zu particles  %4ld sub-steps  %8.3f s  %11.0f particle-steps/s   ms per "
+                    "sub-step:%s\n",
+                    r.particles, r.substeps, r.seconds, rate, stages_text.c_str());
+        if (r.density_iterations + r.divergence_iterations > 0)
+          std::printf("         DFSPH per sub-step: %.2f density and %.2f divergence corrections, "
+                      "%ld solves at the iteration cap\n",
+                      density_it, divergence_it, r.cap_hits);
       }
       std::fflush(stdout);
     }
