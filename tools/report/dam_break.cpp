@@ -34,6 +34,7 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   scene.params.stiffness = config.stiffness;
   scene.params.viscosity = config.viscosity;
   scene.params.solver = config.solver;
+  scene.params.wall_slip = config.wall_slip;
   // Weber number rho v^2 a / sigma ~ 2000 for water at this size: surface tension is negligible,
   // and leaving it out skips the colour-field stage.
   scene.params.surface_tension = 0;

@@ -65,6 +65,7 @@ struct DamBreakConfig {
   double stiffness = 1000.0;  // k, m^2/s^2 (the table's default)
   double viscosity = 1e-3;    // mu, Pa s (water)
   double solver = 0;          // the parameter `solver`: 0 mueller2003, 1 dfsph
+  double wall_slip = Parameters{}.wall_slip;  // the walls' tangential slip, 1 free .. 0 no slip
   double end_T = 8.0;         // run until T = t sqrt(2 g / a) reaches this
   double output_dT = 0.02;    // T between samples of the series
   std::string reference_csv;  // Martin & Moyce's T,Z
