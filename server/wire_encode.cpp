@@ -20,6 +20,7 @@ void add_parameters(std::span<const ParameterEntry<Values>> table, const Values&
     p->set_default_value(info.default_value);
     p->set_needs_restart(info.needs_restart);
     for (std::string_view choice : parameter_choices(info.name)) p->add_choices(std::string(choice));
+    for (std::string_view solver : info.solvers) p->add_solvers(std::string(solver));
     const double want = requested.*info.field;
     const double have = info.needs_restart ? in_effect.*info.field : want;
     p->set_value(have);

@@ -13,6 +13,11 @@ constexpr Parameters kDefaults{};
 
 using K = ParamKind;
 constexpr std::array<std::string_view, 2> kSolverNames{"mueller2003", "dfsph"};
+// The parameters one solver alone reads: Müller's pressure p = k (rho - rho0) and its clamp
+// (density_stage.cpp), DFSPH's tolerances and cap (dfsph_solver.h). Every other parameter acts in
+// both.
+constexpr std::array<std::string_view, 1> kMuellerOnly{kSolverNames[0]};
+constexpr std::array<std::string_view, 1> kDfsphOnly{kSolverNames[1]};
 
 // Ranges are what the solver is tested to stay stable over (see the stability suite), not the
 // physically possible: the stability limits keep every value here safe, only slower.
@@ -26,7 +31,7 @@ const std::array kTable{
     ParameterInfo{"viscosity", "Pa s", "dynamic viscosity mu", K::real, 0.0, 50.0,
                   kDefaults.viscosity, false, &Parameters::viscosity},
     ParameterInfo{"stiffness", "m^2/s^2", "k in p = k (rho - rho0); sound speed sqrt(k)", K::real,
-                  1.0, 1e7, kDefaults.stiffness, false, &Parameters::stiffness},
+                  1.0, 1e7, kDefaults.stiffness, false, &Parameters::stiffness, kMuellerOnly},
     ParameterInfo{"rest_density", "kg/m^3", "rest density rho0 (takes effect on restart)", K::real,
                   1.0, 20000.0, kDefaults.rest_density, true, &Parameters::rest_density},
     ParameterInfo{"surface_tension", "N/m", "surface tension sigma (0 turns it off)", K::real, 0.0,
@@ -42,7 +47,7 @@ const std::array kTable{
                   0, 1, kDefaults.adaptive_time_step, false, &Parameters::adaptive_time_step},
     ParameterInfo{"clamp_negative_pressure", "", "1: clamp p >= 0 at the free surface", K::boolean,
                   0, 1, kDefaults.clamp_negative_pressure, false,
-                  &Parameters::clamp_negative_pressure},
+                  &Parameters::clamp_negative_pressure, kMuellerOnly},
     ParameterInfo{"support_ratio", "", "support radius h over particle spacing (restart)", K::real,
                   1.2, 4.0, kDefaults.support_ratio, true, &Parameters::support_ratio},
     ParameterInfo{"solver", "",
@@ -53,14 +58,14 @@ const std::array kTable{
     ParameterInfo{"dfsph_density_tolerance", "",
                   "DFSPH: mean density error (rho - rho0)/rho0 the constant-density solve reaches",
                   K::real, 1e-5, 0.1, kDefaults.dfsph_density_tolerance, false,
-                  &Parameters::dfsph_density_tolerance},
+                  &Parameters::dfsph_density_tolerance, kDfsphOnly},
     ParameterInfo{"dfsph_divergence_tolerance", "",
                   "DFSPH: mean density change per step, (D rho/Dt) dt/rho0, the divergence-free "
                   "solve reaches",
                   K::real, 1e-5, 0.5, kDefaults.dfsph_divergence_tolerance, false,
-                  &Parameters::dfsph_divergence_tolerance},
+                  &Parameters::dfsph_divergence_tolerance, kDfsphOnly},
     ParameterInfo{"dfsph_max_iterations", "", "DFSPH: most corrections per solve", K::integer, 1,
-                  1000, kDefaults.dfsph_max_iterations, false, &Parameters::dfsph_max_iterations},
+                  1000, kDefaults.dfsph_max_iterations, false, &Parameters::dfsph_max_iterations, kDfsphOnly},
     ParameterInfo{"wall_slip", "",
                   "tangential wall velocity kept by the wall ghosts: 1 free slip, 0 no slip",
                   K::real, 0.0, 1.0, kDefaults.wall_slip, false, &Parameters::wall_slip},

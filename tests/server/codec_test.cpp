@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -94,6 +95,36 @@ TEST(Codec, StateShowsPendingRestartValuesAndRoundTrips) {
   EXPECT_EQ(parameters_requested(state).particle_count, 1234);
   EXPECT_EQ(parameters_requested(state).viscosity, 2.5);
   EXPECT_EQ(find_parameter(state, "no_such"), nullptr);
+}
+
+// Which pressure solver a parameter acts in (ParameterEntry::solvers) reaches the wire, as names of
+// the `solver` choice, and survives serialisation; parameters of every solver name none.
+TEST(Codec, StateSaysWhichSolverAParameterActsIn) {
+  v1::State built;
+  fill_parameters(Parameters{}, Parameters{}, server::ServerParameters{}, built);
+  v1::State state;
+  ASSERT_TRUE(state.ParseFromString(built.SerializeAsString()));
+  using Names = std::vector<std::string>;
+  const auto solvers = [&](const char* name) {
+    const v1::ParameterState* p = find_parameter(state, name);
+    EXPECT_NE(p, nullptr) << name;
+    return p ? Names(p->solvers().begin(), p->solvers().end()) : Names{"missing"};
+  };
+  EXPECT_EQ(solvers("stiffness"), Names{"mueller2003"});
+  EXPECT_EQ(solvers("clamp_negative_pressure"), Names{"mueller2003"});
+  EXPECT_EQ(solvers("dfsph_density_tolerance"), Names{"dfsph"});
+  EXPECT_EQ(solvers("dfsph_divergence_tolerance"), Names{"dfsph"});
+  EXPECT_EQ(solvers("dfsph_max_iterations"), Names{"dfsph"});
+  for (const char* every : {"viscosity", "time_step", "surface_tension", "solver", "mesh_rate"})
+    EXPECT_EQ(solvers(every), Names{}) << every;
+  // Every name given is one the solver choice offers.
+  const v1::ParameterState* choice = find_parameter(state, "solver");
+  ASSERT_NE(choice, nullptr);
+  const Names offered(choice->choices().begin(), choice->choices().end());
+  for (const v1::ParameterState& p : state.parameters())
+    for (const std::string& name : p.solvers())
+      EXPECT_NE(std::find(offered.begin(), offered.end(), name), offered.end())
+          << p.name() << ": " << name;
 }
 
 // apply_values over both tables (server/server_parameters.h).

@@ -106,6 +106,46 @@ TEST_F(CommandHandler, RestartAppliesPendingCountAndKeepsOtherValues) {
   EXPECT_EQ(out.reply.state().frame(), 0u);
 }
 
+// The centre of mass of the particles (their order changes with every sort by cell).
+Eigen::Vector3d centre_of_mass(const Particles& ps) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& x : ps.position) sum += x.cast<double>();
+  return sum / double(ps.size());
+}
+
+// What the panel says next to the solver choice (viewer/panel.cpp): `solver` is a live parameter,
+// so switching it keeps the particles, their velocities, the step count and the time, and the next
+// step is the other solver's.
+TEST_F(CommandHandler, SwitchingTheSolverKeepsTheParticlesAndTheTime) {
+  for (int i = 0; i < 40; ++i) state.sim.step();  // the column falls: it moves and has speed
+  const Eigen::Vector3d start = centre_of_mass(Simulation(small_scene()).particles());
+  const Eigen::Vector3d before = centre_of_mass(state.sim.particles());
+  const double energy = state.sim.last_stats().kinetic_energy;
+  const std::uint64_t frame = state.sim.frame();
+  const double time = state.sim.time();
+  const std::size_t count = state.sim.particles().size();
+  ASSERT_GT((before - start).norm(), 0.01);
+  ASSERT_GT(energy, 0);
+
+  const auto out = handle_command(set({{"solver", 1}}), state);
+  ASSERT_TRUE(out.reply.ok()) << out.reply.error();
+  EXPECT_EQ(value(out.reply.state(), "solver"), 1);
+  EXPECT_FALSE(net::find_parameter(out.reply.state(), "solver")->has_pending());
+  EXPECT_EQ(out.reply.state().frame(), frame);
+  EXPECT_EQ(out.reply.state().sim_time(), time);
+  EXPECT_EQ(state.sim.particles().size(), count);
+  EXPECT_EQ(centre_of_mass(state.sim.particles()), before);
+
+  const StepStats& next = state.sim.step();
+  EXPECT_EQ(next.solver, int(Solver::dfsph));
+  EXPECT_EQ(state.sim.frame(), frame + 1);
+  EXPECT_GT(state.sim.time(), time);
+  // One step on from where it was, not from the rebuilt scene at rest.
+  EXPECT_LT((centre_of_mass(state.sim.particles()) - before).norm(),
+            0.2 * (before - start).norm());
+  EXPECT_GT(next.kinetic_energy, 0.5 * energy);
+}
+
 TEST_F(CommandHandler, StepNeedsPauseAndIsDeferred) {
   v1::Command step = command();
   step.mutable_step()->set_count(10);

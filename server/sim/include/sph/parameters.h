@@ -74,10 +74,14 @@ struct ParameterSpec {
   bool needs_restart;  // takes effect only when the scene is rebuilt
 };
 
-// A table entry: the spec and the member of `Values` it sets.
+// A table entry: the spec, the member of `Values` it sets, and the pressure solvers it acts in
+// (names of the `solver` choice, parameter_choices("solver")); empty when it acts in every solver.
+// The wire State carries the list (ParameterState.solvers), so that a viewer offers a solver's own
+// controls and greys out the others' (tests/server/codec_test.cpp guards the names).
 template <typename Values>
 struct ParameterEntry : ParameterSpec {
   double Values::*field;
+  std::span<const std::string_view> solvers{};
 };
 
 using ParameterInfo = ParameterEntry<Parameters>;
