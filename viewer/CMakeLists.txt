@@ -11,6 +11,7 @@ add_library(sph_viewer_core STATIC
   frame_geometry.cpp
   pass_times.cpp
   slider_model.cpp
+  solver_hud.cpp
   surface_style.cpp
   viewer_session.cpp)
 target_include_directories(sph_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

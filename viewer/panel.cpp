@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "solver_hud.h"
+
 namespace sph::viewer {
 namespace {
 
@@ -28,23 +30,56 @@ const char* slider_format(const Slider& s) {
   return s.kind == "real" ? "%.4g" : "%.0f";
 }
 
-void draw_slider(ViewerSession& session, std::size_t i) {
+// What the server does when the solver is switched while it runs (Simulation::set_parameters:
+// `solver` takes effect at the next step, the particles stay; tests/server/command_handler_test.cpp
+// and tests/viewer/session_e2e_test.cpp guard it).
+constexpr const char* kSolverSwitchNote =
+    "switching keeps the particles, their velocities and the time;\n"
+    "the next step uses the other solver (Restart rebuilds the scene)";
+
+// A choice (the pressure solver) as a combo box of its names: one pick sends one set.
+void draw_choice(ViewerSession& session, std::size_t i, const std::string& label) {
   const Slider& s = session.sliders().slider(i);
+  const std::string preview = s.known ? s.shown_choice() : "waiting for the server";
+  if (ImGui::BeginCombo(label.c_str(), preview.c_str())) {
+    for (std::size_t k = 0; k < s.choices.size(); ++k) {
+      const bool selected = double(k) == s.shown;
+      if (ImGui::Selectable(s.choices[k].c_str(), selected)) {
+        session.sliders().edit(i, double(k));
+        session.commit_slider(i);
+      }
+      if (selected) ImGui::SetItemDefaultFocus();
+    }
+    ImGui::EndCombo();
+  }
+}
+
+void draw_slider(ViewerSession& session, std::size_t i) {
+  const SliderModel& model = session.sliders();
+  const Slider& s = model.slider(i);
   std::string label = s.spec.label;
   if (!s.unit.empty()) label += " (" + s.unit + ")";
   label += "##" + s.spec.parameter;
-  double value = s.shown;
-  ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
-  if (s.logarithmic()) flags |= ImGuiSliderFlags_Logarithmic;
-  ImGui::BeginDisabled(!s.known);
-  // Until the server has described the parameter there is no range to offer.
-  const char* format = s.known ? slider_format(s) : "waiting for the server";
-  if (ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &value, &s.min, &s.max, format,
-                          flags))
-    session.sliders().edit(i, value);
-  // One command per drag: sent when the slider is let go (or typed input is confirmed).
-  if (ImGui::IsItemDeactivatedAfterEdit()) session.commit_slider(i);
+  const bool enabled = model.enabled(i);
+  ImGui::BeginDisabled(!enabled);
+  if (s.kind == "choice") {
+    draw_choice(session, i, label);
+  } else {
+    double value = s.shown;
+    ImGuiSliderFlags flags = ImGuiSliderFlags_AlwaysClamp;
+    if (s.logarithmic()) flags |= ImGuiSliderFlags_Logarithmic;
+    // Until the server has described the parameter there is no range to offer.
+    const char* format = s.known ? slider_format(s) : "waiting for the server";
+    if (ImGui::SliderScalar(label.c_str(), ImGuiDataType_Double, &value, &s.min, &s.max, format,
+                            flags))
+      session.sliders().edit(i, value);
+    // One command per drag: sent when the slider is let go (or typed input is confirmed).
+    if (ImGui::IsItemDeactivatedAfterEdit()) session.commit_slider(i);
+  }
   ImGui::EndDisabled();
+  if (!enabled && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("%s", model.disabled_reason(i).c_str());
+  if (s.spec.parameter == "solver") ImGui::TextDisabled("%s", kSolverSwitchNote);
   if (s.pending()) {
     ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "  pending restart (running with %.4g)", s.value);
   }
@@ -104,6 +139,12 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
     ImGui::Text("dt           %.3g s (%u sub-steps)", st.dt(), st.substeps());
     ImGui::Text("Density err  %.2f %% mean, %.2f %% max", 100 * st.density_error_mean(),
                 100 * st.density_error_max());
+    for (const HudLine& line : solver_hud_lines(st, session.sliders())) {
+      if (line.warning)
+        ImGui::TextColored({0.95f, 0.5f, 0.3f, 1}, "%s", line.text.c_str());
+      else
+        ImGui::TextUnformatted(line.text.c_str());
+    }
   } else {
     ImGui::TextDisabled("no particle frame yet");
   }
@@ -137,7 +178,7 @@ DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t,
     ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "watch only: this server does not take changes");
   ImGui::PushItemWidth(220);
   ImGui::BeginDisabled(model.read_only());
-  for (std::size_t i = 0; i < model.sliders().size(); ++i) draw_slider(session, i);
+  for (std::size_t i : model.display_order()) draw_slider(session, i);
   if (ImGui::Button("Restart")) session.restart();
   ImGui::SameLine();
   if (ImGui::Button(model.paused() ? "Resume (Space)" : "Pause (Space)")) session.toggle_pause();

@@ -1,7 +1,9 @@
 // The Dear ImGui windows: the original program's HUD (FPS, "Stopwatch", particle count, camera
 // position relative to the cube's centre, plus simulated time, dt, density error and connection
-// state) and the original program's panel (six sliders, Restart, pause, the drawing mode and its
-// settings). Called between ImGui::NewFrame and ImGui::Render; all decisions about values live in
+// state, and the pressure solver's iterations and errors: solver_hud.h) and the original program's
+// panel (the solver choice, the six sliders with the running solver's own controls in the
+// stiffness slider's place and the other solver's greyed out, Restart, pause, the drawing mode and
+// its settings). Called between ImGui::NewFrame and ImGui::Render; all decisions about values live in
 // SliderModel / ViewerSession.
 #pragma once
 

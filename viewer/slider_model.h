@@ -7,6 +7,13 @@
 // One drag of a slider sends one "set" command with the value where it was released; while the
 // user holds a slider, states from elsewhere move the other sliders but not that one; after the
 // release the slider shows the value sent until the server's reply confirms or refuses it.
+//
+// A parameter of kind "choice" (the pressure solver) is a control of the same model, drawn as a
+// combo box of its names (ParameterState.choices); one pick is one "set". A parameter that acts in
+// some solvers only (ParameterState.solvers: Müller's stiffness, DFSPH's tolerances) is enabled
+// only while the server runs one of them; display_order() puts the running solver's own controls
+// where the seed's Stiffness slider stood and the others' after them, greyed out
+// (tests/viewer/slider_model_test.cpp).
 #pragma once
 
 #include <cstdint>
@@ -24,14 +31,18 @@ struct SliderSpec {
   std::string label;
 };
 
-// viscosity, stiffness, surface tension, Particles, Timestep, Rotation Speed: the original program's order.
+// The solver choice, then the original program's sliders in its order (viscosity, stiffness,
+// surface tension, Particles, Timestep, Rotation Speed) with DFSPH's own controls beside stiffness.
 std::vector<SliderSpec> default_sliders();
 
 struct Slider {
   SliderSpec spec;
   bool known = false;  // the server's state lists this parameter
   std::string unit;
-  std::string kind;  // "real", "integer" or "bool"
+  std::string kind;  // "real", "integer", "bool" or "choice"
+  std::vector<std::string> choices;  // kind "choice": the names, the value is an index
+  std::vector<std::string> solvers;  // the solvers it acts in; empty: every solver
+  bool applies = true;  // the server's running solver is among `solvers` (or it names none)
   double min = 0;
   double max = 1;
   double value = 0;  // in effect on the server
@@ -47,6 +58,8 @@ struct Slider {
   bool logarithmic() const { return min > 0 && max / min >= 1000; }
   // A value that waits for Restart, whether confirmed by the server or just sent.
   bool pending() const;
+  // The name of a choice's shown value, "" when it is not one.
+  std::string shown_choice() const;
 };
 
 // A parameter change for the command client to send: exactly one per committed drag.
@@ -77,8 +90,8 @@ class SliderModel {
                    const sph::v1::State* state);
 
   // The user moves slider i to `value`: the shown value becomes the nearest allowed value
-  // (clamped to [min, max], whole for integers, 0/1 for switches). Returns it. Ignored when
-  // read-only or the server has not described the parameter yet.
+  // (clamped to [min, max], whole for integers, 0/1 for switches, an index of its names for
+  // choices). Returns it. Ignored when the slider is not enabled().
   double edit(std::size_t i, double value);
   // The user released slider i: one SetRequest when the shown value differs from the server's
   // value (or pending value), none otherwise.
@@ -87,6 +100,17 @@ class SliderModel {
   const std::vector<Slider>& sliders() const { return sliders_; }
   const Slider& slider(std::size_t i) const { return sliders_.at(i); }
   std::optional<std::size_t> index_of(const std::string& parameter) const;
+  // Slider i takes input: a state described it, this client may steer, and it acts in the
+  // running solver.
+  bool enabled(std::size_t i) const;
+  // Why slider i is greyed out, for its tooltip; "" when it is enabled.
+  std::string disabled_reason(std::size_t i) const;
+  // The order the panel draws the sliders in: the specs' order, except that the sliders of one
+  // solver only stand together where the first of them is listed, those that apply first.
+  std::vector<std::size_t> display_order() const;
+  // The pressure solver the server runs (the name of its "solver" value), "" when its state names
+  // none.
+  const std::string& solver() const { return solver_; }
   // No state yet, no reply yet, or the server says this client may only watch.
   bool read_only() const { return !has_state_ || !may_steer_; }
   bool has_state() const { return has_state_; }
@@ -103,6 +127,7 @@ class SliderModel {
   bool may_steer_ = false;  // from the last reply; false until one came
   bool paused_ = false;
   std::uint64_t revision_ = 0;
+  std::string solver_;
 };
 
 }  // namespace sph::viewer

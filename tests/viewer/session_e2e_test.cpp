@@ -9,6 +9,7 @@
 
 #include "client.h"
 #include "codec.h"
+#include "solver_hud.h"
 #include "test_support.h"
 #include "topics.h"
 #include "viewer_session.h"
@@ -232,6 +233,42 @@ TEST(ViewerSession, ParticleCountIsPendingUntilRestartWhichKeepsTheValues) {
       << session.last_command_error();
   EXPECT_DOUBLE_EQ(m.slider(n).value, 2000);
   EXPECT_DOUBLE_EQ(m.slider(visc).shown, 3.0);
+}
+
+// The solver choice end to end: one pick reaches the running server, the panel's controls swap to
+// DFSPH's, and the frames go on from where they were (no restart: the step count keeps growing)
+// with the statistics the HUD shows for DFSPH.
+TEST(ViewerSession, PickingDfsphSwapsTheControlsAndKeepsTheRunGoing) {
+  auto server = test::start_server({"--scene", test::test_scene()});
+  ViewerSession session(settings_for(server.endpoints));
+  auto& m = session.sliders();
+  ASSERT_TRUE(eventually([&] { return session.particles() && session.particles()->frame() >= 5; },
+                         20s, [&] { session.update(); }))
+      << server.process->process().output();
+  ASSERT_TRUE(eventually([&] { return !m.read_only(); }, 10s, [&] { session.update(); }));
+  EXPECT_EQ(m.solver(), "mueller2003");
+  EXPECT_EQ(session.particles()->stats().solver(), "mueller2003");
+  const std::size_t choice = m.index_of("solver").value();
+  const std::size_t stiffness = m.index_of("stiffness").value();
+  const std::size_t tolerance = m.index_of("dfsph_density_tolerance").value();
+  EXPECT_TRUE(m.enabled(stiffness));
+  EXPECT_FALSE(m.enabled(tolerance));
+  const std::uint64_t frame_before = session.particles()->frame();
+
+  m.edit(choice, 1.0);
+  session.commit_slider(choice);
+  ASSERT_TRUE(eventually([&] { return m.solver() == "dfsph"; }, 10s, [&] { session.update(); }));
+  EXPECT_EQ(m.slider(choice).error, "");
+  EXPECT_FALSE(m.enabled(stiffness));
+  EXPECT_TRUE(m.enabled(tolerance));
+  ASSERT_TRUE(eventually([&] { return session.particles()->stats().solver() == "dfsph"; }, 10s,
+                         [&] { session.update(); }));
+  const auto& frame = *session.particles();
+  EXPECT_GT(frame.frame(), frame_before);  // a restart would count from 0 again
+  std::string hud;
+  for (const auto& line : solver_hud_lines(frame.stats(), m)) hud += line.text + "\n";
+  EXPECT_NE(hud.find("Iterations"), std::string::npos) << hud;
+  EXPECT_NE(hud.find("tolerance"), std::string::npos) << hud;
 }
 
 TEST(ViewerSession, PauseKeyTogglesThroughCommands) {

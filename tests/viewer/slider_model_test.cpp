@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
-#include "wire_encode.h"
+#include "solver_hud.h"
 #include "sph/parameters.h"
+#include "wire_encode.h"
 
 namespace sph::viewer {
 namespace {
@@ -33,15 +37,141 @@ std::size_t index(const SliderModel& m, const char* name) {
   return i.value_or(0);
 }
 
-TEST(SliderModel, HasTheSeedsSixSlidersInOrder) {
+std::vector<std::string> names_in(const SliderModel& m, const std::vector<std::size_t>& order) {
+  std::vector<std::string> out;
+  for (std::size_t i : order) out.push_back(m.slider(i).spec.parameter);
+  return out;
+}
+
+// The parameters the panel offers, in the order it draws them.
+std::vector<std::string> drawn(const SliderModel& m) {
+  return names_in(m, m.display_order());
+}
+
+std::vector<std::string> enabled_ones(const SliderModel& m) {
+  std::vector<std::size_t> on;
+  for (std::size_t i = 0; i < m.sliders().size(); ++i)
+    if (m.enabled(i)) on.push_back(i);
+  return names_in(m, on);
+}
+
+Parameters with_solver(Solver solver) {
+  Parameters p;
+  p.solver = double(solver);
+  return p;
+}
+
+using Names = std::vector<std::string>;
+
+TEST(SliderModel, HasTheSeedsSixSlidersInOrderAfterTheSolverChoice) {
   SliderModel m;
-  ASSERT_EQ(m.sliders().size(), 6u);
-  const char* names[] = {"viscosity",      "stiffness", "surface_tension",
-                         "particle_count", "time_step", "rotation_speed"};
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(m.slider(i).spec.parameter, names[i]);
-  EXPECT_EQ(m.slider(3).spec.label, "Particles");
-  EXPECT_EQ(m.slider(4).spec.label, "Timestep");
-  EXPECT_EQ(m.slider(5).spec.label, "Rotation Speed");
+  // Before any state nothing is solver-specific: the specs' order.
+  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
+                             "dfsph_divergence_tolerance", "dfsph_max_iterations",
+                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+  EXPECT_EQ(m.slider(index(m, "particle_count")).spec.label, "Particles");
+  EXPECT_EQ(m.slider(index(m, "time_step")).spec.label, "Timestep");
+  EXPECT_EQ(m.slider(index(m, "rotation_speed")).spec.label, "Rotation Speed");
+}
+
+TEST(SliderModel, TheSolverIsAChoiceOfTheNamesTheStateGives) {
+  SliderModel m;
+  m.apply_state(make_state(1));
+  const std::size_t i = index(m, "solver");
+  const Slider& s = m.slider(i);
+  EXPECT_EQ(s.kind, "choice");
+  EXPECT_EQ(s.choices, (Names{"mueller2003", "dfsph"}));
+  EXPECT_EQ(s.shown_choice(), "mueller2003");
+  EXPECT_EQ(m.solver(), "mueller2003");
+  // A pick is an index of the names, nothing between or beyond them.
+  EXPECT_DOUBLE_EQ(m.edit(i, 0.7), 1.0);
+  EXPECT_DOUBLE_EQ(m.edit(i, 9.0), 1.0);
+  EXPECT_DOUBLE_EQ(m.edit(i, -3.0), 0.0);
+  m.edit(i, 1.0);
+  EXPECT_EQ(m.slider(i).shown_choice(), "dfsph");
+  auto request = m.commit(i);
+  ASSERT_TRUE(request.has_value());
+  EXPECT_EQ(request->parameter, "solver");
+  EXPECT_DOUBLE_EQ(request->value, 1.0);
+  EXPECT_FALSE(check_parameter("solver", request->value).has_value());
+  // The controls follow the server's solver, not the pick: until the reply Müller's stay on.
+  EXPECT_EQ(m.solver(), "mueller2003");
+  EXPECT_TRUE(m.enabled(index(m, "stiffness")));
+  const v1::State after = make_state(2, with_solver(Solver::dfsph));
+  m.set_replied("solver", true, "", &after);
+  EXPECT_EQ(m.solver(), "dfsph");
+  EXPECT_EQ(m.slider(i).shown_choice(), "dfsph");
+}
+
+TEST(SliderModel, UnderMuellersSolverItsStiffnessIsOnAndDfsphControlsAreGreyed) {
+  SliderModel m;
+  m.apply_state(make_state(1, with_solver(Solver::mueller2003)));
+  EXPECT_EQ(enabled_ones(m), (Names{"solver", "viscosity", "stiffness", "surface_tension",
+                                    "particle_count", "time_step", "rotation_speed"}));
+  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
+                             "dfsph_divergence_tolerance", "dfsph_max_iterations",
+                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+  // A greyed control takes no input and sends nothing, and says why.
+  const std::size_t tol = index(m, "dfsph_density_tolerance");
+  const double before = m.slider(tol).shown;
+  EXPECT_DOUBLE_EQ(m.edit(tol, 0.05), before);
+  EXPECT_FALSE(m.commit(tol).has_value());
+  const std::string why = m.disabled_reason(tol);
+  EXPECT_NE(why.find("dfsph"), std::string::npos) << why;
+  EXPECT_NE(why.find("runs mueller2003"), std::string::npos) << why;
+  EXPECT_EQ(m.disabled_reason(index(m, "stiffness")), "");
+}
+
+TEST(SliderModel, UnderDfsphItsOwnControlsTakeTheStiffnessSlidersPlace) {
+  SliderModel m;
+  m.apply_state(make_state(1, with_solver(Solver::dfsph)));
+  EXPECT_EQ(m.solver(), "dfsph");
+  EXPECT_EQ(enabled_ones(m),
+            (Names{"solver", "viscosity", "dfsph_density_tolerance", "dfsph_divergence_tolerance",
+                   "dfsph_max_iterations", "surface_tension", "particle_count", "time_step",
+                   "rotation_speed"}));
+  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "dfsph_density_tolerance",
+                             "dfsph_divergence_tolerance", "dfsph_max_iterations", "stiffness",
+                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+  const std::size_t k = index(m, "stiffness");
+  EXPECT_DOUBLE_EQ(m.edit(k, 5000), Parameters{}.stiffness);
+  EXPECT_FALSE(m.commit(k).has_value());
+  EXPECT_NE(m.disabled_reason(k).find("mueller2003"), std::string::npos) << m.disabled_reason(k);
+  // Its own controls take input as any slider.
+  const std::size_t cap = index(m, "dfsph_max_iterations");
+  EXPECT_DOUBLE_EQ(m.edit(cap, 12.4), 12.0);
+  auto request = m.commit(cap);
+  ASSERT_TRUE(request.has_value());
+  EXPECT_EQ(request->parameter, "dfsph_max_iterations");
+}
+
+TEST(SliderModel, ASolverSwitchedElsewhereSwapsTheControls) {
+  SliderModel m;
+  m.apply_state(make_state(1));
+  EXPECT_TRUE(m.enabled(index(m, "stiffness")));
+  m.apply_state(make_state(2, with_solver(Solver::dfsph)), StateSource::published);
+  EXPECT_FALSE(m.enabled(index(m, "stiffness")));
+  EXPECT_TRUE(m.enabled(index(m, "dfsph_density_tolerance")));
+  m.apply_state(make_state(3, with_solver(Solver::mueller2003)), StateSource::published);
+  EXPECT_TRUE(m.enabled(index(m, "stiffness")));
+  EXPECT_FALSE(m.enabled(index(m, "dfsph_density_tolerance")));
+}
+
+TEST(SliderModel, AServerThatNamesNoSolversGreysNothingOut) {
+  SliderModel m;
+  v1::State old = make_state(1, with_solver(Solver::dfsph));
+  for (auto& p : *old.mutable_parameters()) p.clear_solvers();
+  m.apply_state(old);
+  for (std::size_t i = 0; i < m.sliders().size(); ++i)
+    EXPECT_TRUE(m.enabled(i)) << m.slider(i).spec.parameter;
+}
+
+TEST(SliderModel, WatchOnlyClientsAreToldWhyNothingMoves) {
+  SliderModel m;
+  m.apply_state(make_state(1, Parameters{}, /*may_steer=*/false));
+  const std::size_t k = index(m, "stiffness");
+  EXPECT_FALSE(m.enabled(k));
+  EXPECT_NE(m.disabled_reason(k).find("watch"), std::string::npos);
 }
 
 TEST(SliderModel, ReadOnlyAndSendsNothingBeforeAnyState) {
@@ -259,6 +389,59 @@ TEST(SliderModel, ParameterMissingFromTheStateStaysDisabled) {
   EXPECT_FALSE(m.slider(0).known);
   m.edit(0, 1.0);
   EXPECT_FALSE(m.commit(0).has_value());
+}
+
+// The HUD's solver lines (solver_hud.h), from a step's statistics and the state's values.
+std::string joined(const std::vector<HudLine>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l.text + "\n";
+  return out;
+}
+
+TEST(SolverHud, DfsphShowsItsIterationsErrorsAgainstTolerancesAndCapHits) {
+  SliderModel m;
+  Parameters p = with_solver(Solver::dfsph);
+  p.dfsph_density_tolerance = 0.0005;
+  p.dfsph_divergence_tolerance = 0.002;
+  p.dfsph_max_iterations = 40;
+  m.apply_state(make_state(1, p));
+  v1::StepStats st;
+  st.set_solver("dfsph");
+  st.set_substeps(2);
+  st.set_density_iterations(12);
+  st.set_divergence_iterations(6);
+  st.set_solver_density_error(0.00031);
+  st.set_solver_divergence_error(0.0017);
+  const auto lines = solver_hud_lines(st, m);
+  const std::string text = joined(lines);
+  EXPECT_NE(text.find("density 12, divergence 6 per step (6.0, 3.0 per sub-step)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("density 0.031 % (tolerance 0.05 %)"), std::string::npos) << text;
+  EXPECT_NE(text.find("divergence 0.17 % (tolerance 0.2 %)"), std::string::npos) << text;
+  EXPECT_NE(text.find("0 of 4 solves this step (cap 40 iterations)"), std::string::npos) << text;
+  for (const auto& l : lines) EXPECT_FALSE(l.warning) << l.text;
+  // A solve stopped by the cap is counted and stands out.
+  st.set_iteration_cap_hits(3);
+  const auto capped = solver_hud_lines(st, m);
+  EXPECT_NE(joined(capped).find("3 of 4 solves"), std::string::npos) << joined(capped);
+  EXPECT_TRUE(std::any_of(capped.begin(), capped.end(), [](const HudLine& l) { return l.warning; }));
+}
+
+TEST(SolverHud, MuellerShowsItsStiffnessAndNoIterations) {
+  SliderModel m;
+  Parameters p;
+  p.stiffness = 2500;
+  m.apply_state(make_state(1, p));
+  v1::StepStats st;
+  st.set_solver("mueller2003");
+  const std::string text = joined(solver_hud_lines(st, m));
+  EXPECT_NE(text.find("mueller2003"), std::string::npos) << text;
+  EXPECT_NE(text.find("k 2500 m^2/s^2, sound speed 50 m/s"), std::string::npos) << text;
+  EXPECT_EQ(text.find("Iterations"), std::string::npos) << text;
+  EXPECT_EQ(text.find("Cap hits"), std::string::npos) << text;
+  // A frame that names no solver (an older server) adds nothing.
+  EXPECT_TRUE(solver_hud_lines(v1::StepStats{}, m).empty());
 }
 
 }  // namespace

@@ -1,0 +1,25 @@
+// The HUD's lines about the pressure solver that took the last step (StepStats.solver), without a
+// window so that tests read them: for DFSPH (Bender & Koschier 2017) its iterations per step, the
+// errors its last solves reached against the tolerances in effect, and the solves the iteration
+// cap stopped; for Müller's weakly compressible solver its stiffness and the sound speed sqrt(k)
+// that bounds its step. A frame that names no solver (an older server) gives no lines.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "slider_model.h"
+#include "sph.pb.h"
+
+namespace sph::viewer {
+
+struct HudLine {
+  std::string text;
+  bool warning = false;  // drawn in the warning colour (a solve stopped by the iteration cap)
+};
+
+// Tolerances, cap and stiffness come from the model's sliders (the server's state); one the model
+// does not know is left out of the line.
+std::vector<HudLine> solver_hud_lines(const sph::v1::StepStats& stats, const SliderModel& model);
+
+}  // namespace sph::viewer
