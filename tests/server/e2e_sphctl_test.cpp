@@ -31,11 +31,22 @@ TEST_F(Sphctl, GetPrintsStateAndJson) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("viscosity"), std::string::npos);
   EXPECT_NE(r.out.find("revision"), std::string::npos);
+  // Which pressure solver a parameter acts in (ParameterState.solvers); none named: every solver.
+  const auto line_of = [&](const std::string& name) {
+    for (const auto& line : lines(r.out))
+      if (line.starts_with("  " + name + " ")) return line;
+    ADD_FAILURE() << "no line for " << name << " in\n" << r.out;
+    return std::string();
+  };
+  EXPECT_NE(line_of("stiffness").find("solver mueller2003 only"), std::string::npos) << r.out;
+  EXPECT_NE(line_of("dfsph_density_tolerance").find("solver dfsph only"), std::string::npos);
+  EXPECT_EQ(line_of("viscosity").find("solver"), std::string::npos) << r.out;
   r = ctl({"get", "--json"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.front(), '{');
   EXPECT_NE(r.out.find("\"revision\""), std::string::npos);
   EXPECT_NE(r.out.find("\"name\":\"viscosity\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"solvers\":[\"mueller2003\"]"), std::string::npos) << r.out;
 }
 
 TEST_F(Sphctl, SetAndItsExitCodes) {
