@@ -94,6 +94,15 @@ TEST(SliderModel, TheSolverIsAChoiceOfTheNamesTheStateGives) {
   EXPECT_EQ(request->parameter, "solver");
   EXPECT_DOUBLE_EQ(request->value, 1.0);
   EXPECT_FALSE(check_parameter("solver", request->value).has_value());
+  // Only names can be picked, even from a state whose range says more.
+  {
+    SliderModel wide;
+    v1::State state = make_state(1);
+    for (auto& p : *state.mutable_parameters())
+      if (p.name() == "solver") p.set_max(5);
+    wide.apply_state(state);
+    EXPECT_DOUBLE_EQ(wide.edit(i, 4.0), 1.0);
+  }
   // The controls follow the server's solver, not the pick: until the reply Müller's stay on.
   EXPECT_EQ(m.solver(), "mueller2003");
   EXPECT_TRUE(m.enabled(index(m, "stiffness")));
@@ -162,6 +171,14 @@ TEST(SliderModel, AServerThatNamesNoSolversGreysNothingOut) {
   v1::State old = make_state(1, with_solver(Solver::dfsph));
   for (auto& p : *old.mutable_parameters()) p.clear_solvers();
   m.apply_state(old);
+  for (std::size_t i = 0; i < m.sliders().size(); ++i)
+    EXPECT_TRUE(m.enabled(i)) << m.slider(i).spec.parameter;
+  // Nor does one whose solver is none of its names: no solver is known to be running.
+  v1::State odd = make_state(2, with_solver(Solver::dfsph));
+  for (auto& p : *odd.mutable_parameters())
+    if (p.name() == "solver") p.set_value(7);
+  m.apply_state(odd);
+  EXPECT_EQ(m.solver(), "");
   for (std::size_t i = 0; i < m.sliders().size(); ++i)
     EXPECT_TRUE(m.enabled(i)) << m.slider(i).spec.parameter;
 }
