@@ -86,6 +86,8 @@ void SliderModel::take(const sph::v1::State& state, StateSource source) {
   }
   for (auto& s : sliders_) {
     s.known = false;
+    s.choices.clear();
+    s.solvers.clear();
     for (const auto& p : state.parameters()) {
       if (p.name() != s.spec.parameter) continue;
       // A server must not describe an empty or inverted range; such an entry is left unknown so

@@ -183,6 +183,22 @@ TEST(SliderModel, AServerThatNamesNoSolversGreysNothingOut) {
     EXPECT_TRUE(m.enabled(i)) << m.slider(i).spec.parameter;
 }
 
+TEST(SliderModel, AParameterTheNextStateLeavesOutForgetsWhatTheLastSaid) {
+  SliderModel m;
+  m.apply_state(make_state(1, with_solver(Solver::dfsph)));
+  const std::size_t tol = index(m, "dfsph_density_tolerance");
+  ASSERT_EQ(m.slider(tol).solvers, Names{"dfsph"});
+  v1::State without = make_state(2, with_solver(Solver::dfsph));
+  auto* params = without.mutable_parameters();
+  for (int i = 0; i < params->size(); ++i)
+    if (params->Get(i).name() == "dfsph_density_tolerance") params->DeleteSubrange(i, 1);
+  m.apply_state(without);
+  EXPECT_FALSE(m.slider(tol).known);
+  EXPECT_FALSE(m.enabled(tol));
+  EXPECT_TRUE(m.slider(tol).solvers.empty());
+  EXPECT_NE(m.disabled_reason(tol).find("does not describe"), std::string::npos);
+}
+
 TEST(SliderModel, WatchOnlyClientsAreToldWhyNothingMoves) {
   SliderModel m;
   m.apply_state(make_state(1, Parameters{}, /*may_steer=*/false));
