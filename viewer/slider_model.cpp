@@ -80,8 +80,7 @@ void SliderModel::take(const sph::v1::State& state, StateSource source) {
   for (const auto& p : state.parameters()) {
     if (p.name() != "solver") continue;
     const double v = p.value();
-    if (v >= 0 && v < double(p.choices_size()) && v == std::floor(v))
-      solver_ = p.choices(int(v));
+    if (v >= 0 && v < double(p.choices_size()) && v == std::floor(v)) solver_ = p.choices(int(v));
     break;
   }
   for (auto& s : sliders_) {

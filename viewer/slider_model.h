@@ -39,7 +39,7 @@ struct Slider {
   SliderSpec spec;
   bool known = false;  // the server's state lists this parameter
   std::string unit;
-  std::string kind;  // "real", "integer", "bool" or "choice"
+  std::string kind;                  // "real", "integer", "bool" or "choice"
   std::vector<std::string> choices;  // kind "choice": the names, the value is an index
   std::vector<std::string> solvers;  // the solvers it acts in; empty: every solver
   bool applies = true;  // the server's running solver is among `solvers` (or it names none)

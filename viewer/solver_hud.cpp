@@ -36,19 +36,19 @@ std::vector<HudLine> solver_hud_lines(const sph::v1::StepStats& st, const Slider
   if (st.solver() == "dfsph") {
     lines.push_back({"Solver       dfsph (divergence-free)"});
     const unsigned substeps = std::max(1u, st.substeps());
-    lines.push_back({format("Iterations   density %u, divergence %u per step (%.1f, %.1f per sub-step)",
-                            st.density_iterations(), st.divergence_iterations(),
-                            double(st.density_iterations()) / substeps,
-                            double(st.divergence_iterations()) / substeps)});
-    lines.push_back({"Solve error  density " +
-                     against(st.solver_density_error(),
-                             known_value(model, "dfsph_density_tolerance")) +
-                     ", divergence " +
-                     against(st.solver_divergence_error(),
-                             known_value(model, "dfsph_divergence_tolerance"))});
+    lines.push_back(
+        {format("Iterations   density %u, divergence %u per step (%.1f, %.1f per sub-step)",
+                st.density_iterations(), st.divergence_iterations(),
+                double(st.density_iterations()) / substeps,
+                double(st.divergence_iterations()) / substeps)});
+    lines.push_back(
+        {"Solve error  density " +
+         against(st.solver_density_error(), known_value(model, "dfsph_density_tolerance")) +
+         ", divergence " +
+         against(st.solver_divergence_error(), known_value(model, "dfsph_divergence_tolerance"))});
     // Two solves a sub-step: the divergence-free one and the constant-density one.
-    std::string caps = format("Cap hits     %u of %u solves this step", st.iteration_cap_hits(),
-                              2 * substeps);
+    std::string caps =
+        format("Cap hits     %u of %u solves this step", st.iteration_cap_hits(), 2 * substeps);
     if (auto cap = known_value(model, "dfsph_max_iterations"))
       caps += format(" (cap %.0f iterations)", *cap);
     lines.push_back({caps, st.iteration_cap_hits() > 0});

@@ -141,8 +141,7 @@ TEST_F(CommandHandler, SwitchingTheSolverKeepsTheParticlesAndTheTime) {
   EXPECT_EQ(state.sim.frame(), frame + 1);
   EXPECT_GT(state.sim.time(), time);
   // One step on from where it was, not from the rebuilt scene at rest.
-  EXPECT_LT((centre_of_mass(state.sim.particles()) - before).norm(),
-            0.2 * (before - start).norm());
+  EXPECT_LT((centre_of_mass(state.sim.particles()) - before).norm(), 0.2 * (before - start).norm());
   EXPECT_GT(next.kinetic_energy, 0.5 * energy);
 }
 

@@ -458,7 +458,8 @@ TEST(SolverHud, DfsphShowsItsIterationsErrorsAgainstTolerancesAndCapHits) {
   st.set_iteration_cap_hits(3);
   const auto capped = solver_hud_lines(st, m);
   EXPECT_NE(joined(capped).find("3 of 4 solves"), std::string::npos) << joined(capped);
-  EXPECT_TRUE(std::any_of(capped.begin(), capped.end(), [](const HudLine& l) { return l.warning; }));
+  EXPECT_TRUE(
+      std::any_of(capped.begin(), capped.end(), [](const HudLine& l) { return l.warning; }));
 }
 
 TEST(SolverHud, MuellerShowsItsStiffnessAndNoIterations) {

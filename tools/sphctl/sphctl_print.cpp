@@ -32,7 +32,8 @@ std::string state_text(const sph::v1::State& s) {
     if (p.needs_restart()) out << " (restart)";
     // The pressure solvers it acts in (none listed: every solver).
     for (int i = 0; i < p.solvers_size(); ++i)
-      out << (i == 0 ? "  solver " : ", ") << p.solvers(i) << (i + 1 == p.solvers_size() ? " only" : "");
+      out << (i == 0 ? "  solver " : ", ") << p.solvers(i)
+          << (i + 1 == p.solvers_size() ? " only" : "");
     if (p.has_pending()) out << "  pending " << p.pending_value() << " at restart";
     out << "\n";
   }
