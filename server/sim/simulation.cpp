@@ -337,9 +337,17 @@ void Simulation::load(const SceneDesc& scene) {
 
 void Simulation::set_parameters(const Parameters& params) {
   check_all(params);
-  impl_->requested = params;
+  Impl& m = *impl_;
+  // DFSPH's warm starts carry the last solve's stiffness; after a stretch under the other solver
+  // they belong to another flow, so a switch starts the solves from zero.
+  if (params.solver != m.active.solver) {
+    auto& ps = m.particles;
+    std::fill(ps.dfsph_density_kappa.begin(), ps.dfsph_density_kappa.end(), 0.0f);
+    std::fill(ps.dfsph_divergence_kappa.begin(), ps.dfsph_divergence_kappa.end(), 0.0f);
+  }
+  m.requested = params;
   for (const ParameterInfo& info : parameter_table())
-    if (!info.needs_restart) impl_->active.*(info.field) = params.*(info.field);
+    if (!info.needs_restart) m.active.*(info.field) = params.*(info.field);
 }
 
 const Parameters& Simulation::parameters() const {

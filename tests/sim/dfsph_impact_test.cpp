@@ -1,8 +1,8 @@
 // DFSPH where the fluid strikes a wall: the built-in dam break (a block released at one side of
 // the 1 m cube) at 4000 particles meets the far wall at t = 0.25-0.3 s at 3.5-4 m/s. There the
 // mirror images move with the fluid and the Jacobi iteration's couplings are strongest; with a
-// fixed relaxation of 0.7 the iteration diverged (density 2.6 rho0; 112 of the 264 solves stopped at
-// their cap), and the solver halves its relaxation when its error keeps growing
+// fixed relaxation of 0.7 the iteration diverged (density 2.6 rho0; 112 of the 264 solves stopped
+// at their cap), and the solver halves its relaxation when its error keeps growing
 // (server/sim/dfsph_solver.cpp, kRelaxation). Measured with the guard: density at most 1.12 rho0,
 // 15 solves at the cap over the 0.4 s (sph-run --particles 4000 --seconds 0.4 --set solver=dfsph).
 #include <gtest/gtest.h>
@@ -33,6 +33,42 @@ TEST(DfsphImpact, DamBreakStrikingTheFarWallStaysNearRestDensity) {
   EXPECT_GT(fastest, 3.0);
   EXPECT_LT(worst_density, 0.3);
   EXPECT_LT(caps, solves / 4) << caps << " of " << solves << " solves stopped at the cap";
+}
+
+}  // namespace
+}  // namespace sph
+
+namespace sph {
+namespace {
+
+// Switching the solver keeps the particles (the viewer's choice, tests/server), but DFSPH's warm
+// starts must not carry a stiffness from before a stretch under Müller's solver into another flow.
+TEST(DfsphSwitch, ASwitchOfSolverStartsTheSolvesFromZero) {
+  SceneDesc scene = default_scene();
+  scene.params.particle_count = 1000;
+  scene.params.solver = double(Solver::dfsph);
+  Simulation sim(scene);
+  for (int k = 0; k < 5; ++k) sim.step();
+  const auto& kappa = sim.particles().dfsph_density_kappa;
+  auto nonzero = [&] {
+    return std::count_if(kappa.begin(), kappa.end(), [](float v) { return v; });
+  };
+  ASSERT_GT(nonzero(), 0) << "the column carries no pressure: the case tests nothing";
+  Parameters p = sim.parameters();
+  p.solver = double(Solver::mueller2003);
+  sim.set_parameters(p);
+  EXPECT_EQ(nonzero(), 0);
+  sim.step();
+  p.solver = double(Solver::dfsph);
+  sim.set_parameters(p);
+  EXPECT_EQ(nonzero(), 0);
+  // The same solver set again (another parameter changed) keeps the warm start.
+  sim.step();
+  const auto before = nonzero();
+  ASSERT_GT(before, 0);
+  p.viscosity = p.viscosity * 0.5;
+  sim.set_parameters(p);
+  EXPECT_EQ(nonzero(), before);
 }
 
 }  // namespace

@@ -179,13 +179,15 @@ int main(int argc, char** argv) {
             double(r.particles) * double(r.substeps) / r.cpu_seconds, omp_get_max_threads(),
             load_average(), stages_json.c_str(), density_it, divergence_it, r.cap_hits);
       } else {
-        std::printf("%7zu particles  %4ld sub-steps  %8.3f s  %11.0f particle-steps/s   ms per "
-                    "sub-step:%s\n",
-                    r.particles, r.substeps, r.seconds, rate, stages_text.c_str());
+        std::printf(
+            "%7zu particles  %4ld sub-steps  %8.3f s  %11.0f particle-steps/s   ms per "
+            "sub-step:%s\n",
+            r.particles, r.substeps, r.seconds, rate, stages_text.c_str());
         if (r.density_iterations + r.divergence_iterations > 0)
-          std::printf("         DFSPH per sub-step: %.2f density and %.2f divergence corrections, "
-                      "%ld solves at the iteration cap\n",
-                      density_it, divergence_it, r.cap_hits);
+          std::printf(
+              "         DFSPH per sub-step: %.2f density and %.2f divergence corrections, "
+              "%ld solves at the iteration cap\n",
+              density_it, divergence_it, r.cap_hits);
       }
       std::fflush(stdout);
     }
