@@ -111,6 +111,45 @@ TEST(ReferenceComparison, RmsOfAConstantOffset) {
   EXPECT_NEAR(interpolate(run_t, run_z, 1.0), 1.1, 1e-12);
 }
 
+// A run that is the data moved earlier by a known dT (the front leading it) gives that dT back
+// with no RMS left, while its raw RMS is large; moved later, the shift comes back negative.
+TEST(ReferenceComparison, BestTimeShiftGivesBackAKnownShift) {
+  const Reference ref =
+      read_reference_csv(SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv");
+  // A smooth front through the data: Z(T) = 1 + 0.25 T^2 / (1 + 0.1 T) (close to the data's shape).
+  auto front = [](double T) { return T <= 0 ? 1.0 : 1 + 0.25 * T * T / (1 + 0.1 * T); };
+  for (double shift : {0.23, -0.17, 0.0}) {
+    std::vector<double> run_t, run_z, ref_z;
+    for (int k = 0; k <= 400; ++k) {
+      run_t.push_back(0.02 * k);
+      run_z.push_back(front(0.02 * k + shift));
+    }
+    for (double T : ref.t) ref_z.push_back(front(T));
+    const TimeShiftFit fit = best_time_shift(run_t, run_z, ref.t, ref_z);
+    EXPECT_NEAR(fit.shift, shift, 2e-3) << shift;
+    EXPECT_LT(fit.rms, 2e-3) << shift;
+    if (shift != 0) {
+      EXPECT_GT(rms_against_reference(run_t, run_z, ref.t, ref_z), 0.05) << shift;
+    }
+  }
+  // A run that does not reach the data's end shifted by the largest shift searched.
+  const std::vector<double> short_t{0, 1, 2, 3.5}, short_z{1, 1.2, 2, 3.8};
+  EXPECT_THROW(best_time_shift(short_t, short_z, ref.t, ref.z, 1.0), std::runtime_error);
+}
+
+TEST(ReferenceComparison, FittedSlopeUsesOnlyTheRange) {
+  // Slope 1.5 on [1, 3]; outside it the curve bends away (slope 0 before, 4 after).
+  std::vector<double> t, y;
+  for (int k = 0; k <= 50; ++k) {
+    const double T = 0.1 * k;
+    t.push_back(T);
+    y.push_back(T < 1 ? 2.5 : T <= 3 ? 1 + 1.5 * T : 5.5 + 4 * (T - 3));
+  }
+  EXPECT_NEAR(fitted_slope(t, y, 1.0, 3.0), 1.5, 1e-9);
+  EXPECT_GT(fitted_slope(t, y, 0.0, 5.0), 1.6);
+  EXPECT_THROW(fitted_slope(t, y, 1.01, 1.09), std::runtime_error);
+}
+
 TEST(ReferenceComparison, ReadsTheShippedMartinMoyceData) {
   const Reference ref =
       read_reference_csv(SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv");

@@ -152,6 +152,78 @@ double rms_against_reference(std::span<const double> run_t, std::span<const doub
   return std::sqrt(sq / ref_t.size());
 }
 
+namespace {
+
+double shifted_rms(std::span<const double> run_t, std::span<const double> run_z,
+                   std::span<const double> ref_t, std::span<const double> ref_z, double shift) {
+  double sq = 0;
+  for (std::size_t i = 0; i < ref_t.size(); ++i) {
+    const double d = interpolate(run_t, run_z, ref_t[i] - shift) - ref_z[i];
+    sq += d * d;
+  }
+  return std::sqrt(sq / ref_t.size());
+}
+
+}  // namespace
+
+TimeShiftFit best_time_shift(std::span<const double> run_t, std::span<const double> run_z,
+                             std::span<const double> ref_t, std::span<const double> ref_z,
+                             double max_shift) {
+  if (ref_t.empty() || ref_t.size() != ref_z.size())
+    throw std::invalid_argument("reference series empty or mismatched");
+  if (!(max_shift > 0)) throw std::invalid_argument("best_time_shift: max_shift must be > 0");
+  if (run_t.empty() || run_t.back() < ref_t.back() + max_shift) {
+    std::ostringstream msg;
+    msg << "the run ends at T = " << (run_t.empty() ? 0 : run_t.back())
+        << " but a shift of up to " << max_shift << " needs it to reach " << ref_t.back() + max_shift;
+    throw std::runtime_error(msg.str());
+  }
+  constexpr int kGrid = 1000;
+  const double step = max_shift / kGrid;
+  TimeShiftFit best{-max_shift, shifted_rms(run_t, run_z, ref_t, ref_z, -max_shift)};
+  for (int k = -kGrid + 1; k <= kGrid; ++k) {
+    const double s = k * step;
+    const double r = shifted_rms(run_t, run_z, ref_t, ref_z, s);
+    if (r < best.rms) best = {s, r};
+  }
+  // Golden section on [best - step, best + step]: the RMS is piecewise smooth in the shift.
+  const double phi = 0.5 * (std::sqrt(5.0) - 1);
+  double a = best.shift - step, b = best.shift + step;
+  for (int it = 0; it < 40; ++it) {
+    const double c = b - phi * (b - a), d = a + phi * (b - a);
+    if (shifted_rms(run_t, run_z, ref_t, ref_z, c) < shifted_rms(run_t, run_z, ref_t, ref_z, d))
+      b = d;
+    else
+      a = c;
+  }
+  const double s = 0.5 * (a + b);
+  const double r = shifted_rms(run_t, run_z, ref_t, ref_z, s);
+  if (r < best.rms) best = {s, r};
+  return best;
+}
+
+double fitted_slope(std::span<const double> t, std::span<const double> y, double t_lo,
+                    double t_hi) {
+  if (t.size() != y.size()) throw std::invalid_argument("fitted_slope: mismatched lengths");
+  double n = 0, st = 0, sy = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t_lo && t[i] <= t_hi) n += 1, st += t[i], sy += y[i];
+  double stt = 0, sty = 0;
+  if (n > 0)
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t_lo && t[i] <= t_hi) {
+        const double dt = t[i] - st / n;
+        stt += dt * dt;
+        sty += dt * (y[i] - sy / n);
+      }
+  if (n < 2 || !(stt > 0)) {
+    std::ostringstream msg;
+    msg << "fewer than two distinct samples in T = [" << t_lo << ", " << t_hi << "]";
+    throw std::runtime_error(msg.str());
+  }
+  return sty / stt;
+}
+
 Reference read_reference_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open reference data " + path);

@@ -77,6 +77,26 @@ double interpolate(std::span<const double> t, std::span<const double> y, double 
 double rms_against_reference(std::span<const double> run_t, std::span<const double> run_z,
                              std::span<const double> ref_t, std::span<const double> ref_z);
 
+// The time shift of the run that fits the reference best: the dT minimising the RMS over the
+// reference points of (run(T_ref - dT) - Z_ref). dT > 0: the run leads the data (reaches each Z
+// dT earlier). Before the run's first sample the run is taken at its first value (the column at
+// rest before its release); the run must cover the reference shifted by up to max_shift.
+// Searched on a grid of max_shift / 1000 over [-max_shift, max_shift], then refined by golden
+// section within one grid step. Throws std::runtime_error when the run ends before
+// ref_t.back() + max_shift.
+struct TimeShiftFit {
+  double shift = 0;  // dT
+  double rms = 0;    // the RMS at dT
+};
+TimeShiftFit best_time_shift(std::span<const double> run_t, std::span<const double> run_z,
+                             std::span<const double> ref_t, std::span<const double> ref_z,
+                             double max_shift = 1.0);
+
+// The least-squares slope dy/dt of the samples with t in [t_lo, t_hi]. Throws
+// std::runtime_error when fewer than two distinct t lie in that range.
+double fitted_slope(std::span<const double> t, std::span<const double> y, double t_lo,
+                    double t_hi);
+
 struct Reference {
   std::vector<double> t, z;
 };
