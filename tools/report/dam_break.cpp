@@ -34,6 +34,7 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   scene.params.stiffness = config.stiffness;
   scene.params.viscosity = config.viscosity;
   scene.params.solver = config.solver;
+  out.solver = solver_name(config.solver);
   // Weber number rho v^2 a / sigma ~ 2000 for water at this size: surface tension is negligible,
   // and leaving it out skips the colour-field stage.
   scene.params.surface_tension = 0;
@@ -45,8 +46,10 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   const double time_scale = std::sqrt(2 * g / config.a);  // T = t * time_scale
   Parameters params = sim.parameters();
   // Adaptive: one output interval per step, sub-stepped by the stability limits.
-  out.fixed_dt =
-      apply_dt_policy(config.policy, sim.support_radius(), config.output_dT / time_scale, params);
+  // The fixed policy's speed scale (DFSPH): the front speed of an ideal dam break of depth 2a,
+  // 2 sqrt(g 2a) (Ritter 1892).
+  const DtScales scales{sim.support_radius(), sim.spacing(), 2 * std::sqrt(g * 2 * config.a)};
+  out.fixed_dt = apply_dt_policy(config.policy, scales, config.output_dT / time_scale, params);
   sim.set_parameters(params);
 
   // Band and gap of the front measure: two particle spacings, so that one or two spray particles
@@ -78,7 +81,8 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
     }
     if (T >= config.end_T / 2) run.start_late_phase();
     if (T >= next_report) {
-      progress << "  dam break " << out.particles << " " << to_string(config.policy)
+      progress << "  dam break " << out.solver << " " << out.particles << " "
+               << to_string(config.policy)
                << ": T = " << T << ", Z = " << series.Z.back() << ", wall " << run.health().wall_s
                << " s\n"
                << std::flush;
@@ -100,6 +104,16 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
     const double z_end = interpolate(series.T, series.Z, ref.t.back());
     out.measures.push_back({"Z_at_last_reference_T", z_end});
     out.measures.push_back({"Z_reference_last", ref.z.back()});
+    // The front's lead over the data, and what is left after it (issue 14: the front's speed can
+    // be right while its start is early), on Martin & Moyce's T.
+    const TimeShiftFit shift = best_time_shift(series.T, series.Z, ref.t, ref.z);
+    out.measures.push_back({"time_shift", shift.shift});
+    out.measures.push_back({"rms_after_shift", shift.rms});
+    // The front speed dZ/dT: least-squares slopes over the data's T range.
+    out.measures.push_back(
+        {"front_speed", fitted_slope(series.T, series.Z, ref.t.front(), ref.t.back())});
+    out.measures.push_back(
+        {"front_speed_reference", fitted_slope(ref.t, ref.z, ref.t.front(), ref.t.back())});
   } catch (const std::exception& e) {
     out.ok = false;
     out.note += std::string(" ") + e.what();

@@ -40,7 +40,10 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   scene.params.surface_tension = config.surface_tension;
   scene.params.viscosity = config.viscosity;
   scene.params.stiffness = config.stiffness;
-  scene.params.support_ratio = config.support_ratio;
+  scene.params.solver = config.solver;
+  out.solver = solver_name(config.solver);
+  scene.params.support_ratio =
+      solver_of(scene.params) == Solver::dfsph ? config.dfsph_support_ratio : config.support_ratio;
 
   Simulation sim(scene);
   perturb_positions(sim, config.perturb_seed);
@@ -97,7 +100,11 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
   Parameters params = sim.parameters();
   params.viscosity = config.viscosity;
   // Adaptive: 200 samples of the shape per period, sub-stepped by the limits.
-  out.fixed_dt = apply_dt_policy(config.policy, sim.support_radius(), period / 200, params);
+  // The fixed policy's speed scale (DFSPH): the l = 2 start's largest surface speed, v_r = 2 A R
+  // at the poles, A = amplitude omega / 2 (below).
+  const DtScales scales{sim.support_radius(), sim.spacing(),
+                        config.amplitude * omega_th * config.radius};
+  out.fixed_dt = apply_dt_policy(config.policy, scales, period / 200, params);
   sim.set_parameters(params);
 
   RunMonitor run(sim);
@@ -120,7 +127,8 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
     ke.push_back(mode_ke > 0 ? sim.last_stats().kinetic_energy / mode_ke : 0.0);
     if (sim.time() - t0 >= 0.5 * (end - t0)) run.start_late_phase();
     if (sim.time() >= next_report) {
-      progress << "  droplet " << out.particles << " " << to_string(config.policy)
+      progress << "  droplet " << out.solver << " " << out.particles << " "
+               << to_string(config.policy)
                << ": t = " << (sim.time() - t0) / period << " periods, wall " << run.health().wall_s
                << " s\n"
                << std::flush;

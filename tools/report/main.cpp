@@ -2,6 +2,7 @@
 // counts and time-step policies), the stability suite, the fixed-step limit study and what each
 // shipped scene leaves out. Writes CSV, Markdown and PNG into --out.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -45,11 +46,12 @@ int run_child_mode(const std::string& name, bool quick, const FixedStepProbe& pr
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "sph-report: measures the SPH solver's error against run time (still water, dam break "
+      "sph-report: measures the SPH solvers' error against run time (still water, dam break "
       "against Martin & Moyce 1952, l = 2 droplet), runs the stability suite on stiff and extreme "
       "settings, finds the largest stable fixed time step against stiffness, and times each "
       "shipped scene with and without its optional stages. Writes results.csv, stability.csv, "
-      "dt_limits.csv, stages.csv, dambreak_<particles>.csv, report.md and PNG plots into --out."};
+      "dt_limits.csv, stages.csv, dambreak_<solver>_<particles>[_fixed].csv, report.md and PNG plots "
+      "into --out."};
   SweepOptions opt;
   opt.reference_csv = SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv";
   opt.scene_dir = SPH_SOURCE_DIR "/scenes";
@@ -82,6 +84,11 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
+  std::string solvers = "mueller2003,dfsph";
+  app.add_option("--solvers", solvers,
+                 "comma-separated pressure solvers every validation case runs with, in this "
+                 "order: mueller2003, dfsph")
+      ->capture_default_str();
   app.add_option("--perturb", opt.perturb_seed,
                  "move every coordinate of the validation cases' initial positions by up to 4 "
                  "float ulps, at random from this seed (0: not at all): how far round-off moves "
@@ -104,6 +111,29 @@ int main(int argc, char** argv) {
   if (!child_case.empty()) return run_child_mode(child_case, opt.quick, probe);
   for (const auto& p : policies)
     opt.policies.push_back(p == "fixed" ? DtPolicy::fixed : DtPolicy::adaptive);
+
+  opt.solvers.clear();
+  {
+    const auto names = sph::parameter_choices("solver");
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + std::string(n);
+    std::istringstream solver_list(solvers);
+    for (std::string name; std::getline(solver_list, name, ',');) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end()) {
+        std::cerr << "sph-report: --solvers: unknown solver '" << name << "' (known: " << known
+                  << ")\n";
+        return 2;
+      }
+      const double value = static_cast<double>(it - names.begin());
+      if (std::find(opt.solvers.begin(), opt.solvers.end(), value) == opt.solvers.end())
+        opt.solvers.push_back(value);
+    }
+    if (opt.solvers.empty()) {
+      std::cerr << "sph-report: --solvers: no solver named (known: " << known << ")\n";
+      return 2;
+    }
+  }
 
   std::istringstream list(parts);
   for (std::string part; std::getline(list, part, ',');) {

@@ -28,33 +28,36 @@ void validation_section(std::ostream& md, const Report& r) {
   for (const auto& line : r.setup) md << "- " << line << "\n";
   md << "\nOne row per run. `dt` is the fixed step, or for the adaptive policy the mean sub-step "
         "the stability limits chose. Wall time is the time spent inside `Simulation::step()`.\n\n";
-  md << "| case | particles | dt policy | dt (s) | simulated (s) | wall (s) | CPU (s) | error | "
-        "value | guard events | remarks |\n|---|---:|---|---:|---:|---:|---:|---|---:|---:|---|\n";
+  md << "| case | solver | particles | dt policy | dt (s) | simulated (s) | wall (s) | CPU (s) | "
+        "error | value | guard events | remarks |\n"
+        "|---|---|---:|---|---:|---:|---:|---:|---|---:|---:|---|\n";
   for (const auto& c : r.cases) {
     const double dt = c.policy == DtPolicy::fixed ? c.fixed_dt : c.health.mean_dt();
-    md << "| " << c.case_name << " | " << c.particles << " | " << to_string(c.policy) << " | "
+    md << "| " << c.case_name << " | " << c.solver << " | " << c.particles << " | "
+       << to_string(c.policy) << " | "
        << num(dt) << " | " << num(c.health.sim_time) << " | " << num(c.health.wall_s) << " | "
        << num(c.health.cpu_s) << " | " << c.error_name << " | " << num(c.error) << " | "
        << c.health.guard_events << " | " << (c.ok ? "" : "FAILED ") << c.note << " |\n";
   }
-  md << "\nFor scale (quoted from issue 6, not measured here): on this machine and this dam break "
-        "(depth a, wall particles, water viscosity) a widely used C++ SPH library's "
-        "incompressible solver reaches a front RMS of about 0.15 at 16k particles in 12 s and 0.10 "
-        "at 65k in 85 s; its weakly compressible solver 0.24-0.34 in 0.5-48 s. This solver is "
-        "weakly compressible with box walls (no wall particles, free slip along the walls), which "
-        "lets the front run ahead of the data; see the dam-break rows above for where it stands.\n";
+  md << "\nFor scale (quoted in issues 6 and 14, not measured here): on this machine and this dam "
+        "break (depth a, wall particles, water viscosity, 2 threads) a widely used C++ SPH "
+        "library's DFSPH reaches a raw front RMS of 0.147, 0.132 and 0.093 at 1k, 3.5k and 16k "
+        "particles (leading the data by dT = 0.12, 0.10, 0.06; RMS after the shift 0.036, 0.049, "
+        "0.059), 16k in 11.9 s and 65k in 85 s (issue 14; issue 6: a front RMS of about 0.10 at "
+        "65k); its weakly compressible solver 0.24-0.34 in 0.5-48 s (issue 6), leading by about "
+        "0.29 (issue 14). Both solvers here use box walls (mirror ghosts, no wall particles).\n";
   md << "\n### Still water details\n\nH is the fill height the particles represent at rest "
         "density (N m / (rho0 W^2)). scale = least-squares factor s in p ~ s rho0 g (H - y); "
         "shape RMS = what is left after it. The pressure force sum m (p_i + p_j) / rho_j grad W "
         "tends to grad p, so s should be near 1; Mueller's (p_i + p_j) / (2 rho_j) tends to half "
         "of it and gave s = 2.1-2.35 (before commit \"Pressure force tends to grad p\").\n\n"
-        "| particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
+        "| solver | particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) | "
         "put back by the walls (d) |\n"
-        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "still_water") continue;
-    md << "| " << c.particles << " | " << to_string(c.policy) << " | "
+    md << "| " << c.solver << " | " << c.particles << " | " << to_string(c.policy) << " | "
        << num(c.measure("fill_height")) << " | " << num(c.error) << " | "
        << num(c.measure("pressure_rms_interior")) << " | " << num(c.measure("pressure_scale"))
        << " | " << num(c.measure("pressure_shape_rms")) << " | "
@@ -63,27 +66,31 @@ void validation_section(std::ostream& md, const Report& r) {
        << num(c.measure("max_speed_settled")) << " | " << num(c.measure("rms_speed_settled"))
        << " | " << num(c.measure("wall_penetration_over_d")) << " |\n";
   }
-  md << "\n### Dam break details\n\n| particles | dt policy | front RMS (Z) | Z at T = 3.33 | "
-        "data | largest compression | put back by the walls (d) | series |\n"
-        "|---:|---|---:|---:|---:|---:|---:|---|\n";
+  md << "\n### Dam break details\n\n| solver | particles | dt policy | raw front RMS (Z) | "
+        "time shift dT (lead) | RMS after the shift | front speed dZ/dT | data's dZ/dT | "
+        "Z at T = 3.33 | data | largest compression | put back by the walls (d) | series |\n"
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& run : r.dam_break_runs) {
     for (const auto& c : r.cases) {
       if (c.case_name != "dam_break" || c.requested_particles != run.particles ||
-          c.policy != run.policy)
+          c.policy != run.policy || c.solver != run.solver)
         continue;
-      md << "| " << c.particles << " | " << to_string(c.policy) << " | " << num(c.error) << " | "
+      md << "| " << c.solver << " | " << c.particles << " | " << to_string(c.policy) << " | "
+         << num(c.error) << " | " << num(c.measure("time_shift")) << " | "
+         << num(c.measure("rms_after_shift")) << " | " << num(c.measure("front_speed")) << " | "
+         << num(c.measure("front_speed_reference")) << " | "
          << num(c.measure("Z_at_last_reference_T")) << " | " << num(c.measure("Z_reference_last"))
          << " | " << num(c.health.max_density_error) << " | "
          << num(c.measure("wall_penetration_over_d")) << " | `" << run.series_file << "` |\n";
     }
   }
-  md << "\n### Droplet details\n\n| particles | dt policy | omega measured (rad/s) | omega theory "
+  md << "\n### Droplet details\n\n| solver | particles | dt policy | omega measured (rad/s) | omega theory "
         "| relative error | fit R^2 | KE after relaxing / mode KE | mean KE in run / mode KE "
         "| largest KE / mode KE | relaxed inner pressure / (2 sigma/R) | drift of the centre of "
-        "mass (mm/s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "mass (mm/s) |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : r.cases) {
     if (c.case_name != "droplet") continue;
-    md << "| " << c.particles << " | " << to_string(c.policy) << " | "
+    md << "| " << c.solver << " | " << c.particles << " | " << to_string(c.policy) << " | "
        << num(c.measure("omega_measured")) << " | " << num(c.measure("omega_theory")) << " | "
        << num(c.error) << " | " << num(c.measure("fit_r_squared")) << " | "
        << num(c.measure("relaxed_ke_over_mode_ke")) << " | "

@@ -1,5 +1,7 @@
 // The figures, drawn by gnuplot (Debian package gnuplot-nox) from small data files it writes next
 // to them; the script stays in the output directory so the figures can be redrawn by hand.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -23,46 +25,72 @@ std::string find_in_path(const std::string& program) {
   return "";
 }
 
-// wall error particles, one file per case and policy.
 // One gnuplot curve per run: column `column` of its series CSV against column 1; `lead` goes before
-// the first (", " when the plot command already names a curve).
+// the first (", " when the plot command already names a curve). Solid: adaptive; dashed: fixed.
 void series_curves(std::ostream& gp, const std::vector<SeriesRun>& runs, int column,
                    std::string lead) {
   for (const auto& run : runs) {
     gp << lead << "'" << run.series_file << "' skip 1 u 1:" << column << " w l lw 2 "
-       << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.particles << " "
-       << to_string(run.policy) << "'";
+       << (run.policy == DtPolicy::fixed ? "dt 2 " : "") << "t '" << run.solver << " "
+       << run.particles << " " << to_string(run.policy) << "'";
     lead = ", ";
   }
 }
 
+// wall error particles of one case, solver and policy.
 std::string write_case_data(const std::filesystem::path& dir, const std::vector<CaseResult>& cases,
-                            const std::string& name, DtPolicy policy) {
-  const std::string file = "plotdata_" + name + "_" + to_string(policy) + ".dat";
+                            const std::string& name, const std::string& solver, DtPolicy policy) {
+  const std::string file = "plotdata_" + name + "_" + solver + "_" + to_string(policy) + ".dat";
   std::ofstream out(dir / file);
   out << "# wall_s error particles\n";
   for (const auto& c : cases)
-    if (c.case_name == name && c.policy == policy && c.ok && std::isfinite(c.error))
+    if (c.case_name == name && c.solver == solver && c.policy == policy && c.ok &&
+        std::isfinite(c.error))
       out << c.health.wall_s << ' ' << c.error << ' ' << c.particles << '\n';
   return file;
 }
 
 void error_panel(std::ostream& gp, const std::filesystem::path& dir, const Report& r,
                  const std::string& name, const std::string& title, const std::string& ylabel) {
-  const std::string ad = write_case_data(dir, r.cases, name, DtPolicy::adaptive);
-  const std::string fx = write_case_data(dir, r.cases, name, DtPolicy::fixed);
-  gp << "set title '" << title << "'\nset ylabel '" << ylabel << "'\n";
-  gp << "plot '" << ad << "' u 1:2 w lp pt 7 lc rgb '#1f77b4' t 'adaptive dt', '" << ad
-     << "' u 1:2:3 w labels offset 0,1 font ',8' notitle, '" << fx
-     << "' u 1:2 w lp pt 5 lc rgb '#d62728' t 'fixed dt = 0.25 h/c'";
-  if (name == "dam_break")
-    // Issue 6 quotes these for a widely used C++ SPH library on this machine and dam break; they
-    // are not measured here. Weakly compressible: 0.24-0.34 in 0.5-48 s (the two ends drawn).
-    gp << ", '-' u 1:2 w p pt 6 ps 1.5 lc rgb '#2ca02c' t 'other library, incompressible (quoted)'"
-          ", '-' u 1:2 w p pt 4 ps 1.5 lc rgb '#9467bd' t 'other library, WCSPH range (quoted)'\n"
-          "12 0.15\n85 0.10\ne\n0.5 0.34\n48 0.24\ne\n";
-  else
+  struct Style {
+    const char* solver;
+    DtPolicy policy;
+    const char* look;
+    const char* title;
+  };
+  const Style styles[] = {
+      {"mueller2003", DtPolicy::adaptive, "pt 7 lc rgb '#1f77b4'", "mueller2003, adaptive dt"},
+      {"mueller2003", DtPolicy::fixed, "pt 5 lc rgb '#d62728'", "mueller2003, fixed dt"},
+      {"dfsph", DtPolicy::adaptive, "pt 9 lc rgb '#ff7f0e'", "dfsph, adaptive (CFL) dt"},
+      {"dfsph", DtPolicy::fixed, "pt 11 lc rgb '#8c564b'", "dfsph, fixed dt"},
+  };
+  gp << "set title '" << title << "'\nset ylabel '" << ylabel << "'\nplot ";
+  std::string lead;
+  for (const Style& st : styles) {
+    const bool any = std::any_of(r.cases.begin(), r.cases.end(), [&](const CaseResult& c) {
+      return c.case_name == name && c.solver == st.solver && c.policy == st.policy && c.ok &&
+             std::isfinite(c.error);
+    });
+    if (!any) continue;
+    const std::string f = write_case_data(dir, r.cases, name, st.solver, st.policy);
+    gp << lead << "'" << f << "' u 1:2 w lp " << st.look << " t '" << st.title << "', '" << f
+       << "' u 1:2:3 w labels offset 0,1 font ',8' notitle";
+    lead = ", ";
+  }
+  if (name == "dam_break") {
+    // Quoted, not measured here, for a widely used C++ SPH library on this machine and dam break
+    // (2 threads). Its DFSPH (issue 14): raw front RMS 0.093 at 16k particles in 11.9 s; at 65k
+    // it took 85 s (front RMS about 0.10, issue 6). Its weakly compressible solver (issue 6):
+    // 0.24-0.34 in 0.5-48 s (the two ends drawn).
+    gp << lead
+       << "'-' u 1:2 w p pt 6 ps 1.5 lc rgb '#2ca02c' t 'peer DFSPH 16k, 65k (quoted in issues "
+          "14, 6; not measured here)', '-' u 1:2 w p pt 4 ps 1.5 lc rgb '#9467bd' t 'peer WCSPH "
+          "range (quoted in issue 6)'\n11.9 0.093\n85 0.10\ne\n0.5 0.34\n48 0.24\ne\n";
+  } else if (lead.empty()) {
+    gp << "NaN notitle\n";  // nothing measured for this case
+  } else {
     gp << "\n";
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ namespace sph::report {
 
 // A validation run whose time series went to a CSV file (dam break: T,Z,H; droplet: t/T, q, ...).
 struct SeriesRun {
+  std::string solver;  // the parameter `solver`, by name
   int particles = 0;
   DtPolicy policy = DtPolicy::adaptive;
   std::string series_file;  // file name inside the output directory

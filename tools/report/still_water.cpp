@@ -17,14 +17,32 @@ std::string to_string(DtPolicy policy) {
   return policy == DtPolicy::adaptive ? "adaptive" : "fixed";
 }
 
-double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Parameters& params) {
+std::string solver_name(double solver) {
+  return std::string(choice_name("solver", solver));
+}
+
+double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_step,
+                       Parameters& params) {
   if (policy == DtPolicy::adaptive) {
     params.time_step = adaptive_step;
     return 0;
   }
   params.adaptive_time_step = 0;
-  params.time_step = fixed_time_step(params, h);
-  return params.time_step;
+  if (solver_of(params) == Solver::mueller2003) {
+    params.time_step = fixed_time_step(params, scales.h);
+    return params.time_step;
+  }
+  // DFSPH: the CFL step of its adaptive policy (Bender & Koschier 2017, Sect. 4.4: 0.4 d / v_max)
+  // at the case's speed scale known in advance, and the explicit terms' limits at rest
+  // (time_step_limits.h), held for the whole run.
+  const StabilityLimits at_rest = stability_limits(params, scales.h, 0, 0);
+  double dt = std::min(at_rest.viscous, at_rest.surface_tension);
+  if (scales.speed > 0) dt = std::min(dt, 0.4 * scales.spacing / scales.speed);
+  if (params.gravity != 0) dt = std::min(dt, std::sqrt(0.8 * scales.spacing / std::abs(params.gravity)));
+  const ParameterInfo* range = find_parameter("time_step");
+  if (range) dt = std::clamp(dt, range->min, range->max);
+  params.time_step = dt;
+  return dt;
 }
 
 void perturb_positions(Simulation& sim, unsigned seed) {
@@ -63,12 +81,18 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
                           {0, 0, 0}});
   scene.params.particle_count = config.particles;
   scene.params.surface_tension = 0;  // hydrostatics has no surface term: the stage is left out
+  scene.params.solver = config.solver;
+  out.solver = solver_name(config.solver);
 
   Simulation sim(scene);
   perturb_positions(sim, config.perturb_seed);
   out.particles = static_cast<int>(sim.particles().size());
   Parameters params = sim.parameters();
-  out.fixed_dt = apply_dt_policy(config.policy, sim.support_radius(), params.time_step, params);
+  // The column's speed scale: sqrt(g H), the speed of a long wave on its depth (its start-up
+  // sloshing).
+  const DtScales scales{sim.support_radius(), sim.spacing(),
+                        std::sqrt(std::abs(params.gravity) * config.height)};
+  out.fixed_dt = apply_dt_policy(config.policy, scales, params.time_step, params);
   sim.set_parameters(params);
 
   RunMonitor run(sim);
@@ -108,7 +132,8 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
       ++samples;
     }
     if (sim.time() >= next_report) {
-      progress << "  still water " << out.particles << " " << to_string(config.policy)
+      progress << "  still water " << out.solver << " " << out.particles << " "
+               << to_string(config.policy)
                << ": t = " << sim.time() << " s, wall " << run.health().wall_s << " s\n"
                << std::flush;
       next_report += 0.1;

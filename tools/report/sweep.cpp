@@ -92,6 +92,19 @@ Plan make_plan(const SweepOptions& o) {
   override(plan.still, o.still_counts);
   override(plan.dam, o.dam_counts);
   override(plan.drop, o.drop_counts);
+  // Every run once per solver, the solvers in the order asked for.
+  auto per_solver = [&](auto& configs) {
+    const auto base = configs;
+    configs.clear();
+    for (double solver : o.solvers)
+      for (auto c : base) {
+        c.solver = solver;
+        configs.push_back(c);
+      }
+  };
+  per_solver(plan.still);
+  per_solver(plan.dam);
+  per_solver(plan.drop);
   return plan;
 }
 
@@ -128,7 +141,8 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     const auto& c = plan.drop.front();
     s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
       << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness << ", h = " << c.support_ratio
-      << " d (support ratio; the solver's default is 2), no gravity, box 6R; first "
+      << " d (support ratio; the solver's default is 2; dfsph: " << c.dfsph_support_ratio
+      << ", its density solve diverged at 3), no gravity, box 6R; first "
       << c.relax_periods << " periods at rest with mu = " << c.relax_viscosity
       << " Pa s (the lattice ball's surface settles), then velocity A (-x, -y, 2z) (the l = 2 "
          "potential) with a deformation amplitude of "
@@ -142,9 +156,18 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     lines.push_back(s.str());
   }
   lines.push_back(
-      "fixed dt = the CFL prediction 0.25 h / sqrt(k) with adaptive_time_step = 0; "
-      "adaptive = the library's stability limits (docs/design.md) under the output "
-      "interval as time_step.");
+      "fixed dt = one constant step predicted before the run, with adaptive_time_step = 0: for "
+      "mueller2003 the CFL prediction 0.25 h / sqrt(k); for dfsph its own CFL step 0.4 d / v at "
+      "the case's speed scale v (dam break: Ritter's front speed 2 sqrt(2 g a); still water: "
+      "sqrt(g H); droplet: the l = 2 start's largest surface speed), within the viscous and "
+      "surface-tension limits at rest and sqrt(0.8 d / g). adaptive = the output interval as "
+      "time_step, sub-stepped by the solver: mueller2003 by the library's stability limits "
+      "(docs/design.md), dfsph by its CFL step 0.4 d / v_max on the largest speed.");
+  lines.push_back(
+      "dam break, raw front RMS = the RMS of Z against the data as run; time shift dT = the shift "
+      "of the run's T that fits the data best (dT > 0: the run leads), searched in [-1, 1], and "
+      "the RMS after it; front speed = least-squares slope dZ/dT over the data's T range "
+      "(0.41-3.33), beside the data's own.");
   return lines;
 }
 
@@ -164,28 +187,35 @@ StabilityResult run_isolated(const SweepOptions& o, std::vector<std::string> arg
 // `saved` runs after every case, so that an interrupted sweep leaves what it measured.
 void run_validation(const SweepOptions& o, const Plan& plan, Report& report, std::ostream& progress,
                     const std::function<void()>& saved) {
+  // <case>_<solver>_<particles>[_fixed].csv
+  auto series_file = [](const char* name, const auto& c) {
+    return std::string(name) + "_" + solver_name(c.solver) + "_" + std::to_string(c.particles) +
+           (c.policy == DtPolicy::fixed ? "_fixed" : "") + ".csv";
+  };
+  auto announce = [&](const char* name, const auto& c) {
+    progress << name << ", " << solver_name(c.solver) << ", " << c.particles << " particles, "
+             << to_string(c.policy) << "\n";
+  };
   for (const auto& c : plan.still) {
-    progress << "still water, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    announce("still water", c);
     report.cases.push_back(run_still_water(c, progress));
     saved();
   }
   for (auto c : plan.dam) {
-    const std::string file = "dambreak_" + std::to_string(c.particles) +
-                             (c.policy == DtPolicy::fixed ? "_fixed" : "") + ".csv";
+    const std::string file = series_file("dambreak", c);
     c.reference_csv = o.reference_csv;
     c.series_csv = (std::filesystem::path(o.out_dir) / file).string();
-    progress << "dam break, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    announce("dam break", c);
     report.cases.push_back(run_dam_break(c, progress));
-    report.dam_break_runs.push_back({c.particles, c.policy, file});
+    report.dam_break_runs.push_back({solver_name(c.solver), c.particles, c.policy, file});
     saved();
   }
   for (auto c : plan.drop) {
-    const std::string file = "droplet_" + std::to_string(c.particles) +
-                             (c.policy == DtPolicy::fixed ? "_fixed" : "") + ".csv";
+    const std::string file = series_file("droplet", c);
     c.series_csv = (std::filesystem::path(o.out_dir) / file).string();
-    progress << "droplet, " << c.particles << " particles, " << to_string(c.policy) << "\n";
+    announce("droplet", c);
     report.cases.push_back(run_droplet(c, progress));
-    report.droplet_runs.push_back({c.particles, c.policy, file});
+    report.droplet_runs.push_back({solver_name(c.solver), c.particles, c.policy, file});
     saved();
   }
 }

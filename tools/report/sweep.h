@@ -24,6 +24,8 @@ struct SweepOptions {
   // Overrides of the plan's particle counts and policies (empty: the plan's own).
   std::vector<int> still_counts, dam_counts, drop_counts;
   std::vector<DtPolicy> policies;
+  // The values of the parameter `solver` every validation case runs with, in this order.
+  std::vector<double> solvers{0, 1};
   unsigned perturb_seed = 0;  // the validation cases' perturb_positions (0: none)
 };
 

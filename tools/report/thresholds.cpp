@@ -32,6 +32,7 @@ struct Gate {
   Sweep sweep;
   int min_particles, max_particles;  // the resolutions the figure holds at
   const char* what;                  // what the value is, for the message
+  const char* solver = "mueller2003";  // the runs it holds (CaseResult::solver)
 };
 
 constexpr int kAny = 1 << 30;
@@ -135,7 +136,8 @@ void expect(std::vector<std::string>& failures, bool ok, const std::string& what
 
 std::string label(const CaseResult& c) {
   std::ostringstream s;
-  s << c.case_name << " (" << c.particles << " particles, " << to_string(c.policy) << ")";
+  s << c.case_name << " (" << c.solver << ", " << c.particles << " particles, "
+    << to_string(c.policy) << ")";
   return s.str();
 }
 
@@ -147,7 +149,7 @@ std::string fmt(double v) {
 }
 
 bool applies(const Gate& g, const CaseResult& c, bool quick) {
-  if (c.case_name != g.case_name) return false;
+  if (c.case_name != g.case_name || c.solver != g.solver) return false;
   if (g.sweep != Sweep::both && (g.sweep == Sweep::quick) != quick) return false;
   return c.particles >= g.min_particles && c.particles <= g.max_particles;
 }
@@ -169,10 +171,13 @@ void check_case(std::vector<std::string>& f, const CaseResult& c, bool quick) {
   }
 }
 
+// Müller's solver only: DFSPH's full sweep has not been measured yet.
 void check_dam_flatness(std::vector<std::string>& f, const Report& report) {
   std::map<DtPolicy, std::pair<const CaseResult*, const CaseResult*>> extremes;  // min, max
   for (const auto& c : report.cases) {
-    if (c.case_name != "dam_break" || c.particles < 1000 || !std::isfinite(c.error)) continue;
+    if (c.case_name != "dam_break" || c.solver != "mueller2003" || c.particles < 1000 ||
+        !std::isfinite(c.error))
+      continue;
     auto& [lo, hi] = extremes[c.policy];
     if (!lo || c.error < lo->error) lo = &c;
     if (!hi || c.error > hi->error) hi = &c;
@@ -180,7 +185,7 @@ void check_dam_flatness(std::vector<std::string>& f, const Report& report) {
   for (const auto& [policy, e] : extremes) {
     const auto [lo, hi] = e;
     expect(f, hi->error - lo->error <= kDamFlatness,
-           "dam_break (" + to_string(policy) +
+           "dam_break (mueller2003, " + to_string(policy) +
                "): front RMS not flat across resolutions: " + fmt(lo->error) + " at " +
                std::to_string(lo->particles) + " particles, " + fmt(hi->error) + " at " +
                std::to_string(hi->particles) + " (more than " + fmt(kDamFlatness) + " apart)");

@@ -13,25 +13,40 @@
 
 namespace sph::report {
 
-// adaptive: time_step is the output interval and the library's stability limits pick the
-// sub-steps. fixed: adaptive_time_step = 0 and the step is the CFL prediction 0.25 h / sqrt(k)
-// (the original program's way, with its step chosen well).
+// adaptive: time_step is the output interval and the solver picks the sub-steps within it
+// (Müller's solver: the stability limits, docs/design.md; DFSPH: its CFL step on the largest
+// speed, 0.4 d / v_max). fixed: adaptive_time_step = 0 and one constant step predicted before the
+// run. Müller's solver: the sound speed's CFL step 0.25 h / sqrt(k) (the original program's way,
+// with its step chosen well). DFSPH: its own CFL step 0.4 d / v at the case's speed scale v known
+// in advance (the dam break's Ritter front speed, the still column's long-wave speed, the
+// droplet's mode speed), within the explicit terms' limits at rest and sqrt(0.8 d / g).
 enum class DtPolicy { adaptive, fixed };
 std::string to_string(DtPolicy policy);
+
+// The solver names of the parameter `solver` ("mueller2003", "dfsph"), by its value.
+std::string solver_name(double solver);
 
 // Moves every coordinate of every particle's initial position by up to 4 float ulps (random from
 // `seed`; 0: not at all). The runs are deterministic; a few seeds show how far round-off
 // (a compiler, another summation order) moves a case's figures (tools/report/thresholds.cpp).
 void perturb_positions(Simulation& sim, unsigned seed);
 
-// Sets params for the policy: fixed takes sph::fixed_time_step (adaptive off) and returns that
-// step; adaptive takes adaptive_step as the output interval and returns 0.
-double apply_dt_policy(DtPolicy policy, double h, double adaptive_step, Parameters& params);
+// What the fixed policy's step is predicted from: h, the spacing d, and the case's speed scale
+// (m/s; used by DFSPH only).
+struct DtScales {
+  double h = 0, spacing = 0, speed = 0;
+};
+// Sets params for the policy (params.solver already chosen): fixed takes the solver's constant
+// step (adaptive off, see DtPolicy) and returns it; adaptive takes adaptive_step as the output
+// interval and returns 0.
+double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_step,
+                       Parameters& params);
 
 struct CaseResult {
   std::string case_name;  // still_water, dam_break, droplet
   int requested_particles = 0;
   int particles = 0;  // as seeded by the library
+  std::string solver = "mueller2003";  // the parameter `solver` the run used, by name
   DtPolicy policy = DtPolicy::adaptive;
   double fixed_dt = 0;     // s, the fixed policy's step (0 for adaptive)
   std::string error_name;  // what `error` measures
@@ -47,6 +62,7 @@ struct StillWaterConfig {
   int particles = 2000;
   unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
+  double solver = 0;          // the parameter `solver`: 0 mueller2003, 1 dfsph
   double width = 0.1;         // column width and depth, m (the column fills the box's floor)
   double height = 0.2;        // H, m
   double settle_time = 0.5;   // s before the profile is measured
@@ -80,6 +96,7 @@ struct DropletConfig {
   int particles = 2000;
   unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
+  double solver = 0;                // the parameter `solver`: 0 mueller2003, 1 dfsph
   double radius = 0.01;             // R, m
   double surface_tension = 0.0728;  // sigma, N/m (water)
   double viscosity = 1e-3;          // mu, Pa s: damping rate 5 nu / R^2 is far below omega
@@ -88,6 +105,10 @@ struct DropletConfig {
   // solver's default 2: at 2 the surface force's noise heats the drop (kinetic energy 30-110 times
   // the mode's at 2000 particles), at 3 it stays within a few times.
   double support_ratio = 3.0;
+  // DFSPH's: its cubic spline at h = 2 d, the papers' support (README, "A second pressure
+  // solver"). At 3 its density solve diverged on the relaxing 461-particle drop (the iteration
+  // cap hit every sub-step, 105 m/s at t = 24 ms); at 2 it relaxes to a few mm/s.
+  double dfsph_support_ratio = 2.0;
   double amplitude = 0.1;        // initial l = 2 deformation rate, as a fraction of R per 1/omega
   double periods = 3.0;          // simulated time in periods of the theoretical frequency
   double relax_periods = 1.5;    // at rest with relax_viscosity first (see droplet.cpp)
