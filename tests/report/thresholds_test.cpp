@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
+#include <tuple>
 
 #include "sweep.h"
 
@@ -16,8 +18,10 @@ CaseResult still_water() {
   c.case_name = "still_water";
   c.particles = 468;
   c.error = 0.0459;
-  c.measures = {{"pressure_scale", 1.071},       {"pressure_shape_rms", 0.021},
-                {"bottom_compression_rel_error", 0.103}, {"max_speed_settled", 0.110}};
+  c.measures = {{"pressure_scale", 1.071},
+                {"pressure_shape_rms", 0.021},
+                {"bottom_compression_rel_error", 0.103},
+                {"max_speed_settled", 0.110}};
   return c;
 }
 
@@ -26,7 +30,10 @@ CaseResult dam_break(int particles = 637, double front_rms = 0.266) {
   c.case_name = "dam_break";
   c.particles = particles;
   c.error = front_rms;
-  c.measures = {{"Z_at_last_reference_T", 4.50}};
+  c.measures = {{"Z_at_last_reference_T", 4.50},
+                {"time_shift", 0.207},
+                {"rms_after_shift", 0.029},
+                {"front_speed", 1.197}};
   return c;
 }
 
@@ -35,8 +42,10 @@ CaseResult droplet() {
   c.case_name = "droplet";
   c.particles = 461;
   c.error = 0.105;
-  c.measures = {{"fit_r_squared", 0.986},        {"run_ke_over_mode_ke", 2.45},
-                {"run_ke_max_over_mode_ke", 3.45}, {"laplace_pressure_ratio", 1.63},
+  c.measures = {{"fit_r_squared", 0.986},
+                {"run_ke_over_mode_ke", 2.45},
+                {"run_ke_max_over_mode_ke", 3.45},
+                {"laplace_pressure_ratio", 1.63},
                 {"drift_speed_max", 0.0124}};
   return c;
 }
@@ -97,6 +106,21 @@ TEST(Thresholds, TheQuickRunIsHeldAtItsOwnFigureWhereItDiffers) {
   r = quick_report();
   r.cases[1].error = 0.32;
   expect_one_failure(r, true, "front RMS");
+}
+
+TEST(Thresholds, TheQuickDamBreaksLeadAndSpeedHaveGates) {
+  // The peer's DFSPH lead at 1k particles (0.12), DFSPH's own quick lead (0.26), an RMS after
+  // the shift of DFSPH's 0.036, and a front at the data's slope (1.124) or DFSPH's (1.225).
+  const std::pair<const char*, double> moved[] = {{"time_shift", 0.12},
+                                                  {"time_shift", 0.26},
+                                                  {"rms_after_shift", 0.036},
+                                                  {"front_speed", 1.124},
+                                                  {"front_speed", 1.225}};
+  for (const auto& [name, value] : moved) {
+    Report r = quick_report();
+    set(r.cases[1], name, value);
+    EXPECT_EQ(check_thresholds(r, true).size(), 1u) << name << " = " << value;
+  }
 }
 
 TEST(Thresholds, ABoilingDropIsCaughtEvenWhenItsFrequencyLooksRight) {
@@ -188,6 +212,105 @@ TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
   // A study case may break.
   r.stability[0].must_be_stable = false;
   r.stability[0].health.non_finite = true;
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+}
+
+// DFSPH's quick figures (README, "What holds these figures"): the medians of the six adaptive
+// perturbed runs.
+Report dfsph_quick_report() {
+  CaseResult still = still_water();
+  still.solver = "dfsph";
+  still.error = 0.0189;
+  still.health.max_density_error = 0.00123;
+  still.measures = {{"pressure_scale", 0.988},
+                    {"pressure_shape_rms", 0.0177},
+                    {"bottom_compression_rel_error", 0.99},
+                    {"max_speed_settled", 0.0178}};
+  CaseResult dam = dam_break(637, 0.326);
+  dam.solver = "dfsph";
+  dam.health.max_density_error = 0.70;
+  dam.measures = {{"Z_at_last_reference_T", 4.578},
+                  {"time_shift", 0.260},
+                  {"rms_after_shift", 0.0316},
+                  {"front_speed", 1.225}};
+  CaseResult drop = droplet();
+  drop.solver = "dfsph";
+  drop.error = 0.0109;
+  drop.measures = {{"fit_r_squared", 0.9972},
+                   {"run_ke_over_mode_ke", 1.655},
+                   {"run_ke_max_over_mode_ke", 3.63},
+                   {"laplace_pressure_ratio", 1.039},
+                   {"drift_speed_max", 0.0036}};
+  Report r;
+  r.cases = {still, dam, drop};
+  return r;
+}
+
+TEST(Thresholds, DfsphsQuickFiguresPass) {
+  EXPECT_TRUE(check_thresholds(dfsph_quick_report(), true).empty());
+  // With Müller's runs beside them, each held to its own solver's gates.
+  Report r = dfsph_quick_report();
+  for (const auto& c : quick_report().cases) r.cases.push_back(c);
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+}
+
+TEST(Thresholds, EachDfsphFigureHasItsGate) {
+  // case index, figure, a value past its gate; "error" for CaseResult::error and
+  // "max_density_error" for the health's compression.
+  const std::tuple<int, const char*, double, const char*> moved[] = {
+      {0, "error", 0.03, "pressure RMS"},
+      {0, "pressure_scale", 1.05, "pressure scale"},
+      {0, "pressure_scale", 0.93, "pressure scale"},
+      {0, "pressure_shape_rms", 0.022, "shape RMS"},
+      {0, "max_speed_settled", 0.035, "settled speed"},
+      {0, "max_density_error", 0.004, "largest compression"},
+      {1, "error", 0.39, "raw front RMS"},
+      {1, "Z_at_last_reference_T", 4.72, "front Z"},
+      {1, "time_shift", 0.12, "lead dT"},  // the peer's lead at 1k particles
+      {1, "rms_after_shift", 0.04, "after the best time shift"},
+      {1, "front_speed", 1.124, "front speed"},  // the data's slope
+      {2, "error", 0.04, "frequency error"},
+      {2, "fit_r_squared", 0.99, "fit R^2"},
+      {2, "run_ke_over_mode_ke", 1.8, "boils"},
+      {2, "run_ke_max_over_mode_ke", 6, "heats up"},
+      {2, "drift_speed_max", 0.008, "drift"},
+      {2, "laplace_pressure_ratio", 1.4, "2 sigma/R"},
+  };
+  for (const auto& [k, name, value, what] : moved) {
+    Report r = dfsph_quick_report();
+    CaseResult& c = r.cases[k];
+    if (std::string(name) == "error")
+      c.error = value;
+    else if (std::string(name) == "max_density_error")
+      c.health.max_density_error = value;
+    else
+      set(c, name, value);
+    SCOPED_TRACE(std::string(name) + " = " + std::to_string(value));
+    expect_one_failure(r, true, what);
+    EXPECT_NE(check_thresholds(r, true)[0].find("dfsph"), std::string::npos);
+  }
+}
+
+TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
+  // A fit R^2 of 0.986 (Müller's quick drop) passes Müller's gate (0.904) but not DFSPH's
+  // (0.9917).
+  Report r = dfsph_quick_report();
+  set(r.cases[2], "fit_r_squared", 0.986);
+  expect_one_failure(r, true, "fit R^2");
+  r = quick_report();
+  set(r.cases[2], "fit_r_squared", 0.986);
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+  // The front at T = 3.33 at Z = 4.65: outside Müller's band [4.425, 4.537], inside DFSPH's
+  // [4.463, 4.693].
+  set(r.cases[1], "Z_at_last_reference_T", 4.65);
+  expect_one_failure(r, true, "front Z");
+  r = dfsph_quick_report();
+  set(r.cases[1], "Z_at_last_reference_T", 4.65);
+  EXPECT_TRUE(check_thresholds(r, true).empty());
+  // DFSPH's droplet gates hold its adaptive runs: its fixed step heats the drop (measured).
+  r = dfsph_quick_report();
+  r.cases[2].policy = DtPolicy::fixed;
+  set(r.cases[2], "run_ke_over_mode_ke", 11.8);
   EXPECT_TRUE(check_thresholds(r, true).empty());
 }
 

@@ -82,9 +82,8 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
     if (T >= config.end_T / 2) run.start_late_phase();
     if (T >= next_report) {
       progress << "  dam break " << out.solver << " " << out.particles << " "
-               << to_string(config.policy)
-               << ": T = " << T << ", Z = " << series.Z.back() << ", wall " << run.health().wall_s
-               << " s\n"
+               << to_string(config.policy) << ": T = " << T << ", Z = " << series.Z.back()
+               << ", wall " << run.health().wall_s << " s\n"
                << std::flush;
       next_report += 1.0;
     }

@@ -128,9 +128,8 @@ CaseResult run_droplet(const DropletConfig& config, std::ostream& progress) {
     if (sim.time() - t0 >= 0.5 * (end - t0)) run.start_late_phase();
     if (sim.time() >= next_report) {
       progress << "  droplet " << out.solver << " " << out.particles << " "
-               << to_string(config.policy)
-               << ": t = " << (sim.time() - t0) / period << " periods, wall " << run.health().wall_s
-               << " s\n"
+               << to_string(config.policy) << ": t = " << (sim.time() - t0) / period
+               << " periods, wall " << run.health().wall_s << " s\n"
                << std::flush;
       next_report += period / 2;
     }

@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
       "against Martin & Moyce 1952, l = 2 droplet), runs the stability suite on stiff and extreme "
       "settings, finds the largest stable fixed time step against stiffness, and times each "
       "shipped scene with and without its optional stages. Writes results.csv, stability.csv, "
-      "dt_limits.csv, stages.csv, dambreak_<solver>_<particles>[_fixed].csv, report.md and PNG plots "
+      "dt_limits.csv, stages.csv, dambreak_<solver>_<particles>[_fixed].csv, report.md and PNG "
+      "plots "
       "into --out."};
   SweepOptions opt;
   opt.reference_csv = SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv";
@@ -77,6 +78,11 @@ int main(int argc, char** argv) {
   app.add_option("--dam-particles", opt.dam_counts, "dam-break particle counts (list)")
       ->check(CLI::PositiveNumber)
       ->delimiter(',');
+  app.add_option("--dfsph-dam-particles", opt.dfsph_dam_counts,
+                 "DFSPH's dam-break particle counts (list; default in the full sweep without "
+                 "--dam-particles: 1000,2000,4000,8000,16000,32000)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
   app.add_option("--droplet-particles", opt.drop_counts, "droplet particle counts (list)")
       ->check(CLI::PositiveNumber)
       ->delimiter(',');
@@ -84,6 +90,10 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
+  std::string cases = "still_water,dam_break,droplet";
+  app.add_option("--cases", cases,
+                 "comma-separated subset of the validation cases: still_water, dam_break, droplet")
+      ->capture_default_str();
   std::string solvers = "mueller2003,dfsph";
   app.add_option("--solvers", solvers,
                  "comma-separated pressure solvers every validation case runs with, in this "
@@ -132,6 +142,24 @@ int main(int argc, char** argv) {
     if (opt.solvers.empty()) {
       std::cerr << "sph-report: --solvers: no solver named (known: " << known << ")\n";
       return 2;
+    }
+  }
+
+  opt.still_water = opt.dam_break = opt.droplet = false;
+  {
+    std::istringstream case_list(cases);
+    for (std::string name; std::getline(case_list, name, ',');) {
+      if (name == "still_water")
+        opt.still_water = true;
+      else if (name == "dam_break")
+        opt.dam_break = true;
+      else if (name == "droplet")
+        opt.droplet = true;
+      else {
+        std::cerr << "sph-report: --cases: unknown case '" << name
+                  << "' (known: still_water, dam_break, droplet)\n";
+        return 2;
+      }
     }
   }
 

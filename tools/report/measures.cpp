@@ -174,8 +174,8 @@ TimeShiftFit best_time_shift(std::span<const double> run_t, std::span<const doub
   if (!(max_shift > 0)) throw std::invalid_argument("best_time_shift: max_shift must be > 0");
   if (run_t.empty() || run_t.back() < ref_t.back() + max_shift) {
     std::ostringstream msg;
-    msg << "the run ends at T = " << (run_t.empty() ? 0 : run_t.back())
-        << " but a shift of up to " << max_shift << " needs it to reach " << ref_t.back() + max_shift;
+    msg << "the run ends at T = " << (run_t.empty() ? 0 : run_t.back()) << " but a shift of up to "
+        << max_shift << " needs it to reach " << ref_t.back() + max_shift;
     throw std::runtime_error(msg.str());
   }
   constexpr int kGrid = 1000;

@@ -94,8 +94,7 @@ TimeShiftFit best_time_shift(std::span<const double> run_t, std::span<const doub
 
 // The least-squares slope dy/dt of the samples with t in [t_lo, t_hi]. Throws
 // std::runtime_error when fewer than two distinct t lie in that range.
-double fitted_slope(std::span<const double> t, std::span<const double> y, double t_lo,
-                    double t_hi);
+double fitted_slope(std::span<const double> t, std::span<const double> y, double t_lo, double t_hi);
 
 struct Reference {
   std::vector<double> t, z;

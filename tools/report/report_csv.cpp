@@ -19,14 +19,15 @@ std::ofstream open_csv(const std::string& path) {
 
 void write_results_csv(const std::string& path, const std::vector<CaseResult>& cases) {
   auto out = open_csv(path);
-  out << "case,solver,particles,requested_particles,dt_policy,fixed_dt_s,mean_dt_s,min_dt_s,sim_time_s,"
+  out << "case,solver,particles,requested_particles,dt_policy,fixed_dt_s,mean_dt_s,min_dt_s,sim_"
+         "time_s,"
          "wall_s,cpu_s,error_name,error,ok,non_finite,max_outside,max_density_error,guard_events,"
          "measures,note\n";
   for (const auto& c : cases) {
     const Health& h = c.health;
     out << c.case_name << ',' << c.solver << ',' << c.particles << ',' << c.requested_particles
-        << ',' << to_string(c.policy) << ',' << c.fixed_dt << ',' << h.mean_dt() << ',' << h.min_dt << ','
-        << h.sim_time << ',' << h.wall_s << ',' << h.cpu_s << ",\"" << c.error_name << "\","
+        << ',' << to_string(c.policy) << ',' << c.fixed_dt << ',' << h.mean_dt() << ',' << h.min_dt
+        << ',' << h.sim_time << ',' << h.wall_s << ',' << h.cpu_s << ",\"" << c.error_name << "\","
         << c.error << ',' << c.ok << ',' << h.non_finite << ',' << h.max_outside << ','
         << h.max_density_error << ',' << h.guard_events << ",\"";
     for (std::size_t i = 0; i < c.measures.size(); ++i)

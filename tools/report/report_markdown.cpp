@@ -34,10 +34,10 @@ void validation_section(std::ostream& md, const Report& r) {
   for (const auto& c : r.cases) {
     const double dt = c.policy == DtPolicy::fixed ? c.fixed_dt : c.health.mean_dt();
     md << "| " << c.case_name << " | " << c.solver << " | " << c.particles << " | "
-       << to_string(c.policy) << " | "
-       << num(dt) << " | " << num(c.health.sim_time) << " | " << num(c.health.wall_s) << " | "
-       << num(c.health.cpu_s) << " | " << c.error_name << " | " << num(c.error) << " | "
-       << c.health.guard_events << " | " << (c.ok ? "" : "FAILED ") << c.note << " |\n";
+       << to_string(c.policy) << " | " << num(dt) << " | " << num(c.health.sim_time) << " | "
+       << num(c.health.wall_s) << " | " << num(c.health.cpu_s) << " | " << c.error_name << " | "
+       << num(c.error) << " | " << c.health.guard_events << " | " << (c.ok ? "" : "FAILED ")
+       << c.note << " |\n";
   }
   md << "\nFor scale (quoted in issues 6 and 14, not measured here): on this machine and this dam "
         "break (depth a, wall particles, water viscosity, 2 threads) a widely used C++ SPH "
@@ -51,7 +51,8 @@ void validation_section(std::ostream& md, const Report& r) {
         "shape RMS = what is left after it. The pressure force sum m (p_i + p_j) / rho_j grad W "
         "tends to grad p, so s should be near 1; Mueller's (p_i + p_j) / (2 rho_j) tends to half "
         "of it and gave s = 2.1-2.35 (before commit \"Pressure force tends to grad p\").\n\n"
-        "| solver | particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape RMS | "
+        "| solver | particles | dt policy | H (m) | pressure RMS | interior RMS | scale s | shape "
+        "RMS | "
         "bottom compression | expected gH/k | max speed settled (m/s) | RMS speed (m/s) | "
         "put back by the walls (d) |\n"
         "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -84,7 +85,8 @@ void validation_section(std::ostream& md, const Report& r) {
          << num(c.measure("wall_penetration_over_d")) << " | `" << run.series_file << "` |\n";
     }
   }
-  md << "\n### Droplet details\n\n| solver | particles | dt policy | omega measured (rad/s) | omega theory "
+  md << "\n### Droplet details\n\n| solver | particles | dt policy | omega measured (rad/s) | "
+        "omega theory "
         "| relative error | fit R^2 | KE after relaxing / mode KE | mean KE in run / mode KE "
         "| largest KE / mode KE | relaxed inner pressure / (2 sigma/R) | drift of the centre of "
         "mass (mm/s) |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -38,7 +38,8 @@ double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_
   const StabilityLimits at_rest = stability_limits(params, scales.h, 0, 0);
   double dt = std::min(at_rest.viscous, at_rest.surface_tension);
   if (scales.speed > 0) dt = std::min(dt, 0.4 * scales.spacing / scales.speed);
-  if (params.gravity != 0) dt = std::min(dt, std::sqrt(0.8 * scales.spacing / std::abs(params.gravity)));
+  if (params.gravity != 0)
+    dt = std::min(dt, std::sqrt(0.8 * scales.spacing / std::abs(params.gravity)));
   const ParameterInfo* range = find_parameter("time_step");
   if (range) dt = std::clamp(dt, range->min, range->max);
   params.time_step = dt;
@@ -133,8 +134,8 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
     }
     if (sim.time() >= next_report) {
       progress << "  still water " << out.solver << " " << out.particles << " "
-               << to_string(config.policy)
-               << ": t = " << sim.time() << " s, wall " << run.health().wall_s << " s\n"
+               << to_string(config.policy) << ": t = " << sim.time() << " s, wall "
+               << run.health().wall_s << " s\n"
                << std::flush;
       next_report += 0.1;
     }

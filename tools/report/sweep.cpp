@@ -43,7 +43,8 @@ void add_runs(std::vector<Config>& out, const Config& base, std::initializer_lis
 }
 
 // A case's cost grows as N^(4/3) (N particles, steps ~ N^(1/3) by the time-step limits); the
-// measured costs per case are in docs/design.md, "Report costs". Larger counts: --dam-particles.
+// measured costs per case are in docs/design.md, "Report costs". Larger counts: --dam-particles
+// (both solvers), --dfsph-dam-particles (DFSPH's dam break only).
 Plan make_plan(const SweepOptions& o) {
   Plan plan;
   const std::vector<DtPolicy> both{DtPolicy::adaptive, DtPolicy::fixed};
@@ -92,6 +93,9 @@ Plan make_plan(const SweepOptions& o) {
   override(plan.still, o.still_counts);
   override(plan.dam, o.dam_counts);
   override(plan.drop, o.drop_counts);
+  if (!o.still_water) plan.still.clear();
+  if (!o.dam_break) plan.dam.clear();
+  if (!o.droplet) plan.drop.clear();
   // Every run once per solver, the solvers in the order asked for.
   auto per_solver = [&](auto& configs) {
     const auto base = configs;
@@ -105,6 +109,31 @@ Plan make_plan(const SweepOptions& o) {
   per_solver(plan.still);
   per_solver(plan.dam);
   per_solver(plan.drop);
+  // DFSPH's dam break has counts of its own: --dfsph-dam-particles, or in the full sweep (without
+  // --dam-particles) 1k-32k, where the issue's targets and the peer's figures are (issue 14).
+  std::vector<int> dfsph_counts = o.dfsph_dam_counts;
+  if (dfsph_counts.empty() && !o.quick && o.dam_counts.empty())
+    dfsph_counts = {1000, 2000, 4000, 8000, 16000, 32000};
+  const bool dfsph_asked = std::find(o.solvers.begin(), o.solvers.end(), 1.0) != o.solvers.end();
+  if (!dfsph_counts.empty() && dfsph_asked && o.dam_break) {
+    DamBreakConfig base = dam;
+    base.solver = 1;
+    std::vector<DamBreakConfig> kept, dfsph;
+    for (const auto& c : plan.dam) (c.solver == 1 ? dfsph : kept).push_back(c);
+    if (!dfsph.empty()) base = dfsph.front();
+    for (std::size_t k = 0; k < dfsph_counts.size(); ++k) {
+      DamBreakConfig c = base;
+      c.particles = dfsph_counts[k];
+      // The policies asked for, or adaptive at every count and fixed at the first.
+      std::vector<DtPolicy> pol = o.policies;
+      if (pol.empty()) pol = k == 0 ? both : std::vector<DtPolicy>{DtPolicy::adaptive};
+      for (auto policy : pol) {
+        c.policy = policy;
+        kept.push_back(c);
+      }
+    }
+    plan.dam = kept;
+  }
   return plan;
 }
 
@@ -142,8 +171,8 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     s << "droplet: R = " << c.radius << " m, sigma = " << c.surface_tension
       << " N/m, mu = " << c.viscosity << " Pa s, k = " << c.stiffness << ", h = " << c.support_ratio
       << " d (support ratio; the solver's default is 2; dfsph: " << c.dfsph_support_ratio
-      << ", its density solve diverged at 3), no gravity, box 6R; first "
-      << c.relax_periods << " periods at rest with mu = " << c.relax_viscosity
+      << ", its density solve diverged at 3), no gravity, box 6R; first " << c.relax_periods
+      << " periods at rest with mu = " << c.relax_viscosity
       << " Pa s (the lattice ball's surface settles), then velocity A (-x, -y, 2z) (the l = 2 "
          "potential) with a deformation amplitude of "
       << c.amplitude << " R; run for " << c.periods

@@ -13,6 +13,8 @@ struct SweepOptions {
   bool quick = false;
   bool check = false;
   bool validation = false, stability = false, dt_study = false, scenes = false;
+  // Which validation cases run (--cases).
+  bool still_water = true, dam_break = true, droplet = true;
   std::string out_dir;
   std::string reference_csv;
   std::string scene_dir;
@@ -23,6 +25,9 @@ struct SweepOptions {
   double case_timeout_s = 300;     // a stability case running longer counts as hung
   // Overrides of the plan's particle counts and policies (empty: the plan's own).
   std::vector<int> still_counts, dam_counts, drop_counts;
+  // DFSPH's dam-break counts (empty: in the full sweep without dam_counts 1k-32k, otherwise
+  // dam_counts or the plan's).
+  std::vector<int> dfsph_dam_counts;
   std::vector<DtPolicy> policies;
   // The values of the parameter `solver` every validation case runs with, in this order.
   std::vector<double> solvers{0, 1};

@@ -10,7 +10,8 @@
 // much), so it is gated at the end of its measured range plus 1.5 times the quick run's range,
 // the spread at the lowest resolution; the relaxed drop's, which settles with resolution, was
 // measured at 1021, 2007 and 3911 particles too. The figures: docs/report/report.md (the full
-// sweep) and the README ("What holds these figures").
+// sweep) and the README ("What holds these figures"). Each gate holds the runs of one solver
+// (Gate::solver); DFSPH's are the quick run's only.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -27,12 +28,15 @@ enum class Sweep { quick, full, both };
 // One figure of one case: its value must lie in [lo, hi]. A measure that is missing (NaN) fails.
 struct Gate {
   const char* case_name;
-  const char* measure;  // a CaseResult::measure name, or "error" for CaseResult::error
+  // A CaseResult::measure name, "error" for CaseResult::error, or "max_density_error" for the
+  // run's largest (rho - rho0) / rho0 (Health::max_density_error).
+  const char* measure;
   double lo, hi;
   Sweep sweep;
-  int min_particles, max_particles;  // the resolutions the figure holds at
-  const char* what;                  // what the value is, for the message
+  int min_particles, max_particles;    // the resolutions the figure holds at
+  const char* what;                    // what the value is, for the message
   const char* solver = "mueller2003";  // the runs it holds (CaseResult::solver)
+  bool adaptive_only = false;          // measured on the adaptive policy only
 };
 
 constexpr int kAny = 1 << 30;
@@ -83,6 +87,16 @@ constexpr Gate kGates[] = {
      "front Z at T = 3.33"},
     {"dam_break", "Z_at_last_reference_T", 4.425, 4.537, Sweep::quick, 0, kAny,
      "front Z at T = 3.33"},
+    // The quick run's lead over the data and what is left after it: dT 0.2006-0.2117, median
+    // 0.2071 (r = 0.0111); RMS after the shift 0.0277-0.0303, median 0.0290 (r = 0.0026); front
+    // speed dZ/dT over the data's T range 1.189-1.202, median 1.197 (r = 0.013; the data's
+    // 1.124). Measured with --cases dam_break over the same twelve runs (the front RMS and Z
+    // above came out the same as in the full twelve).
+    {"dam_break", "time_shift", 0.190, 0.224, Sweep::quick, 0, kAny,
+     "front's lead dT over the data"},
+    {"dam_break", "rms_after_shift", 0, 0.0329, Sweep::quick, 0, kAny,
+     "front RMS after the best time shift"},
+    {"dam_break", "front_speed", 1.178, 1.216, Sweep::quick, 0, kAny, "front speed dZ/dT"},
 
     // Droplet, 461-3911 particles. The l = 2 frequency against Rayleigh's: full 0.021-0.109;
     // quick (461 particles over 2 periods, not 2.5) 0.052-0.133, median 0.108 (r = 0.081).
@@ -115,6 +129,59 @@ constexpr Gate kGates[] = {
      "drift of the centre of mass (m/s)"},
     {"droplet", "drift_speed_max", 0, 0.022, Sweep::both, 0, 999,
      "drift of the centre of mass (m/s)"},
+
+    // DFSPH, quick run only (its full sweep has not been measured yet), at 468/637/461 particles;
+    // the same method: twelve runs, --perturb 0-5 at both policies, gated at the median of the
+    // adaptive six plus 1.5 r, except where the droplet says otherwise.
+    // Still water. Pressure RMS of rho0 g H: 0.0173-0.0234, median 0.0189 (r = 0.0061). Scale s:
+    // 0.974-1.006, median 0.988 (r = 0.032). Shape RMS: 0.0165-0.0180, median 0.0177
+    // (r = 0.0015). Largest settled speed, m/s: 0.0099-0.0196, median 0.0178 (r = 0.0096). The
+    // bottom compression against g H / k does not apply (incompressible: the density solve holds
+    // the compression near its tolerance); instead the run's largest compression (rho - rho0) /
+    // rho0: 0.00034-0.00139, median 0.00123 (r = 0.00105).
+    {"still_water", "error", 0, 0.028, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
+    {"still_water", "pressure_scale", 0.940, 1.036, Sweep::quick, 0, kAny,
+     "pressure scale s (p = s rho0 g (H - y))", "dfsph"},
+    {"still_water", "pressure_shape_rms", 0, 0.020, Sweep::quick, 0, kAny,
+     "pressure shape RMS (after the scale)", "dfsph"},
+    {"still_water", "max_speed_settled", 0, 0.032, Sweep::quick, 0, kAny,
+     "largest settled speed (m/s)", "dfsph"},
+    {"still_water", "max_density_error", 0, 0.0028, Sweep::quick, 0, kAny,
+     "largest compression (rho - rho0) / rho0", "dfsph"},
+    // Dam break. Raw front RMS: 0.324-0.361, median 0.326 (r = 0.037). Front Z at T = 3.33:
+    // 4.574-4.651, median 4.578 (r = 0.077). Its lead dT: 0.259-0.282, median 0.260 (r = 0.023);
+    // RMS after it: 0.0315-0.0355, median 0.0316 (r = 0.0040). Front speed dZ/dT over the data's
+    // T range: 1.223-1.250, median 1.225 (r = 0.027; the data's 1.124). The fixed runs (a constant
+    // 1.58 ms against the adaptive 1.08 ms) lead more and span most of each range. The largest
+    // compression is not gated: 0.13-5.4 over the twelve (the impact on the far wall).
+    {"dam_break", "error", 0, 0.382, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
+    {"dam_break", "Z_at_last_reference_T", 4.463, 4.693, Sweep::quick, 0, kAny,
+     "front Z at T = 3.33", "dfsph"},
+    {"dam_break", "time_shift", 0.225, 0.295, Sweep::quick, 0, kAny,
+     "front's lead dT over the data", "dfsph"},
+    {"dam_break", "rms_after_shift", 0, 0.0376, Sweep::quick, 0, kAny,
+     "front RMS after the best time shift", "dfsph"},
+    {"dam_break", "front_speed", 1.185, 1.265, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
+    // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest) heats
+    // the drop (mean kinetic energy 1.5-46 times the mode's, largest up to 166, R^2 down to 0.86,
+    // drift up to 44 mm/s), another regime than the adaptive run's (the output interval, 1.3 ms),
+    // so these gates take the six adaptive runs' range and hold adaptive runs only. Frequency
+    // error: 0.0006-0.0172, median
+    // 0.0109 (r = 0.0166). R^2: 0.9940-0.9977, median 0.9972 (r = 0.0037). Kinetic energy over
+    // the mode's, mean: 1.636-1.702, median 1.655 (r = 0.065); largest: 3.21-4.69, median 3.63
+    // (r = 1.49). Drift, m/s: 0.0024-0.0049, median 0.0036 (r = 0.0026). The relaxed drop over
+    // 2 sigma/R (before the policy applies): 0.955-1.190, median 1.039 (r = 0.235).
+    {"droplet", "error", 0, 0.036, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
+     "dfsph", true},
+    {"droplet", "fit_r_squared", 0.9917, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
+    {"droplet", "run_ke_over_mode_ke", 0, 1.75, Sweep::quick, 0, kAny,
+     "mean kinetic energy over the mode's (the drop boils above)", "dfsph", true},
+    {"droplet", "run_ke_max_over_mode_ke", 0, 5.87, Sweep::quick, 0, kAny,
+     "largest kinetic energy over the mode's (the drop heats up above)", "dfsph", true},
+    {"droplet", "drift_speed_max", 0, 0.0075, Sweep::quick, 0, kAny,
+     "drift of the centre of mass (m/s)", "dfsph", true},
+    {"droplet", "laplace_pressure_ratio", 0.687, 1.391, Sweep::quick, 0, kAny,
+     "relaxed inner pressure over 2 sigma/R", "dfsph", true},
 };
 
 // Dam break across resolutions: the front RMS stays flat (README). A pressure gradient that was
@@ -150,6 +217,7 @@ std::string fmt(double v) {
 
 bool applies(const Gate& g, const CaseResult& c, bool quick) {
   if (c.case_name != g.case_name || c.solver != g.solver) return false;
+  if (g.adaptive_only && c.policy != DtPolicy::adaptive) return false;
   if (g.sweep != Sweep::both && (g.sweep == Sweep::quick) != quick) return false;
   return c.particles >= g.min_particles && c.particles <= g.max_particles;
 }
@@ -162,7 +230,9 @@ void check_case(std::vector<std::string>& f, const CaseResult& c, bool quick) {
   for (const Gate& g : kGates) {
     if (!applies(g, c, quick)) continue;
     const std::string m = g.measure;
-    const double v = m == "error" ? c.error : c.measure(m);
+    const double v = m == "error"               ? c.error
+                     : m == "max_density_error" ? c.health.max_density_error
+                                                : c.measure(m);
     const bool ok = std::isfinite(v) && v >= g.lo && v <= g.hi;
     const std::string range = !std::isfinite(v) ? "(not measured)"
                               : v > g.hi        ? "above " + fmt(g.hi)

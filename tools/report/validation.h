@@ -45,7 +45,7 @@ double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_
 struct CaseResult {
   std::string case_name;  // still_water, dam_break, droplet
   int requested_particles = 0;
-  int particles = 0;  // as seeded by the library
+  int particles = 0;                   // as seeded by the library
   std::string solver = "mueller2003";  // the parameter `solver` the run used, by name
   DtPolicy policy = DtPolicy::adaptive;
   double fixed_dt = 0;     // s, the fixed policy's step (0 for adaptive)
