@@ -226,7 +226,7 @@ Report dfsph_quick_report() {
                     {"pressure_shape_rms", 0.0177},
                     {"bottom_compression_rel_error", 0.99},
                     {"max_speed_settled", 0.0178}};
-  CaseResult dam = dam_break(637, 0.326);
+  CaseResult dam = dam_break(637, 0.3255);
   dam.solver = "dfsph";
   dam.health.max_density_error = 0.70;
   dam.measures = {{"Z_at_last_reference_T", 4.578},
@@ -272,7 +272,7 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
       {2, "error", 0.04, "frequency error"},
       {2, "fit_r_squared", 0.99, "fit R^2"},
       {2, "run_ke_over_mode_ke", 1.8, "boils"},
-      {2, "run_ke_max_over_mode_ke", 6, "heats up"},
+      {2, "run_ke_max_over_mode_ke", 4.6, "heats up"},
       {2, "drift_speed_max", 0.008, "drift"},
       {2, "laplace_pressure_ratio", 1.4, "2 sigma/R"},
   };
@@ -307,10 +307,10 @@ TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
   r = dfsph_quick_report();
   set(r.cases[1], "Z_at_last_reference_T", 4.65);
   EXPECT_TRUE(check_thresholds(r, true).empty());
-  // DFSPH's droplet gates hold its adaptive runs: its fixed step heats the drop (measured).
+  // DFSPH's droplet gates hold its adaptive runs: its fixed step moves the fit (measured).
   r = dfsph_quick_report();
   r.cases[2].policy = DtPolicy::fixed;
-  set(r.cases[2], "run_ke_over_mode_ke", 11.8);
+  set(r.cases[2], "fit_r_squared", 0.865);
   EXPECT_TRUE(check_thresholds(r, true).empty());
 }
 

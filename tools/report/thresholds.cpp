@@ -148,35 +148,36 @@ constexpr Gate kGates[] = {
      "largest settled speed (m/s)", "dfsph"},
     {"still_water", "max_density_error", 0, 0.0028, Sweep::quick, 0, kAny,
      "largest compression (rho - rho0) / rho0", "dfsph"},
-    // Dam break. Raw front RMS: 0.324-0.361, median 0.326 (r = 0.037). Front Z at T = 3.33:
-    // 4.574-4.651, median 4.578 (r = 0.077). Its lead dT: 0.259-0.282, median 0.260 (r = 0.023);
-    // RMS after it: 0.0315-0.0355, median 0.0316 (r = 0.0040). Front speed dZ/dT over the data's
-    // T range: 1.223-1.250, median 1.225 (r = 0.027; the data's 1.124). The fixed runs (a constant
+    // Dam break. Raw front RMS: 0.324-0.352, median 0.326 (r = 0.028). Front Z at T = 3.33:
+    // 4.574-4.634, median 4.578 (r = 0.060). Its lead dT: 0.259-0.276, median 0.260 (r = 0.018);
+    // RMS after it: 0.0315-0.0337, median 0.0316 (r = 0.0021). Front speed dZ/dT over the data's
+    // T range: 1.223-1.242, median 1.225 (r = 0.019; the data's 1.124). The fixed runs (a constant
     // 1.58 ms against the adaptive 1.08 ms) lead more and span most of each range. The largest
-    // compression is not gated: 0.13-5.4 over the twelve (the impact on the far wall).
-    {"dam_break", "error", 0, 0.382, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
-    {"dam_break", "Z_at_last_reference_T", 4.463, 4.693, Sweep::quick, 0, kAny,
+    // compression is not gated: 0.09-0.96 over the adaptive six, 0.21-5.5 over the fixed (where
+    // the fluid strikes the far wall).
+    {"dam_break", "error", 0, 0.368, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
+    {"dam_break", "Z_at_last_reference_T", 4.488, 4.667, Sweep::quick, 0, kAny,
      "front Z at T = 3.33", "dfsph"},
-    {"dam_break", "time_shift", 0.225, 0.295, Sweep::quick, 0, kAny,
+    {"dam_break", "time_shift", 0.233, 0.286, Sweep::quick, 0, kAny,
      "front's lead dT over the data", "dfsph"},
-    {"dam_break", "rms_after_shift", 0, 0.0376, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0348, Sweep::quick, 0, kAny,
      "front RMS after the best time shift", "dfsph"},
-    {"dam_break", "front_speed", 1.185, 1.265, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
-    // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest) heats
-    // the drop (mean kinetic energy 1.5-46 times the mode's, largest up to 166, R^2 down to 0.86,
-    // drift up to 44 mm/s), another regime than the adaptive run's (the output interval, 1.3 ms),
-    // so these gates take the six adaptive runs' range and hold adaptive runs only. Frequency
-    // error: 0.0006-0.0172, median
-    // 0.0109 (r = 0.0166). R^2: 0.9940-0.9977, median 0.9972 (r = 0.0037). Kinetic energy over
-    // the mode's, mean: 1.636-1.702, median 1.655 (r = 0.065); largest: 3.21-4.69, median 3.63
-    // (r = 1.49). Drift, m/s: 0.0024-0.0049, median 0.0036 (r = 0.0026). The relaxed drop over
-    // 2 sigma/R (before the policy applies): 0.955-1.190, median 1.039 (r = 0.235).
-    {"droplet", "error", 0, 0.036, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
+    {"dam_break", "front_speed", 1.197, 1.252, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
+    // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest)
+    // against the adaptive run's output interval (1.3 ms) moves the drop more than round-off does
+    // (fit R^2 down to 0.865, frequency error up to 0.033, mean kinetic energy 1.29-1.65 times
+    // the mode's), so these gates take the six adaptive runs' range and hold adaptive runs only.
+    // Frequency error: 0.0007-0.0172, median 0.0109 (r = 0.0164). R^2: 0.9940-0.9977, median
+    // 0.9972 (r = 0.0037). Kinetic energy over the mode's, mean: 1.634-1.702, median 1.654
+    // (r = 0.067); largest: 3.16-3.78, median 3.58 (r = 0.62). Drift, m/s: 0.0024-0.0050, median
+    // 0.0036 (r = 0.0026). The relaxed drop over 2 sigma/R (before the policy applies):
+    // 0.955-1.190, median 1.039 (r = 0.235).
+    {"droplet", "error", 0, 0.0355, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
      "dfsph", true},
     {"droplet", "fit_r_squared", 0.9917, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
-    {"droplet", "run_ke_over_mode_ke", 0, 1.75, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_over_mode_ke", 0, 1.755, Sweep::quick, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)", "dfsph", true},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 5.87, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 4.51, Sweep::quick, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)", "dfsph", true},
     {"droplet", "drift_speed_max", 0, 0.0075, Sweep::quick, 0, kAny,
      "drift of the centre of mass (m/s)", "dfsph", true},
