@@ -35,6 +35,7 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   scene.params.viscosity = config.viscosity;
   scene.params.solver = config.solver;
   out.solver = solver_name(config.solver);
+  scene.params.wall_slip = config.wall_slip;
   // Weber number rho v^2 a / sigma ~ 2000 for water at this size: surface tension is negligible,
   // and leaving it out skips the colour-field stage.
   scene.params.surface_tension = 0;
