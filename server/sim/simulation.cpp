@@ -294,7 +294,10 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   });
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
-  timed(s, Stage::boundary, [&] { enforce_container(container(), particles); });
+  timed(s, Stage::boundary, [&] {  // at the new angle
+    s.wall_penetration_max =
+        std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
+  });
   return result;
 }
 
