@@ -3,6 +3,7 @@
 // breaks far above the CFL prediction (16 times) but not below it (half).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -53,6 +54,88 @@ TEST(FixedStep, BreaksFarAboveTheCflStepAndHoldsBelowIt) {
   EXPECT_FALSE(probe_stable(above));
   // Whatever happened, nothing non-finite left the library.
   EXPECT_FALSE(above.health.non_finite);
+}
+
+TEST(StabilityCases, TheExtremeCasesRunWithDfsphToo) {
+  // Issue 14's list: largest slider time step, viscosity 0 and maximum, surface tension maximum,
+  // gravity x50, fastest rotation, one cell, outside the box, one particle, two coincident
+  // particles, the memory limit's particle count (full sweep only).
+  const std::vector<std::string> wanted{
+      "time_step_max", "viscosity_zero",  "viscosity_max",       "surface_tension_max",
+      "gravity_x50",   "rotation_max",    "one_cell",            "outside_box",
+      "single_particle", "two_at_one_position", "two_alone_at_one_position", "largest_count"};
+  for (const bool quick : {false, true}) {
+    const auto cases = stability_cases(quick);
+    for (const auto& w : wanted) {
+      if (quick && w == "largest_count") continue;
+      const auto it = std::find_if(cases.begin(), cases.end(),
+                                   [&](const StabilityCase& c) { return c.name == "dfsph_" + w; });
+      ASSERT_NE(it, cases.end()) << "dfsph_" << w;
+      EXPECT_EQ(it->solver, Solver::dfsph);
+      EXPECT_TRUE(it->must_be_stable);
+      EXPECT_NE(it->settings.find("solver = dfsph"), std::string::npos) << it->settings;
+      // The Müller case of the same name is still there, with Müller's solver.
+      const auto m = std::find_if(cases.begin(), cases.end(),
+                                  [&](const StabilityCase& c) { return c.name == w; });
+      ASSERT_NE(m, cases.end()) << w;
+      EXPECT_EQ(m->solver, Solver::mueller2003);
+    }
+  }
+  // The stiffness is Müller's: no DFSPH variant of the stiff cases.
+  EXPECT_THROW(run_stability_case("dfsph_stiff_x100_limits_on", true, std::cerr),
+               std::invalid_argument);
+}
+
+TEST(StabilityCases, ADfsphCaseRunsDfsphAndCountsItsSolves) {
+  // Two steps of the one-particle case with the iteration cap as it is.
+  const StabilityResult r = run_stability_case("dfsph_single_particle", true, std::cerr);
+  EXPECT_EQ(r.solver, Solver::dfsph);
+  EXPECT_GT(r.solves, 0);
+  EXPECT_EQ(r.solves, 2 * (r.health.substeps + long(r.health.guard_events)));
+  EXPECT_NEAR(r.wall_margin, 0.25 * r.spacing, 1e-6 * r.spacing);
+  const StabilityResult m = run_stability_case("single_particle", true, std::cerr);
+  EXPECT_EQ(m.solver, Solver::mueller2003);
+  EXPECT_EQ(m.solves, 0);
+  EXPECT_LT(m.wall_margin, 0.01 * m.spacing);
+}
+
+TEST(StabilityCases, AParticleBeyondAWallBeforeTheClampFailsADfsphCaseOnly) {
+  StabilityResult r;
+  r.density_bound = 1;
+  r.spacing = 0.1;
+  r.wall_margin = 0.025;
+  r.health.max_wall_penetration = 0.025;  // put back by the margin: never beyond the wall
+  r.solver = Solver::dfsph;
+  EXPECT_FALSE(r.escaped_before_clamp());
+  EXPECT_TRUE(r.stable());
+  r.health.max_wall_penetration = 0.03;  // beyond the wall by 0.05 d
+  EXPECT_TRUE(r.escaped_before_clamp());
+  EXPECT_FALSE(r.stable());
+  r.solver = Solver::mueller2003;  // Müller's cases keep their meaning: listed, not gated
+  EXPECT_TRUE(r.stable());
+}
+
+TEST(StabilityCases, KeyValuesCarryTheSolversFigures) {
+  StabilityResult r;
+  r.name = "dfsph_gravity_x50";
+  r.solver = Solver::dfsph;
+  r.spacing = 0.07;
+  r.wall_margin = 0.0175;
+  r.solves = 120;
+  r.cap_hits = 7;
+  r.max_solver_density_error = 2e-4;
+  r.max_solver_divergence_error = 1e-3;
+  r.health.max_wall_penetration = 0.01;
+  const StabilityResult back = from_key_values(to_key_values(r));
+  EXPECT_EQ(back.name, r.name);
+  EXPECT_EQ(back.solver, Solver::dfsph);
+  EXPECT_DOUBLE_EQ(back.spacing, r.spacing);
+  EXPECT_DOUBLE_EQ(back.wall_margin, r.wall_margin);
+  EXPECT_EQ(back.solves, 120);
+  EXPECT_EQ(back.cap_hits, 7);
+  EXPECT_DOUBLE_EQ(back.max_solver_density_error, 2e-4);
+  EXPECT_DOUBLE_EQ(back.max_solver_divergence_error, 1e-3);
+  EXPECT_DOUBLE_EQ(back.health.max_wall_penetration, 0.01);
 }
 
 TEST(StabilityCases, UnknownNameIsRefused) {

@@ -40,7 +40,8 @@ void write_stability_csv(const std::string& path, const std::vector<StabilityRes
   out << "case,settings,must_be_stable,stable,particles,steps,substeps,sim_time_s,wall_s,cpu_s,"
          "min_dt_s,mean_dt_s,max_dt_s,non_finite,max_outside,max_outside_reported,"
          "max_density_error,late_density_error,density_bound,guard_events,max_speed,crashed,"
-         "failure\n";
+         "failure,solver,wall_put_back_max_d,wall_margin_d,escaped_before_clamp,solves,"
+         "iteration_cap_hits,solver_density_error_max,solver_divergence_error_max\n";
   for (const auto& r : rows) {
     const Health& h = r.health;
     out << r.name << ",\"" << r.settings << "\"," << r.must_be_stable << ',' << r.stable() << ','
@@ -48,7 +49,12 @@ void write_stability_csv(const std::string& path, const std::vector<StabilityRes
         << h.wall_s << ',' << h.cpu_s << ',' << h.min_dt << ',' << h.mean_dt() << ',' << h.max_dt
         << ',' << h.non_finite << ',' << h.max_outside << ',' << h.max_outside_reported << ','
         << h.max_density_error << ',' << h.late_density_error << ',' << r.density_bound << ','
-        << h.guard_events << ',' << h.max_speed << ',' << r.crashed << ",\"" << r.failure << "\"\n";
+        << h.guard_events << ',' << h.max_speed << ',' << r.crashed << ",\"" << r.failure << "\","
+        << choice_name("solver", double(r.solver)) << ','
+        << (r.spacing > 0 ? h.max_wall_penetration / r.spacing : 0.0) << ','
+        << (r.spacing > 0 ? r.wall_margin / r.spacing : 0.0) << ',' << r.escaped_before_clamp()
+        << ',' << r.solves << ',' << r.cap_hits << ',' << r.max_solver_density_error << ','
+        << r.max_solver_divergence_error << "\n";
   }
 }
 

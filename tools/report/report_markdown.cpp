@@ -109,6 +109,10 @@ std::string remarks(const StabilityResult& s) {
     out += "simulated " + num(s.health.sim_time) + " s of the " + num(s.requested_time) +
            " s its steps asked for (the library caps the sub-steps per step)";
   }
+  if (s.solver == Solver::dfsph && s.escaped_before_clamp()) {
+    if (!out.empty()) out += "; ";
+    out += "particles were beyond a wall before the collision put them back";
+  }
   return out;
 }
 
@@ -118,11 +122,16 @@ void stability_section(std::ostream& md, const Report& r) {
         "value ever, no particle outside the box (own check in the box frame and the library's "
         "count), compression in the second half of the run under the bound, no crash or hang "
         "(each case runs in its own process with a time limit). Cases marked `study` are where "
-        "the original program's fixed step is expected to break; they are not promises.\n\n"
+        "the original program's fixed step is expected to break; they are not promises. "
+        "Cases named dfsph_* run with solver = dfsph; they must also keep every particle inside "
+        "the walls before the collision clamps it (put back at most the collision's margin, "
+        "a quarter spacing), and list how many of their solves (two per sub-step) stopped at "
+        "the iteration cap. Put back: the farthest the collision moved a particle, in spacings "
+        "d (margin in brackets).\n\n"
         "| case | settings | stable | kind | particles | simulated (s) | wall (s) | dt min / "
         "mean (s) | max compression | late compression (bound) | guard events | non-finite | "
-        "outside | remarks |\n"
-        "|---|---|---|---|---:|---:|---:|---|---:|---|---:|---|---:|---|\n";
+        "outside | put back (d) | cap reached / solves | remarks |\n"
+        "|---|---|---|---|---:|---:|---:|---|---:|---|---:|---|---:|---|---|---|\n";
   for (const auto& s : r.stability) {
     const Health& h = s.health;
     md << "| " << s.name << " | " << s.settings << " | " << (s.stable() ? "**yes**" : "**NO**")
@@ -131,6 +140,14 @@ void stability_section(std::ostream& md, const Report& r) {
        << num(h.mean_dt()) << " | " << num(h.max_density_error) << " | "
        << num(h.late_density_error) << " (" << num(s.density_bound) << ") | " << h.guard_events
        << " | " << yes_no(h.non_finite) << " | " << std::max(h.max_outside, h.max_outside_reported)
+       << " | "
+       << (s.spacing > 0 ? num(h.max_wall_penetration / s.spacing) + " (" +
+                               num(s.wall_margin / s.spacing) + ")"
+                         : std::string("-"))
+       << " | "
+       << (s.solver == Solver::dfsph
+               ? std::to_string(s.cap_hits) + " / " + std::to_string(s.solves)
+               : std::string("-"))
        << " | " << remarks(s) << " |\n";
   }
   if (!r.dt_limits.empty()) {

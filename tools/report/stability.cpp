@@ -1,6 +1,7 @@
 #include "stability.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <functional>
 #include <ostream>
@@ -13,6 +14,22 @@
 namespace sph::report {
 
 namespace {
+
+// DFSPH's bound on the late compression: the density at most doubled, the floor of Müller's
+// bound. An incompressible solve holds the mean at its tolerance (2e-4); the largest particle's
+// compression is what is bounded here, and two particles left alone at one position (no
+// neighbours to push them apart, the cubic spline's gradient vanishing at r = 0) keep 0.45.
+constexpr double kDfsphDensityBound = 1.0;
+
+// The wall collision's margin inside each wall (Simulation's container(), server/sim/
+// simulation.cpp): DFSPH keeps particles a quarter spacing off the walls, Müller's solver
+// 1e-4 h (or 1e-6 of the half box when that is larger).
+double wall_margin(const Simulation& sim) {
+  const double h = sim.support_radius();
+  const double m = std::max(1e-4 * h, 1e-6 * 0.5 * sim.scene().box_size.maxCoeff());
+  if (solver_of(sim.parameters()) == Solver::dfsph) return std::max(m, 0.25 * sim.spacing());
+  return m;
+}
 
 constexpr double kDefaultStiffness = Parameters{}.stiffness;
 constexpr double kDefaultGravity = Parameters{}.gravity;
@@ -82,8 +99,31 @@ void put_two_at_one_position(Simulation& sim) {
   q.velocity[1] = q.velocity[0];
 }
 
-// The built-in dam break (the 1 m cube) at a small particle count, changed as the case says.
+constexpr std::string_view kDfsphPrefix = "dfsph_";
+
+// The case a name asks for without its solver prefix, and the solver.
+std::pair<std::string_view, Solver> split_name(std::string_view name) {
+  if (name.starts_with(kDfsphPrefix)) return {name.substr(kDfsphPrefix.size()), Solver::dfsph};
+  return {name, Solver::mueller2003};
+}
+
+CaseSetup make_base_case(std::string_view name, bool quick);
+
+// The built-in dam break (the 1 m cube) at a small particle count, changed as the case says, with
+// the solver its name asks for.
 CaseSetup make_case(std::string_view name, bool quick) {
+  const auto [base, solver] = split_name(name);
+  if (solver == Solver::mueller2003) return make_base_case(base, quick);
+  if (base.starts_with("stiff_"))  // the stiffness is Müller's equation of state
+    throw std::invalid_argument("unknown stability case '" + std::string(name) +
+                                "' (stiffness does not apply to DFSPH)");
+  CaseSetup c = make_base_case(base, quick);
+  c.scene.params.solver = double(Solver::dfsph);
+  c.settings = "solver = dfsph, " + c.settings;
+  return c;
+}
+
+CaseSetup make_base_case(std::string_view name, bool quick) {
   CaseSetup c;
   Parameters& p = c.scene.params;
   p.particle_count = quick ? 800 : 2000;
@@ -190,18 +230,40 @@ std::vector<StabilityCase> stability_cases(bool quick) {
       {"two_alone_at_one_position", "", true, false},
       {"largest_count", "", true, true},
   };
+  // The extreme cases again under DFSPH (Bender & Koschier 2017), all promises.
+  const std::vector<std::string_view> dfsph{
+      "default",        "time_step_max", "viscosity_zero",      "viscosity_max",
+      "surface_tension_max", "gravity_x50", "rotation_max",     "one_cell",
+      "outside_box",    "single_particle", "two_at_one_position", "two_alone_at_one_position",
+      "largest_count"};
   std::vector<StabilityCase> out;
   for (auto c : all) {
     if (quick && c.full_only) continue;
     c.settings = make_case(c.name, quick).settings;
     out.push_back(c);
   }
+  for (const auto base : dfsph) {
+    const bool full_only = base == "largest_count";
+    if (quick && full_only) continue;
+    StabilityCase c{std::string(kDfsphPrefix) + std::string(base), "", true, full_only,
+                    Solver::dfsph};
+    c.settings = make_case(c.name, quick).settings;
+    out.push_back(c);
+  }
   return out;
 }
 
+bool StabilityResult::escaped_before_clamp() const {
+  // A put-back a thousandth of the spacing past the margin: float rounding of a particle that
+  // the collision left exactly on its limit does not count.
+  return health.max_wall_penetration > wall_margin + 1e-3 * spacing;
+}
+
 bool StabilityResult::stable() const {
-  return !crashed && !health.non_finite && health.max_outside == 0 &&
-         health.max_outside_reported == 0 && health.late_density_error < density_bound;
+  const bool held = !crashed && !health.non_finite && health.max_outside == 0 &&
+                    health.max_outside_reported == 0 && health.late_density_error < density_bound;
+  if (solver == Solver::mueller2003) return held;
+  return held && !escaped_before_clamp();
 }
 
 StabilityResult run_stability_case(std::string_view name, bool quick, std::ostream& progress) {
@@ -211,19 +273,34 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
   r.settings = setup.settings;
   for (const auto& c : stability_cases(false))
     if (c.name == name) r.must_be_stable = c.must_be_stable;
+  r.solver = solver_of(setup.scene.params);
   // Bounded compression: the density at most doubled, or four times the hydrostatic g H / k of
   // the 0.8 m column when gravity and stiffness make that larger (p = k (rho - rho0) compresses a
   // column at rest by g H / k and an impact about doubles that: the equation of state's answer;
   // an unstable step instead grows without limit).
   const Parameters& p = setup.scene.params;
   r.density_bound = std::max(1.0, 4 * std::abs(p.gravity) * 0.8 / p.stiffness);
+  if (r.solver == Solver::dfsph) r.density_bound = kDfsphDensityBound;
 
   Simulation sim(setup.scene);
   if (setup.prepare) setup.prepare(sim);
   r.particles = static_cast<int>(sim.particles().size());
+  r.spacing = sim.spacing();
+  r.wall_margin = wall_margin(sim);
   RunMonitor run(sim);
+  std::uint64_t guard_before = 0;
   for (int s = 0; s < setup.steps; ++s) {
-    run.step();
+    const StepStats& st = run.step();
+    if (r.solver == Solver::dfsph) {
+      // Two solves per sub-step tried: the accepted ones and those the guard rolled back (their
+      // solves ran, and their cap hits are counted too).
+      r.solves += 2L * (st.substeps + long(st.guard_events - guard_before));
+      guard_before = st.guard_events;
+      r.cap_hits += st.iteration_cap_hits;
+      r.max_solver_density_error = std::max(r.max_solver_density_error, st.solver_density_error);
+      r.max_solver_divergence_error =
+          std::max(r.max_solver_divergence_error, st.solver_divergence_error);
+    }
     if (run.health().cpu_s > setup.cpu_budget_s) {
       r.failure = "CPU budget of " + str(setup.cpu_budget_s) + " s reached after " +
                   std::to_string(s + 1) + " steps";
@@ -236,8 +313,13 @@ StabilityResult run_stability_case(std::string_view name, bool quick, std::ostre
   r.health.late_density_error =
       run.max_compression_from(static_cast<std::size_t>(r.health.steps / 2));
   progress << "  " << name << ": " << (r.stable() ? "stable" : "NOT stable")
-           << ", t = " << r.health.sim_time << " s, wall " << r.health.wall_s << " s\n"
-           << std::flush;
+           << ", t = " << r.health.sim_time << " s, wall " << r.health.wall_s
+           << " s, late compression " << r.health.late_density_error << ", put back "
+           << r.health.max_wall_penetration / r.spacing << " d (margin "
+           << r.wall_margin / r.spacing << " d)";
+  if (r.solver == Solver::dfsph)
+    progress << ", cap reached in " << r.cap_hits << " of " << r.solves << " solves";
+  progress << "\n" << std::flush;
   return r;
 }
 
@@ -285,7 +367,11 @@ std::string to_key_values(const StabilityResult& r) {
     << "\nlate_density_error=" << h.late_density_error << "\nmin_dt=" << h.min_dt
     << "\nmax_dt=" << h.max_dt << "\nsteps=" << h.steps << "\nsubsteps=" << h.substeps
     << "\nguard_events=" << h.guard_events << "\nsim_time=" << h.sim_time << "\nwall_s=" << h.wall_s
-    << "\ncpu_s=" << h.cpu_s << "\nmax_speed=" << h.max_speed << "\n";
+    << "\ncpu_s=" << h.cpu_s << "\nmax_speed=" << h.max_speed
+    << "\nmax_wall_penetration=" << h.max_wall_penetration << "\nsolver=" << int(r.solver)
+    << "\nspacing=" << r.spacing << "\nwall_margin=" << r.wall_margin << "\nsolves=" << r.solves
+    << "\ncap_hits=" << r.cap_hits << "\nmax_solver_density_error=" << r.max_solver_density_error
+    << "\nmax_solver_divergence_error=" << r.max_solver_divergence_error << "\n";
   return s.str();
 }
 
@@ -339,6 +425,22 @@ StabilityResult from_key_values(std::string_view text) {
       h.cpu_s = num();
     else if (key == "max_speed")
       h.max_speed = num();
+    else if (key == "max_wall_penetration")
+      h.max_wall_penetration = num();
+    else if (key == "solver")
+      r.solver = std::stoi(value) == int(Solver::dfsph) ? Solver::dfsph : Solver::mueller2003;
+    else if (key == "spacing")
+      r.spacing = num();
+    else if (key == "wall_margin")
+      r.wall_margin = num();
+    else if (key == "solves")
+      r.solves = std::stol(value);
+    else if (key == "cap_hits")
+      r.cap_hits = std::stol(value);
+    else if (key == "max_solver_density_error")
+      r.max_solver_density_error = num();
+    else if (key == "max_solver_divergence_error")
+      r.max_solver_divergence_error = num();
   }
   return r;
 }

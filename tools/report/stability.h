@@ -1,7 +1,10 @@
 // The stability suite: stiff and extreme settings on the built-in dam break, each checked every
 // step for non-finite values, particles outside the box, the largest compression, the sub-steps
 // taken and the guard's roll-backs; and, with the stability limits off, the largest fixed step
-// that stays stable against the CFL prediction dt = 0.25 h / sqrt(k).
+// that stays stable against the CFL prediction dt = 0.25 h / sqrt(k). The extreme cases run with
+// both pressure solvers: a case named "dfsph_<case>" is <case> with solver = dfsph, checked also
+// for particles the wall collision had to put back from beyond the wall, and counting the solves
+// that stopped at the iteration cap.
 #pragma once
 
 #include <iosfwd>
@@ -10,6 +13,7 @@
 #include <vector>
 
 #include "run_monitor.h"
+#include "sph/parameters.h"
 
 namespace sph::report {
 
@@ -18,6 +22,7 @@ struct StabilityCase {
   std::string settings;  // what differs from the built-in dam break, in words
   bool must_be_stable;   // false: a study of where the original program's fixed step breaks, not a promise
   bool full_only;        // too slow for --quick
+  Solver solver = Solver::mueller2003;
 };
 std::vector<StabilityCase> stability_cases(bool quick);
 
@@ -31,6 +36,22 @@ struct StabilityResult {
   std::string failure;        // what happened then
   double density_bound = 0;   // the bound the late density error was held to
   double requested_time = 0;  // steps taken x time_step: what the user steps asked for, s
+  Solver solver = Solver::mueller2003;
+  double spacing = 0;  // d, m
+  // The distance within which the wall collision may put a particle back without it having been
+  // beyond the wall (the collision's margin inside the wall), m; a put-back farther than this
+  // (Health::max_wall_penetration) means a particle was outside the box before the clamp.
+  double wall_margin = 0;
+  // DFSPH: solves run (two per sub-step), those that stopped at dfsph_max_iterations, and the
+  // largest mean density error and divergence error a sub-step's solves ended at.
+  long solves = 0;
+  long cap_hits = 0;
+  double max_solver_density_error = 0;
+  double max_solver_divergence_error = 0;
+  // Particles were outside the box before the wall collision put them back (DFSPH cases; the
+  // Müller cases list the put-back without gating it, their walls let particles through by a
+  // few hundredths of the spacing: tests/sim Solver.DamBreak*).
+  bool escaped_before_clamp() const;
   bool stable() const;
 };
 
