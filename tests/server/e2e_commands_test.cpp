@@ -214,6 +214,56 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   }));
 }
 
+TEST(ServerCommands, BadSolverValuesAreRefusedAndDfsphKeepsStepping) {
+  // The set command carries numbers (SetParameters); a solver is its index among the choices
+  // the State lists, so the wire's solver=foo is an index that names none.
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  const auto before = client.get_state();
+  ASSERT_TRUE(before.ok());
+  const auto expect_refused = [&](const std::string& name, double v, const std::string& says) {
+    const auto r = client.set({{name, v}});
+    EXPECT_EQ(r.status, net::CommandStatus::server_error) << name << " = " << v;
+    EXPECT_EQ(r.code, v1::BAD_PARAMETER) << r.error;
+    EXPECT_NE(r.error.find(name), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find(says), std::string::npos) << r.error;
+    EXPECT_EQ(r.state.revision(), before.state.revision()) << name << " = " << v;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  expect_refused("solver", 2, "must be one of mueller2003 (0), dfsph (1)");
+  expect_refused("solver", 0.5, "must be one of");
+  expect_refused("solver", -1, "must be one of");
+  expect_refused("solver", nan, "not a finite number");
+  expect_refused("dfsph_density_tolerance", 0, "out of range");
+  expect_refused("dfsph_density_tolerance", nan, "not a finite number");
+  expect_refused("dfsph_divergence_tolerance", 0, "out of range");
+  expect_refused("dfsph_divergence_tolerance", nan, "not a finite number");
+  expect_refused("dfsph_max_iterations", 0, "out of range");
+  expect_refused("dfsph_max_iterations", 2.5, "whole number");
+  // All or nothing: a good solver with a bad cap changes neither.
+  const auto mixed = client.set({{"solver", 1}, {"dfsph_max_iterations", 0}});
+  EXPECT_EQ(mixed.status, net::CommandStatus::server_error);
+  EXPECT_EQ(value(client.get_state().state, "solver"), 0);
+
+  // The server still steps, and a good value switches the solver: later frames are DFSPH's.
+  const auto good = client.set({{"solver", 1}, {"dfsph_max_iterations", 5}});
+  ASSERT_TRUE(good.ok()) << good.error;
+  EXPECT_EQ(value(good.state, "solver"), 1);
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  const auto frame = wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->revision() == good.state.revision();
+  });
+  ASSERT_TRUE(frame) << "no frame stepped with the new values";
+  const auto& st = frame->particles()->stats();
+  EXPECT_EQ(st.solver(), "dfsph");
+  EXPECT_GT(st.density_iterations() + st.divergence_iterations(), 0u);
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() > frame->particles()->frame();
+  })) << "the simulation stopped stepping under DFSPH";
+}
+
 TEST(ServerCommands, OversizedMessageIsDroppedAndTheServerCarriesOn) {
   ServerProcess server(kServerBin, small_server());
   zmq::context_t ctx;

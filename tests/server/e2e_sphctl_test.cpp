@@ -54,6 +54,27 @@ TEST_F(Sphctl, SetAndItsExitCodes) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST_F(Sphctl, SolverByNameAndItsBadValues) {
+  auto r = ctl({"set", "solver=foo"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("solver=foo"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mueller2003, dfsph"), std::string::npos) << r.err;
+  for (const char* bad : {"dfsph_density_tolerance=0", "dfsph_density_tolerance=nan",
+                          "dfsph_divergence_tolerance=0", "dfsph_max_iterations=0"}) {
+    r = ctl({"set", bad});
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
+    const std::string name = std::string(bad).substr(0, std::string(bad).find('='));
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+  }
+  r = ctl({"get", "--json"});
+  EXPECT_NE(r.out.find("\"name\":\"solver\",\"value\":0"), std::string::npos) << r.out;
+  r = ctl({"set", "solver=dfsph"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = ctl({"get", "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"name\":\"solver\",\"value\":1"), std::string::npos) << r.out;
+}
+
 TEST_F(Sphctl, PauseStepResumeRestart) {
   EXPECT_EQ(ctl({"step", "3"}).exit_code, 1);  // running: refused
   EXPECT_EQ(ctl({"pause"}).exit_code, 0);
