@@ -87,12 +87,18 @@ TEST(StabilityCases, TheExtremeCasesRunWithDfsphToo) {
 }
 
 TEST(StabilityCases, ADfsphCaseRunsDfsphAndCountsItsSolves) {
-  // Two steps of the one-particle case with the iteration cap as it is.
+  // The one-particle case: a sub-step's two solves counted, none capped.
   const StabilityResult r = run_stability_case("dfsph_single_particle", true, std::cerr);
   EXPECT_EQ(r.solver, Solver::dfsph);
   EXPECT_GT(r.solves, 0);
   EXPECT_EQ(r.solves, 2 * (r.health.substeps + long(r.health.guard_events)));
   EXPECT_NEAR(r.wall_margin, 0.25 * r.spacing, 1e-6 * r.spacing);
+  // Two particles alone at one position: the cubic spline's gradient vanishes at r = 0, so no
+  // correction separates them and the solves stop at the cap (measured 36 of 40), harmlessly.
+  const StabilityResult pair = run_stability_case("dfsph_two_alone_at_one_position", true, std::cerr);
+  EXPECT_GT(pair.cap_hits, 0);
+  EXPECT_LE(pair.cap_hits, pair.solves);
+  EXPECT_TRUE(pair.stable());
   const StabilityResult m = run_stability_case("single_particle", true, std::cerr);
   EXPECT_EQ(m.solver, Solver::mueller2003);
   EXPECT_EQ(m.solves, 0);
