@@ -249,7 +249,12 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     const MotionBounds mb = motion_bounds(particles);
     const StabilityLimits explicit_terms = stability_limits(active, h, mb.max_speed, mb.max_accel);
     double limit = std::min(explicit_terms.viscous, explicit_terms.surface_tension);
-    if (mb.max_speed > 0) limit = std::min(limit, 0.4 * d / mb.max_speed);
+    // The speed is relative to the walls too: a rotating wall sweeps towards the fluid at up to
+    // |omega| times the box's half diagonal (tests/sim: DfsphScene.NoParticleGetsBeyondTheWalls
+    // OfTheFastestRotatingTank).
+    const double wall_speed = std::abs(active.rotation_speed) * 0.5 * scene.box_size.norm();
+    const double speed = mb.max_speed + wall_speed;
+    if (speed > 0) limit = std::min(limit, 0.4 * d / speed);
     if (mb.max_accel > 0) limit = std::min(limit, std::sqrt(0.8 * d / mb.max_accel));
     if (active.adaptive_time_step != 0 && limit < result.dt)
       result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
