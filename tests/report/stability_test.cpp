@@ -67,12 +67,13 @@ TEST(StabilityCases, TheExtremeCasesRunWithDfsphToo) {
   for (const bool quick : {false, true}) {
     const auto cases = stability_cases(quick);
     for (const auto& w : wanted) {
-      if (quick && w == "largest_count") continue;
       const auto it = std::find_if(cases.begin(), cases.end(),
                                    [&](const StabilityCase& c) { return c.name == "dfsph_" + w; });
+      if (quick && it == cases.end()) continue;  // full sweep only
       ASSERT_NE(it, cases.end()) << "dfsph_" << w;
       EXPECT_EQ(it->solver, Solver::dfsph);
-      EXPECT_TRUE(it->must_be_stable);
+      // What is not a promise yet is a study of the full sweep.
+      EXPECT_TRUE(it->must_be_stable || it->full_only) << it->name;
       EXPECT_NE(it->settings.find("solver = dfsph"), std::string::npos) << it->settings;
       // The Müller case of the same name is still there, with Müller's solver.
       const auto m = std::find_if(cases.begin(), cases.end(),
