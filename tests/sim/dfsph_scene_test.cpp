@@ -55,7 +55,8 @@ TEST(DfsphScene, InviscidDamBreakGainsNoEnergy) {
   }
   std::printf("largest energy gain / (M g H) = %.5f, largest loss %.4f, max speed %.3f m/s\n",
               gain / scale, loss / scale, sim.last_stats().max_speed);
-  // Measured (2000 particles): the largest gain 0.0004 M g H, the loss 0.25 M g H by 1 s.
+  // Measured (2000 particles): the largest gain at most 0.0004 M g H, the loss 0.25-0.28 M g H
+  // by 1 s.
   EXPECT_LT(gain, 0.002 * scale);
   EXPECT_LT(loss, -0.05 * scale) << "the column never fell: nothing was measured";
 }

@@ -242,14 +242,14 @@ std::vector<StabilityCase> stability_cases(bool quick) {
     c.settings = make_case(c.name, quick).settings;
     out.push_back(c);
   }
-  // Cases this DFSPH does not hold yet, studies until it does (quick runs, 800 particles, 2
-  // threads): time_step_max compresses a particle by 3.5 (55 of 102 solves at the cap);
-  // gravity_x50 and outside_box explode (speeds of 3e4 m/s, particles put back 1.1 d and 2.1 d,
-  // the guard rolling sub-steps back until the CPU budget ends them); one_cell stays compressed
-  // 215-fold; two_at_one_position keeps 1.95 (the cubic spline's gradient vanishes at r = 0).
-  // Left out of --quick too: there they would be no gate, and cost most of its time.
-  const std::vector<std::string_view> not_held{"time_step_max", "gravity_x50", "one_cell",
-                                               "outside_box", "two_at_one_position"};
+  // Cases this DFSPH does not hold yet, studies until it does (quick runs, 800 particles):
+  // gravity_x50 compresses a particle by 1.9 and puts one back 0.28 d (past the 0.25 d margin);
+  // outside_box reaches 12.5 with particles put back 2.1 d, the guard rolling sub-steps back
+  // until the CPU budget ends it; one_cell stays compressed 215-fold; two_at_one_position keeps
+  // 1.95 (the cubic spline's gradient vanishes at r = 0). Left out of --quick too: there they
+  // would be no gate, and cost most of its time.
+  const std::vector<std::string_view> not_held{"gravity_x50", "one_cell", "outside_box",
+                                               "two_at_one_position"};
   for (const auto base : dfsph) {
     const bool held = std::find(not_held.begin(), not_held.end(), base) == not_held.end();
     const bool full_only = base == "largest_count" || !held;
