@@ -19,7 +19,8 @@ void add_parameters(std::span<const ParameterEntry<Values>> table, const Values&
     p->set_max(info.max);
     p->set_default_value(info.default_value);
     p->set_needs_restart(info.needs_restart);
-    for (std::string_view choice : parameter_choices(info.name)) p->add_choices(std::string(choice));
+    for (std::string_view choice : parameter_choices(info.name))
+      p->add_choices(std::string(choice));
     for (std::string_view solver : info.solvers) p->add_solvers(std::string(solver));
     const double want = requested.*info.field;
     const double have = info.needs_restart ? in_effect.*info.field : want;
@@ -57,7 +58,6 @@ Parameters parameters_in_effect(const v1::State& state) {
 Parameters parameters_requested(const v1::State& state) {
   return parameters_from(state, true);
 }
-
 
 std::optional<std::string> apply_values(const google::protobuf::Map<std::string, double>& values,
                                         Parameters& sim, server::ServerParameters& server) {

@@ -3,8 +3,8 @@
 // state, and the pressure solver's iterations and errors: solver_hud.h) and the original program's
 // panel (the solver choice, the six sliders with the running solver's own controls in the
 // stiffness slider's place and the other solver's greyed out, Restart, pause, the drawing mode and
-// its settings). Called between ImGui::NewFrame and ImGui::Render; all decisions about values live in
-// SliderModel / ViewerSession.
+// its settings). Called between ImGui::NewFrame and ImGui::Render; all decisions about values live
+// in SliderModel / ViewerSession.
 #pragma once
 
 #include <Eigen/Core>

@@ -204,8 +204,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     last_error = result.error;
 #pragma omp parallel for schedule(static) if (n > 20000)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
-      const float q =
-          omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
+      const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);
       df.q[i] = (next - kappa[i]) * fdt;
       kappa[i] = next;

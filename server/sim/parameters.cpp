@@ -154,8 +154,7 @@ std::optional<std::string> parse_parameter(std::string_view name, std::string_vi
     std::string msg = std::string(name) + " = '" + s + "': ";
     if (info->kind == K::choice) {
       msg += "must be one of ";
-      for (std::size_t i = 0; i < names.size(); ++i)
-        msg += (i ? ", " : "") + std::string(names[i]);
+      for (std::size_t i = 0; i < names.size(); ++i) msg += (i ? ", " : "") + std::string(names[i]);
     } else {
       msg += "not a number";
     }

@@ -1,6 +1,6 @@
 // Quick versions of the stability suite against the real solver: every case that must hold is
-// stable (no non-finite value, nobody outside, bounded compression), and the original program's fixed step
-// breaks far above the CFL prediction (16 times) but not below it (half).
+// stable (no non-finite value, nobody outside, bounded compression), and the original program's
+// fixed step breaks far above the CFL prediction (16 times) but not below it (half).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,10 +60,18 @@ TEST(StabilityCases, TheExtremeCasesRunWithDfsphToo) {
   // Issue 14's list: largest slider time step, viscosity 0 and maximum, surface tension maximum,
   // gravity x50, fastest rotation, one cell, outside the box, one particle, two coincident
   // particles, the memory limit's particle count (full sweep only).
-  const std::vector<std::string> wanted{
-      "time_step_max", "viscosity_zero",  "viscosity_max",       "surface_tension_max",
-      "gravity_x50",   "rotation_max",    "one_cell",            "outside_box",
-      "single_particle", "two_at_one_position", "two_alone_at_one_position", "largest_count"};
+  const std::vector<std::string> wanted{"time_step_max",
+                                        "viscosity_zero",
+                                        "viscosity_max",
+                                        "surface_tension_max",
+                                        "gravity_x50",
+                                        "rotation_max",
+                                        "one_cell",
+                                        "outside_box",
+                                        "single_particle",
+                                        "two_at_one_position",
+                                        "two_alone_at_one_position",
+                                        "largest_count"};
   for (const bool quick : {false, true}) {
     const auto cases = stability_cases(quick);
     for (const auto& w : wanted) {
@@ -96,7 +104,8 @@ TEST(StabilityCases, ADfsphCaseRunsDfsphAndCountsItsSolves) {
   EXPECT_NEAR(r.wall_margin, 0.25 * r.spacing, 1e-6 * r.spacing);
   // Two particles alone at one position: the cubic spline's gradient vanishes at r = 0, so no
   // correction separates them and the solves stop at the cap (measured 36 of 40), harmlessly.
-  const StabilityResult pair = run_stability_case("dfsph_two_alone_at_one_position", true, std::cerr);
+  const StabilityResult pair =
+      run_stability_case("dfsph_two_alone_at_one_position", true, std::cerr);
   EXPECT_GT(pair.cap_hits, 0);
   EXPECT_LE(pair.cap_hits, pair.solves);
   EXPECT_TRUE(pair.stable());

@@ -72,8 +72,8 @@ TEST(Codec, StateShowsPendingRestartValuesAndRoundTrips) {
   v1::State state;
   fill_parameters(requested, in_effect, server, state);
   // Both tables, the simulation's first.
-  ASSERT_EQ(state.parameters_size(), static_cast<int>(parameter_table().size() +
-                                                      server::server_parameter_table().size()));
+  ASSERT_EQ(state.parameters_size(),
+            static_cast<int>(parameter_table().size() + server::server_parameter_table().size()));
   EXPECT_EQ(state.parameters(0).name(), parameter_table()[0].name);
   const v1::ParameterState* rate = find_parameter(state, "mesh_rate");
   ASSERT_NE(rate, nullptr);

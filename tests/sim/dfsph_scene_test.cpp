@@ -15,7 +15,6 @@
 namespace sph {
 namespace {
 
-
 SceneDesc dfsph_scene(SceneDesc s) {
   s.params.solver = double(Solver::dfsph);
   return s;

@@ -154,9 +154,8 @@ void stability_section(std::ostream& md, const Report& r) {
                                num(s.wall_margin / s.spacing) + ")"
                          : std::string("-"))
        << " | "
-       << (s.solver == Solver::dfsph
-               ? std::to_string(s.cap_hits) + " / " + std::to_string(s.solves)
-               : std::string("-"))
+       << (s.solver == Solver::dfsph ? std::to_string(s.cap_hits) + " / " + std::to_string(s.solves)
+                                     : std::string("-"))
        << " | " << remarks(s) << " |\n";
   }
   if (!r.dt_limits.empty()) {

@@ -1,8 +1,8 @@
 #include "stability.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <sstream>
@@ -231,11 +231,19 @@ std::vector<StabilityCase> stability_cases(bool quick) {
       {"largest_count", "", true, true},
   };
   // The extreme cases again under DFSPH (Bender & Koschier 2017), all promises.
-  const std::vector<std::string_view> dfsph{
-      "default",        "time_step_max", "viscosity_zero",      "viscosity_max",
-      "surface_tension_max", "gravity_x50", "rotation_max",     "one_cell",
-      "outside_box",    "single_particle", "two_at_one_position", "two_alone_at_one_position",
-      "largest_count"};
+  const std::vector<std::string_view> dfsph{"default",
+                                            "time_step_max",
+                                            "viscosity_zero",
+                                            "viscosity_max",
+                                            "surface_tension_max",
+                                            "gravity_x50",
+                                            "rotation_max",
+                                            "one_cell",
+                                            "outside_box",
+                                            "single_particle",
+                                            "two_at_one_position",
+                                            "two_alone_at_one_position",
+                                            "largest_count"};
   std::vector<StabilityCase> out;
   for (auto c : all) {
     if (quick && c.full_only) continue;

@@ -20,7 +20,8 @@ namespace sph::report {
 struct StabilityCase {
   std::string name;
   std::string settings;  // what differs from the built-in dam break, in words
-  bool must_be_stable;   // false: a study of where the original program's fixed step breaks, not a promise
+  bool must_be_stable;   // false: a study of where the original program's fixed step breaks, not a
+                         // promise
   bool full_only;        // too slow for --quick
   Solver solver = Solver::mueller2003;
 };

@@ -82,10 +82,10 @@ struct DamBreakConfig {
   double viscosity = 1e-3;    // mu, Pa s (water)
   double solver = 0;          // the parameter `solver`: 0 mueller2003, 1 dfsph
   double wall_slip = Parameters{}.wall_slip;  // the walls' tangential slip, 1 free .. 0 no slip
-  double end_T = 8.0;         // run until T = t sqrt(2 g / a) reaches this
-  double output_dT = 0.02;    // T between samples of the series
-  std::string reference_csv;  // Martin & Moyce's T,Z
-  std::string series_csv;     // where to write T,Z,H ("" for nowhere)
+  double end_T = 8.0;                         // run until T = t sqrt(2 g / a) reaches this
+  double output_dT = 0.02;                    // T between samples of the series
+  std::string reference_csv;                  // Martin & Moyce's T,Z
+  std::string series_csv;                     // where to write T,Z,H ("" for nowhere)
 };
 struct DamBreakSeries {
   std::vector<double> T, Z, H;
