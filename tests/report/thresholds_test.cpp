@@ -220,27 +220,27 @@ TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
 Report dfsph_quick_report() {
   CaseResult still = still_water();
   still.solver = "dfsph";
-  still.error = 0.0184;
-  still.health.max_density_error = 0.0010;
-  still.measures = {{"pressure_scale", 0.9888},
-                    {"pressure_shape_rms", 0.0175},
-                    {"bottom_compression_rel_error", 0.98},
-                    {"max_speed_settled", 0.0192}};
-  CaseResult dam = dam_break(637, 0.326);
+  still.error = 0.0189;
+  still.health.max_density_error = 0.00123;
+  still.measures = {{"pressure_scale", 0.988},
+                    {"pressure_shape_rms", 0.0177},
+                    {"bottom_compression_rel_error", 0.99},
+                    {"max_speed_settled", 0.0178}};
+  CaseResult dam = dam_break(637, 0.3255);
   dam.solver = "dfsph";
   dam.health.max_density_error = 0.70;
-  dam.measures = {{"Z_at_last_reference_T", 4.580},
+  dam.measures = {{"Z_at_last_reference_T", 4.578},
                   {"time_shift", 0.260},
                   {"rms_after_shift", 0.0316},
-                  {"front_speed", 1.2252}};
+                  {"front_speed", 1.225}};
   CaseResult drop = droplet();
   drop.solver = "dfsph";
-  drop.error = 0.0139;
-  drop.measures = {{"fit_r_squared", 0.990},
-                   {"run_ke_over_mode_ke", 1.53},
-                   {"run_ke_max_over_mode_ke", 2.98},
-                   {"laplace_pressure_ratio", 1.025},
-                   {"drift_speed_max", 0.0042}};
+  drop.error = 0.0109;
+  drop.measures = {{"fit_r_squared", 0.9972},
+                   {"run_ke_over_mode_ke", 1.655},
+                   {"run_ke_max_over_mode_ke", 3.63},
+                   {"laplace_pressure_ratio", 1.039},
+                   {"drift_speed_max", 0.0036}};
   Report r;
   r.cases = {still, dam, drop};
   return r;
@@ -269,12 +269,12 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
       {1, "time_shift", 0.12, "lead dT"},  // the peer's lead at 1k particles
       {1, "rms_after_shift", 0.04, "after the best time shift"},
       {1, "front_speed", 1.124, "front speed"},  // the data's slope
-      {2, "error", 0.05, "frequency error"},
-      {2, "fit_r_squared", 0.92, "fit R^2"},
-      {2, "run_ke_over_mode_ke", 1.9, "boils"},
+      {2, "error", 0.04, "frequency error"},
+      {2, "fit_r_squared", 0.99, "fit R^2"},
+      {2, "run_ke_over_mode_ke", 1.8, "boils"},
       {2, "run_ke_max_over_mode_ke", 4.6, "heats up"},
-      {2, "drift_speed_max", 0.011, "drift"},
-      {2, "laplace_pressure_ratio", 1.5, "2 sigma/R"},
+      {2, "drift_speed_max", 0.008, "drift"},
+      {2, "laplace_pressure_ratio", 1.4, "2 sigma/R"},
   };
   for (const auto& [k, name, value, what] : moved) {
     Report r = dfsph_quick_report();
@@ -292,19 +292,20 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
 }
 
 TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
-  // A fit R^2 of 0.92 passes Müller's gate (0.904) but not DFSPH's (0.93).
+  // A fit R^2 of 0.986 (Müller's quick drop) passes Müller's gate (0.904) but not DFSPH's
+  // (0.9917).
   Report r = dfsph_quick_report();
-  set(r.cases[2], "fit_r_squared", 0.92);
+  set(r.cases[2], "fit_r_squared", 0.986);
   expect_one_failure(r, true, "fit R^2");
   r = quick_report();
-  set(r.cases[2], "fit_r_squared", 0.92);
+  set(r.cases[2], "fit_r_squared", 0.986);
   EXPECT_TRUE(check_thresholds(r, true).empty());
-  // The front at T = 3.33 at Z = 4.60: outside Müller's band [4.425, 4.537], inside DFSPH's
-  // [4.545, 4.615].
-  set(r.cases[1], "Z_at_last_reference_T", 4.60);
+  // The front at T = 3.33 at Z = 4.65: outside Müller's band [4.425, 4.537], inside DFSPH's
+  // [4.463, 4.693].
+  set(r.cases[1], "Z_at_last_reference_T", 4.65);
   expect_one_failure(r, true, "front Z");
   r = dfsph_quick_report();
-  set(r.cases[1], "Z_at_last_reference_T", 4.60);
+  set(r.cases[1], "Z_at_last_reference_T", 4.65);
   EXPECT_TRUE(check_thresholds(r, true).empty());
   // DFSPH's droplet gates hold its adaptive runs: its fixed step moves the fit (measured).
   r = dfsph_quick_report();

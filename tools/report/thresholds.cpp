@@ -133,54 +133,55 @@ constexpr Gate kGates[] = {
     // DFSPH, quick run only (its full sweep has not been measured yet), at 468/637/461 particles;
     // the same method: twelve runs, --perturb 0-5 at both policies, gated at the median of the
     // adaptive six plus 1.5 r, except where the droplet says otherwise.
-    // Still water. Pressure RMS of rho0 g H: 0.0166-0.0189, median 0.0184 (r = 0.0023). Scale s:
-    // 0.9865-0.9964, median 0.9888 (r = 0.0099). Shape RMS: 0.0164-0.0178, median 0.0175
-    // (r = 0.0014). Largest settled speed, m/s: 0.0125-0.0210, median 0.0192 (r = 0.0084). The
+    // Still water. Pressure RMS of rho0 g H: 0.0173-0.0234, median 0.0189 (r = 0.0061). Scale s:
+    // 0.974-1.006, median 0.988 (r = 0.032). Shape RMS: 0.0165-0.0180, median 0.0177
+    // (r = 0.0015). Largest settled speed, m/s: 0.0099-0.0196, median 0.0178 (r = 0.0096). The
     // bottom compression against g H / k does not apply (incompressible: the density solve holds
     // the compression near its tolerance); instead the run's largest compression (rho - rho0) /
-    // rho0: 0.0005-0.0012, median 0.0010 (r = 0.0007).
-    {"still_water", "error", 0, 0.022, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
-    {"still_water", "pressure_scale", 0.974, 1.004, Sweep::quick, 0, kAny,
+    // rho0: 0.00034-0.00139, median 0.00123 (r = 0.00105).
+    {"still_water", "error", 0, 0.028, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
+    {"still_water", "pressure_scale", 0.940, 1.036, Sweep::quick, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))", "dfsph"},
     {"still_water", "pressure_shape_rms", 0, 0.020, Sweep::quick, 0, kAny,
      "pressure shape RMS (after the scale)", "dfsph"},
     {"still_water", "max_speed_settled", 0, 0.032, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)", "dfsph"},
-    {"still_water", "max_density_error", 0, 0.0021, Sweep::quick, 0, kAny,
+    {"still_water", "max_density_error", 0, 0.0028, Sweep::quick, 0, kAny,
      "largest compression (rho - rho0) / rho0", "dfsph"},
-    // Dam break. Raw front RMS: 0.3237-0.3364, median 0.3260 (r = 0.0127). Front Z at T = 3.33:
-    // 4.576-4.600, median 4.580 (r = 0.023). Its lead dT: 0.258-0.267, median 0.260 (r = 0.009);
-    // RMS after it: 0.0313-0.0320, median 0.0316 (r = 0.0007). Front speed dZ/dT over the data's
-    // T range: 1.2235-1.2277, median 1.2252 (r = 0.0043; the data's 1.124). The fixed runs (a
-    // constant 1.58 ms against the adaptive 1.08 ms) lead a little more. The largest compression,
-    // where the fluid strikes the far wall, is not gated.
-    {"dam_break", "error", 0, 0.345, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
-    {"dam_break", "Z_at_last_reference_T", 4.545, 4.615, Sweep::quick, 0, kAny,
+    // Dam break. Raw front RMS: 0.324-0.352, median 0.326 (r = 0.028). Front Z at T = 3.33:
+    // 4.574-4.634, median 4.578 (r = 0.060). Its lead dT: 0.259-0.276, median 0.260 (r = 0.018);
+    // RMS after it: 0.0315-0.0337, median 0.0316 (r = 0.0021). Front speed dZ/dT over the data's
+    // T range: 1.223-1.242, median 1.225 (r = 0.019; the data's 1.124). The fixed runs (a constant
+    // 1.58 ms against the adaptive 1.08 ms) lead more and span most of each range. The largest
+    // compression is not gated: 0.09-0.96 over the adaptive six, 0.21-5.5 over the fixed (where
+    // the fluid strikes the far wall).
+    {"dam_break", "error", 0, 0.368, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
+    {"dam_break", "Z_at_last_reference_T", 4.488, 4.667, Sweep::quick, 0, kAny,
      "front Z at T = 3.33", "dfsph"},
-    {"dam_break", "time_shift", 0.247, 0.273, Sweep::quick, 0, kAny,
+    {"dam_break", "time_shift", 0.233, 0.286, Sweep::quick, 0, kAny,
      "front's lead dT over the data", "dfsph"},
-    {"dam_break", "rms_after_shift", 0, 0.0327, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0348, Sweep::quick, 0, kAny,
      "front RMS after the best time shift", "dfsph"},
-    {"dam_break", "front_speed", 1.219, 1.232, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
+    {"dam_break", "front_speed", 1.197, 1.252, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
     // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest)
-    // against the adaptive run's output interval (1.3 ms) moves the drop differently from
-    // round-off, so these gates take the six adaptive runs' range and hold adaptive runs only
-    // (the fixed six: R^2 0.969-0.997, frequency error 0.007-0.015, mean kinetic energy 1.43-1.69
-    // times the mode's). Frequency error: 0.0044-0.0252, median 0.0139 (r = 0.0209). R^2:
-    // 0.954-0.995, median 0.990 (r = 0.041). Kinetic energy over the mode's, mean: 1.46-1.66,
-    // median 1.53 (r = 0.20); largest: 2.25-3.24, median 2.98 (r = 0.99). Drift, m/s:
-    // 0.0031-0.0067, median 0.0042 (r = 0.0036). The relaxed drop over 2 sigma/R (before the
-    // policy applies): 0.902-1.198, median 1.025 (r = 0.296).
-    {"droplet", "error", 0, 0.045, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
+    // against the adaptive run's output interval (1.3 ms) moves the drop more than round-off does
+    // (fit R^2 down to 0.865, frequency error up to 0.033, mean kinetic energy 1.29-1.65 times
+    // the mode's), so these gates take the six adaptive runs' range and hold adaptive runs only.
+    // Frequency error: 0.0007-0.0172, median 0.0109 (r = 0.0164). R^2: 0.9940-0.9977, median
+    // 0.9972 (r = 0.0037). Kinetic energy over the mode's, mean: 1.634-1.702, median 1.654
+    // (r = 0.067); largest: 3.16-3.78, median 3.58 (r = 0.62). Drift, m/s: 0.0024-0.0050, median
+    // 0.0036 (r = 0.0026). The relaxed drop over 2 sigma/R (before the policy applies):
+    // 0.955-1.190, median 1.039 (r = 0.235).
+    {"droplet", "error", 0, 0.0355, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
      "dfsph", true},
-    {"droplet", "fit_r_squared", 0.93, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
-    {"droplet", "run_ke_over_mode_ke", 0, 1.83, Sweep::quick, 0, kAny,
+    {"droplet", "fit_r_squared", 0.9917, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
+    {"droplet", "run_ke_over_mode_ke", 0, 1.755, Sweep::quick, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)", "dfsph", true},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 4.46, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 4.51, Sweep::quick, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)", "dfsph", true},
-    {"droplet", "drift_speed_max", 0, 0.0096, Sweep::quick, 0, kAny,
+    {"droplet", "drift_speed_max", 0, 0.0075, Sweep::quick, 0, kAny,
      "drift of the centre of mass (m/s)", "dfsph", true},
-    {"droplet", "laplace_pressure_ratio", 0.58, 1.47, Sweep::quick, 0, kAny,
+    {"droplet", "laplace_pressure_ratio", 0.687, 1.391, Sweep::quick, 0, kAny,
      "relaxed inner pressure over 2 sigma/R", "dfsph", true},
 };
 
