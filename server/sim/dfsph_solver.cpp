@@ -18,19 +18,19 @@ namespace {
 constexpr float kWarmDensity = 1.0f;
 constexpr float kWarmDivergence = 0.5f;
 
-// Relaxation of the Jacobi corrections. alpha is the exact diagonal of the system for a particle
-// away from walls (Bender & Koschier 2015, eq. 11), and away from walls the unrelaxed iteration
-// converges with the cubic spline (with the poly6-based kernel it diverged on the alternating
-// mode). Where the fluid strikes a wall, its mirror images move with it and the couplings grow:
-// at a fixed 0.7 the iteration diverged there (a 3.7k-particle dam break hitting the far wall
-// reached 2.6 rho0 with both solves at their cap), while 0.5 everywhere lets a column at rest creep
-// (0.021 m/s). So a solve starts unrelaxed and halves its relaxation, down to kMinRelaxation,
-// whenever its error grew two iterations in a row (a diverging mode grows every iteration; the
-// active set's changes make single rises). Starting at 1 instead of 0.7 cut that dam break's
-// density corrections from 2673 to 809 over its 100 steps, with the same front (Martin & Moyce at
-// 2000 particles: raw RMS 0.294 against 0.292). Figures in the README's DFSPH section;
-// tests/sim/dfsph_impact_test.cpp and DfsphScene.ColumnAtRestIsHydrostaticAndStill hold it.
-constexpr float kRelaxation = 1.0f;
+// Relaxation of the Jacobi corrections. alpha is the exact diagonal of the system (for a particle
+// away from walls), but with the gradient of this kernel (poly6 with its peak slope at r* = 0.89 d
+// at h = 2 d) the off-diagonal couplings are strong enough that the unrelaxed iteration diverges
+// on the alternating mode (the error of a column at rest grew 1.9 times per iteration;
+// tests/sim/dfsph_test.cpp). Jacobi converges for omega lambda < 2 over the eigenvalues lambda of
+// D^-1 A; IISPH (Ihmsen et al. 2014) relaxes by 0.5 for the same reason.
+// Where the fluid strikes a wall, its mirror images move with it and the couplings grow further:
+// at 0.7 the iteration diverged there (a 3.7k-particle dam break hitting the far wall reached
+// 2.6 rho0 with both solves at their cap), while 0.5 everywhere lets a column at rest creep
+// (0.021 m/s). So a solve starts at 0.7 and halves its relaxation, down to kMinRelaxation,
+// whenever its error grew two iterations in a row (a diverging mode grows every iteration;
+// the active set's changes make single rises). Measured in the README's DFSPH section; tests/sim/dfsph_impact_test.cpp holds it.
+constexpr float kRelaxation = 0.7f;
 constexpr float kMinRelaxation = 0.2f;
 
 // A particle with fewer neighbours (itself and ghosts included) than this fraction of a full
