@@ -18,19 +18,19 @@ namespace {
 constexpr float kWarmDensity = 1.0f;
 constexpr float kWarmDivergence = 0.5f;
 
-// Relaxation of the Jacobi corrections. alpha is the exact diagonal of the system (for a particle
-// away from walls), but with the gradient of this kernel (poly6 with its peak slope at r* = 0.89 d
-// at h = 2 d) the off-diagonal couplings are strong enough that the unrelaxed iteration diverges
-// on the alternating mode (the error of a column at rest grew 1.9 times per iteration;
-// tests/sim/dfsph_test.cpp). Jacobi converges for omega lambda < 2 over the eigenvalues lambda of
-// D^-1 A; IISPH (Ihmsen et al. 2014) relaxes by 0.5 for the same reason.
-// Where the fluid strikes a wall, its mirror images move with it and the couplings grow further:
-// at 0.7 the iteration diverged there (a 3.7k-particle dam break hitting the far wall reached
-// 2.6 rho0 with both solves at their cap), while 0.5 everywhere lets a column at rest creep
-// (0.021 m/s). So a solve starts at 0.7 and halves its relaxation, down to kMinRelaxation,
-// whenever its error grew two iterations in a row (a diverging mode grows every iteration;
-// the active set's changes make single rises). Measured in the README's DFSPH section; tests/sim/dfsph_impact_test.cpp holds it.
-constexpr float kRelaxation = 0.7f;
+// Relaxation of the Jacobi corrections. alpha is the exact diagonal of the system for a particle
+// away from walls (Bender & Koschier 2015, eq. 11), and there the unrelaxed iteration converges
+// with the cubic spline (with the poly6-based kernel it diverged on the alternating mode). Where
+// the fluid strikes a wall, its mirror images move with it and the couplings grow: at a fixed 0.7
+// the iteration diverged there (a 3.7k-particle dam break hitting the far wall reached 2.6 rho0
+// with both solves at their cap), while 0.5 everywhere lets a column at rest creep (0.021 m/s).
+// So a solve starts unrelaxed and halves its relaxation, down to kMinRelaxation, whenever its
+// error grows. Halving only after two growths in a row let the fastest rotating tank blow up
+// from 1.0 and, from 0.7, stopped a third of the built-in dam break's solves at the cap at 20k.
+// Figures in the README's DFSPH section; tests/sim/dfsph_impact_test.cpp,
+// DfsphScene.ColumnAtRestIsHydrostaticAndStill and
+// DfsphScene.NoParticleGetsBeyondTheWallsOfTheFastestRotatingTank hold it.
+constexpr float kRelaxation = 1.0f;
 constexpr float kMinRelaxation = 0.2f;
 
 // A particle with fewer neighbours (itself and ghosts included) than this fraction of a full
@@ -186,7 +186,6 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   }
   float omega = kRelaxation;
   double last_error = std::numeric_limits<double>::infinity();
-  int growths = 0;  // consecutive iterations whose error grew
   for (;;) {
     const double sum = density_rate(ctx, df.pairs, [&](std::uint32_t i, float rate) {
       const float s = measure(i, rate);
@@ -199,8 +198,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
       result.capped = true;
       break;
     }
-    growths = result.error > last_error ? growths + 1 : 0;
-    if (growths >= 2) omega = std::max(omega * 0.5f, kMinRelaxation), growths = 0;
+    if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
 #pragma omp parallel for schedule(static) if (n > 20000)
     for (std::ptrdiff_t i = 0; i < n; ++i) {

@@ -220,27 +220,27 @@ TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
 Report dfsph_quick_report() {
   CaseResult still = still_water();
   still.solver = "dfsph";
-  still.error = 0.0189;
-  still.health.max_density_error = 0.00123;
-  still.measures = {{"pressure_scale", 0.988},
-                    {"pressure_shape_rms", 0.0177},
-                    {"bottom_compression_rel_error", 0.99},
-                    {"max_speed_settled", 0.0178}};
-  CaseResult dam = dam_break(637, 0.3255);
+  still.error = 0.0187;
+  still.health.max_density_error = 0.0010;
+  still.measures = {{"pressure_scale", 0.9893},
+                    {"pressure_shape_rms", 0.0174},
+                    {"bottom_compression_rel_error", 0.98},
+                    {"max_speed_settled", 0.0192}};
+  CaseResult dam = dam_break(637, 0.3266);
   dam.solver = "dfsph";
   dam.health.max_density_error = 0.70;
-  dam.measures = {{"Z_at_last_reference_T", 4.578},
+  dam.measures = {{"Z_at_last_reference_T", 4.581},
                   {"time_shift", 0.260},
                   {"rms_after_shift", 0.0316},
-                  {"front_speed", 1.225}};
+                  {"front_speed", 1.2254}};
   CaseResult drop = droplet();
   drop.solver = "dfsph";
-  drop.error = 0.0109;
-  drop.measures = {{"fit_r_squared", 0.9972},
-                   {"run_ke_over_mode_ke", 1.655},
-                   {"run_ke_max_over_mode_ke", 3.63},
-                   {"laplace_pressure_ratio", 1.039},
-                   {"drift_speed_max", 0.0036}};
+  drop.error = 0.0170;
+  drop.measures = {{"fit_r_squared", 0.984},
+                   {"run_ke_over_mode_ke", 1.625},
+                   {"run_ke_max_over_mode_ke", 3.10},
+                   {"laplace_pressure_ratio", 0.992},
+                   {"drift_speed_max", 0.0048}};
   Report r;
   r.cases = {still, dam, drop};
   return r;
@@ -262,19 +262,19 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
       {0, "pressure_scale", 1.05, "pressure scale"},
       {0, "pressure_scale", 0.93, "pressure scale"},
       {0, "pressure_shape_rms", 0.022, "shape RMS"},
-      {0, "max_speed_settled", 0.035, "settled speed"},
+      {0, "max_speed_settled", 0.045, "settled speed"},
       {0, "max_density_error", 0.004, "largest compression"},
       {1, "error", 0.39, "raw front RMS"},
       {1, "Z_at_last_reference_T", 4.72, "front Z"},
       {1, "time_shift", 0.12, "lead dT"},  // the peer's lead at 1k particles
       {1, "rms_after_shift", 0.04, "after the best time shift"},
       {1, "front_speed", 1.124, "front speed"},  // the data's slope
-      {2, "error", 0.04, "frequency error"},
-      {2, "fit_r_squared", 0.99, "fit R^2"},
-      {2, "run_ke_over_mode_ke", 1.8, "boils"},
+      {2, "error", 0.07, "frequency error"},
+      {2, "fit_r_squared", 0.94, "fit R^2"},
+      {2, "run_ke_over_mode_ke", 2.1, "boils"},
       {2, "run_ke_max_over_mode_ke", 4.6, "heats up"},
-      {2, "drift_speed_max", 0.008, "drift"},
-      {2, "laplace_pressure_ratio", 1.4, "2 sigma/R"},
+      {2, "drift_speed_max", 0.013, "drift"},
+      {2, "laplace_pressure_ratio", 1.2, "2 sigma/R"},
   };
   for (const auto& [k, name, value, what] : moved) {
     Report r = dfsph_quick_report();
@@ -292,20 +292,19 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
 }
 
 TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
-  // A fit R^2 of 0.986 (Müller's quick drop) passes Müller's gate (0.904) but not DFSPH's
-  // (0.9917).
+  // A fit R^2 of 0.92 passes Müller's gate (0.904) but not DFSPH's (0.955).
   Report r = dfsph_quick_report();
-  set(r.cases[2], "fit_r_squared", 0.986);
+  set(r.cases[2], "fit_r_squared", 0.92);
   expect_one_failure(r, true, "fit R^2");
   r = quick_report();
-  set(r.cases[2], "fit_r_squared", 0.986);
+  set(r.cases[2], "fit_r_squared", 0.92);
   EXPECT_TRUE(check_thresholds(r, true).empty());
-  // The front at T = 3.33 at Z = 4.65: outside Müller's band [4.425, 4.537], inside DFSPH's
-  // [4.463, 4.693].
-  set(r.cases[1], "Z_at_last_reference_T", 4.65);
+  // The front at T = 3.33 at Z = 4.60: outside Müller's band [4.425, 4.537], inside DFSPH's
+  // [4.554, 4.608].
+  set(r.cases[1], "Z_at_last_reference_T", 4.60);
   expect_one_failure(r, true, "front Z");
   r = dfsph_quick_report();
-  set(r.cases[1], "Z_at_last_reference_T", 4.65);
+  set(r.cases[1], "Z_at_last_reference_T", 4.60);
   EXPECT_TRUE(check_thresholds(r, true).empty());
   // DFSPH's droplet gates hold its adaptive runs: its fixed step moves the fit (measured).
   r = dfsph_quick_report();

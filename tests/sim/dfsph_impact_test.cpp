@@ -3,8 +3,8 @@
 // mirror images move with the fluid and the Jacobi iteration's couplings are strongest; with a
 // fixed relaxation of 0.7 the iteration diverged (density 2.6 rho0; 112 of the 264 solves stopped
 // at their cap), and the solver halves its relaxation when its error keeps growing
-// (server/sim/dfsph_solver.cpp, kRelaxation). Measured with the guard: density at most 1.12 rho0,
-// 15 solves at the cap over the 0.4 s (sph-run --particles 4000 --seconds 0.4 --set solver=dfsph).
+// (server/sim/dfsph_solver.cpp, kRelaxation). Measured with the guard: density at most 1.11 rho0,
+// no solve at the cap over the 0.4 s (sph-run --particles 4000 --seconds 0.4 --set solver=dfsph).
 #include <gtest/gtest.h>
 
 #include <algorithm>
