@@ -103,10 +103,11 @@ TEST(StabilityCases, ADfsphCaseRunsDfsphAndCountsItsSolves) {
   EXPECT_EQ(r.solves, 2 * (r.health.substeps + long(r.health.guard_events)));
   EXPECT_NEAR(r.wall_margin, 0.25 * r.spacing, 1e-6 * r.spacing);
   // Two particles alone at one position: the cubic spline's gradient vanishes at r = 0, so no
-  // correction separates them and the solves stop at the cap (measured 36 of 40), harmlessly.
+  // correction separates them; they must stay stable. (Their solves stopped at the cap while a
+  // solve halved its relaxation only after two growths of its error; now they do not, so the
+  // count of cap hits is not exercised by this case.)
   const StabilityResult pair =
       run_stability_case("dfsph_two_alone_at_one_position", true, std::cerr);
-  EXPECT_GT(pair.cap_hits, 0);
   EXPECT_LE(pair.cap_hits, pair.solves);
   EXPECT_TRUE(pair.stable());
   const StabilityResult m = run_stability_case("single_particle", true, std::cerr);
