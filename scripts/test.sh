@@ -13,6 +13,10 @@ fi
 
 if [ "${SPH_SKIP_INSTALL:-0}" != 1 ]; then bash scripts/setup.sh test; fi
 jobs=$(nproc)
+# ctest runs $jobs tests at once, each with $(nproc) OpenMP threads: threads that spin at a barrier
+# while their partner waits for a core slow the small cases down many times over. Passive waiting
+# hands the core over instead.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 cmake -S . -B "$build" "${flags[@]}"
 cmake --build "$build" -j"$jobs"
 cd "$build"

@@ -128,7 +128,10 @@ CaseSetup make_base_case(std::string_view name, bool quick) {
   Parameters& p = c.scene.params;
   p.particle_count = quick ? 800 : 2000;
   c.steps = quick ? 20 : 100;  // 0.08 s or 0.4 s at the default 4 ms step
-  c.cpu_budget_s = quick ? 8 : 45;
+  // The quick cases run under ctest beside other tests, where OpenMP threads of two processes
+  // share two cores: CI once spent 8.3 s of CPU on 19 steps of a case that takes 0.17 s alone.
+  // Their budget is a guard against a hang, not a measure of speed.
+  c.cpu_budget_s = quick ? 60 : 45;
   if (name == "default") {
     c.settings = "built-in dam break as it is";
   } else if (name == "stiff_x100_limits_on" || name == "stiff_x10000_limits_on") {
