@@ -4,10 +4,13 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "scene.pb.h"
+#include "sph/mesh_io.h"
 
 namespace sph {
 namespace {
@@ -51,9 +54,105 @@ void check_inside(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Ei
   }
 }
 
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// A size that must be a finite number > 0.
+float positive(double v, const std::string& field, const char* unit) {
+  if (!std::isfinite(v) || !(v > 0))
+    throw SceneError(field + ": must be a finite number > 0" + unit + ", got " + number(v));
+  return static_cast<float>(v);
+}
+
+BodyDesc body_from_message(const v1::Body& b, const std::string& field,
+                           const std::string& base_dir) {
+  BodyDesc body;
+  const std::string& shape = b.shape();
+  if (shape.empty()) throw SceneError(field + ".shape: missing (box, sphere, capsule or mesh)");
+  if (shape == "box")
+    body.shape = BodyShape::box;
+  else if (shape == "sphere")
+    body.shape = BodyShape::sphere;
+  else if (shape == "capsule")
+    body.shape = BodyShape::capsule;
+  else if (shape == "mesh")
+    body.shape = BodyShape::mesh;
+  else
+    throw SceneError(field + ".shape: unknown shape '" + shape +
+                     "' (known: box, sphere, capsule, mesh)");
+  if (b.kind().empty() || b.kind() == "static")
+    body.kind = BodyKind::fixed;
+  else if (b.kind() == "kinematic")
+    body.kind = BodyKind::kinematic;
+  else if (b.kind() == "dynamic")
+    body.kind = BodyKind::dynamic;
+  else
+    throw SceneError(field + ".kind: unknown kind '" + b.kind() +
+                     "' (known: static, kinematic, dynamic)");
+  body.position = vec3(b.position(), field + ".position", Eigen::Vector3f::Zero());
+  const Eigen::Vector3f axis = vec3(b.axis(), field + ".axis", Eigen::Vector3f(0, 0, 1));
+  if (axis.norm() < 1e-6f) throw SceneError(field + ".axis: must not be the zero vector");
+  if (!std::isfinite(b.angle_degrees()))
+    throw SceneError(field + ".angle_degrees: must be a finite number, got " +
+                     number(b.angle_degrees()));
+  body.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(
+      float(b.angle_degrees() * std::numbers::pi / 180.0), axis.normalized()));
+  body.scale = b.has_scale() ? positive(b.scale(), field + ".scale", "") : 1.0f;
+  if (b.has_density()) body.density = positive(b.density(), field + ".density", " kg/m^3");
+  body.velocity = vec3(b.velocity(), field + ".velocity", Eigen::Vector3f::Zero());
+  body.angular_velocity =
+      vec3(b.angular_velocity(), field + ".angular_velocity", Eigen::Vector3f::Zero());
+  if (body.kind == BodyKind::fixed && !(b.velocity().empty() && b.angular_velocity().empty()))
+    throw SceneError(field + ": a static body has no velocity or angular_velocity");
+
+  // Each shape's own sizes, and none of another shape's.
+  const bool box = body.shape == BodyShape::box, sphere = body.shape == BodyShape::sphere,
+             capsule = body.shape == BodyShape::capsule, mesh = body.shape == BodyShape::mesh;
+  const auto not_for = [&](bool present, bool allowed, const char* name) {
+    if (present && !allowed)
+      throw SceneError(field + "." + name + ": a " + shape + " has no " + name);
+  };
+  not_for(!b.half_extents().empty(), box, "half_extents");
+  not_for(b.has_radius(), sphere || capsule, "radius");
+  not_for(b.has_half_length(), capsule, "half_length");
+  not_for(!b.mesh().empty(), mesh, "mesh");
+  if (box) {
+    if (b.half_extents().empty()) throw SceneError(field + ".half_extents: missing");
+    body.half_extents = vec3(b.half_extents(), field + ".half_extents", Eigen::Vector3f::Zero());
+    for (int a = 0; a < 3; ++a)
+      if (!(body.half_extents[a] > 0))
+        throw SceneError(field + ".half_extents: every half extent must be > 0 m, got " +
+                         str(body.half_extents));
+  }
+  if (sphere || capsule) {
+    if (!b.has_radius()) throw SceneError(field + ".radius: missing");
+    body.radius = positive(b.radius(), field + ".radius", " m");
+  }
+  if (capsule) {
+    if (!b.has_half_length()) throw SceneError(field + ".half_length: missing");
+    body.half_length = positive(b.half_length(), field + ".half_length", " m");
+  }
+  if (mesh) {
+    if (b.mesh().empty()) throw SceneError(field + ".mesh: missing (an .obj or .stl file)");
+    std::filesystem::path path(b.mesh());
+    if (path.is_relative() && !base_dir.empty()) path = std::filesystem::path(base_dir) / path;
+    body.mesh_path = path.lexically_normal().string();
+    try {
+      body.mesh = std::make_shared<const TriangleMesh>(read_mesh_file(body.mesh_path));
+    } catch (const MeshError& e) {
+      throw SceneError(field + ".mesh: " + e.what());
+    }
+  }
+  return body;
+}
+
 }  // namespace
 
-SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* server_values) {
+SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* server_values,
+                             const std::string& base_dir) {
   SceneDesc scene;  // starts with the built-in defaults for the box and the parameters
   scene.blocks.clear();
   scene.spheres.clear();
@@ -102,6 +201,9 @@ SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* serve
   }
   if (scene.blocks.empty() && scene.spheres.empty())
     throw SceneError("scene '" + scene.name + "': no fluid (give at least one of blocks, spheres)");
+  for (int i = 0; i < m.bodies_size(); ++i)
+    scene.bodies.push_back(
+        body_from_message(m.bodies(i), "bodies[" + std::to_string(i) + "]", base_dir));
 
   // Names of either table (server/server_parameters.h); the error says which table a bad value
   // belongs to, or lists both when the name is unknown.
@@ -123,7 +225,8 @@ SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* serve
   return scene;
 }
 
-SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values) {
+SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values,
+                          const std::string& base_dir) {
   // Two passes: the JSON is read into a generic Struct first so that parameter values can be
   // checked by name (protobuf's own message for a map value names only its index) and so that
   // switches may be written as true/false; the normalised text is then read into the schema.
@@ -162,7 +265,7 @@ SceneDesc scene_from_json(std::string_view json, server::ServerParameters* serve
   if (auto status = google::protobuf::util::JsonStringToMessage(normalised, &message, options);
       !status.ok())
     throw SceneError("scene JSON does not fit the scene schema: " + std::string(status.message()));
-  return scene_from_message(message, server_values);
+  return scene_from_message(message, server_values, base_dir);
 }
 
 SceneDesc load_scene_file(const std::string& path, server::ServerParameters* server_values) {
@@ -171,7 +274,8 @@ SceneDesc load_scene_file(const std::string& path, server::ServerParameters* ser
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return scene_from_json(text.str(), server_values);
+    return scene_from_json(text.str(), server_values,
+                           std::filesystem::path(path).parent_path().string());
   } catch (const SceneError& e) {
     throw SceneError(path + ": " + e.what());
   }
@@ -197,6 +301,33 @@ void scene_to_message(const SceneDesc& scene, v1::Scene& out) {
     put(m->mutable_centre(), s.centre);
     m->set_radius(s.radius);
     if (!s.velocity.isZero()) put(m->mutable_velocity(), s.velocity);
+  }
+  for (const auto& body : scene.bodies) {
+    auto* m = out.add_bodies();
+    m->set_shape(std::string(to_string(body.shape)));
+    m->set_kind(std::string(to_string(body.kind)));
+    put(m->mutable_position(), body.position);
+    const Eigen::AngleAxisf turn(body.orientation.normalized());
+    put(m->mutable_axis(), turn.axis());
+    m->set_angle_degrees(double(turn.angle()) * 180.0 / std::numbers::pi);
+    m->set_scale(body.scale);
+    switch (body.shape) {
+      case BodyShape::box:
+        put(m->mutable_half_extents(), body.half_extents);
+        break;
+      case BodyShape::capsule:
+        m->set_half_length(body.half_length);
+        [[fallthrough]];
+      case BodyShape::sphere:
+        m->set_radius(body.radius);
+        break;
+      case BodyShape::mesh:
+        m->set_mesh(std::filesystem::absolute(body.mesh_path).string());
+        break;
+    }
+    if (body.density) m->set_density(*body.density);
+    if (!body.velocity.isZero()) put(m->mutable_velocity(), body.velocity);
+    if (!body.angular_velocity.isZero()) put(m->mutable_angular_velocity(), body.angular_velocity);
   }
   for (const auto& info : parameter_table())
     (*out.mutable_parameters())[std::string(info.name)] = scene.params.*(info.field);

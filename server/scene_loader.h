@@ -25,9 +25,13 @@ class SceneError : public std::runtime_error {
 // A scene without any fluid block or sphere is refused. "parameters" may name values of the
 // server's table too (mesh_spacing, mesh_rate): they are checked alike and written to
 // `server_values` when given (else checked and dropped).
+// Bodies' mesh files are read at once (sph/mesh_io.h); a relative path is taken from base_dir
+// (load_scene_file: the scene file's folder; empty: the process's working directory).
 SceneDesc scene_from_message(const v1::Scene& message,
-                             server::ServerParameters* server_values = nullptr);
-SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values = nullptr);
+                             server::ServerParameters* server_values = nullptr,
+                             const std::string& base_dir = "");
+SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values = nullptr,
+                          const std::string& base_dir = "");
 SceneDesc load_scene_file(const std::string& path,
                           server::ServerParameters* server_values = nullptr);
 

@@ -123,7 +123,11 @@ void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   df.ghost_q.resize(gh.size());
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k < n; ++k) df.ghost_q[k] = df.q[gh.source[k]];
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    // A body's boundary particle has no stiffness of its own (bodies.h).
+    const std::uint32_t source = gh.source[k];
+    df.ghost_q[k] = source & WallGhosts::kBodyEntry ? 0.0f : df.q[source];
+  }
 }
 
 void velocities_to_fields(StageContext& ctx) {

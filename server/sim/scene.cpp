@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "bodies.h"
+
 namespace sph {
 
 SceneDesc default_scene() {
@@ -37,7 +39,82 @@ std::string vec(const Eigen::Vector3f& v) {
   return s.str();
 }
 
+std::string positive(float v) {
+  return std::isfinite(v) && v > 0 ? "" : "must be a finite number > 0, got " + std::to_string(v);
+}
+
+// The checks of one body (sph/scene.h: BodyDesc); "" when it is fine.
+std::string validate_body(const BodyDesc& body, const std::string& field,
+                          const Eigen::Vector3f& half) {
+  std::ostringstream err;
+  if (body.kind != BodyKind::fixed)
+    return field + ".kind: '" + std::string(to_string(body.kind)) +
+           "' bodies are not supported yet (only 'static')";
+  if (!finite(body.position)) return field + ".position: must be finite numbers";
+  if (!body.orientation.coeffs().allFinite() || body.orientation.norm() < 1e-6f)
+    return field + ": the orientation must be a finite rotation";
+  if (auto e = positive(body.scale); !e.empty()) return field + ".scale: " + e;
+  if (body.density)
+    if (auto e = positive(*body.density); !e.empty()) return field + ".density (kg/m^3): " + e;
+  switch (body.shape) {
+    case BodyShape::box:
+      for (int a = 0; a < 3; ++a)
+        if (auto e = positive(body.half_extents[a]); !e.empty())
+          return field + ".half_extents: every half extent " + e + " (m)";
+      break;
+    case BodyShape::sphere:
+      if (auto e = positive(body.radius); !e.empty()) return field + ".radius: " + e + " (m)";
+      break;
+    case BodyShape::capsule:
+      if (auto e = positive(body.radius); !e.empty()) return field + ".radius: " + e + " (m)";
+      if (auto e = positive(body.half_length); !e.empty())
+        return field + ".half_length: " + e + " (m; a capsule of length 0 is a sphere)";
+      break;
+    case BodyShape::mesh:
+      if (!body.mesh || body.mesh->triangles.empty())
+        return field + ".mesh: the mesh has no triangles";
+      for (const auto& t : body.mesh->triangles)
+        for (const auto v : t)
+          if (v >= body.mesh->vertices.size())
+            return field + ".mesh: a triangle names a vertex that does not exist";
+      break;
+  }
+  for (const Eigen::Vector3f& p : body_extreme_points(body))
+    if (!inside(p, half)) {
+      err << field << ": the " << to_string(body.shape) << " at " << vec(body.position)
+          << " reaches outside the box (to " << vec(p) << "; corners at +-" << vec(half) << ")";
+      return err.str();
+    }
+  return "";
+}
+
 }  // namespace
+
+std::string_view to_string(BodyShape shape) {
+  switch (shape) {
+    case BodyShape::box:
+      return "box";
+    case BodyShape::sphere:
+      return "sphere";
+    case BodyShape::capsule:
+      return "capsule";
+    case BodyShape::mesh:
+      return "mesh";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(BodyKind kind) {
+  switch (kind) {
+    case BodyKind::fixed:
+      return "static";
+    case BodyKind::kinematic:
+      return "kinematic";
+    case BodyKind::dynamic:
+      return "dynamic";
+  }
+  return "unknown";
+}
 
 std::string validate_scene(const SceneDesc& scene) {
   std::ostringstream err;
@@ -86,6 +163,10 @@ std::string validate_scene(const SceneDesc& scene) {
       return err.str();
     }
   }
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+    if (std::string e = validate_body(scene.bodies[i], "bodies[" + std::to_string(i) + "]", half);
+        !e.empty())
+      return e;
   return "";
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "bodies.h"
 #include "container.h"
 #include "dfsph_solver.h"
 #include "fluid_fill.h"
@@ -90,6 +91,7 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3f> surface_accel;
   Kernels kernels{1.0f};
   WallGhosts ghosts;
+  Bodies bodies;  // the scene's solid bodies; inactive (and skipped) without any
   NeighbourList neighbours;
   std::vector<PairRecord> records;
   Particles reorder_scratch;
@@ -115,6 +117,10 @@ struct Simulation::Impl {
   // the surface calibration on the first sub-step with sigma > 0.
   StageContext context(const Container& box);
   SubstepResult dfsph_substep(double cap, double remaining, StepStats& s);
+  // Bodies: their boundary particles onto the ghosts before the neighbour stage, and the
+  // projection out of them after the walls' collision (bodies.h). Nothing without bodies.
+  void place_bodies(const Container& box);
+  void keep_out_of_bodies(StepStats& s);
   void finish_stats(StepStats& s) const;
 };
 
@@ -125,6 +131,8 @@ void Simulation::Impl::rebuild() {
   d = lattice.spacing;
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
+  bodies.build(scene, lattice.cell, h);
+  if (bodies.active()) bodies.remove_fluid_inside(lattice.position, lattice.velocity, d);
   mueller_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
   dfsph_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.cubic);
   surface.reset();
@@ -195,6 +203,24 @@ StageContext Simulation::Impl::context(const Container& box) {
                       .reorder_scratch = &reorder_scratch};
 }
 
+void Simulation::Impl::place_bodies(const Container& box) {
+  if (!bodies.active()) {
+    ghosts.body_positions = {};
+    ghosts.body_velocities = {};
+    return;
+  }
+  bodies.place(box, particles, h);
+  ghosts.body_positions = bodies.positions();
+  ghosts.body_velocities = bodies.velocities();
+}
+
+void Simulation::Impl::keep_out_of_bodies(StepStats& s) {
+  if (!bodies.active()) return;
+  const Bodies::Contact contact = bodies.enforce(container(), particles);
+  s.body_corrections += contact.corrected;
+  s.body_penetration_max = std::max(s.body_penetration_max, double(contact.deepest));
+}
+
 // One sub-step: the pipeline. cap bounds the dt; remaining is what is left of the user's step.
 SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats& s) {
   if (solver_of(active) == Solver::dfsph) return dfsph_substep(cap, remaining, s);
@@ -203,8 +229,14 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   StageContext ctx = context(box);
   const bool viscosity = active.viscosity > 0;
 
-  timed(s, Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(s, Stage::density, [&] { compute_density(ctx); });
+  timed(s, Stage::neighbours, [&] {
+    place_bodies(box);
+    sort_by_cell(ctx);
+  });
+  timed(s, Stage::density, [&] {
+    compute_density(ctx);
+    if (bodies.active()) bodies.mueller_boundary(ctx);
+  });
   if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
   timed(s, Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
 
@@ -223,6 +255,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   timed(s, Stage::boundary, [&] {  // at the new angle
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
+    keep_out_of_bodies(s);
   });
   return result;
 }
@@ -238,8 +271,14 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   const int max_iterations = int(active.dfsph_max_iterations);
   const std::size_t n = particles.size();
 
-  timed(s, Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(s, Stage::density, [&] { compute_density(ctx, kernels.cubic); });
+  timed(s, Stage::neighbours, [&] {
+    place_bodies(box);
+    sort_by_cell(ctx);
+  });
+  timed(s, Stage::density, [&] {
+    compute_density(ctx, kernels.cubic);
+    if (bodies.active()) bodies.dfsph_boundary(ctx);
+  });
 
   // The step (2017, Sect. 4.4): CFL on the largest speed, dt <= 0.4 d / v_max, and the distance
   // the last accelerations move a particle within 0.4 d; the viscous and surface tension limits
@@ -282,6 +321,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     const float fdt = float(dt);
     for (std::size_t i = 0; i < n; ++i) particles.velocity[i] += fdt * particles.accel[i];
     density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
+    if (bodies.active()) bodies.dfsph_forces(ctx, dfsph);
     // The integrator then takes v = v_before + dt a: the corrected velocity.
     for (std::size_t i = 0; i < n; ++i) {
       particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
@@ -302,6 +342,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   timed(s, Stage::boundary, [&] {  // at the new angle
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
+    keep_out_of_bodies(s);
   });
   return result;
 }
@@ -324,6 +365,7 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   s.max_speed = std::sqrt(v2max);
   s.kinetic_energy = 0.5 * mass() * ke;
   s.particles_outside = count_outside(container(), particles);
+  s.body_inside = bodies.active() ? bodies.count_inside(container(), particles) : 0;
   s.guard_events = guard_events;
   s.solver = int(active.solver);
 }
@@ -431,6 +473,12 @@ float Simulation::spacing() const {
 }
 float Simulation::particle_mass() const {
   return impl_->mass();
+}
+const std::vector<BodyForce>& Simulation::body_forces() const {
+  return impl_->bodies.forces();
+}
+std::vector<Eigen::Vector3f> Simulation::body_boundary_particles(std::size_t b) const {
+  return impl_->bodies.boundary_particles(b);
 }
 
 }  // namespace sph

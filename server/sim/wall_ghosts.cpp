@@ -64,6 +64,10 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
             out.push_back({xg, vg, std::uint32_t(i), grid.cell_of(xg), flip});
           }
     }
+    if (t == 0)
+      for (std::size_t k = 0; k < body_positions.size(); ++k)
+        out.push_back({body_positions[k], body_velocities[k], kBodyEntry | std::uint32_t(k),
+                       grid.cell_of(body_positions[k]), 0});
     std::uint32_t* counts = thread_counts_.data() + std::size_t(t) * std::size_t(cells);
     for (const Draft& d : out) ++counts[d.cell];
 #pragma omp barrier
@@ -109,6 +113,7 @@ void WallGhosts::refresh_velocities(const FluidFields& fluid, const Container& b
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::uint32_t s = source[k];
+    if (s & kBodyEntry) continue;  // the body's velocity, set by build
     Eigen::Vector3f v(fluid.vx[s], fluid.vy[s], fluid.vz[s]);
     if (moving) v -= omega.cross(Eigen::Vector3f(fluid.x[s], fluid.y[s], fluid.z[s]));
     const Eigen::Vector3f u = rotated ? Eigen::Vector3f(box_from_world * v) : v;
@@ -126,6 +131,7 @@ void WallGhosts::copy_from_sources(const FluidFields& fluid) {
   const std::ptrdiff_t n = std::ptrdiff_t(source.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (source[k] & kBodyEntry) continue;  // Bodies sets these
     fields.inv_density[k] = fluid.inv_density[source[k]];
     fields.pressure_density[k] = fluid.pressure_density[source[k]];
   }

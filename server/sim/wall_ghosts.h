@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "candidates.h"
@@ -25,11 +26,18 @@
 namespace sph {
 
 struct WallGhosts {
+  // A source with this bit set is a solid body's boundary particle (bodies.h), entry
+  // source & ~kBodyEntry of body_positions: it has no fluid source, keeps the body's velocity
+  // and takes its density and pressure from Bodies, not from copy_from_sources.
+  static constexpr std::uint32_t kBodyEntry = 1u << 31;
   std::vector<std::uint32_t> source;      // the real particle each ghost mirrors
   std::vector<std::uint8_t> flips;        // bit a set: mirrored across a wall normal to box axis a
   std::vector<std::uint32_t> cell_start;  // on the fluid's grid: cell_count() + 1 offsets
   FluidFields fields;                     // ghost attributes in cell order
   std::size_t size() const { return source.size(); }
+  // Set by the caller before build when the scene has bodies (bodies.h: Bodies::place); empty:
+  // none, and nothing is added.
+  std::span<const Eigen::Vector3f> body_positions, body_velocities;
 
   // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
   // Fills positions and velocities; density and pressure follow with copy_from_sources.

@@ -3,6 +3,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -22,6 +28,41 @@ struct FluidSphere {
   Eigen::Vector3f velocity{0, 0, 0};
 };
 
+// A closed triangle mesh (sph/mesh_io.h reads and checks it), in the body's own frame, unscaled.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;  // counter-clockwise seen from outside
+};
+
+enum class BodyShape { box, sphere, capsule, mesh };
+// static: fixed in the box (it turns with the box). kinematic and dynamic are parsed and refused
+// for now (validate_scene).
+enum class BodyKind { fixed, kinematic, dynamic };
+
+// A solid body in the water (bodies.h: its boundary particles). Pose in the box frame at angle 0:
+// body point x_b maps to position + orientation * (scale * x_b), and the box's rotation then
+// carries it along. Shapes in their own frame, centred at the origin:
+//   box: |x_a| <= half_extents[a];  sphere: |x| <= radius;
+//   capsule: the points within radius of the segment from -half_length to +half_length on y;
+//   mesh: the inside of the closed mesh (its vertices as read, times scale).
+struct BodyDesc {
+  BodyShape shape = BodyShape::box;
+  BodyKind kind = BodyKind::fixed;
+  Eigen::Vector3f position{0, 0, 0};  // m
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+  float scale = 1;
+  Eigen::Vector3f half_extents{0, 0, 0};  // box, m (before scale)
+  float radius = 0;                       // sphere, capsule, m (before scale)
+  float half_length = 0;                  // capsule, m (before scale)
+  std::string mesh_path;                  // mesh: the file it was read from (resolved)
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::optional<float> density;  // kg/m^3; for dynamic bodies (checked wherever given)
+  Eigen::Vector3f velocity{0, 0, 0}, angular_velocity{0, 0, 0};  // kinematic (not yet used)
+};
+
+std::string_view to_string(BodyShape shape);
+std::string_view to_string(BodyKind kind);
+
 struct SceneDesc {
   std::string name = "dam_break";
   std::string description;
@@ -29,6 +70,7 @@ struct SceneDesc {
   Eigen::Vector3f rotation_axis{0, 0, 1};  // towards the default camera (+z)
   std::vector<FluidBlock> blocks;
   std::vector<FluidSphere> spheres;
+  std::vector<BodyDesc> bodies;
   Parameters params;
 };
 
@@ -36,7 +78,9 @@ struct SceneDesc {
 SceneDesc default_scene();
 
 // Checks that do not need the parameter table's ranges (those are checked where values are set):
-// box size positive, fluid inside the box, no empty volume. Returns an error message or "".
+// box size positive, fluid inside the box, no empty volume; bodies: sizes finite and positive,
+// inside the box, a closed non-empty mesh, density finite and positive where given, kind static.
+// Returns an error message naming the field (e.g. "bodies[1].radius ...") or "".
 std::string validate_scene(const SceneDesc& scene);
 
 }  // namespace sph

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "sph/parameters.h"
 #include "sph/particles.h"
@@ -15,6 +16,13 @@
 #include "sph/stats.h"
 
 namespace sph {
+
+// The fluid's pressure force on a solid body (sph/scene.h: BodyDesc) over the last sub-step, and
+// its torque about the body's position, world frame (bodies.h: how it is summed).
+struct BodyForce {
+  Eigen::Vector3f force{0, 0, 0};   // N
+  Eigen::Vector3f torque{0, 0, 0};  // N m
+};
 
 class Simulation {
  public:
@@ -46,6 +54,10 @@ class Simulation {
   float support_radius() const;            // h, m
   float spacing() const;                   // initial lattice spacing d, m
   float particle_mass() const;             // kg
+  // One entry per scene body, in the scene's order (empty without bodies).
+  const std::vector<BodyForce>& body_forces() const;
+  // The boundary particles of body b in the box frame (bodies.h).
+  std::vector<Eigen::Vector3f> body_boundary_particles(std::size_t b) const;
 
   ~Simulation();
   Simulation(Simulation&&) noexcept;

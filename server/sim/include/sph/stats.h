@@ -42,6 +42,13 @@ struct StepStats {
   // sub-steps, m: how far the wall ghosts' pressure let a particle through a wall. Small against
   // the spacing in a sound run (tests/sim: Solver.DamBreak*).
   double wall_penetration_max = 0;
+  // Solid bodies (bodies.h): fluid particles inside a body after the step (must stay 0: the
+  // boundary stage projects them out), how many the projection had to put back over the step's
+  // sub-steps, and how deep the deepest of them was, m (small against the spacing when the
+  // boundary particles' pressure holds the fluid off: tests/sim/bodies_flow_test.cpp).
+  int body_inside = 0;
+  int body_corrections = 0;
+  double body_penetration_max = 0;
   std::uint64_t guard_events = 0;  // cumulative rolled-back sub-steps since restart
   // The pressure solver (Parameters::solver) and, for DFSPH, what its solves did: corrections
   // summed over the sub-steps, the errors the last sub-step's solves reached (the density

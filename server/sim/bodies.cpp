@@ -1,0 +1,429 @@
+#include "bodies.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "wall_ghosts.h"
+
+namespace sph {
+namespace {
+
+// The closest point of triangle abc to p, by the Voronoi regions of its vertices, edges and face
+// (Ericson 2005, "Real-Time Collision Detection", Sect. 5.1.5).
+Eigen::Vector3f closest_on_triangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
+                                    const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const float denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The solid angle triangle abc subtends at the origin (Van Oosterom & Strackee 1983, "The solid
+// angle of a plane triangle", IEEE Trans. Biomed. Eng.), signed by its winding.
+double solid_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2 * std::atan2(num, den);
+}
+
+float box_distance(const Eigen::Vector3f& p, const Eigen::Vector3f& half) {
+  const Eigen::Vector3f q = p.cwiseAbs() - half;
+  return q.cwiseMax(0.0f).norm() + std::min(q.maxCoeff(), 0.0f);
+}
+
+}  // namespace
+
+float mesh_signed_distance(const TriangleMesh& mesh, float scale, const Eigen::Vector3f& p) {
+  float best = std::numeric_limits<float>::infinity();
+  double winding = 0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f a = scale * mesh.vertices[t[0]], b = scale * mesh.vertices[t[1]],
+                          c = scale * mesh.vertices[t[2]];
+    best = std::min(best, (closest_on_triangle(p, a, b, c) - p).squaredNorm());
+    winding += solid_angle((a - p).cast<double>(), (b - p).cast<double>(), (c - p).cast<double>());
+  }
+  const float d = std::sqrt(best);
+  return winding / (4 * std::numbers::pi) > 0.5 ? -d : d;
+}
+
+BodyGeometry::BodyGeometry(const BodyDesc& body, float step) : shape_(body.shape), step_(step) {
+  const float s = body.scale;
+  switch (body.shape) {
+    case BodyShape::box:
+      half_ = s * body.half_extents;
+      bound_ = half_;
+      break;
+    case BodyShape::sphere:
+      radius_ = s * body.radius;
+      bound_ = Eigen::Vector3f::Constant(radius_);
+      break;
+    case BodyShape::capsule:
+      radius_ = s * body.radius;
+      half_length_ = s * body.half_length;
+      bound_ = {radius_, radius_ + half_length_, radius_};
+      break;
+    case BodyShape::mesh: {
+      Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+      Eigen::Vector3f hi = -lo;
+      for (const auto& v : body.mesh->vertices) {
+        lo = lo.cwiseMin(s * v);
+        hi = hi.cwiseMax(s * v);
+      }
+      // The mesh need not be centred on its origin: the bound covers it about the origin.
+      bound_ = lo.cwiseAbs().cwiseMax(hi.cwiseAbs());
+      // The grid covers the mesh and a margin of two grid steps, at most 64 steps an axis.
+      const float extent = (hi - lo).maxCoeff();
+      step_ = std::max(step, extent / 60.0f);
+      origin_ = lo - Eigen::Vector3f::Constant(2 * step_);
+      for (int a = 0; a < 3; ++a) dims_[a] = int(std::ceil((hi[a] - lo[a]) / step_)) + 5;
+      grid_.resize(std::size_t(dims_.prod()));
+      const TriangleMesh& mesh = *body.mesh;
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int k = 0; k < dims_.z(); ++k)
+        for (int j = 0; j < dims_.y(); ++j)
+          for (int i = 0; i < dims_.x(); ++i) {
+            const Eigen::Vector3f p = origin_ + step_ * Eigen::Vector3f(float(i), float(j), float(k));
+            grid_[std::size_t(i + dims_.x() * (j + dims_.y() * k))] =
+                mesh_signed_distance(mesh, s, p);
+          }
+      break;
+    }
+  }
+}
+
+float BodyGeometry::distance(const Eigen::Vector3f& p) const {
+  switch (shape_) {
+    case BodyShape::box:
+      return box_distance(p, half_);
+    case BodyShape::sphere:
+      return p.norm() - radius_;
+    case BodyShape::capsule: {
+      Eigen::Vector3f q = p;
+      q.y() -= std::clamp(p.y(), -half_length_, half_length_);
+      return q.norm() - radius_;
+    }
+    case BodyShape::mesh: {
+      // Trilinear on the grid, at the nearest point of the grid box; plus the distance to it.
+      const Eigen::Vector3f top = origin_ + step_ * (dims_ - Eigen::Vector3i::Ones()).cast<float>();
+      const Eigen::Vector3f inside = p.cwiseMax(origin_).cwiseMin(top);
+      const Eigen::Vector3f u = (inside - origin_) / step_;
+      int i0[3];
+      float f[3];
+      for (int a = 0; a < 3; ++a) {
+        i0[a] = std::clamp(int(std::floor(u[a])), 0, dims_[a] - 2);
+        f[a] = u[a] - float(i0[a]);
+      }
+      const auto at = [&](int di, int dj, int dk) {
+        return grid_[std::size_t(i0[0] + di + dims_.x() * (i0[1] + dj + dims_.y() * (i0[2] + dk)))];
+      };
+      float value = 0;
+      for (int dk = 0; dk < 2; ++dk)
+        for (int dj = 0; dj < 2; ++dj)
+          for (int di = 0; di < 2; ++di)
+            value += (di ? f[0] : 1 - f[0]) * (dj ? f[1] : 1 - f[1]) * (dk ? f[2] : 1 - f[2]) *
+                     at(di, dj, dk);
+      return value + (p - inside).norm();
+    }
+  }
+  return 0;
+}
+
+Eigen::Vector3f BodyGeometry::normal(const Eigen::Vector3f& p) const {
+  const float e = shape_ == BodyShape::mesh ? 0.5f * step_ : 1e-3f * bound_.maxCoeff();
+  Eigen::Vector3f g;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3f dp = Eigen::Vector3f::Zero();
+    dp[a] = e;
+    g[a] = distance(p + dp) - distance(p - dp);
+  }
+  const float len = g.norm();
+  return len > 0 ? Eigen::Vector3f(g / len) : Eigen::Vector3f(0, 1, 0);
+}
+
+std::vector<Eigen::Vector3f> body_extreme_points(const BodyDesc& body) {
+  const Eigen::Matrix3f r = body.orientation.normalized().toRotationMatrix();
+  const float s = body.scale;
+  std::vector<Eigen::Vector3f> out;
+  const auto put = [&](const Eigen::Vector3f& local) { out.push_back(body.position + r * local); };
+  switch (body.shape) {
+    case BodyShape::box:
+      for (int c = 0; c < 8; ++c)
+        put(s * Eigen::Vector3f(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1)
+                    .cwiseProduct(body.half_extents));
+      break;
+    case BodyShape::sphere:
+    case BodyShape::capsule: {
+      // The segment's ends (the centre for a sphere) plus the radius along each box axis.
+      const float l = body.shape == BodyShape::capsule ? s * body.half_length : 0.0f;
+      for (const float end : {-l, l}) {
+        const Eigen::Vector3f c = body.position + r * Eigen::Vector3f(0, end, 0);
+        for (int a = 0; a < 3; ++a)
+          for (const float sign : {-1.0f, 1.0f}) {
+            Eigen::Vector3f q = c;
+            q[a] += sign * s * body.radius;
+            out.push_back(q);
+          }
+      }
+      break;
+    }
+    case BodyShape::mesh:
+      if (body.mesh)
+        for (const auto& v : body.mesh->vertices) put(s * v);
+      break;
+  }
+  return out;
+}
+
+void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h) {
+  geometry_.clear();
+  pose_.clear();
+  local_.clear();
+  body_of_.clear();
+  forces_.assign(scene.bodies.size(), BodyForce{});
+  depth_ = h;
+  const Eigen::Vector3f half_box = 0.5f * scene.box_size;
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const BodyDesc& body = scene.bodies[b];
+    geometry_.emplace_back(body, 0.5f * cell.minCoeff());
+    const BodyGeometry& g = geometry_.back();
+    pose_.push_back({body.orientation.normalized().toRotationMatrix(), body.position});
+    // The fluid lattice's points, -half_box + (i + 1/2) cell in the box frame, seen from the
+    // body's origin: for an unrotated body these are the fluid's own lattice points.
+    const Eigen::Vector3f offset = -half_box - body.position + 0.5f * cell;
+    Eigen::Vector3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = int(std::floor((-g.bound()[a] - offset[a]) / cell[a]));
+      hi[a] = int(std::ceil((g.bound()[a] - offset[a]) / cell[a]));
+    }
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int i = lo.x(); i <= hi.x(); ++i) {
+          const Eigen::Vector3f p =
+              offset + cell.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
+          const float s = g.distance(p);
+          if (s < 0 && s >= -depth_) {
+            local_.push_back(p);
+            body_of_.push_back(std::uint32_t(b));
+          }
+        }
+  }
+}
+
+std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t k = 0; k < local_.size(); ++k)
+    if (body_of_[k] == b) out.push_back(pose_[b].position + pose_[b].rotation * local_[k]);
+  return out;
+}
+
+void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
+                                 std::vector<Eigen::Vector3f>& velocity, float spacing) const {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    bool inside = false;
+    for (std::size_t b = 0; b < geometry_.size() && !inside; ++b) {
+      const bool on_lattice = pose_[b].rotation.isIdentity(1e-6f);
+      const float clearance = on_lattice ? 0.0f : 0.5f * spacing;
+      const Eigen::Vector3f local = pose_[b].rotation.transpose() * (position[i] - pose_[b].position);
+      inside = geometry_[b].distance(local) < clearance;
+    }
+    if (inside) continue;
+    position[kept] = position[i];
+    velocity[kept] = velocity[i];
+    ++kept;
+  }
+  position.resize(kept);
+  velocity.resize(kept);
+}
+
+void Bodies::place(const Container& box, const Particles& fluid, float h) {
+  world_from_box_ = box.orientation.toRotationMatrix();
+  omega_ = box.angular_velocity;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const auto& x : fluid.position) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  lo -= Eigen::Vector3f::Constant(h);
+  hi += Eigen::Vector3f::Constant(h);
+  world_.clear();
+  world_velocity_.clear();
+  placed_.clear();
+  for (std::size_t k = 0; k < local_.size(); ++k) {
+    const Pose& pose = pose_[body_of_[k]];
+    const Eigen::Vector3f x = world_from_box_ * (pose.position + pose.rotation * local_[k]);
+    if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) continue;
+    world_.push_back(x);
+    world_velocity_.push_back(omega_.cross(x));
+    placed_.push_back(std::uint32_t(k));
+  }
+}
+
+void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
+  const std::uint32_t b = body_of_[placed_[entry]];
+  const Eigen::Vector3f centre = world_from_box_ * pose_[b].position;
+  forces_[b].force += f;
+  forces_[b].torque += (world_[entry] - centre).cross(f);
+}
+
+void Bodies::mueller_boundary(StageContext& ctx) {
+  WallGhosts& gh = ctx.ghosts;
+  FluidFields& g = gh.fields;
+  const FluidFields& f = ctx.fields;
+  const Particles& ps = ctx.particles;
+  const DensityKernel w = ctx.kernels.density;
+  const float m = ctx.mass;
+  const float k = float(ctx.params.stiffness);
+  const float rho0 = float(ctx.params.rest_density);
+  const bool clamp = ctx.params.clamp_negative_pressure != 0;
+  const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
+  const std::ptrdiff_t slots = std::ptrdiff_t(gh.size());
+  std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t s = 0; s < slots; ++s) {
+    const std::uint32_t source = gh.source[std::size_t(s)];
+    if (!(source & WallGhosts::kBodyEntry)) continue;
+    const std::uint32_t entry = source & ~WallGhosts::kBodyEntry;
+    const Eigen::Vector3f xb(g.x[s], g.y[s], g.z[s]);
+    std::array<IndexRange, 9> ranges;
+    const int count = ctx.grid.neighbour_ranges(int(ctx.grid.cell_of(xb)), ranges);
+    // Adami et al. 2012, eq. 27, with the density kernel's weights.
+    float sum_w = 0, sum_pw = 0;
+    Eigen::Vector3f sum_rw = Eigen::Vector3f::Zero();
+    for (int r = 0; r < count; ++r)
+      for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
+        const Eigen::Vector3f d = xb - Eigen::Vector3f(f.x[j], f.y[j], f.z[j]);
+        const float r2 = d.squaredNorm();
+        if (!(r2 < w.h2)) continue;
+        const float wj = w.value(r2);
+        sum_w += wj;
+        sum_pw += ps.pressure[j] * wj;
+        sum_rw += (wj * ps.density[j]) * d;
+      }
+    const Eigen::Vector3f accel = omega_.cross(omega_.cross(xb));
+    float pb = sum_w > 0 ? (sum_pw + (gravity - accel).dot(sum_rw)) / sum_w : 0.0f;
+    if (clamp && pb < 0) pb = 0;
+    // The equation of state's inverse, kept above rho0 / 2 under a strong suction.
+    const float rhob = std::max(rho0 + pb / k, 0.5f * rho0);
+    g.inv_density[s] = 1 / rhob;
+    g.pressure_density[s] = pb / rhob;
+    // The reaction of the pressure pair term on the fluid (force_stage.cpp).
+    Eigen::Vector3f force = Eigen::Vector3f::Zero();
+    for (int r = 0; r < count; ++r)
+      for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
+        const Eigen::Vector3f d = Eigen::Vector3f(f.x[j], f.y[j], f.z[j]) - xb;
+        if (!(d.squaredNorm() < w.h2)) continue;
+        force += (m * m * (ps.pressure[j] + pb) * f.inv_density[j] / rhob) * w.gradient(d);
+      }
+    slot_force[entry] = force;
+  }
+  std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
+}
+
+void Bodies::dfsph_boundary(StageContext& ctx) {
+  WallGhosts& gh = ctx.ghosts;
+  const float inv_rho0 = 1.0f / float(ctx.params.rest_density);
+  for (std::size_t s = 0; s < gh.size(); ++s)
+    if (gh.source[s] & WallGhosts::kBodyEntry) {
+      gh.fields.inv_density[s] = inv_rho0;
+      gh.fields.pressure_density[s] = 0;
+    }
+}
+
+void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
+  const WallGhosts& gh = ctx.ghosts;
+  const Particles& ps = ctx.particles;
+  const PairList& pl = df.pairs;
+  const float m = ctx.mass;
+  std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const float kappa = ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i];
+    if (kappa == 0) continue;
+    for (std::uint32_t q = pl.ghost_begin[i]; q < pl.start[i + 1]; ++q) {
+      const std::uint32_t source = gh.source[pl.j[q]];
+      if (!(source & WallGhosts::kBodyEntry)) continue;
+      add_force(source & ~WallGhosts::kBodyEntry,
+                m * kappa * Eigen::Vector3f(pl.gx[q], pl.gy[q], pl.gz[q]));
+    }
+  }
+}
+
+Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
+  const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
+  const Eigen::Matrix3f box_from_world = world_from_box.transpose();
+  const Eigen::Vector3f omega = box.angular_velocity;
+  const float margin = box.margin, e = box.restitution;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  int corrected = 0;
+  float deepest = 0;
+#pragma omp parallel for schedule(static) reduction(+ : corrected) reduction(max : deepest) \
+    if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f xbox = box_from_world * ps.position[i];
+    for (std::size_t b = 0; b < geometry_.size(); ++b) {
+      const Pose& pose = pose_[b];
+      Eigen::Vector3f local = pose.rotation.transpose() * (xbox - pose.position);
+      const BodyGeometry& g = geometry_[b];
+      if ((local.cwiseAbs().array() > g.bound().array() + margin).any()) continue;
+      const float s = g.distance(local);
+      if (s >= margin) continue;
+      if (s < 0) {
+        ++corrected;
+        deepest = std::max(deepest, -s);
+      }
+      // Onto the surface along the normal, then the velocity relative to the body (it turns
+      // with the box: omega x r) loses its inward normal part, scaled by the restitution.
+      const Eigen::Vector3f normal_local = g.normal(local);
+      local += (margin - s) * normal_local;
+      const Eigen::Vector3f x = world_from_box * (pose.position + pose.rotation * local);
+      const Eigen::Vector3f normal = world_from_box * (pose.rotation * normal_local);
+      const Eigen::Vector3f wall = omega.cross(x);
+      Eigen::Vector3f u = ps.velocity[i] - wall;
+      const float un = u.dot(normal);
+      if (un < 0) u -= (1 + e) * un * normal;
+      ps.position[i] = x;
+      ps.velocity[i] = u + wall;
+    }
+  }
+  return {corrected, deepest};
+}
+
+int Bodies::count_inside(const Container& box, const Particles& ps) const {
+  const Eigen::Matrix3f box_from_world = box.orientation.toRotationMatrix().transpose();
+  int inside = 0;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+#pragma omp parallel for schedule(static) reduction(+ : inside) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f xbox = box_from_world * ps.position[i];
+    for (std::size_t b = 0; b < geometry_.size(); ++b) {
+      const Eigen::Vector3f local = pose_[b].rotation.transpose() * (xbox - pose_[b].position);
+      if ((local.cwiseAbs().array() > geometry_[b].bound().array()).any()) continue;
+      if (geometry_[b].distance(local) < 0) {
+        ++inside;
+        break;
+      }
+    }
+  }
+  return inside;
+}
+
+}  // namespace sph
