@@ -284,56 +284,108 @@ void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
 
+namespace {
+
+// The ghost slots holding body entries, in slot order.
+std::vector<std::uint32_t> body_slots(const WallGhosts& gh) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t s = 0; s < gh.size(); ++s)
+    if (gh.source[s] & WallGhosts::kBodyEntry) out.push_back(std::uint32_t(s));
+  return out;
+}
+
+// Calls visit(j, x_b - x_j, r^2) for every fluid particle j within h of x_b.
+template <class Visit>
+void fluid_near(const StageContext& ctx, const Eigen::Vector3f& xb, float h2, Visit&& visit) {
+  const FluidFields& f = ctx.fields;
+  std::array<IndexRange, 9> ranges;
+  const int count = ctx.grid.neighbour_ranges(int(ctx.grid.cell_of(xb)), ranges);
+  for (int r = 0; r < count; ++r)
+    for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
+      const Eigen::Vector3f d = xb - Eigen::Vector3f(f.x[j], f.y[j], f.z[j]);
+      const float r2 = d.squaredNorm();
+      if (r2 < h2) visit(j, d, r2);
+    }
+}
+
+}  // namespace
+
 void Bodies::mueller_boundary(StageContext& ctx) {
   WallGhosts& gh = ctx.ghosts;
   FluidFields& g = gh.fields;
-  const FluidFields& f = ctx.fields;
-  const Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  Particles& ps = ctx.particles;
   const DensityKernel w = ctx.kernels.density;
   const float m = ctx.mass;
   const float k = float(ctx.params.stiffness);
   const float rho0 = float(ctx.params.rest_density);
   const bool clamp = ctx.params.clamp_negative_pressure != 0;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
-  const std::ptrdiff_t slots = std::ptrdiff_t(gh.size());
-  std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
+  const std::vector<std::uint32_t> slots = body_slots(gh);
+  const std::ptrdiff_t count = std::ptrdiff_t(slots.size());
+  std::vector<float> pb(slots.size()), rhob(slots.size());
+  // Adami et al. 2012, eq. 27, with the density kernel's weights; rho_b from the equation of
+  // state, kept above rho0 / 2 under a strong suction.
+  const auto extrapolate = [&] {
 #pragma omp parallel for schedule(dynamic, 64)
-  for (std::ptrdiff_t s = 0; s < slots; ++s) {
-    const std::uint32_t source = gh.source[std::size_t(s)];
-    if (!(source & WallGhosts::kBodyEntry)) continue;
-    const std::uint32_t entry = source & ~WallGhosts::kBodyEntry;
-    const Eigen::Vector3f xb(g.x[s], g.y[s], g.z[s]);
-    std::array<IndexRange, 9> ranges;
-    const int count = ctx.grid.neighbour_ranges(int(ctx.grid.cell_of(xb)), ranges);
-    // Adami et al. 2012, eq. 27, with the density kernel's weights.
-    float sum_w = 0, sum_pw = 0;
-    Eigen::Vector3f sum_rw = Eigen::Vector3f::Zero();
-    for (int r = 0; r < count; ++r)
-      for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
-        const Eigen::Vector3f d = xb - Eigen::Vector3f(f.x[j], f.y[j], f.z[j]);
-        const float r2 = d.squaredNorm();
-        if (!(r2 < w.h2)) continue;
+    for (std::ptrdiff_t q = 0; q < count; ++q) {
+      const std::uint32_t s = slots[std::size_t(q)];
+      const Eigen::Vector3f xb(g.x[s], g.y[s], g.z[s]);
+      float sum_w = 0, sum_pw = 0;
+      Eigen::Vector3f sum_rw = Eigen::Vector3f::Zero();
+      fluid_near(ctx, xb, w.h2, [&](std::uint32_t j, const Eigen::Vector3f& d, float r2) {
         const float wj = w.value(r2);
         sum_w += wj;
         sum_pw += ps.pressure[j] * wj;
         sum_rw += (wj * ps.density[j]) * d;
-      }
-    const Eigen::Vector3f accel = omega_.cross(omega_.cross(xb));
-    float pb = sum_w > 0 ? (sum_pw + (gravity - accel).dot(sum_rw)) / sum_w : 0.0f;
-    if (clamp && pb < 0) pb = 0;
-    // The equation of state's inverse, kept above rho0 / 2 under a strong suction.
-    const float rhob = std::max(rho0 + pb / k, 0.5f * rho0);
-    g.inv_density[s] = 1 / rhob;
-    g.pressure_density[s] = pb / rhob;
+      });
+      const Eigen::Vector3f accel = omega_.cross(omega_.cross(xb));
+      float p = sum_w > 0 ? (sum_pw + (gravity - accel).dot(sum_rw)) / sum_w : 0.0f;
+      if (clamp && p < 0) p = 0;
+      pb[std::size_t(q)] = p;
+      rhob[std::size_t(q)] = std::max(rho0 + p / k, 0.5f * rho0);
+    }
+  };
+  extrapolate();
+  // The boundary particles are on the uncompressed lattice, the fluid beside them is compressed
+  // by p / k: each boundary particle's share of the density sum is taken at its own density,
+  // m rho_b / rho0 (a fixed volume m / rho0), else the fluid beside a body sums too little and
+  // its pressure falls short of the hydrostatic one. Then the pressures again, with the
+  // corrected fluid.
+  std::vector<std::uint32_t> touched;
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t s = slots[std::size_t(q)];
+    const float extra = m * w.value_coef * (rhob[std::size_t(q)] / rho0 - 1);
+    if (extra == 0) continue;
+    fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
+               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+                 ps.density[j] += extra * w.shape(r2);
+                 touched.push_back(j);
+               });
+  }
+  for (const std::uint32_t j : touched) {
+    float p = k * (ps.density[j] - rho0);
+    if (clamp && p < 0) p = 0;
+    ps.pressure[j] = p;
+    f.inv_density[j] = 1 / ps.density[j];
+    f.pressure_density[j] = p / ps.density[j];
+  }
+  if (!touched.empty()) gh.copy_from_sources(f);  // the walls' images of the corrected fluid
+  extrapolate();
+  std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t s = slots[std::size_t(q)];
+    const float p = pb[std::size_t(q)], rho = rhob[std::size_t(q)];
+    g.inv_density[s] = 1 / rho;
+    g.pressure_density[s] = p / rho;
     // The reaction of the pressure pair term on the fluid (force_stage.cpp).
     Eigen::Vector3f force = Eigen::Vector3f::Zero();
-    for (int r = 0; r < count; ++r)
-      for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
-        const Eigen::Vector3f d = Eigen::Vector3f(f.x[j], f.y[j], f.z[j]) - xb;
-        if (!(d.squaredNorm() < w.h2)) continue;
-        force += (m * m * (ps.pressure[j] + pb) * f.inv_density[j] / rhob) * w.gradient(d);
-      }
-    slot_force[entry] = force;
+    fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
+               [&](std::uint32_t j, const Eigen::Vector3f& d, float) {
+                 force -= (m * m * (ps.pressure[j] + p) * f.inv_density[j] / rho) * w.gradient(d);
+               });
+    slot_force[gh.source[s] & ~WallGhosts::kBodyEntry] = force;
   }
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
   for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
@@ -341,12 +393,32 @@ void Bodies::mueller_boundary(StageContext& ctx) {
 
 void Bodies::dfsph_boundary(StageContext& ctx) {
   WallGhosts& gh = ctx.ghosts;
+  const CubicSplineKernel& w = ctx.kernels.cubic;
   const float inv_rho0 = 1.0f / float(ctx.params.rest_density);
-  for (std::size_t s = 0; s < gh.size(); ++s)
-    if (gh.source[s] & WallGhosts::kBodyEntry) {
-      gh.fields.inv_density[s] = inv_rho0;
-      gh.fields.pressure_density[s] = 0;
-    }
+  gh.body_start.assign(gh.size() + 1, 0);
+  gh.body_fluid.clear();
+  gh.body_weight.clear();
+  for (std::size_t s = 0; s < gh.size(); ++s) {
+    gh.body_start[s] = std::uint32_t(gh.body_fluid.size());
+    if (!(gh.source[s] & WallGhosts::kBodyEntry)) continue;
+    gh.fields.inv_density[s] = inv_rho0;
+    gh.fields.pressure_density[s] = 0;
+    // The Shepard weights W_bj / sum_j W_bj of the fluid around it: its stiffness in the solves
+    // is theirs, as Adami et al. 2012 extrapolate the pressure (without the gravity term: the
+    // solves' stiffness is not the hydrostatic pressure alone).
+    const std::size_t first = gh.body_fluid.size();
+    float sum = 0;
+    fluid_near(ctx, Eigen::Vector3f(gh.fields.x[s], gh.fields.y[s], gh.fields.z[s]), w.h2,
+               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+                 const float wj = w.shape(r2);
+                 if (!(wj > 0)) return;
+                 gh.body_fluid.push_back(j);
+                 gh.body_weight.push_back(wj);
+                 sum += wj;
+               });
+    for (std::size_t u = first; u < gh.body_weight.size(); ++u) gh.body_weight[u] /= sum;
+  }
+  gh.body_start[gh.size()] = std::uint32_t(gh.body_fluid.size());
 }
 
 void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
@@ -355,14 +427,24 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   const PairList& pl = df.pairs;
   const float m = ctx.mass;
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  // Both solves' stiffness summed over the sub-step, kappa + kappa^v, per fluid particle and,
+  // averaged as in the solves, per body entry: the velocity corrections were
+  // -dt (kappa_i + kappa_b) m grad W_ib.
+  const auto kappa = [&](std::uint32_t i) {
+    return ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i];
+  };
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    const float kappa = ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i];
-    if (kappa == 0) continue;
+    const float ki = kappa(std::uint32_t(i));
     for (std::uint32_t q = pl.ghost_begin[i]; q < pl.start[i + 1]; ++q) {
-      const std::uint32_t source = gh.source[pl.j[q]];
+      const std::uint32_t slot = pl.j[q];
+      const std::uint32_t source = gh.source[slot];
       if (!(source & WallGhosts::kBodyEntry)) continue;
+      float kb = 0;
+      for (std::uint32_t u = gh.body_start[slot]; u < gh.body_start[slot + 1]; ++u)
+        kb += gh.body_weight[u] * kappa(gh.body_fluid[u]);
+      if (ki + kb == 0) continue;
       add_force(source & ~WallGhosts::kBodyEntry,
-                m * kappa * Eigen::Vector3f(pl.gx[q], pl.gy[q], pl.gz[q]));
+                m * (ki + kb) * Eigen::Vector3f(pl.gx[q], pl.gy[q], pl.gz[q]));
     }
   }
 }

@@ -124,9 +124,16 @@ void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    // A body's boundary particle has no stiffness of its own (bodies.h).
     const std::uint32_t source = gh.source[k];
-    df.ghost_q[k] = source & WallGhosts::kBodyEntry ? 0.0f : df.q[source];
+    if (!(source & WallGhosts::kBodyEntry)) {
+      df.ghost_q[k] = df.q[source];
+      continue;
+    }
+    // A body's boundary particle: its fluid neighbours' average (bodies.h).
+    float q = 0;
+    for (std::uint32_t u = gh.body_start[k]; u < gh.body_start[k + 1]; ++u)
+      q += gh.body_weight[u] * df.q[gh.body_fluid[u]];
+    df.ghost_q[k] = q;
   }
 }
 

@@ -38,6 +38,11 @@ struct WallGhosts {
   // Set by the caller before build when the scene has bodies (bodies.h: Bodies::place); empty:
   // none, and nothing is added.
   std::span<const Eigen::Vector3f> body_positions, body_velocities;
+  // DFSPH with bodies (bodies.h: Bodies::dfsph_boundary): a body entry k's stiffness is the
+  // Shepard average of its fluid neighbours', sum over [body_start[k], body_start[k + 1]) of
+  // body_weight times the q of fluid particle body_fluid. Empty: no bodies.
+  std::vector<std::uint32_t> body_start, body_fluid;
+  std::vector<float> body_weight;
 
   // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
   // Fills positions and velocities; density and pressure follow with copy_from_sources.

@@ -1,0 +1,190 @@
+// Solid bodies in the flow (bodies.h), for both solvers: no fluid particle ever ends inside a
+// body in a dam break onto it, and a submerged fixed box feels Archimedes' force and the
+// hydrostatic pressure on its bottom (docs/design.md, "Solid bodies", for the figures).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+#include <algorithm>
+
+#include "sph/mesh_io.h"
+#include "sph/simulation.h"
+
+namespace sph {
+namespace {
+
+const char* solver_name(Solver s) {
+  return s == Solver::dfsph ? "dfsph" : "mueller2003";
+}
+
+// An octahedron of "radius" 1 (its vertices on the axes), outward wound: the mesh shape.
+std::shared_ptr<const TriangleMesh> octahedron() {
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  mesh->triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                     {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  check_closed(*mesh, "octahedron");
+  return mesh;
+}
+
+BodyDesc body_of(BodyShape shape) {
+  BodyDesc b;
+  b.shape = shape;
+  b.position = {0.05f, -0.14f, 0};
+  switch (shape) {
+    case BodyShape::box:
+      b.half_extents = {0.05f, 0.06f, 0.08f};
+      break;
+    case BodyShape::sphere:
+      b.radius = 0.07f;
+      break;
+    case BodyShape::capsule:  // lying across the flow, turned 90 degrees about x
+      b.radius = 0.05f;
+      b.half_length = 0.06f;
+      b.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(1.5707963f, Eigen::Vector3f::UnitX()));
+      break;
+    case BodyShape::mesh:
+      b.mesh = octahedron();
+      b.mesh_path = "octahedron";
+      b.scale = 0.08f;
+      b.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f(1, 1, 0).normalized()));
+      break;
+  }
+  return b;
+}
+
+struct Case {
+  BodyShape shape;
+  Solver solver;
+};
+
+class DamBreakOntoBody : public ::testing::TestWithParam<Case> {};
+
+// A column released onto a body on the floor: every step, no particle inside it (count_inside),
+// and the projection (the safety net) rarely needed, never deeper than a fraction of the spacing:
+// the boundary particles' pressure holds the fluid off.
+TEST_P(DamBreakOntoBody, NoFluidEverInsideTheBody) {
+  const Case c = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.5f, 0.4f, 0.24f};
+  scene.blocks = {FluidBlock{{-0.25f, -0.2f, -0.12f}, {-0.1f, 0.1f, 0.12f}, {0, 0, 0}}};
+  scene.bodies = {body_of(c.shape)};
+  scene.params.particle_count = 2500;
+  scene.params.solver = double(c.solver);
+  Simulation sim(scene);
+  const float d = sim.spacing();
+  ASSERT_GT(sim.body_boundary_particles(0).size(), 20u);
+  int corrections = 0;
+  double deepest = 0;
+  while (sim.time() < 0.7) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.body_inside, 0) << "at t = " << sim.time();
+    ASSERT_EQ(s.particles_outside, 0);
+    corrections += s.body_corrections;
+    deepest = std::max(deepest, s.body_penetration_max);
+  }
+  // The front reached the body: particles on the far side of its centre line.
+  int past = 0;
+  for (const auto& x : sim.particles().position) past += x.x() > 0.05f + 0.09f ? 1 : 0;
+  EXPECT_GT(past, 50);
+  std::printf("%s %s: %zu particles, %zu boundary particles, %d projections, deepest %.3f d\n",
+              std::string(to_string(c.shape)).c_str(), solver_name(c.solver),
+              sim.particles().size(), sim.body_boundary_particles(0).size(), corrections,
+              deepest / d);
+  EXPECT_LT(deepest, 0.5 * d);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, DamBreakOntoBody,
+    ::testing::Values(Case{BodyShape::box, Solver::mueller2003}, Case{BodyShape::box, Solver::dfsph},
+                      Case{BodyShape::sphere, Solver::mueller2003},
+                      Case{BodyShape::sphere, Solver::dfsph},
+                      Case{BodyShape::capsule, Solver::mueller2003},
+                      Case{BodyShape::capsule, Solver::dfsph},
+                      Case{BodyShape::mesh, Solver::mueller2003},
+                      Case{BodyShape::mesh, Solver::dfsph}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+      return std::string(to_string(info.param.shape)) + "_" + solver_name(info.param.solver);
+    });
+
+// A fixed box of 0.12 m submerged in still water, on the fluid's lattice (d = 0.02 m): the net
+// force of the fluid on it is the weight of the water it displaces (Archimedes), and the pressure
+// under its bottom face is rho0 g depth.
+class SubmergedBox : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
+  const Solver solver = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.6f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.3f, -0.2f}, {0.2f, 0.1f, 0.2f}, {0, 0, 0}}};
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  box.half_extents = {0.06f, 0.06f, 0.06f};
+  box.position = {0, -0.1f, 0};
+  scene.bodies = {box};
+  scene.params.particle_count = 8000;  // d = 0.02 m
+  scene.params.solver = double(solver);
+  Simulation sim(scene);
+  const float d = sim.spacing();
+  ASSERT_NEAR(d, 0.02f, 1e-5f);
+  const double rho0 = scene.params.rest_density, g = scene.params.gravity;
+  const double volume = 0.12 * 0.12 * 0.12;
+  const double bottom = -0.16;
+  double force_sum = 0, pressure_sum = 0, expected_pressure_sum = 0;
+  int samples = 0;
+  while (sim.time() < 0.8) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.body_inside, 0);
+    if (sim.time() < 0.4) continue;
+    const Particles& ps = sim.particles();
+    double top = -1, p = 0, expected = 0;
+    int n = 0;
+    for (const auto& x : ps.position) top = std::max(top, double(x.y()));
+    top += 0.5 * d;
+    // The layer of fluid under the bottom face, away from its edges.
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Eigen::Vector3f& x = ps.position[i];
+      if (std::abs(x.x()) < 0.04f && std::abs(x.z()) < 0.04f && std::abs(x.y() - (bottom - 0.5 * d)) < 0.5 * d) {
+        p += ps.pressure[i];
+        expected += rho0 * g * (top - x.y());
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 0);
+    {
+      double pf = 0, ef = 0; int nf = 0; double top2 = -1;
+      std::vector<float> ys; for (const auto& x : ps.position) ys.push_back(x.y());
+      std::sort(ys.begin(), ys.end());
+      top2 = ys[ys.size() * 995 / 1000] + 0.5 * d;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const Eigen::Vector3f& x = ps.position[i];
+        if (std::abs(x.x()) > 0.12f && std::abs(x.y() - (bottom - 0.5 * d)) < 0.5 * d) {
+          pf += ps.pressure[i]; ef += rho0 * g * (top - x.y()); ++nf; }
+      }
+      if (samples % 20 == 0) std::printf("t %.2f top %.4f top995 %.4f under %.3f far %.3f\n", sim.time(), top, top2, p / expected, pf / ef);
+    }
+    pressure_sum += p / n;
+    expected_pressure_sum += expected / n;
+    force_sum += sim.body_forces()[0].force.y();
+    ++samples;
+  }
+  ASSERT_GT(samples, 10);
+  const double force_ratio = force_sum / samples / (rho0 * g * volume);
+  const double pressure_ratio = pressure_sum / expected_pressure_sum;
+  std::printf("%s: Archimedes force / (rho0 g V) = %.3f, bottom pressure / (rho0 g depth) = %.3f\n",
+              solver_name(solver), force_ratio, pressure_ratio);
+  EXPECT_NEAR(force_ratio, 1.0, 0.05);
+  EXPECT_NEAR(pressure_ratio, 1.0, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox,
+                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(solver_name(info.param));
+                         });
+
+}  // namespace
+}  // namespace sph
