@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "wall_ghosts.h"
 
 namespace sph {
 namespace {
+
+// Fixed-point passes per sub-step of Müller's boundary density (Bodies::mueller_boundary).
+constexpr int kPasses = 2;
 
 // The closest point of triangle abc to p, by the Voronoi regions of its vertices, edges and face
 // (Ericson 2005, "Real-Time Collision Detection", Sect. 5.1.5).
@@ -199,6 +203,7 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
   body_of_.clear();
   forces_.assign(scene.bodies.size(), BodyForce{});
   depth_ = h;
+  compression_.clear();
   const Eigen::Vector3f half_box = 0.5f * scene.box_size;
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const BodyDesc& body = scene.bodies[b];
@@ -222,6 +227,7 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
           if (s < 0 && s >= -depth_) {
             local_.push_back(p);
             body_of_.push_back(std::uint32_t(b));
+            compression_.push_back(0);
           }
         }
   }
@@ -346,16 +352,22 @@ void Bodies::mueller_boundary(StageContext& ctx) {
       rhob[std::size_t(q)] = std::max(rho0 + p / k, 0.5f * rho0);
     }
   };
-  extrapolate();
   // The boundary particles are on the uncompressed lattice, the fluid beside them is compressed
   // by p / k: each boundary particle's share of the density sum is taken at its own density,
   // m rho_b / rho0 (a fixed volume m / rho0), else the fluid beside a body sums too little and
-  // its pressure falls short of the hydrostatic one. Then the pressures again, with the
-  // corrected fluid.
+  // its pressure falls short of the hydrostatic one (0.77 of it under the submerged box of
+  // tests/sim/bodies_flow_test.cpp). rho_b depends on the fluid's pressure and that on rho_b:
+  // the last sub-step's rho_b starts each sub-step (a fixed-point iteration carried along the
+  // steps; four passes within one sub-step instead gave 0.94 of the hydrostatic pressure there).
   std::vector<std::uint32_t> touched;
+  const std::vector<float> uncorrected(ps.density);  // the fluid-only sums
+  for (int pass = 0; pass < kPasses; ++pass) {
+  for (const std::uint32_t j : touched) ps.density[j] = uncorrected[j];
+  touched.clear();
   for (std::ptrdiff_t q = 0; q < count; ++q) {
     const std::uint32_t s = slots[std::size_t(q)];
-    const float extra = m * w.value_coef * (rhob[std::size_t(q)] / rho0 - 1);
+    const std::uint32_t particle = placed_[gh.source[s] & ~WallGhosts::kBodyEntry];
+    const float extra = m * w.value_coef * compression_[particle];
     if (extra == 0) continue;
     fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
                [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
@@ -372,6 +384,11 @@ void Bodies::mueller_boundary(StageContext& ctx) {
   }
   if (!touched.empty()) gh.copy_from_sources(f);  // the walls' images of the corrected fluid
   extrapolate();
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t s = slots[std::size_t(q)];
+    compression_[placed_[gh.source[s] & ~WallGhosts::kBodyEntry]] = rhob[std::size_t(q)] / rho0 - 1;
+  }
+  }
   std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t q = 0; q < count; ++q) {
@@ -474,8 +491,43 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
       }
       // Onto the surface along the normal, then the velocity relative to the body (it turns
       // with the box: omega x r) loses its inward normal part, scaled by the restitution.
-      const Eigen::Vector3f normal_local = g.normal(local);
-      local += (margin - s) * normal_local;
+      Eigen::Vector3f normal_local = g.normal(local);
+      Eigen::Vector3f moved = local + (margin - s) * normal_local;
+      // The mesh's interpolated distance is not exactly a distance: a few more steps.
+      for (int it = 0; it < 4; ++it) {
+        const float sd = g.distance(moved);
+        if (sd >= 0) break;
+        moved += (margin - sd) * g.normal(moved);
+      }
+      // A body against a wall: the nearest way out may lead through the wall (a particle in the
+      // corner under a box on the floor). Then the shortest way out along the body's axes that
+      // ends inside the container.
+      const auto in_container = [&](const Eigen::Vector3f& l) {
+        return ((pose.position + pose.rotation * l).cwiseAbs().array() <=
+                (box.half_size.array() - margin))
+            .all();
+      };
+      if (!in_container(moved)) {
+        float best = std::numeric_limits<float>::infinity();
+        for (int a = 0; a < 6; ++a) {
+          Eigen::Vector3f dir = Eigen::Vector3f::Zero();
+          dir[a / 2] = a % 2 ? 1.0f : -1.0f;
+          // Sphere tracing: inside, -distance never oversteps the surface.
+          float t = 0;
+          for (int it = 0; it < 64; ++it) {
+            const float sd = g.distance(local + t * dir);
+            if (sd >= margin) break;
+            t += std::max(margin - sd, margin);
+          }
+          const Eigen::Vector3f candidate = local + t * dir;
+          if (t < best && g.distance(candidate) >= 0 && in_container(candidate)) {
+            best = t;
+            moved = candidate;
+            normal_local = dir;
+          }
+        }
+      }
+      local = moved;
       const Eigen::Vector3f x = world_from_box * (pose.position + pose.rotation * local);
       const Eigen::Vector3f normal = world_from_box * (pose.rotation * normal_local);
       const Eigen::Vector3f wall = omega.cross(x);

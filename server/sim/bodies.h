@@ -122,6 +122,8 @@ class Bodies {
   std::vector<Pose> pose_;
   std::vector<Eigen::Vector3f> local_;       // boundary particles, body frame
   std::vector<std::uint32_t> body_of_;       // per boundary particle
+  std::vector<float> compression_;           // per boundary particle: rho_b / rho0 - 1, last
+                                             // sub-step (Müller's solver)
   std::vector<Eigen::Vector3f> world_, world_velocity_;
   std::vector<std::uint32_t> placed_;        // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
