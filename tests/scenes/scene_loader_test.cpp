@@ -1,7 +1,11 @@
 // Scene files: every shipped scene loads; bad scenes are refused with a message naming the field.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "scene.pb.h"
@@ -128,4 +132,110 @@ TEST(SceneFiles, RoundTripThroughJson) {
   EXPECT_DOUBLE_EQ(again.params.particle_count, scene.params.particle_count);
 }
 
+// Solid bodies (docs/design.md, "Solid bodies"): each shape read with its pose, and every bad
+// body refused with the field named.
+class SceneBodies : public ::testing::Test {
+ protected:
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("sph_scene_bodies_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir / "meshes"); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  }
+  // A closed tetrahedron, and one with a face missing.
+  void write_meshes() {
+    const std::string v = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n";
+    write("meshes/tetra.obj", v + "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    write("meshes/open.obj", v + "f 1 3 2\nf 1 2 4\nf 1 4 3\n");
+    write("meshes/flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    write("meshes/notes.stl", "these are not triangles\n");
+  }
+  std::string scene_file(const std::string& bodies) {
+    return write("scene.json", std::string("{\"name\": \"scene\", ") + kBlock +
+                                   ", \"bodies\": [" + bodies + "]}");
+  }
+  std::string file_error(const std::string& bodies) {
+    try {
+      sph::load_scene_file(scene_file(bodies));
+    } catch (const sph::SceneError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(SceneBodies, ShapesAndPoses) {
+  write_meshes();
+  const sph::SceneDesc scene = sph::load_scene_file(scene_file(R"(
+      {"shape": "box", "half_extents": [0.1, 0.05, 0.1], "position": [0.2, -0.3, 0],
+       "axis": [0, 0, 1], "angle_degrees": 90},
+      {"shape": "sphere", "radius": 0.1, "scale": 1.5},
+      {"shape": "capsule", "radius": 0.05, "half_length": 0.1, "kind": "static"},
+      {"shape": "mesh", "mesh": "meshes/tetra.obj", "position": [0.1, 0.1, 0.1]})"));
+  ASSERT_EQ(scene.bodies.size(), 4u);
+  const sph::BodyDesc& box = scene.bodies[0];
+  EXPECT_EQ(box.shape, sph::BodyShape::box);
+  EXPECT_EQ(box.kind, sph::BodyKind::fixed);
+  EXPECT_TRUE(box.half_extents.isApprox(Eigen::Vector3f(0.1f, 0.05f, 0.1f)));
+  EXPECT_TRUE(box.position.isApprox(Eigen::Vector3f(0.2f, -0.3f, 0)));
+  // 90 degrees about z takes x to y.
+  EXPECT_TRUE((box.orientation * Eigen::Vector3f::UnitX()).isApprox(Eigen::Vector3f::UnitY(), 1e-5f));
+  EXPECT_FLOAT_EQ(scene.bodies[1].scale, 1.5f);
+  EXPECT_FLOAT_EQ(scene.bodies[1].radius, 0.1f);
+  EXPECT_FLOAT_EQ(scene.bodies[2].half_length, 0.1f);
+  const sph::BodyDesc& mesh = scene.bodies[3];
+  ASSERT_TRUE(mesh.mesh);
+  EXPECT_EQ(mesh.mesh->triangles.size(), 4u);
+  EXPECT_EQ(std::filesystem::path(mesh.mesh_path), dir / "meshes/tetra.obj");
+  // And back through the wire form.
+  const sph::SceneDesc again = sph::scene_from_json(sph::scene_to_json(scene));
+  ASSERT_EQ(again.bodies.size(), 4u);
+  EXPECT_TRUE(again.bodies[0].orientation.isApprox(box.orientation, 1e-5f));
+  EXPECT_EQ(again.bodies[3].mesh->triangles.size(), 4u);
+}
+
+TEST_F(SceneBodies, BadBodiesNameTheField) {
+  write_meshes();
+  const auto expect = [&](const std::string& bodies, const std::string& says) {
+    const std::string e = file_error(bodies);
+    EXPECT_NE(e.find(says), std::string::npos) << bodies << " -> " << e;
+  };
+  expect(R"({"radius": 0.1})", "bodies[0].shape: missing");
+  expect(R"({"shape": "cone"})", "bodies[0].shape: unknown shape 'cone'");
+  expect(R"({"shape": "sphere"})", "bodies[0].radius: missing");
+  expect(R"({"shape": "sphere", "radius": 0})", "bodies[0].radius: must be a finite number > 0");
+  expect(R"({"shape": "sphere", "radius": -0.1})", "bodies[0].radius");
+  expect(R"({"shape": "sphere", "radius": "NaN"})", "bodies[0].radius: must be a finite");
+  expect(R"({"shape": "capsule", "radius": 0.1, "half_length": "NaN"})", "bodies[0].half_length");
+  expect(R"({"shape": "box", "half_extents": [0.1, 0, 0.1]})", "bodies[0].half_extents");
+  expect(R"({"shape": "box", "half_extents": [0.1, 0.1]})", "bodies[0].half_extents: expected 3");
+  expect(R"({"shape": "box", "half_extents": [0.1, 0.1, 0.1], "radius": 0.1})",
+         "bodies[0].radius: a box has no radius");
+  expect(R"({"shape": "sphere", "radius": 0.1, "scale": 0})", "bodies[0].scale");
+  expect(R"({"shape": "sphere", "radius": 0.1, "density": 0})", "bodies[0].density");
+  expect(R"({"shape": "sphere", "radius": 0.1, "density": "NaN"})", "bodies[0].density");
+  expect(R"({"shape": "sphere", "radius": 0.1, "axis": [0, 0, 0], "angle_degrees": 10})",
+         "bodies[0].axis");
+  expect(R"({"shape": "sphere", "radius": 0.1, "position": [0.45, 0, 0]})",
+         "bodies[0]: the sphere at [0.45, 0, 0] reaches outside the box");
+  expect(R"({"shape": "box", "half_extents": [0.1, 0.1, 0.1]},
+            {"shape": "box", "half_extents": [0.1, 0.1, 0.1], "position": [0, -0.45, 0]})",
+         "bodies[1]: the box");
+  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "dynamic", "density": 500})",
+         "bodies[0].kind: 'dynamic' bodies are not supported yet");
+  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "kinematic"})", "not supported yet");
+  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "floating"})", "bodies[0].kind: unknown");
+  expect(R"({"shape": "mesh"})", "bodies[0].mesh: missing");
+  expect(R"({"shape": "mesh", "mesh": "meshes/none.stl"})", "bodies[0].mesh:");
+  expect(R"({"shape": "mesh", "mesh": "meshes/none.stl"})", "cannot open the mesh file");
+  expect(R"({"shape": "mesh", "mesh": "meshes/open.obj"})", "not closed");
+  expect(R"({"shape": "mesh", "mesh": "meshes/flat.obj"})", "no triangles");
+  expect(R"({"shape": "mesh", "mesh": "meshes/notes.stl"})", "not an STL file");
+  expect(R"({"shape": "mesh", "mesh": "scene.json"})", "not a mesh file");
+  expect(R"({"shape": "mesh", "mesh": "meshes/tetra.obj", "scale": 20})", "outside the box");
+}
+
 }  // namespace
+

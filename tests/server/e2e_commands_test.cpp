@@ -156,6 +156,17 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   expect_error(client.set({{"particle_count", 20000}}), v1::RESOURCE_LIMIT, "memory limit");
   expect_error(client.load_scene_json("{\"name\": \"broken\", "), v1::BAD_SCENE, "scene");
   expect_error(client.load_scene_json("{\"name\": \"empty\"}"), v1::BAD_SCENE, "scene");
+  // Bad solid bodies (scene_loader.cpp): refused with the field named, the old scene kept.
+  const std::string fluid = R"("blocks": [{"min": [-0.5, -0.5, -0.5], "max": [0, 0, 0]}])";
+  expect_error(client.load_scene_json("{" + fluid +
+                                      R"(, "bodies": [{"shape": "sphere", "radius": 0}]})"),
+               v1::BAD_SCENE, "bodies[0].radius");
+  expect_error(client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "box",
+      "half_extents": [0.1, 0.1, 0.1]}, {"shape": "mesh", "mesh": "/nonexistent/m.stl"}]})"),
+               v1::BAD_SCENE, "bodies[1].mesh");
+  expect_error(client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "sphere",
+      "radius": 0.1, "position": [0.45, 0, 0]}]})"),
+               v1::BAD_SCENE, "outside the box");
   expect_error(client.step(5), v1::BAD_STATE, "pause");
   v1::Command empty;  // no command kind: what a newer client's unknown command looks like
   expect_error(client.send(empty), v1::UNKNOWN_COMMAND, "unknown");
