@@ -42,6 +42,17 @@ TEST(SceneFiles, EveryShippedSceneLoads) {
   EXPECT_GE(count, 4);  // dam break, drop into pool, still water, droplet at least
 }
 
+TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
+  const auto box = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/dam_break_obstacle.json");
+  ASSERT_EQ(box.bodies.size(), 1u);
+  EXPECT_EQ(box.bodies[0].shape, sph::BodyShape::box);
+  const auto mesh =
+      sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/dam_break_mesh_obstacle.json");
+  ASSERT_EQ(mesh.bodies.size(), 1u);
+  ASSERT_TRUE(mesh.bodies[0].mesh);
+  EXPECT_EQ(mesh.bodies[0].mesh->triangles.size(), 256u);  // scenes/meshes/torus.stl
+}
+
 TEST(SceneFiles, ParametersAndDefaults) {
   auto scene = sph::scene_from_json(scene_with(R"("parameters": {"viscosity": 2.5})"));
   EXPECT_DOUBLE_EQ(scene.params.viscosity, 2.5);

@@ -1,4 +1,5 @@
 // sph-run: steps the simulation without any network and prints its progress.
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -57,8 +58,14 @@ int main(int argc, char** argv) {
     std::printf("%8s %9s %10s %4s %10s %10s %9s %9s %6s %5s%s\n", "frame", "time_s", "dt_s", "sub",
                 "rho_err", "rho_errmax", "vmax_m/s", "ms/step", "guard", "out",
                 dfsph ? "  it_div it_rho  err_div  err_rho capped" : "");
+    int inside_max = 0;
+    long projections = 0;
+    double deepest = 0;
     for (long k = 0; (steps > 0 && k < steps) || (steps == 0 && sim.time() < seconds); ++k) {
       const sph::StepStats& s = sim.step();
+      inside_max = std::max(inside_max, s.body_inside);
+      projections += s.body_corrections;
+      deepest = std::max(deepest, s.body_penetration_max);
       if (sim.frame() % every == 0) {
         std::printf("%8llu %9.4f %10.3g %4d %10.4f %10.4f %9.4f %9.2f %6llu %5d",
                     (unsigned long long)sim.frame(), sim.time(), s.dt / s.substeps, s.substeps,
@@ -71,6 +78,16 @@ int main(int argc, char** argv) {
         std::printf("\n");
       }
     }
+    // Solid bodies (docs/design.md, "Solid bodies"): the fluid kept out of them, and the last
+    // sub-step's pressure force on each.
+    for (std::size_t b = 0; b < sim.body_forces().size(); ++b) {
+      const Eigen::Vector3f f = sim.body_forces()[b].force;
+      std::printf("body %zu (%s): force [%.4g, %.4g, %.4g] N\n", b,
+                  std::string(sph::to_string(scene.bodies[b].shape)).c_str(), f.x(), f.y(), f.z());
+    }
+    if (!scene.bodies.empty())
+      std::printf("bodies: most particles inside after a step %d, projections %ld, deepest %.3g d\n",
+                  inside_max, projections, deepest / sim.spacing());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sph-run: %s\n", e.what());
     return 1;
