@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -195,6 +196,17 @@ double enclosed_volume(const TriangleMesh& mesh) {
 }
 
 TriangleMesh read_mesh_file(const std::string& path) {
+  // Scenes come over the wire too: only a regular file of bounded size is read (not a device or
+  // a pipe that never ends).
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw MeshError(path + ": cannot open the mesh file (does it exist?)");
+  if (!std::filesystem::is_regular_file(status))
+    throw MeshError(path + ": not a mesh file (not a regular file)");
+  if (std::filesystem::file_size(path, ec) > kMaxMeshFileBytes || ec)
+    throw MeshError(path + ": the mesh file is larger than " +
+                    std::to_string(kMaxMeshFileBytes >> 20) + " MiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeshError(path + ": cannot open the mesh file (does it exist?)");
   std::ostringstream bytes;

@@ -143,6 +143,8 @@ TEST(MeshIo, BadMeshesAreRefusedWithTheReason) {
   EXPECT_NE(e.find("not a mesh file"), std::string::npos) << e;
   e = mesh_error(dir.write("range.obj", "v 0 0 0\nf 1 2 3\n"));
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  e = mesh_error("/dev/zero");  // never ends: refused before reading
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
   e = mesh_error("/nonexistent/mesh.stl");
   EXPECT_NE(e.find("cannot open"), std::string::npos) << e;
   // Two cubes sharing an edge's direction: not a simple closed surface.

@@ -2,6 +2,7 @@
 // binary) and checked to be closed, so that they have an inside.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,9 @@ class MeshError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The largest mesh file read_mesh_file reads (a million triangles of binary STL is 50 MB).
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(64) << 20;
 
 // Reads a mesh by its extension (.obj, .stl; either case). STL: binary when the file's size is
 // 84 + 50 n for the n triangles its header gives, else ASCII ("solid ... facet ... vertex").
