@@ -98,8 +98,8 @@ BodyDesc body_from_message(const v1::Body& b, const std::string& field,
   if (!std::isfinite(b.angle_degrees()))
     throw SceneError(field + ".angle_degrees: must be a finite number, got " +
                      number(b.angle_degrees()));
-  body.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(
-      float(b.angle_degrees() * std::numbers::pi / 180.0), axis.normalized()));
+  body.orientation = Eigen::Quaternionf(
+      Eigen::AngleAxisf(float(b.angle_degrees() * std::numbers::pi / 180.0), axis.normalized()));
   body.scale = b.has_scale() ? positive(b.scale(), field + ".scale", "") : 1.0f;
   if (b.has_density()) body.density = positive(b.density(), field + ".density", " kg/m^3");
   body.velocity = vec3(b.velocity(), field + ".velocity", Eigen::Vector3f::Zero());

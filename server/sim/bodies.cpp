@@ -104,7 +104,8 @@ BodyGeometry::BodyGeometry(const BodyDesc& body, float step) : shape_(body.shape
       for (int k = 0; k < dims_.z(); ++k)
         for (int j = 0; j < dims_.y(); ++j)
           for (int i = 0; i < dims_.x(); ++i) {
-            const Eigen::Vector3f p = origin_ + step_ * Eigen::Vector3f(float(i), float(j), float(k));
+            const Eigen::Vector3f p =
+                origin_ + step_ * Eigen::Vector3f(float(i), float(j), float(k));
             grid_[std::size_t(i + dims_.x() * (j + dims_.y() * k))] =
                 mesh_signed_distance(mesh, s, p);
           }
@@ -248,7 +249,8 @@ void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
     for (std::size_t b = 0; b < geometry_.size() && !inside; ++b) {
       const bool on_lattice = pose_[b].rotation.isIdentity(1e-6f);
       const float clearance = on_lattice ? 0.0f : 0.5f * spacing;
-      const Eigen::Vector3f local = pose_[b].rotation.transpose() * (position[i] - pose_[b].position);
+      const Eigen::Vector3f local =
+          pose_[b].rotation.transpose() * (position[i] - pose_[b].position);
       inside = geometry_[b].distance(local) < clearance;
     }
     if (inside) continue;
@@ -362,32 +364,33 @@ void Bodies::mueller_boundary(StageContext& ctx) {
   std::vector<std::uint32_t> touched;
   const std::vector<float> uncorrected(ps.density);  // the fluid-only sums
   for (int pass = 0; pass < kPasses; ++pass) {
-  for (const std::uint32_t j : touched) ps.density[j] = uncorrected[j];
-  touched.clear();
-  for (std::ptrdiff_t q = 0; q < count; ++q) {
-    const std::uint32_t s = slots[std::size_t(q)];
-    const std::uint32_t particle = placed_[gh.source[s] & ~WallGhosts::kBodyEntry];
-    const float extra = m * w.value_coef * compression_[particle];
-    if (extra == 0) continue;
-    fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
-               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
-                 ps.density[j] += extra * w.shape(r2);
-                 touched.push_back(j);
-               });
-  }
-  for (const std::uint32_t j : touched) {
-    float p = k * (ps.density[j] - rho0);
-    if (clamp && p < 0) p = 0;
-    ps.pressure[j] = p;
-    f.inv_density[j] = 1 / ps.density[j];
-    f.pressure_density[j] = p / ps.density[j];
-  }
-  if (!touched.empty()) gh.copy_from_sources(f);  // the walls' images of the corrected fluid
-  extrapolate();
-  for (std::ptrdiff_t q = 0; q < count; ++q) {
-    const std::uint32_t s = slots[std::size_t(q)];
-    compression_[placed_[gh.source[s] & ~WallGhosts::kBodyEntry]] = rhob[std::size_t(q)] / rho0 - 1;
-  }
+    for (const std::uint32_t j : touched) ps.density[j] = uncorrected[j];
+    touched.clear();
+    for (std::ptrdiff_t q = 0; q < count; ++q) {
+      const std::uint32_t s = slots[std::size_t(q)];
+      const std::uint32_t particle = placed_[gh.source[s] & ~WallGhosts::kBodyEntry];
+      const float extra = m * w.value_coef * compression_[particle];
+      if (extra == 0) continue;
+      fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
+                 [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+                   ps.density[j] += extra * w.shape(r2);
+                   touched.push_back(j);
+                 });
+    }
+    for (const std::uint32_t j : touched) {
+      float p = k * (ps.density[j] - rho0);
+      if (clamp && p < 0) p = 0;
+      ps.pressure[j] = p;
+      f.inv_density[j] = 1 / ps.density[j];
+      f.pressure_density[j] = p / ps.density[j];
+    }
+    if (!touched.empty()) gh.copy_from_sources(f);  // the walls' images of the corrected fluid
+    extrapolate();
+    for (std::ptrdiff_t q = 0; q < count; ++q) {
+      const std::uint32_t s = slots[std::size_t(q)];
+      compression_[placed_[gh.source[s] & ~WallGhosts::kBodyEntry]] =
+          rhob[std::size_t(q)] / rho0 - 1;
+    }
   }
   std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
 #pragma omp parallel for schedule(dynamic, 64)

@@ -105,8 +105,8 @@ class Bodies {
   const std::vector<BodyForce>& forces() const { return forces_; }
 
   struct Contact {
-    int corrected = 0;       // fluid particles put back out of a body
-    float deepest = 0;       // how far inside the deepest was, m
+    int corrected = 0;  // fluid particles put back out of a body
+    float deepest = 0;  // how far inside the deepest was, m
   };
   // The safety net after the walls' collision (see above).
   Contact enforce(const Container& box, Particles& particles) const;
@@ -120,12 +120,12 @@ class Bodies {
   };
   std::vector<BodyGeometry> geometry_;
   std::vector<Pose> pose_;
-  std::vector<Eigen::Vector3f> local_;       // boundary particles, body frame
-  std::vector<std::uint32_t> body_of_;       // per boundary particle
-  std::vector<float> compression_;           // per boundary particle: rho_b / rho0 - 1, last
-                                             // sub-step (Müller's solver)
+  std::vector<Eigen::Vector3f> local_;  // boundary particles, body frame
+  std::vector<std::uint32_t> body_of_;  // per boundary particle
+  std::vector<float> compression_;      // per boundary particle: rho_b / rho0 - 1, last
+                                        // sub-step (Müller's solver)
   std::vector<Eigen::Vector3f> world_, world_velocity_;
-  std::vector<std::uint32_t> placed_;        // boundary particle of each entry of world_
+  std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
   Eigen::Vector3f omega_{0, 0, 0};
   Eigen::Matrix3f world_from_box_ = Eigen::Matrix3f::Identity();

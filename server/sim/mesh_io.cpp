@@ -170,8 +170,10 @@ void check_closed(TriangleMesh& mesh, const std::string& name) {
     for (int e = 0; e < 3; ++e) {
       const std::uint32_t a = t[std::size_t(e)], b = t[std::size_t((e + 1) % 3)];
       if (++directed[key(a, b)] > 1)
-        throw MeshError(name + ": the mesh is not consistently oriented or not a simple closed "
-                               "surface (edge " + std::to_string(a) + "-" + std::to_string(b) +
+        throw MeshError(name +
+                        ": the mesh is not consistently oriented or not a simple closed "
+                        "surface (edge " +
+                        std::to_string(a) + "-" + std::to_string(b) +
                         " appears twice in the same direction)");
     }
   for (const auto& [k, count] : directed) {

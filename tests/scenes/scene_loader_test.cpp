@@ -147,8 +147,8 @@ TEST(SceneFiles, RoundTripThroughJson) {
 // body refused with the field named.
 class SceneBodies : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("sph_scene_bodies_" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("sph_scene_bodies_" + std::to_string(::getpid()));
   void SetUp() override { std::filesystem::create_directories(dir / "meshes"); }
   void TearDown() override { std::filesystem::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
@@ -164,8 +164,8 @@ class SceneBodies : public ::testing::Test {
     write("meshes/notes.stl", "these are not triangles\n");
   }
   std::string scene_file(const std::string& bodies) {
-    return write("scene.json", std::string("{\"name\": \"scene\", ") + kBlock +
-                                   ", \"bodies\": [" + bodies + "]}");
+    return write("scene.json", std::string("{\"name\": \"scene\", ") + kBlock + ", \"bodies\": [" +
+                                   bodies + "]}");
   }
   std::string file_error(const std::string& bodies) {
     try {
@@ -192,7 +192,8 @@ TEST_F(SceneBodies, ShapesAndPoses) {
   EXPECT_TRUE(box.half_extents.isApprox(Eigen::Vector3f(0.1f, 0.05f, 0.1f)));
   EXPECT_TRUE(box.position.isApprox(Eigen::Vector3f(0.2f, -0.3f, 0)));
   // 90 degrees about z takes x to y.
-  EXPECT_TRUE((box.orientation * Eigen::Vector3f::UnitX()).isApprox(Eigen::Vector3f::UnitY(), 1e-5f));
+  EXPECT_TRUE(
+      (box.orientation * Eigen::Vector3f::UnitX()).isApprox(Eigen::Vector3f::UnitY(), 1e-5f));
   EXPECT_FLOAT_EQ(scene.bodies[1].scale, 1.5f);
   EXPECT_FLOAT_EQ(scene.bodies[1].radius, 0.1f);
   EXPECT_FLOAT_EQ(scene.bodies[2].half_length, 0.1f);
@@ -249,4 +250,3 @@ TEST_F(SceneBodies, BadBodiesNameTheField) {
 }
 
 }  // namespace
-

@@ -158,9 +158,9 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   expect_error(client.load_scene_json("{\"name\": \"empty\"}"), v1::BAD_SCENE, "scene");
   // Bad solid bodies (scene_loader.cpp): refused with the field named, the old scene kept.
   const std::string fluid = R"("blocks": [{"min": [-0.5, -0.5, -0.5], "max": [0, 0, 0]}])";
-  expect_error(client.load_scene_json("{" + fluid +
-                                      R"(, "bodies": [{"shape": "sphere", "radius": 0}]})"),
-               v1::BAD_SCENE, "bodies[0].radius");
+  expect_error(
+      client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "sphere", "radius": 0}]})"),
+      v1::BAD_SCENE, "bodies[0].radius");
   expect_error(client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "box",
       "half_extents": [0.1, 0.1, 0.1]}, {"shape": "mesh", "mesh": "/nonexistent/m.stl"}]})"),
                v1::BAD_SCENE, "bodies[1].mesh");

@@ -51,7 +51,8 @@ BodyDesc body_of(BodyShape shape) {
       b.mesh_path = "octahedron";
       b.scale = 0.08f;
       b.position.y() = -0.12f;
-      b.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f(1, 1, 0).normalized()));
+      b.orientation =
+          Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f(1, 1, 0).normalized()));
       break;
   }
   return b;
@@ -85,7 +86,9 @@ TEST_P(DamBreakOntoBody, NoFluidEverInsideTheBody) {
     ASSERT_EQ(s.body_inside, 0) << "at t = " << sim.time();
     EXPECT_EQ(s.particles_outside, 0);
     corrections += s.body_corrections;
-    if (std::getenv("VERBOSE") && s.body_corrections) std::printf("t %.3f corr %d deep %.3f d\n", sim.time(), s.body_corrections, s.body_penetration_max / d);
+    if (std::getenv("VERBOSE") && s.body_corrections)
+      std::printf("t %.3f corr %d deep %.3f d\n", sim.time(), s.body_corrections,
+                  s.body_penetration_max / d);
     deepest = std::max(deepest, s.body_penetration_max);
   }
   // The front reached the body: particles on the far side of its centre line.
@@ -99,18 +102,19 @@ TEST_P(DamBreakOntoBody, NoFluidEverInsideTheBody) {
   EXPECT_LT(deepest, 0.5 * d);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Shapes, DamBreakOntoBody,
-    ::testing::Values(Case{BodyShape::box, Solver::mueller2003}, Case{BodyShape::box, Solver::dfsph},
-                      Case{BodyShape::sphere, Solver::mueller2003},
-                      Case{BodyShape::sphere, Solver::dfsph},
-                      Case{BodyShape::capsule, Solver::mueller2003},
-                      Case{BodyShape::capsule, Solver::dfsph},
-                      Case{BodyShape::mesh, Solver::mueller2003},
-                      Case{BodyShape::mesh, Solver::dfsph}),
-    [](const ::testing::TestParamInfo<Case>& info) {
-      return std::string(to_string(info.param.shape)) + "_" + solver_name(info.param.solver);
-    });
+INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
+                         ::testing::Values(Case{BodyShape::box, Solver::mueller2003},
+                                           Case{BodyShape::box, Solver::dfsph},
+                                           Case{BodyShape::sphere, Solver::mueller2003},
+                                           Case{BodyShape::sphere, Solver::dfsph},
+                                           Case{BodyShape::capsule, Solver::mueller2003},
+                                           Case{BodyShape::capsule, Solver::dfsph},
+                                           Case{BodyShape::mesh, Solver::mueller2003},
+                                           Case{BodyShape::mesh, Solver::dfsph}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(to_string(info.param.shape)) + "_" +
+                                  solver_name(info.param.solver);
+                         });
 
 // A fixed box of 0.12 m submerged in still water, on the fluid's lattice (d = 0.02 m): the net
 // force of the fluid on it is the weight of the water it displaces (Archimedes), and the pressure
@@ -149,7 +153,8 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
     // The layer of fluid under the bottom face, away from its edges.
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const Eigen::Vector3f& x = ps.position[i];
-      if (std::abs(x.x()) < 0.04f && std::abs(x.z()) < 0.04f && std::abs(x.y() - (bottom - 0.5 * d)) < 0.5 * d) {
+      if (std::abs(x.x()) < 0.04f && std::abs(x.z()) < 0.04f &&
+          std::abs(x.y() - (bottom - 0.5 * d)) < 0.5 * d) {
         p += ps.pressure[i];
         expected += rho0 * g * (top - x.y());
         ++n;

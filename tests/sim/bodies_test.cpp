@@ -2,12 +2,12 @@
 // the boundary particles' sampling (bodies.h), and validate_scene's checks of bodies.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "bodies.h"
 #include "fluid_fill.h"
@@ -103,9 +103,9 @@ std::string mesh_error(const std::string& path) {
 
 TEST(MeshIo, AsciiAndBinaryStlAndObjGiveTheClosedUnitCube) {
   TempDir dir;
-  for (const std::string& path :
-       {dir.write("cube.stl", ascii_stl(cube_triangles())),
-        dir.write("cube_binary.STL", binary_stl(cube_triangles())), dir.write("cube.obj", kCubeObj)}) {
+  for (const std::string& path : {dir.write("cube.stl", ascii_stl(cube_triangles())),
+                                  dir.write("cube_binary.STL", binary_stl(cube_triangles())),
+                                  dir.write("cube.obj", kCubeObj)}) {
     SCOPED_TRACE(path);
     const TriangleMesh mesh = read_mesh_file(path);
     EXPECT_EQ(mesh.vertices.size(), 8u);  // STL's per-facet vertices welded
@@ -177,21 +177,22 @@ TEST(BodyGeometry, SignedDistancesOfTheShapes) {
   mesh.shape = BodyShape::mesh;
   auto cube = std::make_shared<TriangleMesh>();
   for (const Tri& t : cube_triangles())
-    for (const auto* p : {&t.a, &t.b, &t.c}) cube->vertices.push_back(*p - Eigen::Vector3f::Constant(0.5f));
+    for (const auto* p : {&t.a, &t.b, &t.c})
+      cube->vertices.push_back(*p - Eigen::Vector3f::Constant(0.5f));
   for (std::uint32_t k = 0; k < 12; ++k) cube->triangles.push_back({3 * k, 3 * k + 1, 3 * k + 2});
   mesh.mesh = cube;
   mesh.scale = 0.2f;
   const BodyGeometry m(mesh, 0.005f);
-  for (const Eigen::Vector3f p : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.09f, 0.02f, 0),
-                                  Eigen::Vector3f(0.12f, 0.03f, -0.05f),
-                                  Eigen::Vector3f(0.3f, 0, 0)}) {
+  for (const Eigen::Vector3f p :
+       {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.09f, 0.02f, 0),
+        Eigen::Vector3f(0.12f, 0.03f, -0.05f), Eigen::Vector3f(0.3f, 0, 0)}) {
     SCOPED_TRACE(p.transpose());
     EXPECT_NEAR(m.distance(p), mesh_signed_distance(*cube, 0.2f, p), 0.004f);
-    EXPECT_NEAR(m.distance(p), BodyGeometry(BodyDesc{.shape = BodyShape::box,
-                                                     .half_extents = {0.1f, 0.1f, 0.1f}},
-                                            0)
-                                   .distance(p),
-                0.004f);
+    EXPECT_NEAR(
+        m.distance(p),
+        BodyGeometry(BodyDesc{.shape = BodyShape::box, .half_extents = {0.1f, 0.1f, 0.1f}}, 0)
+            .distance(p),
+        0.004f);
   }
 }
 
@@ -247,17 +248,20 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
       if (j != i) nearest = std::min(nearest, (in_sphere[i] - in_sphere[j]).norm());
     EXPECT_NEAR(nearest, d, 1e-5f);
   }
-  const double shell = 4.0 / 3.0 * 3.14159265 * (std::pow(r, 3) - std::pow(r - h, 3)) / std::pow(d, 3);
+  const double shell =
+      4.0 / 3.0 * 3.14159265 * (std::pow(r, 3) - std::pow(r - h, 3)) / std::pow(d, 3);
   EXPECT_NEAR(double(in_sphere.size()), shell, 0.15 * shell);
   // The fluid lattice loses exactly the points inside the bodies.
   FluidLattice fluid = fill_fluid(scene, 8000);
   const std::size_t before = fluid.position.size();
   bodies.remove_fluid_inside(fluid.position, fluid.velocity, d);
-  EXPECT_EQ(before - fluid.position.size(), 6u * 10u * 6u + [&] {
-    std::size_t inside = 0;
-    for (const auto& p : fill_fluid(scene, 8000).position) inside += (p - sphere.position).norm() < r;
-    return inside;
-  }());
+  EXPECT_EQ(
+      before - fluid.position.size(), 6u * 10u * 6u + [&] {
+        std::size_t inside = 0;
+        for (const auto& p : fill_fluid(scene, 8000).position)
+          inside += (p - sphere.position).norm() < r;
+        return inside;
+      }());
 }
 
 TEST(BodyValidation, ErrorsNameTheField) {

@@ -1,6 +1,6 @@
 // sph-run: steps the simulation without any network and prints its progress.
-#include <algorithm>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
                   std::string(sph::to_string(scene.bodies[b].shape)).c_str(), f.x(), f.y(), f.z());
     }
     if (!scene.bodies.empty())
-      std::printf("bodies: most particles inside after a step %d, projections %ld, deepest %.3g d\n",
-                  inside_max, projections, deepest / sim.spacing());
+      std::printf(
+          "bodies: most particles inside after a step %d, projections %ld, deepest %.3g d\n",
+          inside_max, projections, deepest / sim.spacing());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sph-run: %s\n", e.what());
     return 1;
