@@ -20,6 +20,10 @@
 #include <span>
 #include <vector>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace sph {
 
 class NeighbourList {
@@ -54,9 +58,23 @@ class NeighbourList {
       const std::uint32_t padded = (count + kPadding - 1) / kPadding * kPadding;
       if (used_ + padded > capacity_) grow(used_ + padded);
       std::uint32_t* dst = storage_.get() + used_;
+#if defined(__AVX2__)
+      // Whole 8-entry blocks by vector moves, the last one blended with the padding: GCC turns
+      // the plain loop into a call to memmove, which cost 7% of a 50k sub-step (perf, sph-bench).
+      static_assert(kPadding == 8);
+      const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+      const __m256i pad = _mm256_set1_epi32(int(dummy_));
+      for (std::uint32_t q = 0; q < padded; q += kPadding) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + q));
+        const __m256i beyond = _mm256_cmpgt_epi32(_mm256_add_epi32(lane, _mm256_set1_epi32(int(q))),
+                                                  _mm256_set1_epi32(int(count) - 1));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + q), _mm256_blendv_epi8(v, pad, beyond));
+      }
+#else
       for (std::uint32_t q = 0; q < padded; q += kPadding)
         for (std::uint32_t u = 0; u < kPadding; ++u) dst[q + u] = src[q + u];
       for (std::uint32_t q = count; q < padded; ++q) dst[q] = dummy_;
+#endif
       offset_[i] = std::uint32_t(used_);
       count_[i] = count;
       thread_[i] = thread_index_;
