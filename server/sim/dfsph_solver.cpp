@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 namespace sph {
 namespace {
@@ -43,90 +44,105 @@ constexpr double kSparseFraction = 0.6;
 // particles a parallel region's start and barrier cost more than the pass.
 constexpr std::ptrdiff_t kParallelBelow = 4000;
 
-// The pair geometry every loop shares: with d = x_i - x_j and r^2 = |d|^2,
-//   m grad W_ij = G s(r^2) d,  G = m gradient_coef,  s = CubicSplineKernel::slope(r^2),
-// written branch-free for the vector loops.
-struct PairShape {
-  float h2, inv_h;
-  explicit PairShape(const CubicSplineKernel& w) : h2(w.h2), inv_h(w.inv_h) {}
-  float operator()(float r2) const {
-    const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
-    const float s = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
-    return r2 < h2 ? s : 0.0f;
-  }
-};
+// Where the lists' padding entry sits (neighbour_list.h: dummy()): r^2 ~ 3e30, finite and far
+// beyond h^2.
+constexpr float kFarAway = 1e15f;
 
-// Columns of the positions and velocities of fluid and ghosts.
-std::array<Column, 6> position_velocity(const FluidFields& f, const FluidFields& g) {
-  using F = FluidFields;
-  return {column(f, g, &F::x),  column(f, g, &F::y),  column(f, g, &F::z),
-          column(f, g, &F::vx), column(f, g, &F::vy), column(f, g, &F::vz)};
-}
-
-// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), from fields.v* and
-// the ghosts' velocities, over the sub-step's pairs. Returns the sum of each(i, D rho_i/Dt).
-template <class Each>
-double density_rate(StageContext& ctx, const PairList& pl, Each&& each) {
+// The velocities over the lists' index space, from fields.v* and the ghosts' (after every change
+// of either).
+void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
+  const std::ptrdiff_t total = n + std::ptrdiff_t(ctx.ghosts.size());
+  for (auto* v : {&df.uvx, &df.uvy, &df.uvz}) v->resize(std::size_t(total) + 1);
+#pragma omp parallel for schedule(static) if (total > 20000)
+  for (std::ptrdiff_t k = 0; k < total; ++k) {
+    const bool fluid = k < n;
+    const std::size_t j = std::size_t(fluid ? k : k - n);
+    df.uvx[std::size_t(k)] = fluid ? f.vx[j] : g.vx[j];
+    df.uvy[std::size_t(k)] = fluid ? f.vy[j] : g.vy[j];
+    df.uvz[std::size_t(k)] = fluid ? f.vz[j] : g.vz[j];
+  }
+  df.uvx.back() = df.uvy.back() = df.uvz.back() = 0;
+}
+
+constexpr std::uint32_t kB = PairList::kBlock;
+
+// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), over the sub-step's
+// pairs (fluid and ghosts; the particle itself and the padding add zero). Returns the sum of
+// each(i, D rho_i/Dt).
+template <class Each>
+double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
+  const PairList& pl = df.pairs;
+  const float *vx = df.uvx.data(), *vy = df.uvy.data(), *vz = df.uvz.data();
+  const std::uint32_t* js = pl.j.data();
+  const float *gx = pl.gx.data(), *gy = pl.gy.data(), *gz = pl.gz.data();
+  const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
   double total = 0;
 #pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
+    const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    float lanes[kB] = {};
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+#pragma omp simd
+      for (std::uint32_t u = 0; u < kB; ++u) {
+        const std::uint32_t j = js[k + u];
+        lanes[u] += (vxi - vx[j]) * gx[k + u] + (vyi - vy[j]) * gy[k + u] +
+                    (vzi - vz[j]) * gz[k + u];
+      }
+    }
     float sum = 0;
-    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
-#pragma omp simd reduction(+ : sum)
-    for (std::uint32_t k = a; k < b; ++k) {
-      const std::uint32_t j = pl.j[k];
-      sum += (vxi - f.vx[j]) * pl.gx[k] + (vyi - f.vy[j]) * pl.gy[k] + (vzi - f.vz[j]) * pl.gz[k];
-    }
-#pragma omp simd reduction(+ : sum)
-    for (std::uint32_t k = b; k < e; ++k) {
-      const std::uint32_t j = pl.j[k];
-      sum += (vxi - g.vx[j]) * pl.gx[k] + (vyi - g.vy[j]) * pl.gy[k] + (vzi - g.vz[j]) * pl.gz[k];
-    }
+    for (const float l : lanes) sum += l;
     total += each(std::uint32_t(i), sum);
   }
   return total;
 }
 
 // v_i -= sum_j m (q_i + q_j) grad W_ij with q = kappa dt / rho (2017, eq. 9 with the dt taken
-// into q), over fluid and ghosts (ghost_q: their source's q).
+// into q), over fluid and ghosts (a ghost's q is its source's), into fields.v*.
 void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const PairList& pl = df.pairs;
+  const float* q = df.q.data();
+  const std::uint32_t* js = pl.j.data();
+  const float *gx = pl.gx.data(), *gy = pl.gy.data(), *gz = pl.gz.data();
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
 #pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float qi = df.q[i];
-    float ax = 0, ay = 0, az = 0;
-    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
-#pragma omp simd reduction(+ : ax, ay, az)
-    for (std::uint32_t k = a; k < b; ++k) {
-      const float w = qi + df.q[pl.j[k]];
-      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
+    const float qi = q[i];
+    float ax[kB] = {}, ay[kB] = {}, az[kB] = {};
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+#pragma omp simd
+      for (std::uint32_t u = 0; u < kB; ++u) {
+        const float w = qi + q[js[k + u]];
+        ax[u] += w * gx[k + u], ay[u] += w * gy[k + u], az[u] += w * gz[k + u];
+      }
     }
-#pragma omp simd reduction(+ : ax, ay, az)
-    for (std::uint32_t k = b; k < e; ++k) {
-      const float w = qi + df.ghost_q[pl.j[k]];
-      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
-    }
-    f.vx[i] -= ax;
-    f.vy[i] -= ay;
-    f.vz[i] -= az;
+    float sx = 0, sy = 0, sz = 0;
+    for (std::uint32_t u = 0; u < kB; ++u) sx += ax[u], sy += ay[u], sz += az[u];
+    f.vx[i] -= sx;
+    f.vy[i] -= sy;
+    f.vz[i] -= sz;
   }
 }
 
 void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const WallGhosts& gh = ctx.ghosts;
-  df.ghost_q.resize(gh.size());
+  const std::size_t fluid = ctx.fields.x.size();
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k < n; ++k) df.ghost_q[k] = df.q[gh.source[k]];
+  for (std::ptrdiff_t k = 0; k < n; ++k) df.q[fluid + std::size_t(k)] = df.q[gh.source[k]];
 }
 
-void velocities_to_fields(StageContext& ctx) {
+// After a velocity correction: the ghosts' images of the new velocities (free slip: the solves'
+// constraint), and the velocities over the index space.
+void refresh_images(StageContext& ctx, DfsphFields& df) {
+  ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+  unify_velocities(ctx, df);
+}
+
+void velocities_to_fields(StageContext& ctx, DfsphFields& df) {
   const Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
@@ -136,7 +152,7 @@ void velocities_to_fields(StageContext& ctx) {
     f.vy[i] = ps.velocity[i].y();
     f.vz[i] = ps.velocity[i].z();
   }
-  ctx.ghosts.refresh_velocities(f, ctx.box, 1.0f);
+  refresh_images(ctx, df);
 }
 
 void fields_to_velocities(StageContext& ctx) {
@@ -179,7 +195,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     if (any) {
       spread_q_to_ghosts(ctx, df);
       correct_velocities(ctx, df);
-      ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+      refresh_images(ctx, df);
     }
   } else {
     std::fill(kappa.begin(), kappa.end(), 0.0f);
@@ -187,7 +203,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   float omega = kRelaxation;
   double last_error = std::numeric_limits<double>::infinity();
   for (;;) {
-    const double sum = density_rate(ctx, df.pairs, [&](std::uint32_t i, float rate) {
+    const double sum = density_rate(ctx, df, [&](std::uint32_t i, float rate) {
       const float s = measure(i, rate);
       df.source[i] = s;
       return s > 0 || kappa[i] > 0 ? double(std::abs(s)) : 0.0;
@@ -209,7 +225,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     spread_q_to_ghosts(ctx, df);
     correct_velocities(ctx, df);
-    ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+    refresh_images(ctx, df);
     ++result.iterations;
   }
   return result;
@@ -217,110 +233,114 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 
 }  // namespace
 
-void compute_density(StageContext& ctx, const CubicSplineKernel& w) {
+void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
+  if (ctx.neighbours == nullptr)
+    throw std::logic_error("dfsph compute_density: the StageContext has no NeighbourList");
+  if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
+  const NeighbourList& lists = *ctx.neighbours;
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
+  // The lists' index space in one array per axis; the dummy far from every particle, so that the
+  // padding drops out by r < h like any pair beyond h.
+  df.ux.resize(std::size_t(n + ghosts + 1));
+  df.uy.resize(df.ux.size());
+  df.uz.resize(df.ux.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
+    const bool fluid = k < n;
+    const std::size_t j = std::size_t(fluid ? k : k - n);
+    df.ux[std::size_t(k)] = fluid ? f.x[j] : g.x[j];
+    df.uy[std::size_t(k)] = fluid ? f.y[j] : g.y[j];
+    df.uz[std::size_t(k)] = fluid ? f.z[j] : g.z[j];
+  }
+  df.ux.back() = df.uy.back() = df.uz.back() = kFarAway;
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
-  const FluidFields& g = ctx.ghosts.fields;
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    const auto [cx, cy, cz] =
-        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
-                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
-                              column(f, g, &FluidFields::z)});
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float sum = 0;
+  const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::uint32_t* js = lists.padded(std::uint32_t(i));
+    const std::uint32_t count = lists.padded_count(std::uint32_t(i));
+    const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+    float sum = 0;
 #pragma omp simd reduction(+ : sum)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float q = std::sqrt(r2) * inv_h, t = 1 - q;
-        const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
-        sum += r2 < h2 ? wq : 0.0f;
-      }
-      const float rho = scale * sum;  // > 0: the particle itself always counts
-      ps.density[i] = rho;
-      f.inv_density[i] = 1.0f / rho;
-      f.pressure_density[i] = 0;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t j = js[k];
+      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      const float q = std::sqrt(r2) * inv_h, t = 1 - q;
+      const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
+      sum += r2 < h2 ? wq : 0.0f;
     }
-  });
+    const float rho = scale * sum;  // > 0: the particle itself always counts
+    ps.density[i] = rho;
+    f.inv_density[i] = 1.0f / rho;
+    f.pressure_density[i] = 0;
+  }
   ctx.ghosts.copy_from_sources(f);
 }
 
 void compute_alpha(StageContext& ctx, DfsphFields& df) {
   Particles& ps = ctx.particles;
   const FluidFields& f = ctx.fields;
-  const FluidFields& g = ctx.ghosts.fields;
-  const std::size_t n = ps.size();
+  const std::size_t n = ps.size(), ghosts = ctx.ghosts.size();
+  if (ctx.neighbours == nullptr || !ctx.neighbours->current() || df.ux.size() != n + ghosts + 1)
+    throw std::logic_error(
+        "compute_alpha: needs the sub-step's lists and positions (compute_density)");
+  const NeighbourList& lists = *ctx.neighbours;
   df.resize(n);
-  velocities_to_fields(ctx);
-  const PairShape shape(ctx.kernels.cubic);
+  df.q.assign(n + ghosts + 1, 0.0f);
+  velocities_to_fields(ctx, df);
   const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
-  const float h2 = ctx.kernels.cubic.h2;
+  const float h2 = ctx.kernels.cubic.h2, inv_h = ctx.kernels.cubic.inv_h;
   const double ratio = ctx.params.support_ratio;
   const float sparse_below =
       float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
-  const NeighbourGrid& grid = ctx.grid;
-  const std::span<const std::uint32_t> ghost_starts = ctx.ghosts.cell_start;
   PairList& pl = df.pairs;
-  pl.start.assign(n + 1, 0);
-  pl.ghost_begin.resize(n);
-  const int cells = grid.cell_count();
-
-  // Count pass (fill = false): start[i + 1] = the pairs of i. Fill pass: the pairs from start[i],
-  // the fluid's first, and alpha from their gradients.
-  auto pass = [&](bool fill) {
-#pragma omp parallel for schedule(dynamic, 16)
-    for (int c = 0; c < cells; ++c) {
-      if (grid.cell_end(c) == grid.cell_begin(c)) continue;
-      const CellRanges ranges(grid, c, ghost_starts);
-      const auto& fr = ranges.fluid;
-      const auto& gr = ranges.ghost;
-      const int nf = ranges.fluid_count, ng = ranges.ghost_count;
-      for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
-        const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-        std::uint32_t k = fill ? pl.start[i] : 0;
-        float sx = 0, sy = 0, sz = 0, sq = 0;
-        auto visit = [&](const FluidFields& src, std::uint32_t j) {
-          const float dx = xi - src.x[j], dy = yi - src.y[j], dz = zi - src.z[j];
-          const float r2 = dx * dx + dy * dy + dz * dz;
-          if (!(r2 < h2)) return;
-          if (fill) {
-            const float w = G * shape(r2);
-            const float gx = w * dx, gy = w * dy, gz = w * dz;
-            pl.j[k] = j;
-            pl.gx[k] = gx, pl.gy[k] = gy, pl.gz[k] = gz;
-            sx += gx, sy += gy, sz += gz;
-            sq += gx * gx + gy * gy + gz * gz;
-          }
-          ++k;
-        };
-        for (int r = 0; r < nf; ++r)
-          for (std::uint32_t j = fr[r].begin; j < fr[r].end; ++j)
-            if (j != i) visit(f, j);
-        if (fill) pl.ghost_begin[i] = k;
-        for (int r = 0; r < ng; ++r)
-          for (std::uint32_t j = gr[r].begin; j < gr[r].end; ++j) visit(g, j);
-        if (!fill) {
-          pl.start[i + 1] = k;
-          continue;
-        }
-        // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
-        const float denominator = sx * sx + sy * sy + sz * sz + sq;
-        const std::uint32_t count = k - pl.start[i] + 1;  // the particle itself included
-        df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
-        df.sparse[i] = float(count) < sparse_below ? 1 : 0;
-      }
-    }
-  };
-  pass(false);
-  for (std::size_t i = 0; i < n; ++i) pl.start[i + 1] += pl.start[i];
+  pl.start.resize(n + 1);
+  pl.start[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    pl.start[i + 1] = pl.start[i] + lists.padded_count(std::uint32_t(i));
   const std::size_t pairs = pl.start[n];
   for (auto* v : {&pl.gx, &pl.gy, &pl.gz}) v->resize(pairs);
   pl.j.resize(pairs);
-  pass(true);
+  const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  const std::ptrdiff_t sn = std::ptrdiff_t(n);
+#pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
+  for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
+    const std::uint32_t i = std::uint32_t(ii);
+    const std::uint32_t* js = lists.padded(i);
+    const std::uint32_t padded = lists.padded_count(i);
+    const std::uint32_t base = pl.start[i];
+    std::uint32_t* out_j = pl.j.data() + base;
+    float *out_x = pl.gx.data() + base, *out_y = pl.gy.data() + base, *out_z = pl.gz.data() + base;
+    const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+    float sx = 0, sy = 0, sz = 0, sq = 0;
+#pragma omp simd reduction(+ : sx, sy, sz, sq)
+    for (std::uint32_t k = 0; k < padded; ++k) {
+      const std::uint32_t j = js[k];
+      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      // m grad W_ij = G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
+      // padding) and for the particle itself.
+      const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
+      const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
+      const float w = r2 < h2 && j != i ? G * slope : 0.0f;
+      const float gx = w * dx, gy = w * dy, gz = w * dz;
+      out_j[k] = j;
+      out_x[k] = gx, out_y[k] = gy, out_z[k] = gz;
+      sx += gx, sy += gy, sz += gz;
+      sq += gx * gx + gy * gy + gz * gz;
+    }
+    // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
+    const float denominator = sx * sx + sy * sy + sz * sz + sq;
+    const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
+    df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
+    df.sparse[i] = float(count) < sparse_below ? 1 : 0;
+  }
 }
 
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
@@ -342,7 +362,7 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                           int max_iterations, bool warm) {
   Particles& ps = ctx.particles;
-  velocities_to_fields(ctx);
+  velocities_to_fields(ctx, df);
   // kappa_i = (rho*_i - rho0) alpha_i / dt^2 (2015, eq. 12 of the 2017 paper's Algorithm 3), so
   // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
   const float rho0 = float(ctx.params.rest_density);

@@ -27,40 +27,49 @@ struct SolveResult {
   bool capped = false;  // stopped by the iteration cap above the tolerance
 };
 
-// The pairs of one sub-step, built once with alpha and used by every iteration of both solves
-// (their passes then read no positions and evaluate no kernel): particle i's neighbours within h
-// are [start[i], ghost_begin[i]) in the fluid and [ghost_begin[i], start[i + 1]) among the wall
-// ghosts, each with m grad W_ij (the particle itself is left out: its gradient is zero).
+// The pairs of one sub-step, built once with alpha from the sub-step's neighbour lists
+// (neighbour_list.h) and used by every iteration of both solves (their passes then read no
+// positions and evaluate no kernel). Particle i's pairs are [start[i], start[i + 1]): its padded
+// neighbour list as it is, kBlock entries at a time, with j in the lists' index space (fluid i,
+// wall ghost k as fluid_count + k, the padding's dummy) and m grad W_ij, which is zero for the
+// particle itself and the padding. Whole blocks let the passes run without a remainder loop.
 struct PairList {
-  std::vector<std::uint32_t> start, ghost_begin, j;
+  static constexpr std::uint32_t kBlock = NeighbourList::kPadding;
+  std::vector<std::uint32_t> start, j;
   std::vector<float> gx, gy, gz;
 };
 
-// Per-particle scratch of the solves, in grid order (refilled every sub-step).
+// Per-particle scratch of the solves, in grid order (refilled every sub-step). The arrays over
+// the lists' index space hold the fluid's n entries, then the ghosts', then the dummy's.
 struct DfsphFields {
   PairList pairs;
   std::vector<float> alpha;   // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
-  std::vector<float> q;       // this correction's kappa_i dt / rho_i (fluid); ghosts: ghost_q
-  std::vector<float> ghost_q;
   std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
+  // Over the index space: this correction's kappa_i dt / rho_i (a ghost: its source's; the
+  // dummy 0), the positions (the dummy far away) and the velocities (fields.v* and the ghosts'
+  // images; the dummy at rest).
+  std::vector<float> q;
+  std::vector<float> ux, uy, uz;
+  std::vector<float> uvx, uvy, uvz;
   void resize(std::size_t n) {
     alpha.resize(n);
     source.resize(n);
-    q.resize(n);
     sparse.resize(n);
   }
 };
 
 // rho_i = sum_j m W_ij with the cubic spline (kernels.h: CubicSplineKernel), over fluid and
 // ghosts; fills the particles' density and fields.inv_density (pressure_density 0: the solves
-// carry the pressure), and the ghosts' copies.
-void compute_density(StageContext& ctx, const CubicSplineKernel& w);
+// carry the pressure), and the ghosts' copies. Sums over the sub-step's neighbour lists
+// (ctx.neighbours, which must be set; built here when they are not current), which compute_alpha
+// and the viscosity of compute_forces read after it: one candidate pass per sub-step.
+void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df);
 
 // alpha_i = rho_i / (|sum_j m grad W_ij|^2 + sum_j |m grad W_ij|^2) (2015, eq. 11; the 2017
 // paper's factor without the rho_i), over fluid and ghost neighbours; 0 where the denominator
 // vanishes (a lone particle: no neighbour to push against). Builds the sub-step's PairList. Needs
-// density (compute_density) and fills fields.vx/vy/vz from the particles' velocities and the
+// density and the lists (compute_density) and fills fields.vx/vy/vz from the particles' velocities and the
 // ghosts' (free slip).
 void compute_alpha(StageContext& ctx, DfsphFields& df);
 

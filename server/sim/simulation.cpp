@@ -239,7 +239,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   const std::size_t n = particles.size();
 
   timed(s, Stage::neighbours, [&] { sort_by_cell(ctx); });
-  timed(s, Stage::density, [&] { compute_density(ctx, kernels.cubic); });
+  timed(s, Stage::density, [&] { compute_density(ctx, kernels.cubic, dfsph); });
 
   // The step (2017, Sect. 4.4): CFL on the largest speed, dt <= 0.4 d / v_max, and the distance
   // the last accelerations move a particle within 0.4 d; the viscous and surface tension limits

@@ -256,9 +256,14 @@ TEST(ServerCommands, BadSolverValuesAreRefusedAndDfsphKeepsStepping) {
     return m.particles() && m.particles()->revision() == good.state.revision();
   });
   ASSERT_TRUE(frame) << "no frame stepped with the new values";
-  const auto& st = frame->particles()->stats();
-  EXPECT_EQ(st.solver(), "dfsph");
-  EXPECT_GT(st.density_iterations() + st.divergence_iterations(), 0u);
+  EXPECT_EQ(frame->particles()->stats().solver(), "dfsph");
+  // Its solves do work: a frame's sub-steps can all meet the tolerances without a correction
+  // (the fluid as the switch found it), so some frame of the new values counts corrections.
+  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
+    if (!m.particles() || m.particles()->revision() != good.state.revision()) return false;
+    const auto& st = m.particles()->stats();
+    return st.solver() == "dfsph" && st.density_iterations() + st.divergence_iterations() > 0;
+  })) << "no DFSPH frame counted a correction";
   EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
     return m.particles() && m.particles()->frame() > frame->particles()->frame();
   })) << "the simulation stopped stepping under DFSPH";

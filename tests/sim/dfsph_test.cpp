@@ -38,7 +38,7 @@ struct Cluster : StageState {
         }
     StageContext c = ctx();
     sort_by_cell(c);
-    compute_density(c, kernels.cubic);
+    compute_density(c, kernels.cubic, df);
     compute_alpha(c, df);
   }
   // sum_j m (v_i - v_j) . grad W_ij by the scalar kernel, in double.

@@ -16,14 +16,6 @@ namespace sph {
 namespace {
 
 struct Corner : StageState {
-  NeighbourList lists;
-  std::vector<PairRecord> records;
-  StageContext ctx() {
-    StageContext c = StageState::ctx();
-    c.neighbours = &lists;
-    c.records = &records;
-    return c;
-  }
   // side^3 particles at spacing d = h/2 from the box's low corner, jittered by jitter * d (0.45:
   // some pairs closer than r* = 0.89 d), random velocities; a unit box, so the far walls are
   // out of reach.

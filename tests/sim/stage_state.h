@@ -22,6 +22,8 @@ struct StageState {
   Container box;
   WallGhosts ghosts;
   SurfaceFields surface;
+  NeighbourList lists;
+  std::vector<PairRecord> records;
   float mass = 0;
 
   // No surface tension calibration (weight 0): the tests that need it set their own.
@@ -39,7 +41,9 @@ struct StageState {
                         .ghosts = ghosts,
                         .surface = surface,
                         .surface_weight = 0,
-                        .surface_layer_length = 1};
+                        .surface_layer_length = 1,
+                        .neighbours = &lists,
+                        .records = &records};
   }
 };
 
