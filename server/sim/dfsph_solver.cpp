@@ -8,6 +8,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
+
 namespace sph {
 namespace {
 
@@ -69,6 +73,16 @@ void unify_velocities(StageContext& ctx, DfsphFields& df) {
 
 constexpr std::uint32_t kB = PairList::kBlock;
 
+#if defined(__AVX2__) && defined(__FMA__)
+static_assert(kB == 8, "one __m256 a block");
+// The sum of the 8 lanes.
+inline float lane_sum(__m256 v) {
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  const __m128 t = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(t, _mm_shuffle_ps(t, t, 1)));
+}
+#endif
+
 // source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), over the sub-step's
 // pairs (fluid and ghosts; the particle itself and the padding add zero). Returns the sum of
 // each(i, D rho_i/Dt).
@@ -83,6 +97,22 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
 #pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    // Explicit gathers: GCC's tuning for this CPU builds them from scalar loads and inserts, at
+    // about twice the cost (perf annotate of sph-bench --solver dfsph).
+    const __m256 xi = _mm256_set1_ps(vxi), yi = _mm256_set1_ps(vyi), zi = _mm256_set1_ps(vzi);
+    __m256 acc = _mm256_setzero_ps();
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+      const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
+      const __m256 dvx = _mm256_sub_ps(xi, _mm256_i32gather_ps(vx, j, 4));
+      const __m256 dvy = _mm256_sub_ps(yi, _mm256_i32gather_ps(vy, j, 4));
+      const __m256 dvz = _mm256_sub_ps(zi, _mm256_i32gather_ps(vz, j, 4));
+      acc = _mm256_fmadd_ps(dvx, _mm256_loadu_ps(gx + k), acc);
+      acc = _mm256_fmadd_ps(dvy, _mm256_loadu_ps(gy + k), acc);
+      acc = _mm256_fmadd_ps(dvz, _mm256_loadu_ps(gz + k), acc);
+    }
+    const float sum = lane_sum(acc);
+#else
     float lanes[kB] = {};
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
 #pragma omp simd
@@ -94,6 +124,7 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
     }
     float sum = 0;
     for (const float l : lanes) sum += l;
+#endif
     total += each(std::uint32_t(i), sum);
   }
   return total;
@@ -111,6 +142,18 @@ void correct_velocities(StageContext& ctx, const DfsphFields& df) {
 #pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const float qi = q[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    const __m256 q8 = _mm256_set1_ps(qi);
+    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps();
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+      const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
+      const __m256 w = _mm256_add_ps(q8, _mm256_i32gather_ps(q, j, 4));
+      ax = _mm256_fmadd_ps(w, _mm256_loadu_ps(gx + k), ax);
+      ay = _mm256_fmadd_ps(w, _mm256_loadu_ps(gy + k), ay);
+      az = _mm256_fmadd_ps(w, _mm256_loadu_ps(gz + k), az);
+    }
+    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az);
+#else
     float ax[kB] = {}, ay[kB] = {}, az[kB] = {};
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
 #pragma omp simd
@@ -121,6 +164,7 @@ void correct_velocities(StageContext& ctx, const DfsphFields& df) {
     }
     float sx = 0, sy = 0, sz = 0;
     for (std::uint32_t u = 0; u < kB; ++u) sx += ax[u], sy += ay[u], sz += az[u];
+#endif
     f.vx[i] -= sx;
     f.vy[i] -= sy;
     f.vz[i] -= sz;
