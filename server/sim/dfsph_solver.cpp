@@ -69,6 +69,14 @@ void unify_velocities(StageContext& ctx, DfsphFields& df) {
     df.uvz[std::size_t(k)] = fluid ? f.vz[j] : g.vz[j];
   }
   df.uvx.back() = df.uvy.back() = df.uvz.back() = 0;
+  // The same as (vx, vy, vz, 0) records, for density_rate's loads.
+  df.uv4.resize(4 * (std::size_t(total) + 1));
+#pragma omp parallel for schedule(static) if (total > 20000)
+  for (std::ptrdiff_t k = 0; k <= total; ++k) {
+    float* r = df.uv4.data() + 4 * k;
+    r[0] = df.uvx[std::size_t(k)], r[1] = df.uvy[std::size_t(k)], r[2] = df.uvz[std::size_t(k)];
+    r[3] = 0;
+  }
 }
 
 constexpr std::uint32_t kB = PairList::kBlock;
@@ -102,11 +110,24 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
     // about twice the cost (perf annotate of sph-bench --solver dfsph).
     const __m256 xi = _mm256_set1_ps(vxi), yi = _mm256_set1_ps(vyi), zi = _mm256_set1_ps(vzi);
     __m256 acc = _mm256_setzero_ps();
+    const float* v4 = df.uv4.data();
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-      const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
-      const __m256 dvx = _mm256_sub_ps(xi, _mm256_i32gather_ps(vx, j, 4));
-      const __m256 dvy = _mm256_sub_ps(yi, _mm256_i32gather_ps(vy, j, 4));
-      const __m256 dvz = _mm256_sub_ps(zi, _mm256_i32gather_ps(vz, j, 4));
+      // The 8 neighbours' (vx, vy, vz, 0) by 8 loads and a 4 x 8 transpose, cheaper than three
+      // gathers.
+      const std::uint32_t* jk = js + k;
+      const auto row = [&](int a, int b) {
+        return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(v4 + 4 * jk[a])),
+                                    _mm_loadu_ps(v4 + 4 * jk[b]), 1);
+      };
+      const __m256 r04 = row(0, 4), r15 = row(1, 5), r26 = row(2, 6), r37 = row(3, 7);
+      const __m256 t0 = _mm256_unpacklo_ps(r04, r15), t1 = _mm256_unpackhi_ps(r04, r15);
+      const __m256 t2 = _mm256_unpacklo_ps(r26, r37), t3 = _mm256_unpackhi_ps(r26, r37);
+      const __m256 vxj = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 vyj = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+      const __m256 vzj = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+      const __m256 dvx = _mm256_sub_ps(xi, vxj);
+      const __m256 dvy = _mm256_sub_ps(yi, vyj);
+      const __m256 dvz = _mm256_sub_ps(zi, vzj);
       acc = _mm256_fmadd_ps(dvx, _mm256_loadu_ps(gx + k), acc);
       acc = _mm256_fmadd_ps(dvy, _mm256_loadu_ps(gy + k), acc);
       acc = _mm256_fmadd_ps(dvz, _mm256_loadu_ps(gz + k), acc);

@@ -52,6 +52,7 @@ struct DfsphFields {
   std::vector<float> q;
   std::vector<float> ux, uy, uz;
   std::vector<float> uvx, uvy, uvz;
+  std::vector<float> uv4;  // the velocities again, as (vx, vy, vz, 0) records
   void resize(std::size_t n) {
     alpha.resize(n);
     source.resize(n);
