@@ -52,99 +52,100 @@ constexpr std::ptrdiff_t kParallelBelow = 4000;
 // beyond h^2.
 constexpr float kFarAway = 1e15f;
 
-// The velocities over the lists' index space, from fields.v* and the ghosts' (after every change
-// of either).
+// The records' velocities, from fields.v* and the ghosts' (after every change of either); the
+// dummy's stay at rest.
 void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
   const std::ptrdiff_t total = n + std::ptrdiff_t(ctx.ghosts.size());
-  for (auto* v : {&df.uvx, &df.uvy, &df.uvz}) v->resize(std::size_t(total) + 1);
+  SolveRecord* r = df.records.data();
 #pragma omp parallel for schedule(static) if (total > 20000)
   for (std::ptrdiff_t k = 0; k < total; ++k) {
     const bool fluid = k < n;
     const std::size_t j = std::size_t(fluid ? k : k - n);
-    df.uvx[std::size_t(k)] = fluid ? f.vx[j] : g.vx[j];
-    df.uvy[std::size_t(k)] = fluid ? f.vy[j] : g.vy[j];
-    df.uvz[std::size_t(k)] = fluid ? f.vz[j] : g.vz[j];
+    r[k].vx = fluid ? f.vx[j] : g.vx[j];
+    r[k].vy = fluid ? f.vy[j] : g.vy[j];
+    r[k].vz = fluid ? f.vz[j] : g.vz[j];
   }
-  df.uvx.back() = df.uvy.back() = df.uvz.back() = 0;
-  // The same as (vx, vy, vz, 0) records, for density_rate's loads.
-  df.uv4.resize(4 * (std::size_t(total) + 1));
+}
+
+// The records' q from df.q (fluid, then ghosts: spread_q_to_ghosts).
+void q_to_records(DfsphFields& df) {
+  const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
+  SolveRecord* r = df.records.data();
 #pragma omp parallel for schedule(static) if (total > 20000)
-  for (std::ptrdiff_t k = 0; k <= total; ++k) {
-    float* r = df.uv4.data() + 4 * k;
-    r[0] = df.uvx[std::size_t(k)], r[1] = df.uvy[std::size_t(k)], r[2] = df.uvz[std::size_t(k)];
-    r[3] = 0;
-  }
+  for (std::ptrdiff_t k = 0; k < total; ++k) r[k].q = df.q[std::size_t(k)];
 }
 
 constexpr std::uint32_t kB = PairList::kBlock;
 
 #if defined(__AVX2__) && defined(__FMA__)
 static_assert(kB == 8, "one __m256 a block");
+static_assert(sizeof(SolveRecord) == 32);
 // The sum of the 8 lanes.
 inline float lane_sum(__m256 v) {
   const __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
   const __m128 t = _mm_add_ps(s, _mm_movehl_ps(s, s));
   return _mm_cvtss_f32(_mm_add_ss(t, _mm_shuffle_ps(t, t, 1)));
 }
+
+// Four consecutive floats at `offset` of the 8 records of jk, as four vectors (one float of every
+// record each): 8 loads and a 4 x 8 transpose, about a third of the cost of four gathers on this
+// core (docs/performance.md).
+struct Quad {
+  __m256 a, b, c, d;
+};
+inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int offset) {
+  const float* base = reinterpret_cast<const float*>(records) + offset;
+  const auto row = [&](int lo, int hi) {
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(base + 8 * jk[lo])),
+                                _mm_loadu_ps(base + 8 * jk[hi]), 1);
+  };
+  const __m256 r04 = row(0, 4), r15 = row(1, 5), r26 = row(2, 6), r37 = row(3, 7);
+  const __m256 t0 = _mm256_unpacklo_ps(r04, r15), t1 = _mm256_unpackhi_ps(r04, r15);
+  const __m256 t2 = _mm256_unpacklo_ps(r26, r37), t3 = _mm256_unpackhi_ps(r26, r37);
+  return {_mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)),
+          _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2)),
+          _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)),
+          _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+}
 #endif
 
-// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), over the sub-step's
-// pairs (fluid and ghosts; the particle itself and the padding add zero). Returns the sum of
-// each(i, D rho_i/Dt).
+// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8) with m grad W_ij =
+// w_ij (x_i - x_j), over the sub-step's pairs (fluid and ghosts; the particle itself and the
+// padding have w = 0). Returns the sum of each(i, D rho_i/Dt).
 template <class Each>
 double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
   const PairList& pl = df.pairs;
-  const float *vx = df.uvx.data(), *vy = df.uvy.data(), *vz = df.uvz.data();
+  const SolveRecord* rec = df.records.data();
   const std::uint32_t* js = pl.j.data();
-  const float *gx = pl.gx.data(), *gy = pl.gy.data(), *gz = pl.gz.data();
+  const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
   double total = 0;
 #pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
-    // Explicit gathers: GCC's tuning for this CPU builds them from scalar loads and inserts, at
-    // about twice the cost (perf annotate of sph-bench --solver dfsph).
-    const __m256 xi = _mm256_set1_ps(vxi), yi = _mm256_set1_ps(vyi), zi = _mm256_set1_ps(vzi);
+    const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
+    const __m256 vxi = _mm256_set1_ps(ri.vx), vyi = _mm256_set1_ps(ri.vy),
+                 vzi = _mm256_set1_ps(ri.vz);
     __m256 acc = _mm256_setzero_ps();
-    const float* v4 = df.uv4.data();
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-      // The 8 neighbours' (vx, vy, vz, 0) by 8 loads and a 4 x 8 transpose, cheaper than three
-      // gathers.
-      const std::uint32_t* jk = js + k;
-      const auto row = [&](int a, int b) {
-        return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(v4 + 4 * jk[a])),
-                                    _mm_loadu_ps(v4 + 4 * jk[b]), 1);
-      };
-      const __m256 r04 = row(0, 4), r15 = row(1, 5), r26 = row(2, 6), r37 = row(3, 7);
-      const __m256 t0 = _mm256_unpacklo_ps(r04, r15), t1 = _mm256_unpackhi_ps(r04, r15);
-      const __m256 t2 = _mm256_unpacklo_ps(r26, r37), t3 = _mm256_unpackhi_ps(r26, r37);
-      const __m256 vxj = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
-      const __m256 vyj = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
-      const __m256 vzj = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
-      const __m256 dvx = _mm256_sub_ps(xi, vxj);
-      const __m256 dvy = _mm256_sub_ps(yi, vyj);
-      const __m256 dvz = _mm256_sub_ps(zi, vzj);
-      acc = _mm256_fmadd_ps(dvx, _mm256_loadu_ps(gx + k), acc);
-      acc = _mm256_fmadd_ps(dvy, _mm256_loadu_ps(gy + k), acc);
-      acc = _mm256_fmadd_ps(dvz, _mm256_loadu_ps(gz + k), acc);
+      const Quad p = load_quad(rec, js + k, 0), v = load_quad(rec, js + k, 4);
+      __m256 dot = _mm256_mul_ps(_mm256_sub_ps(vxi, v.a), _mm256_sub_ps(xi, p.a));
+      dot = _mm256_fmadd_ps(_mm256_sub_ps(vyi, v.b), _mm256_sub_ps(yi, p.b), dot);
+      dot = _mm256_fmadd_ps(_mm256_sub_ps(vzi, v.c), _mm256_sub_ps(zi, p.c), dot);
+      acc = _mm256_fmadd_ps(_mm256_loadu_ps(ws + k), dot, acc);
     }
     const float sum = lane_sum(acc);
 #else
-    float lanes[kB] = {};
-    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-#pragma omp simd
-      for (std::uint32_t u = 0; u < kB; ++u) {
-        const std::uint32_t j = js[k + u];
-        lanes[u] += (vxi - vx[j]) * gx[k + u] + (vyi - vy[j]) * gy[k + u] +
-                    (vzi - vz[j]) * gz[k + u];
-      }
-    }
     float sum = 0;
-    for (const float l : lanes) sum += l;
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
+      const SolveRecord& rj = rec[js[k]];
+      sum += ws[k] * ((ri.vx - rj.vx) * (ri.x - rj.x) + (ri.vy - rj.vy) * (ri.y - rj.y) +
+                      (ri.vz - rj.vz) * (ri.z - rj.z));
+    }
 #endif
     total += each(std::uint32_t(i), sum);
   }
@@ -156,35 +157,32 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
 void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const PairList& pl = df.pairs;
-  const float* q = df.q.data();
+  const SolveRecord* rec = df.records.data();
   const std::uint32_t* js = pl.j.data();
-  const float *gx = pl.gx.data(), *gy = pl.gy.data(), *gz = pl.gz.data();
+  const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
 #pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float qi = q[i];
+    const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
-    const __m256 q8 = _mm256_set1_ps(qi);
+    const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
+    const __m256 qi = _mm256_set1_ps(ri.q);
     __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps();
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-      const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
-      const __m256 w = _mm256_add_ps(q8, _mm256_i32gather_ps(q, j, 4));
-      ax = _mm256_fmadd_ps(w, _mm256_loadu_ps(gx + k), ax);
-      ay = _mm256_fmadd_ps(w, _mm256_loadu_ps(gy + k), ay);
-      az = _mm256_fmadd_ps(w, _mm256_loadu_ps(gz + k), az);
+      const Quad p = load_quad(rec, js + k, 0);  // x, y, z, q
+      const __m256 w = _mm256_mul_ps(_mm256_loadu_ps(ws + k), _mm256_add_ps(qi, p.d));
+      ax = _mm256_fmadd_ps(w, _mm256_sub_ps(xi, p.a), ax);
+      ay = _mm256_fmadd_ps(w, _mm256_sub_ps(yi, p.b), ay);
+      az = _mm256_fmadd_ps(w, _mm256_sub_ps(zi, p.c), az);
     }
     const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az);
 #else
-    float ax[kB] = {}, ay[kB] = {}, az[kB] = {};
-    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-#pragma omp simd
-      for (std::uint32_t u = 0; u < kB; ++u) {
-        const float w = qi + q[js[k + u]];
-        ax[u] += w * gx[k + u], ay[u] += w * gy[k + u], az[u] += w * gz[k + u];
-      }
-    }
     float sx = 0, sy = 0, sz = 0;
-    for (std::uint32_t u = 0; u < kB; ++u) sx += ax[u], sy += ay[u], sz += az[u];
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
+      const SolveRecord& rj = rec[js[k]];
+      const float w = ws[k] * (ri.q + rj.q);
+      sx += w * (ri.x - rj.x), sy += w * (ri.y - rj.y), sz += w * (ri.z - rj.z);
+    }
 #endif
     f.vx[i] -= sx;
     f.vy[i] -= sy;
@@ -198,6 +196,7 @@ void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) df.q[fluid + std::size_t(k)] = df.q[gh.source[k]];
+  q_to_records(df);
 }
 
 // After a velocity correction: the ghosts' images of the new velocities (free slip: the solves'
@@ -322,6 +321,15 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     df.uz[std::size_t(k)] = fluid ? f.z[j] : g.z[j];
   }
   df.ux.back() = df.uy.back() = df.uz.back() = kFarAway;
+  // The solves' records: positions now, velocities and q as the solves go (the dummy far away
+  // and at rest, with q = 0).
+  df.records.resize(df.ux.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k <= n + ghosts; ++k) {
+    SolveRecord& r = df.records[std::size_t(k)];
+    r = SolveRecord{};
+    r.x = df.ux[std::size_t(k)], r.y = df.uy[std::size_t(k)], r.z = df.uz[std::size_t(k)];
+  }
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
   const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
@@ -370,7 +378,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   for (std::size_t i = 0; i < n; ++i)
     pl.start[i + 1] = pl.start[i] + lists.padded_count(std::uint32_t(i));
   const std::size_t pairs = pl.start[n];
-  for (auto* v : {&pl.gx, &pl.gy, &pl.gz}) v->resize(pairs);
+  pl.w.resize(pairs);
   pl.j.resize(pairs);
   const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
@@ -381,7 +389,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
     const std::uint32_t padded = lists.padded_count(i);
     const std::uint32_t base = pl.start[i];
     std::uint32_t* out_j = pl.j.data() + base;
-    float *out_x = pl.gx.data() + base, *out_y = pl.gy.data() + base, *out_z = pl.gz.data() + base;
+    float* out_w = pl.w.data() + base;
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
     float sx = 0, sy = 0, sz = 0, sq = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sq)
@@ -396,7 +404,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
       const float w = r2 < h2 && j != i ? G * slope : 0.0f;
       const float gx = w * dx, gy = w * dy, gz = w * dz;
       out_j[k] = j;
-      out_x[k] = gx, out_y[k] = gy, out_z[k] = gz;
+      out_w[k] = w;
       sx += gx, sy += gy, sz += gz;
       sq += gx * gx + gy * gy + gz * gz;
     }

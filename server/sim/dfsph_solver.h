@@ -28,15 +28,25 @@ struct SolveResult {
 };
 
 // The pairs of one sub-step, built once with alpha from the sub-step's neighbour lists
-// (neighbour_list.h) and used by every iteration of both solves (their passes then read no
-// positions and evaluate no kernel). Particle i's pairs are [start[i], start[i + 1]): its padded
-// neighbour list as it is, kBlock entries at a time, with j in the lists' index space (fluid i,
-// wall ghost k as fluid_count + k, the padding's dummy) and m grad W_ij, which is zero for the
-// particle itself and the padding. Whole blocks let the passes run without a remainder loop.
+// (neighbour_list.h) and used by every iteration of both solves (their passes then evaluate no
+// kernel). Particle i's pairs are [start[i], start[i + 1]): its padded neighbour list as it is,
+// kBlock entries at a time, with j in the lists' index space (fluid i, wall ghost k as
+// fluid_count + k, the padding's dummy) and w_ij = m gradient_coef slope(r_ij^2), so that
+// m grad W_ij = w_ij (x_i - x_j); w is zero for the particle itself and the padding. Whole blocks
+// let the passes run without a remainder loop; a scalar a pair (8 bytes with j, against 16 with
+// the gradient's three components) halves what each pass streams.
 struct PairList {
   static constexpr std::uint32_t kBlock = NeighbourList::kPadding;
   std::vector<std::uint32_t> start, j;
-  std::vector<float> gx, gy, gz;
+  std::vector<float> w;
+};
+
+// What the solves' passes read of a neighbour j, one 32-byte record per index of the lists' index
+// space: its position, this correction's q = kappa dt / rho (a ghost: its source's) and its
+// velocity (a ghost: its image's; the dummy far away, at rest, q = 0).
+struct alignas(32) SolveRecord {
+  float x = 0, y = 0, z = 0, q = 0;
+  float vx = 0, vy = 0, vz = 0, unused = 0;
 };
 
 // Per-particle scratch of the solves, in grid order (refilled every sub-step). The arrays over
@@ -46,13 +56,11 @@ struct DfsphFields {
   std::vector<float> alpha;   // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
   std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
-  // Over the index space: this correction's kappa_i dt / rho_i (a ghost: its source's; the
-  // dummy 0), the positions (the dummy far away) and the velocities (fields.v* and the ghosts'
-  // images; the dummy at rest).
+  // Over the index space: this correction's q (copied into the records), the positions (the
+  // dummy far away) and the records.
   std::vector<float> q;
   std::vector<float> ux, uy, uz;
-  std::vector<float> uvx, uvy, uvz;
-  std::vector<float> uv4;  // the velocities again, as (vx, vy, vz, 0) records
+  std::vector<SolveRecord> records;
   void resize(std::size_t n) {
     alpha.resize(n);
     source.resize(n);
