@@ -60,7 +60,7 @@ void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
   const std::ptrdiff_t total = n + std::ptrdiff_t(ctx.ghosts.size());
   SolveRecord* r = df.records.data();
-#pragma omp parallel for schedule(static) if (total > 20000)
+#pragma omp parallel for schedule(static) if (total > kParallelBelow)
   for (std::ptrdiff_t k = 0; k < total; ++k) {
     const bool fluid = k < n;
     const std::size_t j = std::size_t(fluid ? k : k - n);
@@ -74,11 +74,25 @@ void unify_velocities(StageContext& ctx, DfsphFields& df) {
 void q_to_records(DfsphFields& df) {
   const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
   SolveRecord* r = df.records.data();
-#pragma omp parallel for schedule(static) if (total > 20000)
+#pragma omp parallel for schedule(static) if (total > kParallelBelow)
   for (std::ptrdiff_t k = 0; k < total; ++k) r[k].q = df.q[std::size_t(k)];
 }
 
 constexpr std::uint32_t kB = PairList::kBlock;
+
+// The calling thread's share of particles [0, n) for a pass over the pairs: contiguous ranges with
+// about the same number of pairs each (a static split by particles left one thread waiting for
+// the other: libgomp's spin was a fifth of a DFSPH run's samples).
+std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::ptrdiff_t n) {
+  const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+  const auto at = [&](int k) -> std::ptrdiff_t {
+    if (k >= threads) return n;
+    const std::uint64_t target = std::uint64_t(pl.start[std::size_t(n)]) * std::uint64_t(k) /
+                                 std::uint64_t(threads);
+    return std::lower_bound(pl.start.begin(), pl.start.begin() + n, target) - pl.start.begin();
+  };
+  return {at(t), at(t + 1)};
+}
 
 #if defined(__AVX2__) && defined(__FMA__)
 static_assert(kB == 8, "one __m256 a block");
@@ -123,8 +137,8 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
   const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
   double total = 0;
-#pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+#pragma omp parallel reduction(+ : total) if (n > kParallelBelow)
+  for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
     const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
@@ -161,8 +175,8 @@ void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   const std::uint32_t* js = pl.j.data();
   const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
-#pragma omp parallel for schedule(static) if (n > kParallelBelow)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+#pragma omp parallel if (n > kParallelBelow)
+  for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
     const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
@@ -194,7 +208,7 @@ void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const WallGhosts& gh = ctx.ghosts;
   const std::size_t fluid = ctx.fields.x.size();
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t k = 0; k < n; ++k) df.q[fluid + std::size_t(k)] = df.q[gh.source[k]];
   q_to_records(df);
 }
@@ -250,7 +264,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   if (warm_start) {
     // 2017, Sect. 4.3: the last step's kappa as the first correction.
     bool any = false;
-#pragma omp parallel for schedule(static) reduction(|| : any) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelBelow)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       kappa[i] *= warm;
       df.q[i] = kappa[i] * fdt;
@@ -280,7 +294,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > kParallelBelow)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);

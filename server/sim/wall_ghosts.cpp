@@ -106,7 +106,8 @@ void WallGhosts::refresh_velocities(const FluidFields& fluid, const Container& b
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
   const std::ptrdiff_t n = std::ptrdiff_t(source.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+  // DFSPH calls this after every velocity correction: parallel from a few thousand ghosts on.
+#pragma omp parallel for schedule(static) if (n > 4000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::uint32_t s = source[k];
     Eigen::Vector3f v(fluid.vx[s], fluid.vy[s], fluid.vz[s]);
