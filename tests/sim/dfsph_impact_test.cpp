@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "sph/parameters.h"
 #include "sph/simulation.h"
@@ -69,6 +70,39 @@ TEST(DfsphSwitch, ASwitchOfSolverStartsTheSolvesFromZero) {
   p.viscosity = p.viscosity * 0.5;
   sim.set_parameters(p);
   EXPECT_EQ(nonzero(), before);
+}
+
+}  // namespace
+}  // namespace sph
+
+namespace sph {
+namespace {
+
+// A cap of one correction per solve: the column cannot reach the density tolerance in one, so
+// its solves stop at the cap, each such stop is counted in the step's statistics, no solve runs
+// past it, and the steps still end with finite values.
+TEST(DfsphCap, SolvesStoppedAtTheCapAreCountedAndTheStepsGoOn) {
+  SceneDesc scene = default_scene();
+  scene.params.particle_count = 1000;
+  scene.params.solver = double(Solver::dfsph);
+  scene.params.dfsph_max_iterations = 1;
+  Simulation sim(scene);
+  long caps = 0, solves = 0;
+  std::uint64_t guard_before = 0;
+  while (sim.time() < 0.1) {
+    const StepStats& s = sim.step();
+    // Sub-steps tried: the accepted ones and those the guard rolled back (guard_events counts
+    // since the start).
+    const long tried = long(s.substeps) + long(s.guard_events - guard_before);
+    guard_before = s.guard_events;
+    EXPECT_LE(long(s.density_iterations), tried) << "a density solve ran past its cap of 1";
+    EXPECT_LE(long(s.divergence_iterations), tried) << "a divergence solve ran past its cap";
+    EXPECT_LE(long(s.iteration_cap_hits), 2 * tried);
+    caps += s.iteration_cap_hits;
+    solves += 2 * tried;
+    ASSERT_TRUE(std::isfinite(s.max_speed));
+  }
+  EXPECT_GT(caps, solves / 4) << caps << " of " << solves << " solves stopped at the cap";
 }
 
 }  // namespace
