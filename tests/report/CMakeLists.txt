@@ -13,3 +13,9 @@ add_test(NAME report_quick_sweep
 # 45-97 s wall, 36-66 CPU seconds over three runs at a load average of 4.5-6 (README, "What holds
 # these figures"); the generous limit is for a machine loaded by other jobs.
 set_tests_properties(report_quick_sweep PROPERTIES TIMEOUT 900)
+
+# A slip outside [0, 1] is refused with the option named, before any case runs.
+add_test(NAME report_refuses_a_bad_wall_slip
+         COMMAND sph-report --wall-slip 2 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_slip)
+set_tests_properties(report_refuses_a_bad_wall_slip PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--wall-slip: Value 2 not in range")

@@ -103,6 +103,11 @@ int main(int argc, char** argv) {
                  "move every coordinate of the validation cases' initial positions by up to 4 "
                  "float ulps, at random from this seed (0: not at all): how far round-off moves "
                  "the figures");
+  app.add_option("--wall-slip", opt.wall_slip,
+                 "the walls' tangential slip in the still water and the dam break: 1 free slip "
+                 "(the default), 0 no slip (the parameter wall_slip)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   std::vector<std::string> notes;
   app.add_option("--note", notes, "a line for the report's head (e.g. the commit built)");
   // Child modes (used by the report itself to isolate crashes and hangs).

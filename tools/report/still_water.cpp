@@ -83,6 +83,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
   scene.params.particle_count = config.particles;
   scene.params.surface_tension = 0;  // hydrostatics has no surface term: the stage is left out
   scene.params.solver = config.solver;
+  scene.params.wall_slip = config.wall_slip;
   out.solver = solver_name(config.solver);
 
   Simulation sim(scene);

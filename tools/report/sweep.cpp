@@ -52,6 +52,7 @@ Plan make_plan(const SweepOptions& o) {
   DamBreakConfig dam;
   DropletConfig drop;
   still.perturb_seed = dam.perturb_seed = drop.perturb_seed = o.perturb_seed;
+  still.wall_slip = dam.wall_slip = o.wall_slip;
   if (o.quick) {
     // Small and short: the whole quick report fits the test suite's 2-minute budget on 2 cores.
     still.settle_time = 0.4;  // long enough for the start's sloshing to die down (docs/design.md)
@@ -260,6 +261,9 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   report.started_utc = o.started_utc;
   report.load_start = load_average();
   report.notes = o.notes;
+  if (o.wall_slip != Parameters{}.wall_slip)
+    report.notes.push_back("wall_slip = " + std::to_string(o.wall_slip) +
+                           " in the still water and the dam break (--wall-slip)");
   const std::filesystem::path out(o.out_dir);
   // The Markdown report is rewritten after every part (and every validation run), so an
   // interrupted run still leaves a readable report of what it measured.

@@ -32,6 +32,8 @@ struct SweepOptions {
   // The values of the parameter `solver` every validation case runs with, in this order.
   std::vector<double> solvers{0, 1};
   unsigned perturb_seed = 0;  // the validation cases' perturb_positions (0: none)
+  // The walls' slip in the still water and the dam break (the droplet has no walls).
+  double wall_slip = Parameters{}.wall_slip;
 };
 
 Report run_report(const SweepOptions& options, std::ostream& progress);
