@@ -346,12 +346,35 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
   }
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
-  const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t* js = lists.padded(std::uint32_t(i));
     const std::uint32_t count = lists.padded_count(std::uint32_t(i));
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    // The same sum by 8 records at a time (load_quad), as the solves' passes read them.
+    const SolveRecord* rec = df.records.data();
+    const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
+    const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h);
+    const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
+    __m256 acc = _mm256_setzero_ps();
+    for (std::uint32_t k = 0; k < count; k += kB) {
+      const Quad p = load_quad(rec, js + k, 0);
+      const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
+                   dz = _mm256_sub_ps(Z, p.c);
+      const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+      const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(r2), IH), t = _mm256_sub_ps(one, q);
+      // 6 q^2 (q - 1) + 1 inside q <= 1/2, 2 (1 - q)^3 beyond.
+      const __m256 inner =
+          _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(6), _mm256_mul_ps(q, q)),
+                          _mm256_sub_ps(q, one), one);
+      const __m256 outer = _mm256_mul_ps(_mm256_set1_ps(2), _mm256_mul_ps(t, _mm256_mul_ps(t, t)));
+      const __m256 wq = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
+      acc = _mm256_add_ps(acc, _mm256_and_ps(wq, _mm256_cmp_ps(r2, H2, _CMP_LT_OQ)));
+    }
+    const float sum = lane_sum(acc);
+#else
     float sum = 0;
 #pragma omp simd reduction(+ : sum)
     for (std::uint32_t k = 0; k < count; ++k) {
@@ -362,6 +385,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
       const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
       sum += r2 < h2 ? wq : 0.0f;
     }
+#endif
     const float rho = scale * sum;  // > 0: the particle itself always counts
     ps.density[i] = rho;
     f.inv_density[i] = 1.0f / rho;
@@ -394,7 +418,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   const std::size_t pairs = pl.start[n];
   pl.w.resize(pairs);
   pl.j.resize(pairs);
-  const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
 #pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
   for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
@@ -405,6 +429,39 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
     std::uint32_t* out_j = pl.j.data() + base;
     float* out_w = pl.w.data() + base;
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    const SolveRecord* rec = df.records.data();
+    const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
+    const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h), GG = _mm256_set1_ps(G);
+    const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
+    const __m256i self = _mm256_set1_epi32(int(i));
+    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps(),
+           aq = _mm256_setzero_ps();
+    for (std::uint32_t k = 0; k < padded; k += kB) {
+      const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_j + k), jv);
+      const Quad p = load_quad(rec, js + k, 0);
+      const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
+                   dz = _mm256_sub_ps(Z, p.c);
+      const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+      const __m256 r = _mm256_sqrt_ps(r2), q = _mm256_mul_ps(r, IH), t = _mm256_sub_ps(one, q);
+      // slope (kernels.h: CubicSplineKernel::slope): (3q - 2)/h inside q <= 1/2, -(1 - q)^2 / r
+      // beyond; 0 beyond h (the padding) and for the particle itself.
+      const __m256 inner = _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
+      const __m256 outer = _mm256_div_ps(_mm256_sub_ps(_mm256_setzero_ps(), _mm256_mul_ps(t, t)),
+                                         _mm256_max_ps(r, _mm256_set1_ps(1e-30f)));
+      const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
+      const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
+                                           _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
+      const __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
+      _mm256_storeu_ps(out_w + k, w);
+      ax = _mm256_fmadd_ps(w, dx, ax);
+      ay = _mm256_fmadd_ps(w, dy, ay);
+      az = _mm256_fmadd_ps(w, dz, az);
+      aq = _mm256_fmadd_ps(_mm256_mul_ps(w, w), r2, aq);
+    }
+    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az), sq = lane_sum(aq);
+#else
     float sx = 0, sy = 0, sz = 0, sq = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sq)
     for (std::uint32_t k = 0; k < padded; ++k) {
@@ -422,6 +479,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
       sx += gx, sy += gy, sz += gz;
       sq += gx * gx + gy * gy + gz * gz;
     }
+#endif
     // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
     const float denominator = sx * sx + sy * sy + sz * sz + sq;
     const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
