@@ -59,7 +59,7 @@ struct ForceConstants {
 // Particle i's sums over its (padded) list, 8 neighbours at a time: 8 aligned 32-byte loads and
 // an 8 x 8 transpose give the 8 attributes of 8 neighbours as 8 vectors (gathers cost 2.5-3 times
 // as much here; docs/performance.md).
-template <bool kViscosity>
+template <bool kViscosity, bool kPressure>
 ForceSums pair_sums(const NeighbourList& lists, const PairRecord* records, std::uint32_t i,
                     float p_i, const ForceConstants& k) {
   const PairRecord& self = records[i];
@@ -95,14 +95,16 @@ ForceSums pair_sums(const NeighbourList& lists, const PairRecord* records, std::
     const __m256 dx = _mm256_sub_ps(xi, xj), dy = _mm256_sub_ps(yi, yj), dz = _mm256_sub_ps(zi, zj);
     const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
     const __m256 near = _mm256_cmp_ps(r2, H2, _CMP_LT_OQ);
-    const __m256 t = _mm256_sub_ps(H2, r2);  // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
-    const __m256 wp = _mm256_and_ps(
-        near, _mm256_mul_ps(_mm256_fmadd_ps(pi, inv_rho_j, p_rho_j), _mm256_mul_ps(t, t)));
-    px = _mm256_fmadd_ps(wp, dx, px), py = _mm256_fmadd_ps(wp, dy, py);
-    pz = _mm256_fmadd_ps(wp, dz, pz);
-    const __m256 inside =
-        _mm256_and_ps(_mm256_cmp_ps(r2, C2, _CMP_LT_OQ), _mm256_cmp_ps(r2, zero, _CMP_GT_OQ));
-    close += __builtin_popcount(unsigned(_mm256_movemask_ps(inside)));
+    if constexpr (kPressure) {
+      const __m256 t = _mm256_sub_ps(H2, r2);  // grad W_poly6 ~ (h^2 - r^2)^2 r_vec
+      const __m256 wp = _mm256_and_ps(
+          near, _mm256_mul_ps(_mm256_fmadd_ps(pi, inv_rho_j, p_rho_j), _mm256_mul_ps(t, t)));
+      px = _mm256_fmadd_ps(wp, dx, px), py = _mm256_fmadd_ps(wp, dy, py);
+      pz = _mm256_fmadd_ps(wp, dz, pz);
+      const __m256 inside =
+          _mm256_and_ps(_mm256_cmp_ps(r2, C2, _CMP_LT_OQ), _mm256_cmp_ps(r2, zero, _CMP_GT_OQ));
+      close += __builtin_popcount(unsigned(_mm256_movemask_ps(inside)));
+    }
     if constexpr (kViscosity) {
       const __m256 vxj = _mm256_permute2f128_ps(s1, s5, 0x31);
       const __m256 vyj = _mm256_permute2f128_ps(s2, s6, 0x31);
@@ -131,10 +133,12 @@ ForceSums pair_sums(const NeighbourList& lists, const PairRecord* records, std::
     const float dx = self.x - rj.x, dy = self.y - rj.y, dz = self.z - rj.z;
     const float r2 = dx * dx + dy * dy + dz * dz;
     if (!(r2 < k.h2)) continue;
-    const float t = k.h2 - r2;
-    const float wp = (pi * rj.inv_density + rj.pressure_density) * t * t;
-    out.px += wp * dx, out.py += wp * dy, out.pz += wp * dz;
-    if (r2 < k.core2 && r2 > 0) ++out.close;
+    if constexpr (kPressure) {
+      const float t = k.h2 - r2;
+      const float wp = (pi * rj.inv_density + rj.pressure_density) * t * t;
+      out.px += wp * dx, out.py += wp * dy, out.pz += wp * dz;
+      if (r2 < k.core2 && r2 > 0) ++out.close;
+    }
     if constexpr (kViscosity) {
       const float wv = (k.h - std::sqrt(r2)) * rj.inv_density;
       out.vx += wv * (rj.vx - self.vx), out.vy += wv * (rj.vy - self.vy);
@@ -145,7 +149,7 @@ ForceSums pair_sums(const NeighbourList& lists, const PairRecord* records, std::
   return out;
 }
 
-template <bool kViscosity>
+template <bool kViscosity, bool kPressure>
 void force_loop(StageContext& ctx, bool with_surface_tension) {
   Particles& ps = ctx.particles;
   const NeighbourList& lists = *ctx.neighbours;
@@ -171,8 +175,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::uint32_t i = std::uint32_t(ii);
-    ForceSums sums = pair_sums<kViscosity>(lists, records, i, ps.pressure[i], constants);
-    if (sums.close > 0) {
+    ForceSums sums =
+        pair_sums<kViscosity, kPressure>(lists, records, i, ps.pressure[i], constants);
+    if (kPressure && sums.close > 0) {
       // The vector loop took poly6's gradient; inside r* the kernel's is core_slope r_vec / r.
       // A second pass only for particles with such a neighbour (docs/design.md, "Pair loops").
       const PairRecord& self = records[i];
@@ -199,7 +204,8 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
 
 }  // namespace
 
-void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension) {
+void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension,
+                    bool with_pressure) {
   if (ctx.neighbours == nullptr || ctx.records == nullptr)
     throw std::logic_error("compute_forces: the StageContext has no neighbour lists to read");
   // The lists of this sub-step's compute_density, or, when its density came from elsewhere, made
@@ -207,10 +213,17 @@ void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_te
   if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
   pack_records(ctx.particles, ctx.fields, ctx.ghosts.fields, ctx.ghosts.size(), with_viscosity,
                *ctx.records);
-  if (with_viscosity)
-    force_loop<true>(ctx, with_surface_tension);
-  else
-    force_loop<false>(ctx, with_surface_tension);
+  if (with_pressure) {
+    if (with_viscosity)
+      force_loop<true, true>(ctx, with_surface_tension);
+    else
+      force_loop<false, true>(ctx, with_surface_tension);
+  } else {
+    if (with_viscosity)
+      force_loop<true, false>(ctx, with_surface_tension);
+    else
+      force_loop<false, false>(ctx, with_surface_tension);
+  }
 }
 
 }  // namespace sph

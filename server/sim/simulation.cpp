@@ -271,11 +271,9 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   });
   if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
   timed(s, Stage::forces, [&] {
-    // Non-pressure accelerations only: compute_forces with zero pressure everywhere.
-    std::fill(particles.pressure.begin(), particles.pressure.end(), 0.0f);
-    std::fill(fields.pressure_density.begin(), fields.pressure_density.end(), 0.0f);
-    std::fill(ghosts.fields.pressure_density.begin(), ghosts.fields.pressure_density.end(), 0.0f);
-    compute_forces(ctx, active.viscosity > 0, surface_tension);
+    // Non-pressure accelerations only: the solves carry the pressure (density_solve sets the
+    // particles' pressure).
+    compute_forces(ctx, active.viscosity > 0, surface_tension, /*with_pressure=*/false);
   });
   timed(s, Stage::density_solve, [&] {
     velocity_before = particles.velocity;

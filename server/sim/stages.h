@@ -79,6 +79,9 @@ void compute_surface_tension(StageContext& ctx);
 // with the wall ghosts among the j, over the neighbour lists of ctx.neighbours (compute_density's,
 // or made here by build_neighbour_lists when they are not current).
 // Both pair terms are antisymmetric once divided by rho_i, so sum_i m a_i = 0 without gravity.
-void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension);
+// Without with_pressure the pressure term is left out (DFSPH's non-pressure accelerations: its
+// solves carry the pressure).
+void compute_forces(StageContext& ctx, bool with_viscosity, bool with_surface_tension,
+                    bool with_pressure = true);
 
 }  // namespace sph
