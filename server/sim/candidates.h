@@ -13,7 +13,36 @@
 
 #include "neighbour_grid.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace sph {
+
+// dst[0, len) = src[0, len), and index[0, len) = first, first + 1, ...: a cell range's copy into
+// the candidate buffers. A range is a row of up to three cells (about 24 particles at h = 2 d),
+// for which a call to memcpy costs more than the copy (perf: 7% of a Müller sub-step at 50k);
+// with AVX-512, whole and masked 16-lane moves.
+inline void copy_range(float* x, float* y, float* z, std::uint32_t* index, const float* sx,
+                       const float* sy, const float* sz, std::uint32_t first, std::uint32_t len) {
+#if defined(__AVX512F__)
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (std::uint32_t q = 0; q < len; q += 16) {
+    const std::uint32_t left = len - q;
+    const __mmask16 m = left >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << left) - 1);
+    _mm512_mask_storeu_ps(x + q, m, _mm512_maskz_loadu_ps(m, sx + q));
+    _mm512_mask_storeu_ps(y + q, m, _mm512_maskz_loadu_ps(m, sy + q));
+    _mm512_mask_storeu_ps(z + q, m, _mm512_maskz_loadu_ps(m, sz + q));
+    _mm512_mask_storeu_epi32(index + q, m,
+                             _mm512_add_epi32(_mm512_set1_epi32(int(first + q)), lanes));
+  }
+#else
+  std::memcpy(x, sx, len * sizeof(float));
+  std::memcpy(y, sy, len * sizeof(float));
+  std::memcpy(z, sz, len * sizeof(float));
+  for (std::uint32_t q = 0; q < len; ++q) index[q] = first + q;
+#endif
+}
 
 // Particle attributes as separate float arrays in grid order, the sources of the gathers.
 struct FluidFields {
@@ -110,11 +139,8 @@ class alignas(64) CandidateBuffer {
     std::size_t at = 0;
     const auto take = [&](const FluidFields& from, IndexRange r, std::uint32_t shift) {
       const std::uint32_t len = r.end - r.begin;
-      std::memcpy(x + at, from.x.data() + r.begin, len * sizeof(float));
-      std::memcpy(y + at, from.y.data() + r.begin, len * sizeof(float));
-      std::memcpy(z + at, from.z.data() + r.begin, len * sizeof(float));
-      const std::uint32_t first = r.begin + shift;
-      for (std::uint32_t q = 0; q < len; ++q) index[at + q] = first + q;
+      copy_range(x + at, y + at, z + at, index + at, from.x.data() + r.begin,
+                 from.y.data() + r.begin, from.z.data() + r.begin, r.begin + shift, len);
       at += len;
     };
     for (int r = 0; r < nf; ++r) take(fluid, fluid_ranges[r], 0);
