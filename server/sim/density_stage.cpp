@@ -111,7 +111,11 @@ void candidate_pass(const CandidateBuffer::Positions& cand, std::size_t m, const
 void sort_by_cell(StageContext& ctx) {
   Particles& ps = ctx.particles;
   ctx.grid.build(ps.position, ctx.kernels.poly6.h, ctx.order);
-  ps.reorder(ctx.order, ctx.reorder_scratch);
+  // The density pass that follows rewrites density and pressure; DFSPH's stiffness only under
+  // DFSPH (Particles::Carry).
+  ps.reorder(ctx.order, ctx.reorder_scratch,
+             solver_of(ctx.params) == Solver::dfsph ? Particles::Carry::motion_and_dfsph
+                                                        : Particles::Carry::motion);
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   ctx.fields.resize(ps.size());
   FluidFields& f = ctx.fields;

@@ -34,7 +34,7 @@ void Particles::resize(std::size_t n) {
   dfsph_divergence_kappa.resize(n, 0.0f);
 }
 
-void Particles::reorder(std::span<const std::uint32_t> order, Particles* scratch) {
+void Particles::reorder(std::span<const std::uint32_t> order, Particles* scratch, Carry carry) {
   if (order.size() != size())
     throw std::invalid_argument("Particles::reorder: permutation has " +
                                 std::to_string(order.size()) + " entries for " +
@@ -42,11 +42,24 @@ void Particles::reorder(std::span<const std::uint32_t> order, Particles* scratch
   Particles local;
   Particles& out = scratch != nullptr && scratch != this ? *scratch : local;
   // Every attribute array is permuted here and nowhere else, so they cannot drift apart.
-  permute(order, std::pair{&position, &out.position}, std::pair{&velocity, &out.velocity},
-          std::pair{&accel, &out.accel}, std::pair{&density, &out.density},
-          std::pair{&pressure, &out.pressure},
-          std::pair{&dfsph_density_kappa, &out.dfsph_density_kappa},
-          std::pair{&dfsph_divergence_kappa, &out.dfsph_divergence_kappa});
+  const auto motion = [&](auto... more) {
+    permute(order, std::pair{&position, &out.position}, std::pair{&velocity, &out.velocity},
+            std::pair{&accel, &out.accel}, more...);
+  };
+  switch (carry) {
+    case Carry::all:
+      motion(std::pair{&density, &out.density}, std::pair{&pressure, &out.pressure},
+             std::pair{&dfsph_density_kappa, &out.dfsph_density_kappa},
+             std::pair{&dfsph_divergence_kappa, &out.dfsph_divergence_kappa});
+      break;
+    case Carry::motion:
+      motion();
+      break;
+    case Carry::motion_and_dfsph:
+      motion(std::pair{&dfsph_density_kappa, &out.dfsph_density_kappa},
+             std::pair{&dfsph_divergence_kappa, &out.dfsph_divergence_kappa});
+      break;
+  }
 }
 
 }  // namespace sph

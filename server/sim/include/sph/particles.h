@@ -25,10 +25,17 @@ struct Particles {
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);
   void clear() { resize(0); }
-  // Applies the permutation new[i] = old[order[i]] to every array. With scratch, the new arrays
-  // are built in scratch's storage and the old ones are left there for the next call, so that a
-  // reorder every sub-step allocates (and page-faults) nothing once scratch has grown.
-  void reorder(std::span<const std::uint32_t> order, Particles* scratch = nullptr);
+  // Which arrays a reorder carries: all of them, or only those the next sub-step reads before it
+  // recomputes them (the density pass rewrites density and pressure of every particle first;
+  // DFSPH's stiffness is its warm start, and Müller's solver neither reads nor keeps it: a switch
+  // of solver zeroes it, Simulation::set_parameters).
+  enum class Carry { all, motion, motion_and_dfsph };
+  // Applies the permutation new[i] = old[order[i]] to the arrays that carry says (the others are
+  // left as they were, in the old order). With scratch, the new arrays are built in scratch's
+  // storage and the old ones are left there for the next call, so that a reorder every sub-step
+  // allocates (and page-faults) nothing once scratch has grown.
+  void reorder(std::span<const std::uint32_t> order, Particles* scratch = nullptr,
+               Carry carry = Carry::all);
   const float* position_data() const { return position.empty() ? nullptr : position[0].data(); }
 };
 
