@@ -453,18 +453,26 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   const auto kappa = [&](std::uint32_t i) {
     return ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i];
   };
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  const FluidFields& f = ctx.fields;
+  const FluidFields& g = gh.fields;
+  const std::size_t n = ps.size(), ghosts = gh.size();
+  for (std::size_t i = 0; i < n; ++i) {
     const float ki = kappa(std::uint32_t(i));
-    for (std::uint32_t q = pl.ghost_begin[i]; q < pl.start[i + 1]; ++q) {
-      const std::uint32_t slot = pl.j[q];
+    const Eigen::Vector3f xi(f.x[i], f.y[i], f.z[i]);
+    // The pairs' index space: fluid j < n, ghost k as n + k, then the padding's dummy
+    // (dfsph_solver.h: PairList); m grad W_ib = w_ib (x_i - x_b).
+    for (std::uint32_t q = pl.start[i]; q < pl.start[i + 1]; ++q) {
+      const std::uint32_t j = pl.j[q];
+      if (j < n || j >= n + ghosts || pl.w[q] == 0) continue;
+      const std::uint32_t slot = j - std::uint32_t(n);
       const std::uint32_t source = gh.source[slot];
       if (!(source & WallGhosts::kBodyEntry)) continue;
       float kb = 0;
       for (std::uint32_t u = gh.body_start[slot]; u < gh.body_start[slot + 1]; ++u)
         kb += gh.body_weight[u] * kappa(gh.body_fluid[u]);
       if (ki + kb == 0) continue;
-      add_force(source & ~WallGhosts::kBodyEntry,
-                m * (ki + kb) * Eigen::Vector3f(pl.gx[q], pl.gy[q], pl.gz[q]));
+      const Eigen::Vector3f xb(g.x[slot], g.y[slot], g.z[slot]);
+      add_force(source & ~WallGhosts::kBodyEntry, m * (ki + kb) * pl.w[q] * (xi - xb));
     }
   }
 }

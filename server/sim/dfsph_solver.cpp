@@ -6,6 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 namespace sph {
 namespace {
@@ -43,101 +48,190 @@ constexpr double kSparseFraction = 0.6;
 // particles a parallel region's start and barrier cost more than the pass.
 constexpr std::ptrdiff_t kParallelBelow = 4000;
 
-// The pair geometry every loop shares: with d = x_i - x_j and r^2 = |d|^2,
-//   m grad W_ij = G s(r^2) d,  G = m gradient_coef,  s = CubicSplineKernel::slope(r^2),
-// written branch-free for the vector loops.
-struct PairShape {
-  float h2, inv_h;
-  explicit PairShape(const CubicSplineKernel& w) : h2(w.h2), inv_h(w.inv_h) {}
-  float operator()(float r2) const {
-    const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
-    const float s = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
-    return r2 < h2 ? s : 0.0f;
-  }
-};
+// Where the lists' padding entry sits (neighbour_list.h: dummy()): r^2 ~ 3e30, finite and far
+// beyond h^2.
+constexpr float kFarAway = 1e15f;
 
-// Columns of the positions and velocities of fluid and ghosts.
-std::array<Column, 6> position_velocity(const FluidFields& f, const FluidFields& g) {
-  using F = FluidFields;
-  return {column(f, g, &F::x),  column(f, g, &F::y),  column(f, g, &F::z),
-          column(f, g, &F::vx), column(f, g, &F::vy), column(f, g, &F::vz)};
-}
-
-// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8), from fields.v* and
-// the ghosts' velocities, over the sub-step's pairs. Returns the sum of each(i, D rho_i/Dt).
-template <class Each>
-double density_rate(StageContext& ctx, const PairList& pl, Each&& each) {
+// The records' velocities, from fields.v* and the ghosts' (after every change of either); the
+// dummy's stay at rest.
+void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
+  const std::ptrdiff_t total = n + std::ptrdiff_t(ctx.ghosts.size());
+  SolveRecord* r = df.records.data();
+#pragma omp parallel for schedule(static) if (total > kParallelBelow)
+  for (std::ptrdiff_t k = 0; k < total; ++k) {
+    const bool fluid = k < n;
+    const std::size_t j = std::size_t(fluid ? k : k - n);
+    r[k].vx = fluid ? f.vx[j] : g.vx[j];
+    r[k].vy = fluid ? f.vy[j] : g.vy[j];
+    r[k].vz = fluid ? f.vz[j] : g.vz[j];
+  }
+}
+
+// The records' q from df.q (fluid, then ghosts: spread_q_to_ghosts).
+void q_to_records(DfsphFields& df) {
+  const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
+  SolveRecord* r = df.records.data();
+#pragma omp parallel for schedule(static) if (total > kParallelBelow)
+  for (std::ptrdiff_t k = 0; k < total; ++k) r[k].q = df.q[std::size_t(k)];
+}
+
+constexpr std::uint32_t kB = PairList::kBlock;
+
+// The calling thread's share of particles [0, n) for a pass over the pairs: contiguous ranges with
+// about the same number of pairs each (a static split by particles left one thread waiting for
+// the other: libgomp's spin was a fifth of a DFSPH run's samples).
+std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::ptrdiff_t n) {
+  const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+  const auto at = [&](int k) -> std::ptrdiff_t {
+    if (k >= threads) return n;
+    const std::uint64_t target = std::uint64_t(pl.start[std::size_t(n)]) * std::uint64_t(k) /
+                                 std::uint64_t(threads);
+    return std::lower_bound(pl.start.begin(), pl.start.begin() + n, target) - pl.start.begin();
+  };
+  return {at(t), at(t + 1)};
+}
+
+#if defined(__AVX2__) && defined(__FMA__)
+static_assert(kB == 8, "one __m256 a block");
+static_assert(sizeof(SolveRecord) == 32);
+// The sum of the 8 lanes.
+inline float lane_sum(__m256 v) {
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  const __m128 t = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(t, _mm_shuffle_ps(t, t, 1)));
+}
+
+// Four consecutive floats at `offset` of the 8 records of jk, as four vectors (one float of every
+// record each): 8 loads and a 4 x 8 transpose, about a third of the cost of four gathers on this
+// core (docs/performance.md).
+struct Quad {
+  __m256 a, b, c, d;
+};
+inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int offset) {
+  const float* base = reinterpret_cast<const float*>(records) + offset;
+  const auto row = [&](int lo, int hi) {
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(base + 8 * jk[lo])),
+                                _mm_loadu_ps(base + 8 * jk[hi]), 1);
+  };
+  const __m256 r04 = row(0, 4), r15 = row(1, 5), r26 = row(2, 6), r37 = row(3, 7);
+  const __m256 t0 = _mm256_unpacklo_ps(r04, r15), t1 = _mm256_unpackhi_ps(r04, r15);
+  const __m256 t2 = _mm256_unpacklo_ps(r26, r37), t3 = _mm256_unpackhi_ps(r26, r37);
+  return {_mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)),
+          _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2)),
+          _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)),
+          _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2))};
+}
+#endif
+
+// source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8) with m grad W_ij =
+// w_ij (x_i - x_j), over the sub-step's pairs (fluid and ghosts; the particle itself and the
+// padding have w = 0). Returns the sum of each(i, D rho_i/Dt).
+template <class Each>
+double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
+  const PairList& pl = df.pairs;
+  const SolveRecord* rec = df.records.data();
+  const std::uint32_t* js = pl.j.data();
+  const float* ws = pl.w.data();
+  const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
   double total = 0;
-#pragma omp parallel for schedule(static) reduction(+ : total) if (n > kParallelBelow)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float vxi = f.vx[i], vyi = f.vy[i], vzi = f.vz[i];
+#pragma omp parallel reduction(+ : total) if (n > kParallelBelow)
+  for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
+    const SolveRecord& ri = rec[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
+    const __m256 vxi = _mm256_set1_ps(ri.vx), vyi = _mm256_set1_ps(ri.vy),
+                 vzi = _mm256_set1_ps(ri.vz);
+    __m256 acc = _mm256_setzero_ps();
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+      const Quad p = load_quad(rec, js + k, 0), v = load_quad(rec, js + k, 4);
+      __m256 dot = _mm256_mul_ps(_mm256_sub_ps(vxi, v.a), _mm256_sub_ps(xi, p.a));
+      dot = _mm256_fmadd_ps(_mm256_sub_ps(vyi, v.b), _mm256_sub_ps(yi, p.b), dot);
+      dot = _mm256_fmadd_ps(_mm256_sub_ps(vzi, v.c), _mm256_sub_ps(zi, p.c), dot);
+      acc = _mm256_fmadd_ps(_mm256_loadu_ps(ws + k), dot, acc);
+    }
+    const float sum = lane_sum(acc);
+#else
     float sum = 0;
-    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
-#pragma omp simd reduction(+ : sum)
-    for (std::uint32_t k = a; k < b; ++k) {
-      const std::uint32_t j = pl.j[k];
-      sum += (vxi - f.vx[j]) * pl.gx[k] + (vyi - f.vy[j]) * pl.gy[k] + (vzi - f.vz[j]) * pl.gz[k];
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
+      const SolveRecord& rj = rec[js[k]];
+      sum += ws[k] * ((ri.vx - rj.vx) * (ri.x - rj.x) + (ri.vy - rj.vy) * (ri.y - rj.y) +
+                      (ri.vz - rj.vz) * (ri.z - rj.z));
     }
-#pragma omp simd reduction(+ : sum)
-    for (std::uint32_t k = b; k < e; ++k) {
-      const std::uint32_t j = pl.j[k];
-      sum += (vxi - g.vx[j]) * pl.gx[k] + (vyi - g.vy[j]) * pl.gy[k] + (vzi - g.vz[j]) * pl.gz[k];
-    }
+#endif
     total += each(std::uint32_t(i), sum);
   }
   return total;
 }
 
 // v_i -= sum_j m (q_i + q_j) grad W_ij with q = kappa dt / rho (2017, eq. 9 with the dt taken
-// into q), over fluid and ghosts (ghost_q: their source's q).
+// into q), over fluid and ghosts (a ghost's q is its source's), into fields.v*.
 void correct_velocities(StageContext& ctx, const DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const PairList& pl = df.pairs;
+  const SolveRecord* rec = df.records.data();
+  const std::uint32_t* js = pl.j.data();
+  const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
-#pragma omp parallel for schedule(static) if (n > kParallelBelow)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const float qi = df.q[i];
-    float ax = 0, ay = 0, az = 0;
-    const std::uint32_t a = pl.start[i], b = pl.ghost_begin[i], e = pl.start[i + 1];
-#pragma omp simd reduction(+ : ax, ay, az)
-    for (std::uint32_t k = a; k < b; ++k) {
-      const float w = qi + df.q[pl.j[k]];
-      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
+#pragma omp parallel if (n > kParallelBelow)
+  for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
+    const SolveRecord& ri = rec[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
+    const __m256 qi = _mm256_set1_ps(ri.q);
+    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps();
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
+      const Quad p = load_quad(rec, js + k, 0);  // x, y, z, q
+      const __m256 w = _mm256_mul_ps(_mm256_loadu_ps(ws + k), _mm256_add_ps(qi, p.d));
+      ax = _mm256_fmadd_ps(w, _mm256_sub_ps(xi, p.a), ax);
+      ay = _mm256_fmadd_ps(w, _mm256_sub_ps(yi, p.b), ay);
+      az = _mm256_fmadd_ps(w, _mm256_sub_ps(zi, p.c), az);
     }
-#pragma omp simd reduction(+ : ax, ay, az)
-    for (std::uint32_t k = b; k < e; ++k) {
-      const float w = qi + df.ghost_q[pl.j[k]];
-      ax += w * pl.gx[k], ay += w * pl.gy[k], az += w * pl.gz[k];
+    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az);
+#else
+    float sx = 0, sy = 0, sz = 0;
+    for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
+      const SolveRecord& rj = rec[js[k]];
+      const float w = ws[k] * (ri.q + rj.q);
+      sx += w * (ri.x - rj.x), sy += w * (ri.y - rj.y), sz += w * (ri.z - rj.z);
     }
-    f.vx[i] -= ax;
-    f.vy[i] -= ay;
-    f.vz[i] -= az;
+#endif
+    f.vx[i] -= sx;
+    f.vy[i] -= sy;
+    f.vz[i] -= sz;
   }
 }
 
 void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const WallGhosts& gh = ctx.ghosts;
-  df.ghost_q.resize(gh.size());
+  const std::size_t fluid = ctx.fields.x.size();
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > kParallelBelow)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::uint32_t source = gh.source[k];
     if (!(source & WallGhosts::kBodyEntry)) {
-      df.ghost_q[k] = df.q[source];
+      df.q[fluid + std::size_t(k)] = df.q[source];
       continue;
     }
     // A body's boundary particle: its fluid neighbours' average (bodies.h).
     float q = 0;
     for (std::uint32_t u = gh.body_start[k]; u < gh.body_start[k + 1]; ++u)
       q += gh.body_weight[u] * df.q[gh.body_fluid[u]];
-    df.ghost_q[k] = q;
+    df.q[fluid + std::size_t(k)] = q;
   }
+  q_to_records(df);
 }
 
-void velocities_to_fields(StageContext& ctx) {
+// After a velocity correction: the ghosts' images of the new velocities (free slip: the solves'
+// constraint), and the velocities over the index space.
+void refresh_images(StageContext& ctx, DfsphFields& df) {
+  ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+  unify_velocities(ctx, df);
+}
+
+void velocities_to_fields(StageContext& ctx, DfsphFields& df) {
   const Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
@@ -147,7 +241,7 @@ void velocities_to_fields(StageContext& ctx) {
     f.vy[i] = ps.velocity[i].y();
     f.vz[i] = ps.velocity[i].z();
   }
-  ctx.ghosts.refresh_velocities(f, ctx.box, 1.0f);
+  refresh_images(ctx, df);
 }
 
 void fields_to_velocities(StageContext& ctx) {
@@ -181,7 +275,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   if (warm_start) {
     // 2017, Sect. 4.3: the last step's kappa as the first correction.
     bool any = false;
-#pragma omp parallel for schedule(static) reduction(|| : any) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelBelow)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       kappa[i] *= warm;
       df.q[i] = kappa[i] * fdt;
@@ -190,7 +284,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     if (any) {
       spread_q_to_ghosts(ctx, df);
       correct_velocities(ctx, df);
-      ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+      refresh_images(ctx, df);
     }
   } else {
     std::fill(kappa.begin(), kappa.end(), 0.0f);
@@ -198,7 +292,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   float omega = kRelaxation;
   double last_error = std::numeric_limits<double>::infinity();
   for (;;) {
-    const double sum = density_rate(ctx, df.pairs, [&](std::uint32_t i, float rate) {
+    const double sum = density_rate(ctx, df, [&](std::uint32_t i, float rate) {
       const float s = measure(i, rate);
       df.source[i] = s;
       return s > 0 || kappa[i] > 0 ? double(std::abs(s)) : 0.0;
@@ -211,7 +305,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > kParallelBelow)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);
@@ -220,7 +314,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     spread_q_to_ghosts(ctx, df);
     correct_velocities(ctx, df);
-    ctx.ghosts.refresh_velocities(ctx.fields, ctx.box, 1.0f);
+    refresh_images(ctx, df);
     ++result.iterations;
   }
   return result;
@@ -228,110 +322,181 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 
 }  // namespace
 
-void compute_density(StageContext& ctx, const CubicSplineKernel& w) {
+void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
+  if (ctx.neighbours == nullptr)
+    throw std::logic_error("dfsph compute_density: the StageContext has no NeighbourList");
+  if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
+  const NeighbourList& lists = *ctx.neighbours;
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
+  // The lists' index space in one array per axis; the dummy far from every particle, so that the
+  // padding drops out by r < h like any pair beyond h.
+  df.ux.resize(std::size_t(n + ghosts + 1));
+  df.uy.resize(df.ux.size());
+  df.uz.resize(df.ux.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
+    const bool fluid = k < n;
+    const std::size_t j = std::size_t(fluid ? k : k - n);
+    df.ux[std::size_t(k)] = fluid ? f.x[j] : g.x[j];
+    df.uy[std::size_t(k)] = fluid ? f.y[j] : g.y[j];
+    df.uz[std::size_t(k)] = fluid ? f.z[j] : g.z[j];
+  }
+  df.ux.back() = df.uy.back() = df.uz.back() = kFarAway;
+  // The solves' records: positions now, velocities and q as the solves go (the dummy far away
+  // and at rest, with q = 0).
+  df.records.resize(df.ux.size());
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k <= n + ghosts; ++k) {
+    SolveRecord& r = df.records[std::size_t(k)];
+    r = SolveRecord{};
+    r.x = df.ux[std::size_t(k)], r.y = df.uy[std::size_t(k)], r.z = df.uz[std::size_t(k)];
+  }
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
-  const FluidFields& g = ctx.ghosts.fields;
-  for_each_cell(ctx.grid, ctx.buffers, [&](int c, CandidateBuffer& buf) {
-    const auto [cx, cy, cz] =
-        buf.gather(ctx.grid, c, ctx.ghosts.cell_start,
-                   std::array{column(f, g, &FluidFields::x), column(f, g, &FluidFields::y),
-                              column(f, g, &FluidFields::z)});
-    const std::size_t m = buf.size();
-    for (std::uint32_t i = ctx.grid.cell_begin(c); i < ctx.grid.cell_end(c); ++i) {
-      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-      float sum = 0;
-#pragma omp simd reduction(+ : sum)
-      for (std::size_t j = 0; j < m; ++j) {
-        const float dx = xi - cx[j], dy = yi - cy[j], dz = zi - cz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float q = std::sqrt(r2) * inv_h, t = 1 - q;
-        const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
-        sum += r2 < h2 ? wq : 0.0f;
-      }
-      const float rho = scale * sum;  // > 0: the particle itself always counts
-      ps.density[i] = rho;
-      f.inv_density[i] = 1.0f / rho;
-      f.pressure_density[i] = 0;
+  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::uint32_t* js = lists.padded(std::uint32_t(i));
+    const std::uint32_t count = lists.padded_count(std::uint32_t(i));
+    const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    // The same sum by 8 records at a time (load_quad), as the solves' passes read them.
+    const SolveRecord* rec = df.records.data();
+    const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
+    const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h);
+    const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
+    __m256 acc = _mm256_setzero_ps();
+    for (std::uint32_t k = 0; k < count; k += kB) {
+      const Quad p = load_quad(rec, js + k, 0);
+      const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
+                   dz = _mm256_sub_ps(Z, p.c);
+      const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+      const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(r2), IH), t = _mm256_sub_ps(one, q);
+      // 6 q^2 (q - 1) + 1 inside q <= 1/2, 2 (1 - q)^3 beyond.
+      const __m256 inner =
+          _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(6), _mm256_mul_ps(q, q)),
+                          _mm256_sub_ps(q, one), one);
+      const __m256 outer = _mm256_mul_ps(_mm256_set1_ps(2), _mm256_mul_ps(t, _mm256_mul_ps(t, t)));
+      const __m256 wq = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
+      acc = _mm256_add_ps(acc, _mm256_and_ps(wq, _mm256_cmp_ps(r2, H2, _CMP_LT_OQ)));
     }
-  });
+    const float sum = lane_sum(acc);
+#else
+    float sum = 0;
+#pragma omp simd reduction(+ : sum)
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t j = js[k];
+      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      const float q = std::sqrt(r2) * inv_h, t = 1 - q;
+      const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
+      sum += r2 < h2 ? wq : 0.0f;
+    }
+#endif
+    const float rho = scale * sum;  // > 0: the particle itself always counts
+    ps.density[i] = rho;
+    f.inv_density[i] = 1.0f / rho;
+    f.pressure_density[i] = 0;
+  }
   ctx.ghosts.copy_from_sources(f);
 }
 
 void compute_alpha(StageContext& ctx, DfsphFields& df) {
   Particles& ps = ctx.particles;
   const FluidFields& f = ctx.fields;
-  const FluidFields& g = ctx.ghosts.fields;
-  const std::size_t n = ps.size();
+  const std::size_t n = ps.size(), ghosts = ctx.ghosts.size();
+  if (ctx.neighbours == nullptr || !ctx.neighbours->current() || df.ux.size() != n + ghosts + 1)
+    throw std::logic_error(
+        "compute_alpha: needs the sub-step's lists and positions (compute_density)");
+  const NeighbourList& lists = *ctx.neighbours;
   df.resize(n);
-  velocities_to_fields(ctx);
-  const PairShape shape(ctx.kernels.cubic);
+  df.q.assign(n + ghosts + 1, 0.0f);
+  velocities_to_fields(ctx, df);
   const float G = ctx.mass * ctx.kernels.cubic.gradient_coef;
-  const float h2 = ctx.kernels.cubic.h2;
+  const float h2 = ctx.kernels.cubic.h2, inv_h = ctx.kernels.cubic.inv_h;
   const double ratio = ctx.params.support_ratio;
   const float sparse_below =
       float(kSparseFraction * 4.0 / 3.0 * std::numbers::pi * ratio * ratio * ratio);
-  const NeighbourGrid& grid = ctx.grid;
-  const std::span<const std::uint32_t> ghost_starts = ctx.ghosts.cell_start;
   PairList& pl = df.pairs;
-  pl.start.assign(n + 1, 0);
-  pl.ghost_begin.resize(n);
-  const int cells = grid.cell_count();
-
-  // Count pass (fill = false): start[i + 1] = the pairs of i. Fill pass: the pairs from start[i],
-  // the fluid's first, and alpha from their gradients.
-  auto pass = [&](bool fill) {
-#pragma omp parallel for schedule(dynamic, 16)
-    for (int c = 0; c < cells; ++c) {
-      if (grid.cell_end(c) == grid.cell_begin(c)) continue;
-      const CellRanges ranges(grid, c, ghost_starts);
-      const auto& fr = ranges.fluid;
-      const auto& gr = ranges.ghost;
-      const int nf = ranges.fluid_count, ng = ranges.ghost_count;
-      for (std::uint32_t i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
-        const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
-        std::uint32_t k = fill ? pl.start[i] : 0;
-        float sx = 0, sy = 0, sz = 0, sq = 0;
-        auto visit = [&](const FluidFields& src, std::uint32_t j) {
-          const float dx = xi - src.x[j], dy = yi - src.y[j], dz = zi - src.z[j];
-          const float r2 = dx * dx + dy * dy + dz * dz;
-          if (!(r2 < h2)) return;
-          if (fill) {
-            const float w = G * shape(r2);
-            const float gx = w * dx, gy = w * dy, gz = w * dz;
-            pl.j[k] = j;
-            pl.gx[k] = gx, pl.gy[k] = gy, pl.gz[k] = gz;
-            sx += gx, sy += gy, sz += gz;
-            sq += gx * gx + gy * gy + gz * gz;
-          }
-          ++k;
-        };
-        for (int r = 0; r < nf; ++r)
-          for (std::uint32_t j = fr[r].begin; j < fr[r].end; ++j)
-            if (j != i) visit(f, j);
-        if (fill) pl.ghost_begin[i] = k;
-        for (int r = 0; r < ng; ++r)
-          for (std::uint32_t j = gr[r].begin; j < gr[r].end; ++j) visit(g, j);
-        if (!fill) {
-          pl.start[i + 1] = k;
-          continue;
-        }
-        // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
-        const float denominator = sx * sx + sy * sy + sz * sz + sq;
-        const std::uint32_t count = k - pl.start[i] + 1;  // the particle itself included
-        df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
-        df.sparse[i] = float(count) < sparse_below ? 1 : 0;
-      }
-    }
-  };
-  pass(false);
-  for (std::size_t i = 0; i < n; ++i) pl.start[i + 1] += pl.start[i];
+  pl.start.resize(n + 1);
+  pl.start[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    pl.start[i + 1] = pl.start[i] + lists.padded_count(std::uint32_t(i));
   const std::size_t pairs = pl.start[n];
-  for (auto* v : {&pl.gx, &pl.gy, &pl.gz}) v->resize(pairs);
+  pl.w.resize(pairs);
   pl.j.resize(pairs);
-  pass(true);
+  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  const std::ptrdiff_t sn = std::ptrdiff_t(n);
+#pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
+  for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
+    const std::uint32_t i = std::uint32_t(ii);
+    const std::uint32_t* js = lists.padded(i);
+    const std::uint32_t padded = lists.padded_count(i);
+    const std::uint32_t base = pl.start[i];
+    std::uint32_t* out_j = pl.j.data() + base;
+    float* out_w = pl.w.data() + base;
+    const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+#if defined(__AVX2__) && defined(__FMA__)
+    const SolveRecord* rec = df.records.data();
+    const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
+    const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h), GG = _mm256_set1_ps(G);
+    const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
+    const __m256i self = _mm256_set1_epi32(int(i));
+    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps(),
+           aq = _mm256_setzero_ps();
+    for (std::uint32_t k = 0; k < padded; k += kB) {
+      const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_j + k), jv);
+      const Quad p = load_quad(rec, js + k, 0);
+      const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
+                   dz = _mm256_sub_ps(Z, p.c);
+      const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+      const __m256 r = _mm256_sqrt_ps(r2), q = _mm256_mul_ps(r, IH), t = _mm256_sub_ps(one, q);
+      // slope (kernels.h: CubicSplineKernel::slope): (3q - 2)/h inside q <= 1/2, -(1 - q)^2 / r
+      // beyond; 0 beyond h (the padding) and for the particle itself.
+      const __m256 inner = _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
+      const __m256 outer = _mm256_div_ps(_mm256_sub_ps(_mm256_setzero_ps(), _mm256_mul_ps(t, t)),
+                                         _mm256_max_ps(r, _mm256_set1_ps(1e-30f)));
+      const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
+      const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
+                                           _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
+      const __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
+      _mm256_storeu_ps(out_w + k, w);
+      ax = _mm256_fmadd_ps(w, dx, ax);
+      ay = _mm256_fmadd_ps(w, dy, ay);
+      az = _mm256_fmadd_ps(w, dz, az);
+      aq = _mm256_fmadd_ps(_mm256_mul_ps(w, w), r2, aq);
+    }
+    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az), sq = lane_sum(aq);
+#else
+    float sx = 0, sy = 0, sz = 0, sq = 0;
+#pragma omp simd reduction(+ : sx, sy, sz, sq)
+    for (std::uint32_t k = 0; k < padded; ++k) {
+      const std::uint32_t j = js[k];
+      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      // m grad W_ij = G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
+      // padding) and for the particle itself.
+      const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
+      const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
+      const float w = r2 < h2 && j != i ? G * slope : 0.0f;
+      const float gx = w * dx, gy = w * dy, gz = w * dz;
+      out_j[k] = j;
+      out_w[k] = w;
+      sx += gx, sy += gy, sz += gz;
+      sq += gx * gx + gy * gy + gz * gz;
+    }
+#endif
+    // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
+    const float denominator = sx * sx + sy * sy + sz * sz + sq;
+    const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
+    df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
+    df.sparse[i] = float(count) < sparse_below ? 1 : 0;
+  }
 }
 
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
@@ -353,7 +518,7 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                           int max_iterations, bool warm) {
   Particles& ps = ctx.particles;
-  velocities_to_fields(ctx);
+  velocities_to_fields(ctx, df);
   // kappa_i = (rho*_i - rho0) alpha_i / dt^2 (2015, eq. 12 of the 2017 paper's Algorithm 3), so
   // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
   const float rho0 = float(ctx.params.rest_density);
