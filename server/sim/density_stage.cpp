@@ -115,7 +115,7 @@ void sort_by_cell(StageContext& ctx) {
   // DFSPH (Particles::Carry).
   ps.reorder(ctx.order, ctx.reorder_scratch,
              solver_of(ctx.params) == Solver::dfsph ? Particles::Carry::motion_and_dfsph
-                                                        : Particles::Carry::motion);
+                                                    : Particles::Carry::motion);
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   ctx.fields.resize(ps.size());
   FluidFields& f = ctx.fields;

@@ -87,8 +87,8 @@ std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::pt
   const int t = omp_get_thread_num(), threads = omp_get_num_threads();
   const auto at = [&](int k) -> std::ptrdiff_t {
     if (k >= threads) return n;
-    const std::uint64_t target = std::uint64_t(pl.start[std::size_t(n)]) * std::uint64_t(k) /
-                                 std::uint64_t(threads);
+    const std::uint64_t target =
+        std::uint64_t(pl.start[std::size_t(n)]) * std::uint64_t(k) / std::uint64_t(threads);
     return std::lower_bound(pl.start.begin(), pl.start.begin() + n, target) - pl.start.begin();
   };
   return {at(t), at(t + 1)};
@@ -366,9 +366,8 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
       const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
       const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(r2), IH), t = _mm256_sub_ps(one, q);
       // 6 q^2 (q - 1) + 1 inside q <= 1/2, 2 (1 - q)^3 beyond.
-      const __m256 inner =
-          _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(6), _mm256_mul_ps(q, q)),
-                          _mm256_sub_ps(q, one), one);
+      const __m256 inner = _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(6), _mm256_mul_ps(q, q)),
+                                           _mm256_sub_ps(q, one), one);
       const __m256 outer = _mm256_mul_ps(_mm256_set1_ps(2), _mm256_mul_ps(t, _mm256_mul_ps(t, t)));
       const __m256 wq = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
       acc = _mm256_add_ps(acc, _mm256_and_ps(wq, _mm256_cmp_ps(r2, H2, _CMP_LT_OQ)));
@@ -447,7 +446,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
       const __m256 r = _mm256_sqrt_ps(r2), q = _mm256_mul_ps(r, IH), t = _mm256_sub_ps(one, q);
       // slope (kernels.h: CubicSplineKernel::slope): (3q - 2)/h inside q <= 1/2, -(1 - q)^2 / r
       // beyond; 0 beyond h (the padding) and for the particle itself.
-      const __m256 inner = _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
+      const __m256 inner =
+          _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
       const __m256 outer = _mm256_div_ps(_mm256_sub_ps(_mm256_setzero_ps(), _mm256_mul_ps(t, t)),
                                          _mm256_max_ps(r, _mm256_set1_ps(1e-30f)));
       const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
@@ -517,11 +517,13 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
                             return ps.density[i] + fdt * rate - rho0;
                           });
   fields_to_velocities(ctx);
-  // p_i = kappa_i rho_i, kappa_i = (kappa/rho)_i rho_i: the pressure the solve applied.
+  // p_i = kappa_i rho_i with kappa_i = (kappa/rho)_i rho_i, the stiffness both solves applied
+  // (dfsph_solver.h).
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    ps.pressure[i] = ps.dfsph_density_kappa[i] * ps.density[i] * ps.density[i];
+    ps.pressure[i] =
+        (ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i]) * ps.density[i] * ps.density[i];
   return r;
 }
 

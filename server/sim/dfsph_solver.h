@@ -53,8 +53,8 @@ struct alignas(32) SolveRecord {
 // the lists' index space hold the fluid's n entries, then the ghosts', then the dummy's.
 struct DfsphFields {
   PairList pairs;
-  std::vector<float> alpha;   // alpha_i, eq. (11) of the 2015 paper
-  std::vector<float> source;  // rho*_i - rho0 or D rho_i/Dt
+  std::vector<float> alpha;          // alpha_i, eq. (11) of the 2015 paper
+  std::vector<float> source;         // rho*_i - rho0 or D rho_i/Dt
   std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
   // Over the index space: this correction's q (copied into the records), the positions (the
   // dummy far away) and the records.
@@ -78,8 +78,8 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
 // alpha_i = rho_i / (|sum_j m grad W_ij|^2 + sum_j |m grad W_ij|^2) (2015, eq. 11; the 2017
 // paper's factor without the rho_i), over fluid and ghost neighbours; 0 where the denominator
 // vanishes (a lone particle: no neighbour to push against). Builds the sub-step's PairList. Needs
-// density and the lists (compute_density) and fills fields.vx/vy/vz from the particles' velocities and the
-// ghosts' (free slip).
+// density and the lists (compute_density) and fills fields.vx/vy/vz from the particles' velocities
+// and the ghosts' (free slip).
 void compute_alpha(StageContext& ctx, DfsphFields& df);
 
 // Divergence-free solve (2017, Algorithm 2 lines 11-15; eqs. 8-9): kappa^v_i = (1/dt) (D rho_i/Dt)
@@ -96,8 +96,12 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 // v*_j) . grad W_ij (eq. 12), kappa_i = (rho*_i - rho0) alpha_i / dt^2, the accumulated kappa
 // kept >= 0; the same
 // velocity update. Until the mean of max(rho* - rho0, 0)/rho0 is below tol. Reads the predicted
-// velocities from the particles and writes the corrected ones back; p_i = kappa_i rho_i goes to
-// the particles' pressure.
+// velocities from the particles and writes the corrected ones back. The particles' pressure is
+// what both solves of the sub-step applied: p_i = (kappa_i + kappa^v_i) rho_i (both correct the
+// velocities by the same pair term, eq. 9). In a deep column at a large step the divergence solve
+// carries part of the weight: with the density solve's kappa alone, still water at 4225
+// particles and a 4 ms step showed 0.76 of the hydrostatic pressure, with both 0.99
+// (sph-report --parts validation --cases still_water --solvers dfsph --still-particles 4000).
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                           int max_iterations, bool warm);
 

@@ -175,8 +175,7 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::uint32_t i = std::uint32_t(ii);
-    ForceSums sums =
-        pair_sums<kViscosity, kPressure>(lists, records, i, ps.pressure[i], constants);
+    ForceSums sums = pair_sums<kViscosity, kPressure>(lists, records, i, ps.pressure[i], constants);
     if (kPressure && sums.close > 0) {
       // The vector loop took poly6's gradient; inside r* the kernel's is core_slope r_vec / r.
       // A second pass only for particles with such a neighbour (docs/design.md, "Pair loops").

@@ -68,7 +68,8 @@ class NeighbourList {
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + q));
         const __m256i beyond = _mm256_cmpgt_epi32(_mm256_add_epi32(lane, _mm256_set1_epi32(int(q))),
                                                   _mm256_set1_epi32(int(count) - 1));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + q), _mm256_blendv_epi8(v, pad, beyond));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + q),
+                            _mm256_blendv_epi8(v, pad, beyond));
       }
 #else
       for (std::uint32_t q = 0; q < padded; q += kPadding)
@@ -94,7 +95,9 @@ class NeighbourList {
   };
   // threads: at most 255.
   void start(std::uint32_t fluid, std::uint32_t ghosts, int threads);
-  Writer& writer(int thread) { return writers_[std::size_t(thread)]; }
+  Writer& writer(int thread) {
+    return writers_[std::size_t(thread)];
+  }
   void finish();
 
  private:

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "stability.h"
+#include "validation.h"
 
 namespace sph::report {
 namespace {
@@ -157,6 +158,27 @@ TEST(StabilityCases, KeyValuesCarryTheSolversFigures) {
 
 TEST(StabilityCases, UnknownNameIsRefused) {
   EXPECT_THROW(run_stability_case("no_such_case", true, std::cerr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sph::report
+
+namespace sph::report {
+namespace {
+
+// DFSPH's pressure is what both of its solves applied (dfsph_solver.h). In a deep column at a
+// large step the divergence solve carries part of the weight: with the density solve's stiffness
+// alone the full sweep's still water at 4225 particles showed 0.76 of rho0 g (H - y) (RMS 13.8%),
+// with both 0.99 (1.3%).
+TEST(DfsphStillWater, ADeepColumnAtALargeStepCarriesTheHydrostaticPressure) {
+  StillWaterConfig config;
+  config.particles = 4000;
+  config.solver = 1;  // dfsph
+  config.policy = DtPolicy::adaptive;
+  const CaseResult r = run_still_water(config, std::cerr);
+  ASSERT_TRUE(r.ok) << r.note;
+  EXPECT_NEAR(r.measure("pressure_scale"), 1.0, 0.05);
+  EXPECT_LT(r.error, 0.04) << "pressure RMS / (rho0 g H)";
 }
 
 }  // namespace

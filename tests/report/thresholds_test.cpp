@@ -220,27 +220,27 @@ TEST(Thresholds, AStabilityCaseCutShortOrBehindItsTimeFails) {
 Report dfsph_quick_report() {
   CaseResult still = still_water();
   still.solver = "dfsph";
-  still.error = 0.0187;
-  still.health.max_density_error = 0.0010;
-  still.measures = {{"pressure_scale", 0.9893},
-                    {"pressure_shape_rms", 0.0174},
+  still.error = 0.0184;
+  still.health.max_density_error = 0.0009;
+  still.measures = {{"pressure_scale", 0.9887},
+                    {"pressure_shape_rms", 0.0172},
                     {"bottom_compression_rel_error", 0.98},
-                    {"max_speed_settled", 0.0192}};
+                    {"max_speed_settled", 0.0191}};
   CaseResult dam = dam_break(637, 0.3266);
   dam.solver = "dfsph";
   dam.health.max_density_error = 0.70;
-  dam.measures = {{"Z_at_last_reference_T", 4.581},
+  dam.measures = {{"Z_at_last_reference_T", 4.582},
                   {"time_shift", 0.260},
                   {"rms_after_shift", 0.0316},
-                  {"front_speed", 1.2254}};
+                  {"front_speed", 1.2259}};
   CaseResult drop = droplet();
   drop.solver = "dfsph";
-  drop.error = 0.0170;
-  drop.measures = {{"fit_r_squared", 0.984},
-                   {"run_ke_over_mode_ke", 1.625},
-                   {"run_ke_max_over_mode_ke", 3.10},
-                   {"laplace_pressure_ratio", 0.992},
-                   {"drift_speed_max", 0.0048}};
+  drop.error = 0.0111;
+  drop.measures = {{"fit_r_squared", 0.994},
+                   {"run_ke_over_mode_ke", 1.61},
+                   {"run_ke_max_over_mode_ke", 3.22},
+                   {"laplace_pressure_ratio", 1.052},
+                   {"drift_speed_max", 0.0046}};
   Report r;
   r.cases = {still, dam, drop};
   return r;
@@ -269,12 +269,12 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
       {1, "time_shift", 0.12, "lead dT"},  // the peer's lead at 1k particles
       {1, "rms_after_shift", 0.04, "after the best time shift"},
       {1, "front_speed", 1.124, "front speed"},  // the data's slope
-      {2, "error", 0.07, "frequency error"},
+      {2, "error", 0.11, "frequency error"},
       {2, "fit_r_squared", 0.94, "fit R^2"},
-      {2, "run_ke_over_mode_ke", 2.1, "boils"},
+      {2, "run_ke_over_mode_ke", 2.2, "boils"},
       {2, "run_ke_max_over_mode_ke", 4.6, "heats up"},
       {2, "drift_speed_max", 0.013, "drift"},
-      {2, "laplace_pressure_ratio", 1.2, "2 sigma/R"},
+      {2, "laplace_pressure_ratio", 1.35, "2 sigma/R"},
   };
   for (const auto& [k, name, value, what] : moved) {
     Report r = dfsph_quick_report();
@@ -292,7 +292,7 @@ TEST(Thresholds, EachDfsphFigureHasItsGate) {
 }
 
 TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
-  // A fit R^2 of 0.92 passes Müller's gate (0.904) but not DFSPH's (0.955).
+  // A fit R^2 of 0.92 passes Müller's gate (0.904) but not DFSPH's (0.963).
   Report r = dfsph_quick_report();
   set(r.cases[2], "fit_r_squared", 0.92);
   expect_one_failure(r, true, "fit R^2");
@@ -300,7 +300,7 @@ TEST(Thresholds, EachSolverIsHeldToItsOwnFigures) {
   set(r.cases[2], "fit_r_squared", 0.92);
   EXPECT_TRUE(check_thresholds(r, true).empty());
   // The front at T = 3.33 at Z = 4.60: outside Müller's band [4.425, 4.537], inside DFSPH's
-  // [4.554, 4.608].
+  // [4.556, 4.609].
   set(r.cases[1], "Z_at_last_reference_T", 4.60);
   expect_one_failure(r, true, "front Z");
   r = dfsph_quick_report();

@@ -62,7 +62,7 @@ struct StillWaterConfig {
   int particles = 2000;
   unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
-  double solver = 0;          // the parameter `solver`: 0 mueller2003, 1 dfsph
+  double solver = 0;                          // the parameter `solver`: 0 mueller2003, 1 dfsph
   double wall_slip = Parameters{}.wall_slip;  // the walls' tangential slip, 1 free .. 0 no slip
   double width = 0.1;         // column width and depth, m (the column fills the box's floor)
   double height = 0.2;        // H, m
