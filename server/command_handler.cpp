@@ -56,10 +56,11 @@ std::optional<Failure> load_scene(const v1::LoadScene& cmd, SimState& s) {
   // Server values the scene names replace the current ones; the others stay as they are.
   ServerParameters server = s.server;
   try {
+    // Mesh files only from the server's scene folder (scene_loader.h, confined).
     if (!cmd.json().empty())
-      scene = scene_from_json(cmd.json(), &server);
+      scene = scene_from_json(cmd.json(), &server, s.scene_dir, /*confined=*/true);
     else if (cmd.has_scene())
-      scene = scene_from_message(cmd.scene(), &server);
+      scene = scene_from_message(cmd.scene(), &server, s.scene_dir, /*confined=*/true);
     else
       return Failure{v1::BAD_SCENE, "load_scene: neither json nor scene given"};
   } catch (const SceneError& e) {

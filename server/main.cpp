@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
       if (err) throw std::runtime_error("--set " + *err);
     }
     config.start_paused = start_paused;
+    if (!scene_path.empty())
+      config.scene_dir = std::filesystem::path(scene_path).parent_path().string();
     sph::server::Server server(scene, config);
     server.start();
     std::cout << "listening pub=" << server.pub_endpoint() << " cmd=" << server.cmd_endpoint()

@@ -67,8 +67,8 @@ float positive(double v, const std::string& field, const char* unit) {
   return static_cast<float>(v);
 }
 
-BodyDesc body_from_message(const v1::Body& b, const std::string& field,
-                           const std::string& base_dir) {
+BodyDesc body_from_message(const v1::Body& b, const std::string& field, const std::string& base_dir,
+                           bool confined) {
   BodyDesc body;
   const std::string& shape = b.shape();
   if (shape.empty()) throw SceneError(field + ".shape: missing (box, sphere, capsule or mesh)");
@@ -138,6 +138,17 @@ BodyDesc body_from_message(const v1::Body& b, const std::string& field,
   if (mesh) {
     if (b.mesh().empty()) throw SceneError(field + ".mesh: missing (an .obj or .stl file)");
     std::filesystem::path path(b.mesh());
+    if (confined) {
+      const std::filesystem::path inside = path.lexically_normal();
+      const bool escapes =
+          path.has_root_path() || (!inside.empty() && *inside.begin() == "..") || inside == ".";
+      if (escapes)
+        throw SceneError(field + ".mesh: '" + b.mesh() +
+                         "': a scene sent to the server may name only a file inside its scene "
+                         "folder (" +
+                         (base_dir.empty() ? std::string(".") : base_dir) +
+                         "), by a relative path without '..'");
+    }
     if (path.is_relative() && !base_dir.empty()) path = std::filesystem::path(base_dir) / path;
     body.mesh_path = path.lexically_normal().string();
     try {
@@ -152,7 +163,7 @@ BodyDesc body_from_message(const v1::Body& b, const std::string& field,
 }  // namespace
 
 SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* server_values,
-                             const std::string& base_dir) {
+                             const std::string& base_dir, bool confined) {
   SceneDesc scene;  // starts with the built-in defaults for the box and the parameters
   scene.blocks.clear();
   scene.spheres.clear();
@@ -203,15 +214,15 @@ SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* serve
     throw SceneError("scene '" + scene.name + "': no fluid (give at least one of blocks, spheres)");
   for (int i = 0; i < m.bodies_size(); ++i)
     scene.bodies.push_back(
-        body_from_message(m.bodies(i), "bodies[" + std::to_string(i) + "]", base_dir));
+        body_from_message(m.bodies(i), "bodies[" + std::to_string(i) + "]", base_dir, confined));
 
   // Names of either table (server/server_parameters.h); the error says which table a bad value
   // belongs to, or lists both when the name is unknown.
   for (const auto& [name, value] : m.parameters()) {
     if (auto error = server::check_any_parameter(name, value)) {
       if (error->starts_with("unknown parameter"))
-        throw SceneError("parameters." + name + ": unknown parameter (known: " +
-                         server::all_parameter_names() + ")");
+        throw SceneError("parameters." + name +
+                         ": unknown parameter (known: " + server::all_parameter_names() + ")");
       throw SceneError("parameters." + *error);
     }
     if (const ParameterInfo* info = find_parameter(name))
@@ -226,7 +237,7 @@ SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* serve
 }
 
 SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values,
-                          const std::string& base_dir) {
+                          const std::string& base_dir, bool confined) {
   // Two passes: the JSON is read into a generic Struct first so that parameter values can be
   // checked by name (protobuf's own message for a map value names only its index) and so that
   // switches may be written as true/false; the normalised text is then read into the schema.
@@ -265,7 +276,7 @@ SceneDesc scene_from_json(std::string_view json, server::ServerParameters* serve
   if (auto status = google::protobuf::util::JsonStringToMessage(normalised, &message, options);
       !status.ok())
     throw SceneError("scene JSON does not fit the scene schema: " + std::string(status.message()));
-  return scene_from_message(message, server_values, base_dir);
+  return scene_from_message(message, server_values, base_dir, confined);
 }
 
 SceneDesc load_scene_file(const std::string& path, server::ServerParameters* server_values) {

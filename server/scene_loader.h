@@ -26,12 +26,15 @@ class SceneError : public std::runtime_error {
 // server's table too (mesh_spacing, mesh_rate): they are checked alike and written to
 // `server_values` when given (else checked and dropped).
 // Bodies' mesh files are read at once (sph/mesh_io.h); a relative path is taken from base_dir
-// (load_scene_file: the scene file's folder; empty: the process's working directory).
+// (load_scene_file: the scene file's folder; empty: the process's working directory). With
+// confined (a scene sent to the server over the network), a mesh path must be relative and stay
+// inside base_dir (no "..", not absolute): a client may not make the server read, or tell it
+// whether there is, a file elsewhere.
 SceneDesc scene_from_message(const v1::Scene& message,
                              server::ServerParameters* server_values = nullptr,
-                             const std::string& base_dir = "");
+                             const std::string& base_dir = "", bool confined = false);
 SceneDesc scene_from_json(std::string_view json, server::ServerParameters* server_values = nullptr,
-                          const std::string& base_dir = "");
+                          const std::string& base_dir = "", bool confined = false);
 SceneDesc load_scene_file(const std::string& path,
                           server::ServerParameters* server_values = nullptr);
 

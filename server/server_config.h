@@ -36,6 +36,9 @@ struct ServerConfig {
   net::ServerSecurityOptions security;
   // The server table's starting values (scene file, --set); `set` changes them while it runs.
   ServerParameters parameters;
+  // Where the mesh files of scenes sent over the network must lie (scene_loader.h, confined):
+  // the folder of the --scene file, else the working directory ("").
+  std::string scene_dir;
   RecordConfig record;
 };
 

@@ -30,7 +30,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 SimLoop::SimLoop(zmq::socket_t pair, zmq::socket_t mesh_pair, const SceneDesc& scene,
                  const ServerConfig& config)
     : pair_(std::move(pair)),
-      state_(scene, config.max_particles, config.parameters),
+      state_(scene, config.max_particles, config.parameters, config.scene_dir),
       config_(config),
       mesh_pair_(std::move(mesh_pair)) {
   state_.paused = config.start_paused;

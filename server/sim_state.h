@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "server_parameters.h"
 #include "sph.pb.h"
@@ -13,8 +15,13 @@
 namespace sph::server {
 
 struct SimState {
-  SimState(const SceneDesc& scene, std::size_t max_particles_, const ServerParameters& server_)
-      : sim(scene), in_effect(sim.parameters()), server(server_), max_particles(max_particles_) {}
+  SimState(const SceneDesc& scene, std::size_t max_particles_, const ServerParameters& server_,
+           std::string scene_dir_ = "")
+      : sim(scene),
+        in_effect(sim.parameters()),
+        server(server_),
+        max_particles(max_particles_),
+        scene_dir(std::move(scene_dir_)) {}
 
   Simulation sim;
   Parameters in_effect;     // what the running scene was built with (needs_restart values)
@@ -24,6 +31,7 @@ struct SimState {
   // Grows with every restart and new scene: snapshots taken before it are stale (MeshWorker).
   std::uint64_t generation = 1;
   std::size_t max_particles;
+  std::string scene_dir;  // ServerConfig::scene_dir
 
   // A "step N" in progress: steps still to take and the request to answer when they are done.
   std::uint32_t steps_remaining = 0;

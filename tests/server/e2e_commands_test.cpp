@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <thread>
 #include <zmq_addon.hpp>
 
@@ -167,6 +169,13 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   expect_error(client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "sphere",
       "radius": 0.1, "position": [0.45, 0, 0]}]})"),
                v1::BAD_SCENE, "outside the box");
+  // A scene over the network may name a mesh file only inside the server's scene folder: no
+  // absolute path, no way out by "..", whether or not the file is there.
+  for (const char* path : {"/etc/hostname", "../scenes/meshes/torus.stl", "meshes/../../x.stl"})
+    expect_error(
+        client.load_scene_json("{" + fluid + R"(, "bodies": [{"shape": "mesh", "mesh": ")" + path +
+                               R"("}]})"),
+        v1::BAD_SCENE, "inside its scene folder");
   expect_error(client.step(5), v1::BAD_STATE, "pause");
   v1::Command empty;  // no command kind: what a newer client's unknown command looks like
   expect_error(client.send(empty), v1::UNKNOWN_COMMAND, "unknown");
@@ -278,6 +287,26 @@ TEST(ServerCommands, BadSolverValuesAreRefusedAndDfsphKeepsStepping) {
   EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
     return m.particles() && m.particles()->frame() > frame->particles()->frame();
   })) << "the simulation stopped stepping under DFSPH";
+}
+
+TEST(ServerCommands, AMeshSceneLoadsFromTheServersSceneFolder) {
+  // The server started on a scene file takes that file's folder as its scene folder: the same
+  // scene sent over the network finds its mesh there (meshes/torus.stl, relative to scenes/).
+  const std::string file = std::string(SPH_SCENES_DIR) + "/dam_break_mesh_obstacle.json";
+  ServerProcess server(kServerBin, small_server({"--scene", file}));
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string json = text.str();
+  // Fewer particles than the file's 20k, so the test stays quick.
+  const auto at = json.find("\"particle_count\": 20000");
+  ASSERT_NE(at, std::string::npos);
+  json.replace(at, std::string("\"particle_count\": 20000").size(), "\"particle_count\": 500");
+  const auto r = client.load_scene_json(json);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.state.scene_name(), "dam_break_mesh_obstacle");
 }
 
 TEST(ServerCommands, OversizedMessageIsDroppedAndTheServerCarriesOn) {
