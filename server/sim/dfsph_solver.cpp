@@ -332,32 +332,23 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
   const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
-  // The lists' index space in one array per axis; the dummy far from every particle, so that the
-  // padding drops out by r < h like any pair beyond h.
-  df.ux.resize(std::size_t(n + ghosts + 1));
-  df.uy.resize(df.ux.size());
-  df.uz.resize(df.ux.size());
+  // The solves' records over the lists' index space: positions now, velocities and q as the
+  // solves go; the dummy far from every particle (the padding drops out by r < h like any pair
+  // beyond h), at rest, with q = 0.
+  df.records.resize(std::size_t(n + ghosts + 1));
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
     const bool fluid = k < n;
     const std::size_t j = std::size_t(fluid ? k : k - n);
-    df.ux[std::size_t(k)] = fluid ? f.x[j] : g.x[j];
-    df.uy[std::size_t(k)] = fluid ? f.y[j] : g.y[j];
-    df.uz[std::size_t(k)] = fluid ? f.z[j] : g.z[j];
-  }
-  df.ux.back() = df.uy.back() = df.uz.back() = kFarAway;
-  // The solves' records: positions now, velocities and q as the solves go (the dummy far away
-  // and at rest, with q = 0).
-  df.records.resize(df.ux.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k <= n + ghosts; ++k) {
     SolveRecord& r = df.records[std::size_t(k)];
     r = SolveRecord{};
-    r.x = df.ux[std::size_t(k)], r.y = df.uy[std::size_t(k)], r.z = df.uz[std::size_t(k)];
+    r.x = fluid ? f.x[j] : g.x[j], r.y = fluid ? f.y[j] : g.y[j], r.z = fluid ? f.z[j] : g.z[j];
   }
+  df.records.back() = SolveRecord{};
+  df.records.back().x = df.records.back().y = df.records.back().z = kFarAway;
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
-  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  [[maybe_unused]] const SolveRecord* rec = df.records.data();
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t* js = lists.padded(std::uint32_t(i));
@@ -365,7 +356,6 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
 #if defined(__AVX2__) && defined(__FMA__)
     // The same sum by 8 records at a time (load_quad), as the solves' passes read them.
-    const SolveRecord* rec = df.records.data();
     const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
     const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h);
     const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
@@ -389,7 +379,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
 #pragma omp simd reduction(+ : sum)
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint32_t j = js[k];
-      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float dx = xi - rec[j].x, dy = yi - rec[j].y, dz = zi - rec[j].z;
       const float r2 = dx * dx + dy * dy + dz * dz;
       const float q = std::sqrt(r2) * inv_h, t = 1 - q;
       const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
@@ -408,7 +398,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   Particles& ps = ctx.particles;
   const FluidFields& f = ctx.fields;
   const std::size_t n = ps.size(), ghosts = ctx.ghosts.size();
-  if (ctx.neighbours == nullptr || !ctx.neighbours->current() || df.ux.size() != n + ghosts + 1)
+  if (ctx.neighbours == nullptr || !ctx.neighbours->current() ||
+      df.records.size() != n + ghosts + 1)
     throw std::logic_error(
         "compute_alpha: needs the sub-step's lists and positions (compute_density)");
   const NeighbourList& lists = *ctx.neighbours;
@@ -428,7 +419,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   const std::size_t pairs = pl.start[n];
   pl.w.resize(pairs);
   pl.j.resize(pairs);
-  [[maybe_unused]] const float *ux = df.ux.data(), *uy = df.uy.data(), *uz = df.uz.data();
+  [[maybe_unused]] const SolveRecord* rec = df.records.data();
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
 #pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
   for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
@@ -440,7 +431,6 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
     float* out_w = pl.w.data() + base;
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
 #if defined(__AVX2__) && defined(__FMA__)
-    const SolveRecord* rec = df.records.data();
     const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
     const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h), GG = _mm256_set1_ps(G);
     const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
@@ -477,7 +467,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
 #pragma omp simd reduction(+ : sx, sy, sz, sq)
     for (std::uint32_t k = 0; k < padded; ++k) {
       const std::uint32_t j = js[k];
-      const float dx = xi - ux[j], dy = yi - uy[j], dz = zi - uz[j];
+      const float dx = xi - rec[j].x, dy = yi - rec[j].y, dz = zi - rec[j].z;
       const float r2 = dx * dx + dy * dy + dz * dz;
       // m grad W_ij = G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
       // padding) and for the particle itself.

@@ -56,10 +56,8 @@ struct DfsphFields {
   std::vector<float> alpha;          // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;         // rho*_i - rho0 or D rho_i/Dt
   std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
-  // Over the index space: this correction's q (copied into the records), the positions (the
-  // dummy far away) and the records.
+  // Over the index space: this correction's q (copied into the records) and the records.
   std::vector<float> q;
-  std::vector<float> ux, uy, uz;
   std::vector<SolveRecord> records;
   void resize(std::size_t n) {
     alpha.resize(n);

@@ -183,7 +183,7 @@ TEST(BodyGeometry, SignedDistancesOfTheShapes) {
   mesh.mesh = cube;
   mesh.scale = 0.2f;
   const BodyGeometry m(mesh, 0.005f);
-  for (const Eigen::Vector3f p :
+  for (const Eigen::Vector3f& p :
        {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.09f, 0.02f, 0),
         Eigen::Vector3f(0.12f, 0.03f, -0.05f), Eigen::Vector3f(0.3f, 0, 0)}) {
     SCOPED_TRACE(p.transpose());

@@ -30,14 +30,14 @@ struct StepStats {
   double wall_ms = 0;                          // whole step, all sub-steps
   std::array<double, kStageCount> stage_ms{};  // summed over sub-steps
   std::array<bool, kStageCount> stage_ran{};
-  double dt = 0;                   // simulated time advanced by this step, s
-  int substeps = 0;                // sub-steps taken
-  double density_error_mean = 0;   // mean (rho - rho0)/rho0 over particles
-  double density_error_max = 0;    // max  (rho - rho0)/rho0
-  double max_speed = 0;            // m/s
-  double kinetic_energy = 0;       // J
-  int particles_outside = 0;       // particles outside the box after the step; must stay 0
-                                   // (the boundary stage clamps them, so it holds by design)
+  double dt = 0;                  // simulated time advanced by this step, s
+  int substeps = 0;               // sub-steps taken
+  double density_error_mean = 0;  // mean (rho - rho0)/rho0 over particles
+  double density_error_max = 0;   // max  (rho - rho0)/rho0
+  double max_speed = 0;           // m/s
+  double kinetic_energy = 0;      // J
+  int particles_outside = 0;      // particles outside the box after the step; must stay 0
+                                  // (the boundary stage clamps them, so it holds by design)
   // The farthest the boundary stage had to put a particle back inside, over the step's
   // sub-steps, m: how far the wall ghosts' pressure let a particle through a wall. Small against
   // the spacing in a sound run (tests/sim: Solver.DamBreak*).
