@@ -78,6 +78,7 @@ CommandResult CommandClient::send(v1::Command command) {
     v1::Reply reply;
     if (!reply.ParseFromString(body) || reply.request_id() != id) continue;  // stale or garbage
     result.state = std::move(*reply.mutable_state());
+    result.body_id = reply.body_id();
     if (reply.ok()) {
       result.status = CommandStatus::ok;
     } else {
@@ -109,6 +110,12 @@ CommandResult CommandClient::step(std::uint32_t count) {
 }
 CommandResult CommandClient::load_scene_json(std::string json) {
   return send(commands::load_scene_json(std::move(json)));
+}
+CommandResult CommandClient::add_body(v1::Body body) {
+  return send(commands::add_body(std::move(body)));
+}
+CommandResult CommandClient::remove_body(std::uint32_t id) {
+  return send(commands::remove_body(id));
 }
 
 // --- Subscriber ----------------------------------------------------------------------------------

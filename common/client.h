@@ -40,6 +40,7 @@ struct CommandResult {
   v1::ErrorCode code = v1::OK;  // the server's code for server_error
   std::string error;            // what was wrong, for a user to read; empty when ok
   v1::State state;              // the server's state after the command (also after an error)
+  std::uint32_t body_id = 0;    // add_body: the new body's id
   bool ok() const { return status == CommandStatus::ok; }
 };
 
@@ -65,6 +66,8 @@ class CommandClient {
   CommandResult resume();
   CommandResult step(std::uint32_t count);
   CommandResult load_scene_json(std::string json);
+  CommandResult add_body(v1::Body body);
+  CommandResult remove_body(std::uint32_t id);
 
   void set_timeout(Millis timeout) { timeout_ = timeout; }
   Millis timeout() const { return timeout_; }

@@ -49,6 +49,33 @@ v1::Command load_scene_json(std::string json) {
   return c;
 }
 
+v1::Command add_body(v1::Body body) {
+  v1::Command c;
+  *c.mutable_add_body()->mutable_body() = std::move(body);
+  return c;
+}
+
+v1::Command remove_body(std::uint32_t id) {
+  v1::Command c;
+  c.mutable_remove_body()->set_id(id);
+  return c;
+}
+
+v1::Command move_body(std::uint32_t id, const BodyMotion& motion) {
+  v1::Command c;
+  v1::MoveBody& m = *c.mutable_move_body();
+  m.set_id(id);
+  const auto put = [](const auto& values, google::protobuf::RepeatedField<double>* out) {
+    if (values)
+      for (double v : *values) out->Add(v);
+  };
+  put(motion.position, m.mutable_position());
+  put(motion.orientation, m.mutable_orientation());
+  put(motion.velocity, m.mutable_velocity());
+  put(motion.angular_velocity, m.mutable_angular_velocity());
+  return c;
+}
+
 v1::Command seek(double sim_time) {
   v1::Command c;
   c.mutable_seek()->set_sim_time(sim_time);

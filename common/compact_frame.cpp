@@ -29,6 +29,7 @@ void compact_header(const v1::ParticleFrame& plain, v1::CompactParticleFrame& ou
   *out.mutable_stats() = plain.stats();
   out.set_revision(plain.revision());
   out.set_sequence(plain.sequence());
+  *out.mutable_bodies() = plain.bodies();
 }
 
 float encode_compact_positions(std::span<const float> xyz, float spacing,
@@ -126,6 +127,7 @@ std::optional<std::string> decode_compact_frame(const v1::CompactParticleFrame& 
   *out.mutable_box_size() = in.box_size();
   out.set_particle_radius(in.particle_radius());
   *out.mutable_stats() = in.stats();
+  *out.mutable_bodies() = in.bodies();
   out.set_revision(in.revision());
   out.set_sequence(in.sequence());
   return std::nullopt;

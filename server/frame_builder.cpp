@@ -29,6 +29,7 @@ bool build_particle_frame(const SimState& s, v1::ParticleFrame& frame, bool with
   net::fill_orientation(sim.orientation(), *frame.mutable_orientation());
   for (int k = 0; k < 3; ++k) frame.add_box_size(sim.scene().box_size[k]);
   frame.set_particle_radius(0.5f * sim.spacing());
+  for (const BodyState& body : sim.bodies()) net::fill_body_pose(body, *frame.add_bodies());
   v1::StepStats& stats = *frame.mutable_stats();
   net::fill_stats(sim.last_stats(), stats);
   stats.set_mesh_ms(s.mesh_ms);

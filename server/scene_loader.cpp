@@ -67,6 +67,8 @@ float positive(double v, const std::string& field, const char* unit) {
   return static_cast<float>(v);
 }
 
+}  // namespace
+
 BodyDesc body_from_message(const v1::Body& b, const std::string& field, const std::string& base_dir,
                            bool confined) {
   BodyDesc body;
@@ -159,8 +161,6 @@ BodyDesc body_from_message(const v1::Body& b, const std::string& field, const st
   }
   return body;
 }
-
-}  // namespace
 
 SceneDesc scene_from_message(const v1::Scene& m, server::ServerParameters* server_values,
                              const std::string& base_dir, bool confined) {

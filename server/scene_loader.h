@@ -12,6 +12,7 @@
 
 namespace sph {
 namespace v1 {
+class Body;
 class Scene;
 }
 
@@ -37,6 +38,13 @@ SceneDesc scene_from_json(std::string_view json, server::ServerParameters* serve
                           const std::string& base_dir = "", bool confined = false);
 SceneDesc load_scene_file(const std::string& path,
                           server::ServerParameters* server_values = nullptr);
+
+// One body of a scene (or of an AddBody command), its fields named from `field` ("bodies[2]"):
+// the shape's own sizes and none of another's, a kind, a finite pose, a mesh read at once (from
+// base_dir, confined as above). Not checked here: that it lies inside the box (validate_scene,
+// Simulation::add_body).
+BodyDesc body_from_message(const v1::Body& message, const std::string& field,
+                           const std::string& base_dir = "", bool confined = false);
 
 // The inverse, for sending a scene over the wire or writing it out.
 void scene_to_message(const SceneDesc& scene, v1::Scene& out);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "server_parameters.h"
 #include "sph.pb.h"
@@ -44,6 +45,12 @@ struct SimState {
   std::uint64_t mesh_frames = 0;
   double publish_ms = 0;
   double compact_ms = 0;  // last compact frame encoding (all its forms); 0 while nobody wants one
+
+  // The bodies' shapes as State lists them, built once per revision (every body added or removed,
+  // every restart and new scene is a new revision): make_state runs for every snapshot, and a
+  // mesh's triangles need not be encoded again each time.
+  mutable std::uint64_t body_shapes_revision = 0;
+  mutable std::vector<v1::BodyShape> body_shapes;
 };
 
 // The State message for clients: every parameter with unit, range and pending value.

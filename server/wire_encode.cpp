@@ -1,6 +1,7 @@
 #include "wire_encode.h"
 
 #include <cstring>
+#include <filesystem>
 #include <span>
 
 namespace sph::net {
@@ -113,6 +114,50 @@ void fill_orientation(const Eigen::Quaternionf& q, google::protobuf::RepeatedFie
   out.Add(q.x());
   out.Add(q.y());
   out.Add(q.z());
+}
+
+void fill_body_shape(const BodyState& body, v1::BodyShape& out) {
+  const BodyDesc& d = body.desc;
+  out.Clear();
+  out.set_id(body.id);
+  out.set_shape(std::string(to_string(d.shape)));
+  out.set_kind(std::string(to_string(d.kind)));
+  out.set_scale(d.scale);
+  out.set_density(d.density.value_or(0.0f));
+  switch (d.shape) {
+    case BodyShape::box:
+      for (int k = 0; k < 3; ++k) out.add_half_extents(d.half_extents[k]);
+      break;
+    case BodyShape::capsule:
+      out.set_half_length(d.half_length);
+      [[fallthrough]];
+    case BodyShape::sphere:
+      out.set_radius(d.radius);
+      break;
+    case BodyShape::mesh:
+      // The file's name only: the server's folders are none of a client's business.
+      out.set_mesh_name(std::filesystem::path(d.mesh_path).filename().string());
+      if (d.mesh) {
+        // Vector3f is packed (12 bytes) and the triangles are three uint32 each: the wire layout.
+        const TriangleMesh& m = *d.mesh;
+        out.set_vertex_count(static_cast<std::uint32_t>(m.vertices.size()));
+        out.set_triangle_count(static_cast<std::uint32_t>(m.triangles.size()));
+        out.mutable_vertices()->assign(reinterpret_cast<const char*>(m.vertices.data()),
+                                       m.vertices.size() * 3 * sizeof(float));
+        out.mutable_indices()->assign(reinterpret_cast<const char*>(m.triangles.data()),
+                                      m.triangles.size() * 3 * sizeof(std::uint32_t));
+      }
+      break;
+  }
+}
+
+void fill_body_pose(const BodyState& body, v1::BodyPose& out) {
+  out.Clear();
+  out.set_id(body.id);
+  for (int k = 0; k < 3; ++k) out.add_position(body.position[k]);
+  fill_orientation(body.orientation, *out.mutable_orientation());
+  for (int k = 0; k < 3; ++k) out.add_velocity(body.velocity[k]);
+  for (int k = 0; k < 3; ++k) out.add_angular_velocity(body.angular_velocity[k]);
 }
 
 }  // namespace sph::net

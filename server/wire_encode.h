@@ -44,6 +44,13 @@ void fill_mesh(const SurfaceMesh& mesh, v1::MeshFrame& out);
 // A MeshFrame back into a SurfaceMesh; false (and `mesh` cleared) when the frame is inconsistent.
 bool decode_mesh(const v1::MeshFrame& frame, SurfaceMesh& mesh);
 
+// --- Solid bodies --------------------------------------------------------------------------------
+
+// A body's shape, kind and sizes (and a mesh's triangles), without its pose.
+void fill_body_shape(const BodyState& body, v1::BodyShape& out);
+// Its pose and velocities, box frame.
+void fill_body_pose(const BodyState& body, v1::BodyPose& out);
+
 // Quaternion as [w, x, y, z].
 void fill_orientation(const Eigen::Quaternionf& q, google::protobuf::RepeatedField<float>& out);
 

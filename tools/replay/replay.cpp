@@ -191,6 +191,10 @@ std::optional<std::string> Replay::handle(const v1::Command& command, v1::ErrorC
       return fail(v1::NOT_LIVE, "restart" + live_only);
     case v1::Command::kLoadScene:
       return fail(v1::NOT_LIVE, "load_scene" + live_only);
+    case v1::Command::kAddBody:
+    case v1::Command::kRemoveBody:
+    case v1::Command::kMoveBody:
+      return fail(v1::NOT_LIVE, "add_body, remove_body and move_body" + live_only);
     case v1::Command::kPause:
       if (!paused_) {
         paused_ = true;
