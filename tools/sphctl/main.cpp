@@ -1,6 +1,8 @@
 // sphctl: drives a running sph-server from the shell. CLI11 lives only in this file.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -92,6 +94,88 @@ std::string read_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// "x,y,z" (or n numbers): a usage error naming the option otherwise.
+template <std::size_t N>
+std::array<double, N> parse_numbers(const std::string& text, const std::string& option) {
+  std::array<double, N> out{};
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t end = i + 1 < N ? text.find(',', at) : text.size();
+    const std::string item = end == std::string::npos ? "" : text.substr(at, end - at);
+    std::size_t used = 0;
+    try {
+      out[i] = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (end == std::string::npos || used == 0 || used != item.size() || !std::isfinite(out[i]) ||
+        (i + 1 == N && text.find(',', at) != std::string::npos))
+      throw UsageError(option + ": expected " + std::to_string(N) +
+                       " finite numbers separated by commas, got '" + text + "'");
+    at = end + 1;
+  }
+  return out;
+}
+
+// What `sphctl body add` and `body move` read from the command line, as typed.
+struct BodyOptions {
+  std::string shape, kind = "static", at, velocity, angular_velocity, half_extents, file, axis,
+      orientation;
+  double radius = 0, half_length = 0, density = 0, scale = 1, angle = 0;
+  std::uint32_t id = 0;
+  bool json = false;
+};
+
+sph::v1::Body body_from_options(const BodyOptions& o, const CLI::App& add) {
+  sph::v1::Body body;
+  body.set_shape(o.shape);
+  body.set_kind(o.kind);
+  const auto put = [](const auto& values, google::protobuf::RepeatedField<double>* out) {
+    for (double v : values) out->Add(v);
+  };
+  put(parse_numbers<3>(o.at, "--at"), body.mutable_position());
+  // Each shape's own sizes and none of another's (the server checks again, naming the field).
+  const auto given = [&](const char* option) { return add.count(option) > 0; };
+  const auto needs = [&](const char* option, bool wanted) {
+    if (wanted && !given(option))
+      throw UsageError("body add " + o.shape + ": " + option + " is required");
+    if (!wanted && given(option))
+      throw UsageError("body add " + o.shape + ": a " + o.shape + " has no " + option);
+  };
+  needs("--half-extents", o.shape == "box");
+  needs("--radius", o.shape == "sphere" || o.shape == "capsule");
+  needs("--half-length", o.shape == "capsule");
+  needs("--file", o.shape == "mesh");
+  if (given("--half-extents"))
+    put(parse_numbers<3>(o.half_extents, "--half-extents"), body.mutable_half_extents());
+  if (given("--radius")) body.set_radius(o.radius);
+  if (given("--half-length")) body.set_half_length(o.half_length);
+  if (given("--file")) body.set_mesh(o.file);
+  if (given("--density")) body.set_density(o.density);
+  if (given("--scale")) body.set_scale(o.scale);
+  if (given("--axis")) put(parse_numbers<3>(o.axis, "--axis"), body.mutable_axis());
+  if (given("--angle")) body.set_angle_degrees(o.angle);
+  if (given("--velocity")) put(parse_numbers<3>(o.velocity, "--velocity"), body.mutable_velocity());
+  if (given("--angular-velocity"))
+    put(parse_numbers<3>(o.angular_velocity, "--angular-velocity"),
+        body.mutable_angular_velocity());
+  return body;
+}
+
+sph::net::commands::BodyMotion motion_from_options(const BodyOptions& o, const CLI::App& move) {
+  sph::net::commands::BodyMotion m;
+  if (move.count("--at")) m.position = parse_numbers<3>(o.at, "--at");
+  if (move.count("--orientation"))
+    m.orientation = parse_numbers<4>(o.orientation, "--orientation");
+  if (move.count("--velocity")) m.velocity = parse_numbers<3>(o.velocity, "--velocity");
+  if (move.count("--angular-velocity"))
+    m.angular_velocity = parse_numbers<3>(o.angular_velocity, "--angular-velocity");
+  if (!m.position && !m.orientation && !m.velocity && !m.angular_velocity)
+    throw UsageError(
+        "body move: give at least one of --at, --orientation, --velocity, --angular-velocity");
+  return m;
 }
 
 int report(const sph::net::CommandResult& r, bool json, bool print_state) {
@@ -219,6 +303,45 @@ int main(int argc, char** argv) {
   auto* speed_cmd = app.add_subcommand("speed", "replay only (sph-replay): playback speed X");
   speed_cmd->add_option("X", speed, "1: as recorded, 2: twice as fast")->required();
 
+  BodyOptions bo;
+  auto* body = app.add_subcommand(
+      "body", "solid bodies in the water: add, move, list, remove (ids as `body list` shows them)");
+  body->require_subcommand(1);
+  auto* body_add = body->add_subcommand(
+      "add", "add a body; prints its id. Sizes before --scale, in m; positions in the box frame");
+  body_add->add_option("SHAPE", bo.shape, "box, sphere, capsule or mesh")
+      ->required()
+      ->check(CLI::IsMember({"box", "sphere", "capsule", "mesh"}));
+  body_add->add_option("--at", bo.at, "x,y,z of its centre, m")->required();
+  body_add->add_option("--kind", bo.kind, "static, kinematic (moved by commands) or dynamic")
+      ->check(CLI::IsMember({"static", "kinematic", "dynamic"}))
+      ->capture_default_str();
+  body_add->add_option("--radius", bo.radius, "sphere, capsule: radius, m");
+  body_add->add_option("--half-extents", bo.half_extents, "box: hx,hy,hz, m");
+  body_add->add_option("--half-length", bo.half_length,
+                       "capsule: half the length of its segment along its y axis, m");
+  body_add->add_option("--file", bo.file,
+                       "mesh: an .obj or .stl file inside the server's scene folder, by a "
+                       "relative path (as a scene names it)");
+  body_add->add_option("--density", bo.density, "kg/m^3 (dynamic bodies)");
+  body_add->add_option("--scale", bo.scale, "uniform scale of the shape");
+  body_add->add_option("--axis", bo.axis, "orientation: rotation axis x,y,z (with --angle)");
+  body_add->add_option("--angle", bo.angle, "orientation: angle about --axis, degrees");
+  body_add->add_option("--velocity", bo.velocity, "kinematic: vx,vy,vz, m/s");
+  body_add->add_option("--angular-velocity", bo.angular_velocity, "kinematic: wx,wy,wz, rad/s");
+  auto* body_move = body->add_subcommand(
+      "move", "set a kinematic or dynamic body's pose and/or velocity (what is left out stays)");
+  body_move->add_option("ID", bo.id, "the body's id")->required();
+  body_move->add_option("--at", bo.at, "x,y,z of its centre, m, box frame");
+  body_move->add_option("--orientation", bo.orientation,
+                        "w,x,y,z: quaternion, box frame from body frame");
+  body_move->add_option("--velocity", bo.velocity, "vx,vy,vz, m/s");
+  body_move->add_option("--angular-velocity", bo.angular_velocity, "wx,wy,wz, rad/s");
+  auto* body_list = body->add_subcommand("list", "print the bodies: id, shape, kind, pose, sizes");
+  body_list->add_flag("--json", bo.json, "print them as a JSON array (meshes without triangles)");
+  auto* body_remove = body->add_subcommand("remove", "take a body out of the water");
+  body_remove->add_option("ID", bo.id, "the body's id")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -258,6 +381,21 @@ int main(int argc, char** argv) {
     if (*resume) return report(client.resume(), false, false);
     if (*step) return report(client.step(steps), false, false);
     if (*load) return report(client.load_scene_json(read_file(scene_file)), false, false);
+    if (*body_add) {
+      const auto r = client.add_body(body_from_options(bo, *body_add));
+      if (r.ok()) std::cout << r.body_id << "\n";
+      return report(r, false, false);
+    }
+    if (*body_move)
+      return report(client.send(sph::net::commands::move_body(bo.id, motion_from_options(bo, *body_move))),
+                    false, false);
+    if (*body_remove) return report(client.remove_body(bo.id), false, false);
+    if (*body_list) {
+      const auto r = client.get_state();
+      if (r.ok()) std::cout << (bo.json ? sphctl::bodies_json(r.state) + "\n"
+                                        : sphctl::bodies_text(r.state));
+      return report(r, false, false);
+    }
     if (*seek) return report(client.send(sph::net::commands::seek(seek_time)), false, false);
     if (*speed_cmd) return report(client.send(sph::net::commands::speed(speed)), false, false);
   } catch (const sph::net::KeyError& e) {

@@ -40,6 +40,50 @@ std::string state_text(const sph::v1::State& s) {
   return out.str();
 }
 
+namespace {
+std::string triple(const google::protobuf::RepeatedField<float>& v) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  for (int i = 0; i < v.size(); ++i) out << (i ? "," : "") << v[i];
+  return v.empty() ? "-" : out.str();
+}
+
+std::string sizes(const sph::v1::BodyShape& b) {
+  std::ostringstream out;
+  if (b.shape() == "box") out << "half_extents " << triple(b.half_extents());
+  if (b.shape() == "sphere" || b.shape() == "capsule") out << "radius " << b.radius();
+  if (b.shape() == "capsule") out << " half_length " << b.half_length();
+  if (b.shape() == "mesh")
+    out << b.mesh_name() << " (" << b.triangle_count() << " triangles)";
+  if (b.scale() != 1) out << " scale " << b.scale();
+  if (b.density() > 0) out << " density " << b.density();
+  return out.str();
+}
+}  // namespace
+
+std::string bodies_text(const sph::v1::State& s) {
+  std::ostringstream out;
+  if (s.bodies().empty()) return "no bodies\n";
+  out << std::left << std::setw(5) << "id" << std::setw(9) << "shape" << std::setw(11) << "kind"
+      << std::setw(22) << "position (m)" << std::setw(22) << "velocity (m/s)" << "size (m)\n";
+  for (const auto& b : s.bodies())
+    out << std::left << std::setw(5) << b.id() << std::setw(9) << b.shape() << std::setw(11)
+        << b.kind() << std::setw(22) << triple(b.pose().position()) << std::setw(22)
+        << triple(b.pose().velocity()) << sizes(b) << "\n";
+  return out.str();
+}
+
+std::string bodies_json(const sph::v1::State& s) {
+  std::string out = "[";
+  for (int i = 0; i < s.bodies_size(); ++i) {
+    sph::v1::BodyShape b = s.bodies(i);
+    b.clear_vertices();
+    b.clear_indices();
+    out += (i ? "," : "") + to_json(b);
+  }
+  return out + "]";
+}
+
 std::string frame_line(const sph::net::Published& msg, std::size_t body_bytes, bool json) {
   std::ostringstream out;
   if (const auto* f = msg.particles()) {
