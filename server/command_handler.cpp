@@ -274,6 +274,7 @@ CommandOutcome handle_command(const v1::Command& command, SimState& s) {
           // Poses travel in the frames, at the publish rate: a move is no new revision (a drag
           // sends dozens a second, and each revision publishes a State with every shape).
           failure = move_body(command.move_body(), s);
+          out.moved = !failure;
           break;
         case v1::Command::kSeek:
         case v1::Command::kSpeed:

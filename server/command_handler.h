@@ -11,6 +11,9 @@ struct CommandOutcome {
   v1::Reply reply;        // complete unless deferred
   bool deferred = false;  // "step N": answered when the last of the N steps is done
   bool changed = false;   // the state changed: publish it on the state topic
+  // A body moved: no new revision (the frames carry poses), but a get_state after the reply
+  // must see the new pose, so the network thread's snapshot is refreshed.
+  bool moved = false;
 };
 
 CommandOutcome handle_command(const v1::Command& command, SimState& state);

@@ -86,6 +86,7 @@ class Frame:
         self.stats = message.stats
         self.positions = _floats(message.positions, 3)
         self.speed = _floats(message.speed, 1) if message.speed else None
+        self.bodies = {pose.id: pose for pose in message.bodies}  # BodyPose by body id, box frame
 
 
 def _floats(data, width):
@@ -118,6 +119,7 @@ class Client:
         self._dealer = None
         self._sub = None
         self._topics = set()
+        self.last_reply = None  # the Reply to the last command that succeeded
 
     # --- sockets ---------------------------------------------------------------------------------
     def _secure(self, socket):
@@ -174,6 +176,7 @@ class Client:
                 continue  # a reply to an earlier request that timed out
             if not reply.ok:
                 raise SphError(sph_pb2.ErrorCode.Name(reply.code), reply.error, reply.state)
+            self.last_reply = reply
             return reply.state
 
     def get_state(self):
@@ -220,6 +223,50 @@ class Client:
         c = sph_pb2.Command()
         c.load_scene.json = scene
         return self.command(c)
+
+    # --- solid bodies (proto/sph.proto AddBody, RemoveBody, MoveBody) --------------------------
+    def add_body(self, shape, at, kind="static", radius=None, half_extents=None, half_length=None,
+                 mesh=None, density=None, scale=None, axis=None, angle_degrees=None,
+                 velocity=None, angular_velocity=None):
+        """Adds a body as a scene names one (proto/scene.proto Body) and returns its id. `at`,
+        `half_extents`, `axis`, `velocity`, `angular_velocity`: [x, y, z], box frame; `mesh`: a
+        file inside the server's scene folder, by a relative path."""
+        c = sph_pb2.Command()
+        b = c.add_body.body
+        b.shape, b.kind = shape, kind
+        b.position.extend(at)
+        for name, value in (("radius", radius), ("half_length", half_length), ("mesh", mesh),
+                            ("density", density), ("scale", scale),
+                            ("angle_degrees", angle_degrees)):
+            if value is not None:
+                setattr(b, name, value)
+        for field, value in ((b.half_extents, half_extents), (b.axis, axis),
+                             (b.velocity, velocity), (b.angular_velocity, angular_velocity)):
+            if value is not None:
+                field.extend(value)
+        self.command(c)
+        return self.last_reply.body_id
+
+    def move_body(self, body_id, at=None, orientation=None, velocity=None, angular_velocity=None):
+        """Sets a kinematic or dynamic body's pose and/or velocity; what is None stays.
+        `orientation`: [w, x, y, z], box frame from body frame."""
+        c = sph_pb2.Command()
+        m = c.move_body
+        m.id = body_id
+        for field, value in ((m.position, at), (m.orientation, orientation),
+                             (m.velocity, velocity), (m.angular_velocity, angular_velocity)):
+            if value is not None:
+                field.extend(value)
+        return self.command(c)
+
+    def remove_body(self, body_id):
+        c = sph_pb2.Command()
+        c.remove_body.id = body_id
+        return self.command(c)
+
+    def bodies(self):
+        """The bodies' shapes (BodyShape messages, each with its pose when the state was made)."""
+        return list(self.get_state().bodies)
 
     # --- frames ----------------------------------------------------------------------------------
     def subscribe(self, *topics):

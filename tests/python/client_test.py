@@ -108,6 +108,41 @@ class ClientTest(unittest.TestCase):
                 sph.load_scene('{"name": "broken", "box": 3}')
             self.assertEqual(e.exception.code, "BAD_SCENE")
 
+    def test_bodies_add_move_remove_and_their_poses_in_frames(self):
+        with self.client() as sph:
+            body = sph.add_body("sphere", [-0.3, 0.3, 0], kind="kinematic", radius=0.05,
+                                velocity=[0.1, 0, 0])
+            shapes = {b.id: b for b in sph.bodies()}
+            self.assertEqual(shapes[body].shape, "sphere")
+            self.assertEqual(shapes[body].kind, "kinematic")
+            self.assertAlmostEqual(shapes[body].radius, 0.05, places=6)
+            sph.subscribe(sph_client.TOPIC_PARTICLES)
+            first = sph.next_frame()
+            while body not in first.bodies:  # frames queued before the body came
+                first = sph.next_frame()
+            later = first
+            while later.sim_time < first.sim_time + 0.02:
+                later = sph.next_frame()
+            # It moves along x at its velocity, in the box frame of the pose.
+            dx = later.bodies[body].position[0] - first.bodies[body].position[0]
+            self.assertAlmostEqual(dx, 0.1 * (later.sim_time - first.sim_time), delta=1e-3)
+            sph.pause()  # the pose stays where the move put it
+            sph.move_body(body, at=[0, 0.3, 0], velocity=[0, 0, 0])
+            pose = {b.id: b.pose for b in sph.bodies()}[body]
+            self.assertAlmostEqual(pose.position[0], 0, places=5)
+            self.assertEqual(list(pose.velocity), [0, 0, 0])
+            with self.assertRaises(sph_client.SphError) as e:
+                sph.move_body(body + 1000, at=[0, 0, 0])
+            self.assertEqual(e.exception.code, "BAD_PARAMETER")
+            self.assertIn("no body with id %d" % (body + 1000), e.exception.message)
+            with self.assertRaises(sph_client.SphError) as e:
+                sph.add_body("sphere", [0, 0, 0])
+            self.assertEqual(e.exception.code, "BAD_SCENE")
+            self.assertIn("radius", e.exception.message)
+            sph.remove_body(body)
+            self.assertNotIn(body, [b.id for b in sph.bodies()])
+            sph.resume()
+
     def test_example_prints_kinetic_energy(self):
         env = dict(os.environ, PYTHONPATH=os.pathsep.join([GEN, CLIENT_DIR]))
         r = subprocess.run(
