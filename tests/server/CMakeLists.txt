@@ -11,7 +11,8 @@ add_executable(server_e2e_tests
   e2e_commands_test.cpp
   e2e_mesh_test.cpp
   e2e_sphctl_test.cpp
-  e2e_compact_test.cpp)
+  e2e_compact_test.cpp
+  e2e_bodies_test.cpp)
 target_link_libraries(server_e2e_tests PRIVATE sph_common sph_child_process GTest::gtest_main)
 target_compile_definitions(server_e2e_tests PRIVATE
   SPH_SERVER_BIN="$<TARGET_FILE:sph-server>"
