@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "wall_ghosts.h"
 
@@ -198,46 +200,210 @@ std::vector<Eigen::Vector3f> body_extreme_points(const BodyDesc& body) {
 }
 
 void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h) {
-  geometry_.clear();
-  pose_.clear();
+  bodies_.clear();
   local_.clear();
   body_of_.clear();
-  forces_.assign(scene.bodies.size(), BodyForce{});
-  depth_ = h;
   compression_.clear();
-  const Eigen::Vector3f half_box = 0.5f * scene.box_size;
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
-    const BodyDesc& body = scene.bodies[b];
-    geometry_.emplace_back(body, 0.5f * cell.minCoeff());
-    const BodyGeometry& g = geometry_.back();
-    pose_.push_back({body.orientation.normalized().toRotationMatrix(), body.position});
-    // The fluid lattice's points, -half_box + (i + 1/2) cell in the box frame, seen from the
-    // body's origin: for an unrotated body these are the fluid's own lattice points.
-    const Eigen::Vector3f offset = -half_box - body.position + 0.5f * cell;
-    Eigen::Vector3i lo, hi;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = int(std::floor((-g.bound()[a] - offset[a]) / cell[a]));
-      hi[a] = int(std::ceil((g.bound()[a] - offset[a]) / cell[a]));
-    }
-    for (int k = lo.z(); k <= hi.z(); ++k)
-      for (int j = lo.y(); j <= hi.y(); ++j)
-        for (int i = lo.x(); i <= hi.x(); ++i) {
-          const Eigen::Vector3f p =
-              offset + cell.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
-          const float s = g.distance(p);
-          if (s < 0 && s >= -depth_) {
-            local_.push_back(p);
-            body_of_.push_back(std::uint32_t(b));
-            compression_.push_back(0);
-          }
+  forces_.clear();
+  world_.clear();
+  world_velocity_.clear();
+  placed_.clear();
+  depth_ = h;
+  cell_ = cell;
+  half_box_ = 0.5f * scene.box_size;
+  next_id_ = 1;
+  for (const BodyDesc& body : scene.bodies) add(body);
+}
+
+void Bodies::sample(std::size_t b) {
+  const BodyGeometry& g = bodies_[b].geometry;
+  const Eigen::Vector3f position = bodies_[b].state.position;
+  // The fluid lattice's points, -half_box + (i + 1/2) cell in the box frame, seen from the
+  // body's origin: for an unrotated body these are the fluid's own lattice points.
+  const Eigen::Vector3f offset = -half_box_ - position + 0.5f * cell_;
+  Eigen::Vector3i lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = int(std::floor((-g.bound()[a] - offset[a]) / cell_[a]));
+    hi[a] = int(std::ceil((g.bound()[a] - offset[a]) / cell_[a]));
+  }
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const Eigen::Vector3f p =
+            offset + cell_.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
+        const float s = g.distance(p);
+        if (s < 0 && s >= -depth_) {
+          local_.push_back(p);
+          body_of_.push_back(std::uint32_t(b));
+          compression_.push_back(0);
         }
+      }
+}
+
+std::vector<BodyState> Bodies::states() const {
+  std::vector<BodyState> out;
+  out.reserve(bodies_.size());
+  for (const Body& b : bodies_) out.push_back(b.state);
+  return out;
+}
+
+std::size_t Bodies::index_of(std::uint32_t id) const {
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].state.id == id) return b;
+  throw std::invalid_argument("body " + std::to_string(id) + ": no body has this id");
+}
+
+namespace {
+
+std::string body_field(std::uint32_t id) {
+  return "body " + std::to_string(id);
+}
+
+}  // namespace
+
+std::uint32_t Bodies::add(const BodyDesc& desc) {
+  const std::string field = body_field(next_id_);
+  if (std::string e = validate_body(desc, field, half_box_); !e.empty())
+    throw std::invalid_argument(e);
+  BodyState state;
+  state.id = next_id_;
+  state.desc = desc;
+  state.position = desc.position;
+  state.orientation = desc.orientation.normalized();
+  if (desc.kind != BodyKind::fixed) {
+    state.velocity = desc.velocity;
+    state.angular_velocity = desc.angular_velocity;
+  }
+  BodyGeometry geometry(desc, 0.5f * cell_.minCoeff());
+  bodies_.push_back(Body{state, std::move(geometry),
+                         Pose{state.orientation.toRotationMatrix(), state.position}});
+  sample(bodies_.size() - 1);
+  forces_.push_back(BodyForce{});
+  ++next_id_;
+  return state.id;
+}
+
+void Bodies::remove(std::uint32_t id) {
+  const std::size_t b = index_of(id);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < local_.size(); ++k) {
+    if (body_of_[k] == b) continue;
+    local_[kept] = local_[k];
+    body_of_[kept] = body_of_[k] > b ? body_of_[k] - 1 : body_of_[k];
+    compression_[kept] = compression_[k];
+    ++kept;
+  }
+  local_.resize(kept);
+  body_of_.resize(kept);
+  compression_.resize(kept);
+  bodies_.erase(bodies_.begin() + std::ptrdiff_t(b));
+  forces_.erase(forces_.begin() + std::ptrdiff_t(b));
+  // The placed entries name the old boundary particles: none until the next place().
+  world_.clear();
+  world_velocity_.clear();
+  placed_.clear();
+}
+
+void Bodies::discard_last() {
+  remove(bodies_.back().state.id);
+  --next_id_;
+}
+
+void Bodies::set_pose(std::uint32_t id, const Eigen::Vector3f& position,
+                      const Eigen::Quaternionf& orientation) {
+  const std::size_t b = index_of(id);
+  const std::string field = body_field(id);
+  if (!position.allFinite())
+    throw std::invalid_argument(field + ": the position must be finite numbers (m)");
+  if (!orientation.coeffs().allFinite() || orientation.norm() < 1e-6f)
+    throw std::invalid_argument(field + ": the orientation must be a finite rotation");
+  BodyDesc moved = bodies_[b].state.desc;
+  moved.position = position;
+  moved.orientation = orientation.normalized();
+  for (const Eigen::Vector3f& p : body_extreme_points(moved))
+    if (((p.array().abs() > half_box_.array() + 1e-6f * half_box_.maxCoeff())).any())
+      throw std::invalid_argument(field + ": the " + std::string(to_string(moved.shape)) +
+                                  " would reach outside the box there");
+  Body& body = bodies_[b];
+  body.state.position = position;
+  body.state.orientation = moved.orientation;
+  body.pose = {body.state.orientation.toRotationMatrix(), position};
+}
+
+void Bodies::set_velocity(std::uint32_t id, const Eigen::Vector3f& velocity,
+                          const Eigen::Vector3f& angular_velocity) {
+  const std::size_t b = index_of(id);
+  const std::string field = body_field(id);
+  if (bodies_[b].state.desc.kind == BodyKind::fixed)
+    throw std::invalid_argument(field +
+                                " is static: it takes no velocity (a kinematic body does)");
+  if (!velocity.allFinite() || !angular_velocity.allFinite())
+    throw std::invalid_argument(field +
+                                ": velocity and angular velocity must be finite numbers");
+  bodies_[b].state.velocity = velocity;
+  bodies_[b].state.angular_velocity = angular_velocity;
+}
+
+bool Bodies::contains(std::size_t b, const Eigen::Vector3f& x_box, float clearance) const {
+  const Body& body = bodies_[b];
+  const Eigen::Vector3f local = body.pose.rotation.transpose() * (x_box - body.pose.position);
+  if ((local.cwiseAbs().array() > body.geometry.bound().array() + clearance).any()) return false;
+  return body.geometry.distance(local) < clearance;
+}
+
+Eigen::Vector3f Bodies::point_velocity(std::size_t b, const Eigen::Vector3f& x_box) const {
+  const BodyState& s = bodies_[b].state;
+  return s.velocity + s.angular_velocity.cross(x_box - s.position);
+}
+
+float Bodies::max_speed() const {
+  float out = 0;
+  for (const Body& b : bodies_)
+    out = std::max(out, b.state.velocity.norm() +
+                            b.state.angular_velocity.norm() * b.geometry.bound().norm());
+  return out;
+}
+
+void Bodies::advance(float dt, const Container& box) {
+  for (Body& body : bodies_) {
+    BodyState& s = body.state;
+    if (s.desc.kind != BodyKind::kinematic) continue;
+    if (s.velocity.isZero(0) && s.angular_velocity.isZero(0)) continue;
+    s.position += dt * s.velocity;
+    const float turn = s.angular_velocity.norm() * dt;
+    if (turn > 0)
+      s.orientation =
+          (Eigen::Quaternionf(Eigen::AngleAxisf(turn, s.angular_velocity.normalized())) *
+           s.orientation)
+              .normalized();
+    // The walls: the extreme points' overshoot, per axis and side, taken back.
+    BodyDesc at = s.desc;
+    at.position = s.position;
+    at.orientation = s.orientation;
+    Eigen::Vector3f over = Eigen::Vector3f::Zero(), under = Eigen::Vector3f::Zero();
+    const Eigen::Vector3f limit = half_box_ - Eigen::Vector3f::Constant(box.margin);
+    for (const Eigen::Vector3f& p : body_extreme_points(at)) {
+      over = over.cwiseMax(p - limit);
+      under = under.cwiseMax(-limit - p);
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (over[a] > 0) {
+        s.position[a] -= over[a];
+        if (s.velocity[a] > 0) s.velocity[a] = -s.velocity[a];
+      } else if (under[a] > 0) {
+        s.position[a] += under[a];
+        if (s.velocity[a] < 0) s.velocity[a] = -s.velocity[a];
+      }
+    }
+    body.pose = {s.orientation.toRotationMatrix(), s.position};
   }
 }
 
 std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
   std::vector<Eigen::Vector3f> out;
+  const Pose& pose = bodies_[b].pose;
   for (std::size_t k = 0; k < local_.size(); ++k)
-    if (body_of_[k] == b) out.push_back(pose_[b].position + pose_[b].rotation * local_[k]);
+    if (body_of_[k] == b) out.push_back(pose.position + pose.rotation * local_[k]);
   return out;
 }
 
@@ -246,12 +412,9 @@ void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
   std::size_t kept = 0;
   for (std::size_t i = 0; i < position.size(); ++i) {
     bool inside = false;
-    for (std::size_t b = 0; b < geometry_.size() && !inside; ++b) {
-      const bool on_lattice = pose_[b].rotation.isIdentity(1e-6f);
-      const float clearance = on_lattice ? 0.0f : 0.5f * spacing;
-      const Eigen::Vector3f local =
-          pose_[b].rotation.transpose() * (position[i] - pose_[b].position);
-      inside = geometry_[b].distance(local) < clearance;
+    for (std::size_t b = 0; b < bodies_.size() && !inside; ++b) {
+      const bool on_lattice = bodies_[b].pose.rotation.isIdentity(1e-6f);
+      inside = contains(b, position[i], on_lattice ? 0.0f : 0.5f * spacing);
     }
     if (inside) continue;
     position[kept] = position[i];
@@ -274,20 +437,30 @@ void Bodies::place(const Container& box, const Particles& fluid, float h) {
   hi += Eigen::Vector3f::Constant(h);
   world_.clear();
   world_velocity_.clear();
+  world_accel_.clear();
   placed_.clear();
   for (std::size_t k = 0; k < local_.size(); ++k) {
-    const Pose& pose = pose_[body_of_[k]];
-    const Eigen::Vector3f x = world_from_box_ * (pose.position + pose.rotation * local_[k]);
+    const std::uint32_t b = body_of_[k];
+    const Pose& pose = bodies_[b].pose;
+    const Eigen::Vector3f xbox = pose.position + pose.rotation * local_[k];
+    const Eigen::Vector3f x = world_from_box_ * xbox;
     if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) continue;
+    // The body point's velocity relative to the box, carried by the box's rotation, and its
+    // acceleration: the rotations' centripetal parts and the Coriolis term of the box's turn.
+    const BodyState& s = bodies_[b].state;
+    const Eigen::Vector3f r = xbox - s.position;
+    const Eigen::Vector3f u = world_from_box_ * point_velocity(b, xbox);
     world_.push_back(x);
-    world_velocity_.push_back(omega_.cross(x));
+    world_velocity_.push_back(u + omega_.cross(x));
+    world_accel_.push_back(omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
+                           world_from_box_ * s.angular_velocity.cross(s.angular_velocity.cross(r)));
     placed_.push_back(std::uint32_t(k));
   }
 }
 
 void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   const std::uint32_t b = body_of_[placed_[entry]];
-  const Eigen::Vector3f centre = world_from_box_ * pose_[b].position;
+  const Eigen::Vector3f centre = world_from_box_ * bodies_[b].pose.position;
   forces_[b].force += f;
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
@@ -347,7 +520,7 @@ void Bodies::mueller_boundary(StageContext& ctx) {
         sum_pw += ps.pressure[j] * wj;
         sum_rw += (wj * ps.density[j]) * d;
       });
-      const Eigen::Vector3f accel = omega_.cross(omega_.cross(xb));
+      const Eigen::Vector3f accel = world_accel_[gh.source[s] & ~WallGhosts::kBodyEntry];
       float p = sum_w > 0 ? (sum_pw + (gravity - accel).dot(sum_rw)) / sum_w : 0.0f;
       if (clamp && p < 0) p = 0;
       pb[std::size_t(q)] = p;
@@ -477,7 +650,7 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   }
 }
 
-Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
+Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdiff_t only) const {
   const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
@@ -489,10 +662,11 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
     if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Eigen::Vector3f xbox = box_from_world * ps.position[i];
-    for (std::size_t b = 0; b < geometry_.size(); ++b) {
-      const Pose& pose = pose_[b];
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      if (only >= 0 && std::ptrdiff_t(b) != only) continue;
+      const Pose& pose = bodies_[b].pose;
       Eigen::Vector3f local = pose.rotation.transpose() * (xbox - pose.position);
-      const BodyGeometry& g = geometry_[b];
+      const BodyGeometry& g = bodies_[b].geometry;
       if ((local.cwiseAbs().array() > g.bound().array() + margin).any()) continue;
       const float s = g.distance(local);
       if (s >= margin) continue;
@@ -500,8 +674,9 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
         ++corrected;
         deepest = std::max(deepest, -s);
       }
-      // Onto the surface along the normal, then the velocity relative to the body (it turns
-      // with the box: omega x r) loses its inward normal part, scaled by the restitution.
+      // Onto the surface along the normal, then the velocity relative to the body (its own
+      // motion, turned with the box: omega x r) loses its inward normal part, scaled by the
+      // restitution.
       Eigen::Vector3f normal_local = g.normal(local);
       Eigen::Vector3f moved = local + (margin - s) * normal_local;
       // The mesh's interpolated distance is not exactly a distance: a few more steps.
@@ -541,7 +716,9 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps) const {
       local = moved;
       const Eigen::Vector3f x = world_from_box * (pose.position + pose.rotation * local);
       const Eigen::Vector3f normal = world_from_box * (pose.rotation * normal_local);
-      const Eigen::Vector3f wall = omega.cross(x);
+      const Eigen::Vector3f wall =
+          omega.cross(x) +
+          world_from_box * point_velocity(b, pose.position + pose.rotation * local);
       Eigen::Vector3f u = ps.velocity[i] - wall;
       const float un = u.dot(normal);
       if (un < 0) u -= (1 + e) * un * normal;
@@ -559,14 +736,11 @@ int Bodies::count_inside(const Container& box, const Particles& ps) const {
 #pragma omp parallel for schedule(static) reduction(+ : inside) if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Eigen::Vector3f xbox = box_from_world * ps.position[i];
-    for (std::size_t b = 0; b < geometry_.size(); ++b) {
-      const Eigen::Vector3f local = pose_[b].rotation.transpose() * (xbox - pose_[b].position);
-      if ((local.cwiseAbs().array() > geometry_[b].bound().array()).any()) continue;
-      if (geometry_[b].distance(local) < 0) {
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      if (contains(b, xbox, 0)) {
         ++inside;
         break;
       }
-    }
   }
   return inside;
 }

@@ -29,6 +29,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "container.h"
@@ -70,16 +71,50 @@ float mesh_signed_distance(const TriangleMesh& mesh, float scale, const Eigen::V
 // check of validate_scene.
 std::vector<Eigen::Vector3f> body_extreme_points(const BodyDesc& body);
 
+// What validate_scene checks of one body (sph/scene.h: BodyDesc), with its field named
+// ("bodies[1].radius ..."); "" when it is fine. half: the box's half size.
+std::string validate_body(const BodyDesc& body, const std::string& field,
+                          const Eigen::Vector3f& half);
+
 class Bodies {
  public:
-  // Samples every body of the scene on the fluid lattice's spacings `cell` to depth h.
+  // Samples every body of the scene on the fluid lattice's spacings `cell` to depth h; ids 1..n
+  // in the scene's order.
   void build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h);
-  bool active() const { return !geometry_.empty(); }
+  bool active() const { return !bodies_.empty(); }
   std::size_t particle_count() const { return local_.size(); }
-  std::size_t body_count() const { return geometry_.size(); }
-  // The boundary particles of body b in the box frame (for tests and pictures).
+  std::size_t body_count() const { return bodies_.size(); }
+  // The boundary particles of body b (in body order) in the box frame (for tests and pictures).
   std::vector<Eigen::Vector3f> boundary_particles(std::size_t b) const;
   float sampling_depth() const { return depth_; }
+
+  // The bodies in body order (the order of forces()): the scene's, then those added, a removed
+  // one leaving the order of the others as it was.
+  std::vector<BodyState> states() const;
+  // Body order of an id; throws std::invalid_argument naming it when there is none.
+  std::size_t index_of(std::uint32_t id) const;
+  // Checks the body (validate_body, and its velocities finite), samples it on the fluid lattice
+  // around its position and gives it the next id (one above the largest given since build, so an
+  // id is never reused). Throws std::invalid_argument and changes nothing when it is bad.
+  std::uint32_t add(const BodyDesc& desc);
+  void remove(std::uint32_t id);
+  // Takes back the last add (its id given again by the next).
+  void discard_last();
+  // Throw std::invalid_argument (nothing changed) on a non-finite value, a body that would reach
+  // outside the box, or a velocity for a static body.
+  void set_pose(std::uint32_t id, const Eigen::Vector3f& position,
+                const Eigen::Quaternionf& orientation);
+  void set_velocity(std::uint32_t id, const Eigen::Vector3f& velocity,
+                    const Eigen::Vector3f& angular_velocity);
+  // Whether a point of the box frame is closer to body b than clearance (inside: < 0).
+  bool contains(std::size_t b, const Eigen::Vector3f& x_box, float clearance) const;
+  // The largest speed of a body point relative to the box, m/s (for the time step's limit).
+  float max_speed() const;
+  // Moves the kinematic bodies by their velocities over dt, in the box frame: x += v dt, and the
+  // orientation turned by |omega| dt about omega. A body that would reach beyond a wall is put
+  // back inside (its extreme points, body_extreme_points, at the wall less margin) and its
+  // velocity's component into that wall reversed: it reflects from the walls.
+  void advance(float dt, const Container& box);
 
   // Removes the initial fluid points closer to a body than `clearance` (0 for a body on the
   // fluid's lattice; the lattice partition then gives each cell to one of them).
@@ -101,15 +136,16 @@ class Bodies {
   // sum_i m (kappa_i + kappa^v_i) sum_b m grad W_ib over the sub-step's pairs.
   void dfsph_forces(StageContext& ctx, const DfsphFields& df);
   // The last sub-step's pressure force on each body and its torque about the body's position,
-  // world frame, N and N m.
+  // world frame, N and N m; in body order.
   const std::vector<BodyForce>& forces() const { return forces_; }
 
   struct Contact {
     int corrected = 0;  // fluid particles put back out of a body
     float deepest = 0;  // how far inside the deepest was, m
   };
-  // The safety net after the walls' collision (see above).
-  Contact enforce(const Container& box, Particles& particles) const;
+  // The safety net after the walls' collision (see above). only: a single body (body order), or
+  // every body when negative.
+  Contact enforce(const Container& box, Particles& particles, std::ptrdiff_t only = -1) const;
   // Fluid particles inside a body (must be 0 after every step).
   int count_inside(const Container& box, const Particles& particles) const;
 
@@ -118,19 +154,30 @@ class Bodies {
     Eigen::Matrix3f rotation;  // box frame from body frame
     Eigen::Vector3f position;  // box frame
   };
-  std::vector<BodyGeometry> geometry_;
-  std::vector<Pose> pose_;
-  std::vector<Eigen::Vector3f> local_;  // boundary particles, body frame
+  struct Body {
+    BodyState state;
+    BodyGeometry geometry;
+    Pose pose;  // of state, as a matrix
+  };
+  std::vector<Body> bodies_;
+  std::vector<Eigen::Vector3f> local_;  // boundary particles, body frame, grouped by body
   std::vector<std::uint32_t> body_of_;  // per boundary particle
   std::vector<float> compression_;      // per boundary particle: rho_b / rho0 - 1, last
                                         // sub-step (Müller's solver)
-  std::vector<Eigen::Vector3f> world_, world_velocity_;
+  std::vector<Eigen::Vector3f> world_, world_velocity_, world_accel_;
   std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
   Eigen::Vector3f omega_{0, 0, 0};
   Eigen::Matrix3f world_from_box_ = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f cell_{0, 0, 0}, half_box_{0, 0, 0};
   float depth_ = 0;
+  std::uint32_t next_id_ = 1;
   void add_force(std::uint32_t entry, const Eigen::Vector3f& f);
+  // Appends the boundary particles of bodies_[b], sampled on the fluid lattice about its
+  // position.
+  void sample(std::size_t b);
+  // The velocity of body b's point x (box frame) relative to the box, m/s.
+  Eigen::Vector3f point_velocity(std::size_t b, const Eigen::Vector3f& x_box) const;
 };
 
 }  // namespace sph

@@ -43,16 +43,20 @@ std::string positive(float v) {
   return std::isfinite(v) && v > 0 ? "" : "must be a finite number > 0, got " + std::to_string(v);
 }
 
-// The checks of one body (sph/scene.h: BodyDesc); "" when it is fine.
+}  // namespace
+
 std::string validate_body(const BodyDesc& body, const std::string& field,
                           const Eigen::Vector3f& half) {
   std::ostringstream err;
-  if (body.kind != BodyKind::fixed)
-    return field + ".kind: '" + std::string(to_string(body.kind)) +
-           "' bodies are not supported yet (only 'static')";
+  if (body.kind == BodyKind::dynamic)
+    return field + ".kind: 'dynamic' bodies are not supported yet (only 'static' and 'kinematic')";
+  if (body.kind != BodyKind::fixed && body.kind != BodyKind::kinematic)
+    return field + ".kind: not a kind of body";
   if (!finite(body.position)) return field + ".position: must be finite numbers";
   if (!body.orientation.coeffs().allFinite() || body.orientation.norm() < 1e-6f)
     return field + ": the orientation must be a finite rotation";
+  if (!finite(body.velocity) || !finite(body.angular_velocity))
+    return field + ": velocity and angular_velocity must be finite numbers";
   if (auto e = positive(body.scale); !e.empty()) return field + ".scale: " + e;
   if (body.density)
     if (auto e = positive(*body.density); !e.empty()) return field + ".density (kg/m^3): " + e;
@@ -87,8 +91,6 @@ std::string validate_body(const BodyDesc& body, const std::string& field,
     }
   return "";
 }
-
-}  // namespace
 
 std::string_view to_string(BodyShape shape) {
   switch (shape) {

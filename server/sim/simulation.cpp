@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "bodies.h"
 #include "container.h"
@@ -122,7 +123,32 @@ struct Simulation::Impl {
   void place_bodies(const Container& box);
   void keep_out_of_bodies(StepStats& s);
   void finish_stats(StepStats& s) const;
+  // The projection of a body moved by set_body_pose, counted into the next step's statistics.
+  int pending_corrections = 0;
+  double pending_deepest = 0;
+  std::size_t last_add_removed = 0;
 };
+
+namespace {
+
+// Removes the particles whose flag is set, keeping the others in their order (every array).
+void remove_particles(Particles& ps, const std::vector<char>& gone) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (gone[i]) continue;
+    ps.position[kept] = ps.position[i];
+    ps.velocity[kept] = ps.velocity[i];
+    ps.accel[kept] = ps.accel[i];
+    ps.density[kept] = ps.density[i];
+    ps.pressure[kept] = ps.pressure[i];
+    ps.dfsph_density_kappa[kept] = ps.dfsph_density_kappa[i];
+    ps.dfsph_divergence_kappa[kept] = ps.dfsph_divergence_kappa[i];
+    ++kept;
+  }
+  ps.resize(kept);
+}
+
+}  // namespace
 
 void Simulation::Impl::rebuild() {
   active = requested;
@@ -146,6 +172,9 @@ void Simulation::Impl::rebuild() {
   std::fill(particles.dfsph_divergence_kappa.begin(), particles.dfsph_divergence_kappa.end(), 0.0f);
   time = angle = 0;
   frame = guard_events = 0;
+  pending_corrections = 0;
+  pending_deepest = 0;
+  last_add_removed = 0;
   stats = StepStats{};
 }
 
@@ -244,7 +273,9 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   timed(s, Stage::integrate, [&] {
     if (active.adaptive_time_step != 0) {
       const MotionBounds mb = motion_bounds(particles);
-      const double limit = stability_limits(active, h, mb.max_speed, mb.max_accel).smallest();
+      // A moving body's boundary particles are as fast as its points (bodies.h: max_speed).
+      const double speed = mb.max_speed + (bodies.active() ? bodies.max_speed() : 0.0);
+      const double limit = stability_limits(active, h, speed, mb.max_accel).smallest();
       // Equal sub-steps: ceil(remaining / limit) of them, rather than a sliver at the end.
       if (limit < result.dt) result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
     }
@@ -253,6 +284,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * result.dt, 2 * std::numbers::pi);
   timed(s, Stage::boundary, [&] {  // at the new angle
+    if (bodies.active()) bodies.advance(float(result.dt), container());
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
     keep_out_of_bodies(s);
@@ -292,7 +324,8 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     // |omega| times the box's half diagonal (tests/sim: DfsphScene.NoParticleGetsBeyondTheWalls
     // OfTheFastestRotatingTank).
     const double wall_speed = std::abs(active.rotation_speed) * 0.5 * scene.box_size.norm();
-    const double speed = mb.max_speed + wall_speed;
+    const double body_speed = bodies.active() ? bodies.max_speed() : 0.0;
+    const double speed = mb.max_speed + wall_speed + body_speed;
     if (speed > 0) limit = std::min(limit, 0.4 * d / speed);
     if (mb.max_accel > 0) limit = std::min(limit, std::sqrt(0.8 * d / mb.max_accel));
     if (active.adaptive_time_step != 0 && limit < result.dt)
@@ -338,6 +371,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
   timed(s, Stage::boundary, [&] {  // at the new angle
+    if (bodies.active()) bodies.advance(float(dt), container());
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
     keep_out_of_bodies(s);
@@ -409,6 +443,10 @@ const StepStats& Simulation::step() {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   StepStats s;
+  s.body_corrections = m.pending_corrections;
+  s.body_penetration_max = m.pending_deepest;
+  m.pending_corrections = 0;
+  m.pending_deepest = 0;
   const std::size_t threads = std::size_t(std::max(1, omp_get_max_threads()));
   if (m.buffers.size() < threads) m.buffers.resize(threads);
   m.sanitize_input();
@@ -477,6 +515,55 @@ const std::vector<BodyForce>& Simulation::body_forces() const {
 }
 std::vector<Eigen::Vector3f> Simulation::body_boundary_particles(std::size_t b) const {
   return impl_->bodies.boundary_particles(b);
+}
+
+std::vector<BodyState> Simulation::bodies() const {
+  return impl_->bodies.states();
+}
+
+std::uint32_t Simulation::add_body(const BodyDesc& desc) {
+  Impl& m = *impl_;
+  const std::uint32_t id = m.bodies.add(desc);
+  const std::size_t b = m.bodies.body_count() - 1;
+  const Eigen::Matrix3f box_from_world = m.orientation().toRotationMatrix().transpose();
+  std::vector<char> gone(m.particles.size(), 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < m.particles.size(); ++i)
+    if (m.bodies.contains(b, box_from_world * m.particles.position[i], 0)) {
+      gone[i] = 1;
+      ++count;
+    }
+  if (count == m.particles.size()) {
+    m.bodies.discard_last();
+    throw std::invalid_argument("body " + std::to_string(id) +
+                                ": it would take the place of all the fluid");
+  }
+  if (count > 0) remove_particles(m.particles, gone);
+  m.last_add_removed = count;
+  return id;
+}
+
+void Simulation::remove_body(std::uint32_t id) {
+  impl_->bodies.remove(id);
+}
+
+void Simulation::set_body_pose(std::uint32_t id, const Eigen::Vector3f& position,
+                               const Eigen::Quaternionf& orientation) {
+  Impl& m = *impl_;
+  m.bodies.set_pose(id, position, orientation);
+  const Bodies::Contact c =
+      m.bodies.enforce(m.container(), m.particles, std::ptrdiff_t(m.bodies.index_of(id)));
+  m.pending_corrections += c.corrected;
+  m.pending_deepest = std::max(m.pending_deepest, double(c.deepest));
+}
+
+void Simulation::set_body_velocity(std::uint32_t id, const Eigen::Vector3f& velocity,
+                                   const Eigen::Vector3f& angular_velocity) {
+  impl_->bodies.set_velocity(id, velocity, angular_velocity);
+}
+
+std::size_t Simulation::fluid_removed_by_last_add() const {
+  return impl_->last_add_removed;
 }
 
 }  // namespace sph

@@ -237,7 +237,8 @@ TEST_F(SceneBodies, BadBodiesNameTheField) {
          "bodies[1]: the box");
   expect(R"({"shape": "sphere", "radius": 0.1, "kind": "dynamic", "density": 500})",
          "bodies[0].kind: 'dynamic' bodies are not supported yet");
-  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "kinematic"})", "not supported yet");
+  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "kinematic", "velocity": [1, 0]})",
+         "bodies[0].velocity");
   expect(R"({"shape": "sphere", "radius": 0.1, "kind": "floating"})", "bodies[0].kind: unknown");
   expect(R"({"shape": "mesh"})", "bodies[0].mesh: missing");
   expect(R"({"shape": "mesh", "mesh": "meshes/none.stl"})", "bodies[0].mesh:");

@@ -24,6 +24,21 @@ struct BodyForce {
   Eigen::Vector3f torque{0, 0, 0};  // N m
 };
 
+// A solid body as it is now (sph/scene.h: BodyDesc for its shape; docs/design.md, "Solid
+// bodies"). Poses and velocities are in the box frame (at the box's angle 0; the box's rotation
+// carries every body along), velocities relative to the box.
+struct BodyState {
+  // Unique within a Simulation: the scene's bodies get 1..n in the scene's order, each added one
+  // the next id (one above the largest given since the last restart()/load(); never reused), and
+  // restart()/load() start again from the scene's bodies, numbered 1..n.
+  std::uint32_t id = 0;
+  BodyDesc desc;  // shape, kind, sizes, density, mesh, as given (its pose: the initial one)
+  Eigen::Vector3f position{0, 0, 0};                                // box frame, m
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();  // box frame from body frame
+  Eigen::Vector3f velocity{0, 0, 0};                                // box frame, m/s
+  Eigen::Vector3f angular_velocity{0, 0, 0};                        // box frame, rad/s
+};
+
 class Simulation {
  public:
   // Throws std::invalid_argument with a message a user can act on when the scene is invalid.
@@ -54,10 +69,31 @@ class Simulation {
   float support_radius() const;            // h, m
   float spacing() const;                   // initial lattice spacing d, m
   float particle_mass() const;             // kg
-  // One entry per scene body, in the scene's order (empty without bodies).
+  // One entry per body, in body order: the order of bodies() (the scene's bodies in the scene's
+  // order, then those added; remove_body takes its entry out). Empty without bodies.
   const std::vector<BodyForce>& body_forces() const;
-  // The boundary particles of body b in the box frame (bodies.h).
+  // The boundary particles of body b (body order) in the box frame (bodies.h).
   std::vector<Eigen::Vector3f> body_boundary_particles(std::size_t b) const;
+
+  // The bodies now, in body order.
+  std::vector<BodyState> bodies() const;
+  // Each throws std::invalid_argument naming what was wrong (unknown id, a body outside the box,
+  // a bad size/density/kind, a pose or velocity that is not finite) and then changes nothing.
+  // add_body removes the fluid particles inside the new body (signed distance < 0): the water it
+  // displaces goes, as the scene's bodies displace theirs at the start (fluid_removed_by_last_add
+  // tells how many). Returns the new body's id.
+  std::uint32_t add_body(const BodyDesc& desc);
+  void remove_body(std::uint32_t id);
+  // Static bodies may be moved too (teleported); kinematic ones take velocity for their motion;
+  // dynamic ones take both as their new state. A pose that lands in the fluid pushes the fluid
+  // particles inside out onto the body's surface at once (the projection of bodies.h; counted in
+  // the next step's StepStats::body_corrections), so the fluid keeps its mass.
+  void set_body_pose(std::uint32_t id, const Eigen::Vector3f& position,
+                     const Eigen::Quaternionf& orientation);
+  // Refused for a static body.
+  void set_body_velocity(std::uint32_t id, const Eigen::Vector3f& velocity,
+                         const Eigen::Vector3f& angular_velocity);
+  std::size_t fluid_removed_by_last_add() const;
 
   ~Simulation();
   Simulation(Simulation&&) noexcept;
