@@ -10,6 +10,7 @@
 #include "../support/temp_dir.h"
 #include "client.h"
 #include "codec.h"
+#include "commands.h"
 #include "curve_keys.h"
 #include "process.h"
 #include "topics.h"
@@ -96,6 +97,34 @@ TEST_F(CurveServer, WatchOnlyKeyGetsFramesAndNotAllowed) {
   ASSERT_TRUE(after.ok());
   EXPECT_EQ(net::find_parameter(after.state, "viscosity")->value(), viscosity);
   EXPECT_FALSE(after.state.paused());
+}
+
+TEST_F(CurveServer, WatchOnlyKeyCannotAddMoveOrRemoveBodies) {
+  net::CommandClient alice(context_, server_->cmd(), 3000ms, keys_of("alice"));
+  v1::Body ball;
+  ball.set_shape("sphere");
+  ball.set_kind("kinematic");
+  ball.set_radius(0.05);
+  for (double v : {0.0, 0.3, 0.0}) ball.add_position(v);
+  const auto added = alice.add_body(ball);
+  ASSERT_TRUE(added.ok()) << added.error;
+
+  net::CommandClient bob(context_, server_->cmd(), 3000ms, keys_of("bob"));
+  net::commands::BodyMotion drag;
+  drag.position = {0.1, 0.3, 0.0};
+  drag.velocity = {1.0, 0.0, 0.0};
+  for (auto result : {bob.add_body(ball), bob.remove_body(added.body_id),
+                      bob.send(net::commands::move_body(added.body_id, drag))}) {
+    EXPECT_EQ(result.status, net::CommandStatus::server_error);
+    EXPECT_EQ(result.code, v1::NOT_ALLOWED) << result.error;
+    EXPECT_FALSE(result.state.may_steer());
+  }
+  // One body still, where alice put it.
+  const auto after = alice.get_state();
+  ASSERT_TRUE(after.ok());
+  ASSERT_EQ(after.state.bodies_size(), 1);
+  EXPECT_FLOAT_EQ(after.state.bodies(0).pose().position(0), 0.0f);
+  EXPECT_FLOAT_EQ(after.state.bodies(0).pose().velocity(0), 0.0f);
 }
 
 TEST_F(CurveServer, UnknownKeyGetsNothing) {

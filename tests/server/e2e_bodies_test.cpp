@@ -46,7 +46,8 @@ TEST(ServerBodies, AddListMoveRemoveRoundTrip) {
   zmq::context_t ctx;
   net::Subscriber sub(ctx, server.pub());
   sub.subscribe(net::kTopicState);
-  ASSERT_TRUE(wait_for(sub, [](const net::Published& m) { return m.state() != nullptr; }));
+  sub.subscribe(net::kTopicParticles);
+  ASSERT_TRUE(wait_for_frame(sub));  // connected and subscribed
   net::CommandClient client(ctx, server.cmd());
   const auto before = client.get_state();
   ASSERT_TRUE(before.ok());
@@ -86,13 +87,14 @@ TEST(ServerBodies, AddListMoveRemoveRoundTrip) {
   EXPECT_EQ(second.state.bodies_size(), 2);
 
   // Move: pose and velocity, each optional. Paused, so the pose stays where it was put.
-  ASSERT_TRUE(client.pause().ok());
+  const auto paused = client.pause();
+  ASSERT_TRUE(paused.ok());
   BodyMotion to;
   to.position = {0.0, 0.25, 0.05};
   to.orientation = {0.0, 0.0, 2.0, 0.0};  // normalised by the server: a half turn about y
   const auto moved = client.send(net::commands::move_body(id, to));
   ASSERT_TRUE(moved.ok()) << moved.error;
-  EXPECT_EQ(moved.state.revision(), second.state.revision()) << "a move is no new revision";
+  EXPECT_EQ(moved.state.revision(), paused.state.revision()) << "a move is no new revision";
   auto state = client.get_state();  // answered from the snapshot the move refreshed
   const v1::BodyPose& pose = find_body(state.state, id)->pose();
   EXPECT_FLOAT_EQ(pose.position(1), 0.25f);
@@ -241,7 +243,8 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
   b = sphere(0.05, {0, 0.3, 0});
   b.add_half_extents(0.1);
   expect_error(add(b), v1::BAD_SCENE, "a sphere has no half_extents");
-  b = sphere(0.05, {0, 0.3});
+  b = sphere(0.05, {0, 0.3, 0});
+  b.mutable_position()->RemoveLast();
   expect_error(add(b), v1::BAD_SCENE, "add_body.body.position");
   expect_error(add(sphere(0.1, {0.45, 0.0, 0.0})), v1::BAD_SCENE, "outside the box");
   // A mesh only from the server's scene folder, whether or not the file is there.
@@ -281,11 +284,13 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
   short_vector.mutable_move_body()->add_angular_velocity(1.0);
   expect_error(client.send(short_vector), v1::BAD_PARAMETER,
                "move_body.angular_velocity: expected 3 numbers, got 1");
-  // The scene's box is static: the simulation refuses to move it (body 1, scene order).
-  const auto moved_static = client.send(net::commands::move_body(1, at));
-  EXPECT_EQ(moved_static.status, net::CommandStatus::server_error);
-  EXPECT_EQ(moved_static.code, v1::BAD_PARAMETER) << moved_static.error;
-  EXPECT_NE(moved_static.error.find("move_body"), std::string::npos) << moved_static.error;
+  // The scene's box is static: it takes no velocity (body 1, scene order).
+  BodyMotion push;
+  push.velocity = {0.1, 0.0, 0.0};
+  expect_error(client.send(net::commands::move_body(1, push)), v1::BAD_PARAMETER, "static");
+  // All or nothing: a pose with a velocity the simulation refuses leaves the pose as it was.
+  push.position = {0.1, -0.35, 0.0};
+  expect_error(client.send(net::commands::move_body(1, push)), v1::BAD_PARAMETER, "static");
 
   // Nothing moved, and the simulation is still stepping.
   const auto after = client.get_state();

@@ -154,6 +154,88 @@ TEST_F(Sphctl, LoadGoodAndBadSceneFiles) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST_F(Sphctl, BodyAddListMoveRemove) {
+  auto r = ctl({"body", "list"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "no bodies\n");
+  r = ctl({"body", "add", "sphere", "--radius", "0.05", "--at", "-0.2,0.3,0.1", "--kind",
+           "kinematic", "--velocity", "0.1,0,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string id = lines(r.out).at(0);  // the new id alone, for scripts
+  r = ctl({"body", "add", "box", "--half-extents", "0.05,0.04,0.03", "--at", "0.2,0.3,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string box = lines(r.out).at(0);
+  EXPECT_NE(box, id);
+  r = ctl({"body", "add", "capsule", "--radius", "0.03", "--half-length", "0.05", "--at",
+           "0,0.3,-0.2", "--density", "800"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = ctl({"pause"});
+  r = ctl({"body", "move", id, "--at", "0,0.25,0", "--velocity", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = ctl({"body", "list"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto table = lines(r.out);
+  ASSERT_EQ(table.size(), 4u) << r.out;
+  EXPECT_EQ(table[0].rfind("id", 0), 0u) << r.out;
+  const auto row_of = [&](const std::string& which) {
+    for (const auto& l : table)
+      if (l.rfind(which + " ", 0) == 0) return l;
+    ADD_FAILURE() << "no row for body " << which << " in\n" << r.out;
+    return std::string();
+  };
+  const std::string moved = row_of(id);
+  EXPECT_NE(moved.find("sphere"), std::string::npos) << moved;
+  EXPECT_NE(moved.find("kinematic"), std::string::npos) << moved;
+  EXPECT_NE(moved.find("0.000,0.250,0.000"), std::string::npos) << moved;
+  EXPECT_NE(moved.find("radius 0.05"), std::string::npos) << moved;
+  EXPECT_NE(row_of(box).find("half_extents 0.050,0.040,0.030"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("static"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("density 800"), std::string::npos) << r.out;
+  r = ctl({"body", "list", "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.front(), '[');
+  EXPECT_NE(r.out.find("\"shape\":\"capsule\""), std::string::npos) << r.out;
+
+  r = ctl({"body", "remove", box});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = ctl({"body", "list"});
+  EXPECT_EQ(lines(r.out).size(), 3u) << r.out;
+
+  // Refusals: by sphctl (exit 2) before sending, by the server (exit 1) with its message.
+  r = ctl({"body", "add", "sphere", "--at", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--radius is required"), std::string::npos) << r.err;
+  r = ctl({"body", "add", "box", "--half-extents", "0.1,0.1,0.1", "--radius", "0.1", "--at",
+           "0,0,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a box has no --radius"), std::string::npos) << r.err;
+  r = ctl({"body", "add", "sphere", "--radius", "0.1", "--at", "0,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--at: expected 3 finite numbers"), std::string::npos) << r.err;
+  r = ctl({"body", "add", "cone", "--at", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = ctl({"body", "move", id});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("give at least one of --at"), std::string::npos) << r.err;
+  r = ctl({"body", "add", "sphere", "--radius", "0.2", "--at", "0.45,0,0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("BAD_SCENE"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the box"), std::string::npos) << r.err;
+  r = ctl({"body", "add", "mesh", "--file", "/etc/hostname", "--at", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("inside its scene folder"), std::string::npos) << r.err;
+  r = ctl({"body", "move", "999", "--at", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no body with id 999"), std::string::npos) << r.err;
+  r = ctl({"body", "remove", "999"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no body with id 999"), std::string::npos) << r.err;
+  r = ctl({"body", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* sub : {"add", "move", "list", "remove"})
+    EXPECT_NE(r.out.find(sub), std::string::npos) << r.out;
+}
+
 TEST(SphctlNoServer, ExitCode3) {
   auto r = run_program(kSphctlBin, {"--cmd", "tcp://127.0.0.1:9", "--timeout", "0.3", "get"});
   EXPECT_EQ(r.exit_code, 3);
