@@ -5,6 +5,7 @@
 # network session, drawing modes, surface settings, pass timing), so tests link it and run
 # headless; sph-viewer adds the GL renderer and UI.
 add_library(sph_viewer_core STATIC
+  bodies.cpp
   camera.cpp
   command_worker.cpp
   draw_mode.cpp

@@ -19,7 +19,7 @@
 namespace sph::viewer {
 
 // Why a command was sent, so that its reply reaches the right place.
-enum class CommandPurpose { get_state, set, restart, pause, resume };
+enum class CommandPurpose { get_state, set, restart, pause, resume, move_body };
 
 struct FinishedCommand {
   CommandPurpose purpose;

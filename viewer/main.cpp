@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "bodies.h"
 #include "camera.h"
 #include "panel.h"
 #include "renderer.h"
@@ -121,6 +123,24 @@ int run(const Options& o) {
   double work_seconds = 0, upload_seconds = 0;
   bool dragging = false, quit = false;
   ConnectionState connection = ConnectionState::connecting;
+  // A body picked with the mouse follows it (bodies.h, BodyDrag); the moves go to the server as
+  // commands, so every viewer sees them. `mouse` is in drawable pixels.
+  std::optional<BodyDrag> body_drag;
+  Eigen::Vector2f mouse(0, 0);
+  bool mouse_moved = false, drag_moving = false;
+  auto last_drag = started;
+  std::uint64_t uploaded_body_shapes = 0;
+  const auto mouse_ray = [&](const Eigen::Vector2f& pixel) {
+    int w = 0, h = 0;
+    window.drawable_size(w, h);
+    return pick_ray(camera.view(), camera.projection(h > 0 ? float(w) / h : 1.0f), pixel, w, h);
+  };
+  const auto to_drawable = [&](int x, int y) {
+    int ww = 0, wh = 0, w = 0, h = 0;
+    SDL_GetWindowSize(window.get(), &ww, &wh);
+    window.drawable_size(w, h);
+    return Eigen::Vector2f((x + 0.5f) * w / std::max(ww, 1), (y + 0.5f) * h / std::max(wh, 1));
+  };
 
   while (!quit) {
     const auto now = Clock::now();
@@ -152,9 +172,32 @@ int run(const Options& o) {
         }
       }
       if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT &&
-          !io.WantCaptureMouse)
-        dragging = true;
-      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) dragging = false;
+          !io.WantCaptureMouse) {
+        // On a movable body (and allowed to steer): drag it; anywhere else: orbit the camera.
+        mouse = to_drawable(e.button.x, e.button.y);
+        const Eigen::Quaternionf box = renderer.box_orientation();
+        const auto pick =
+            session.may_steer() ? pick_body(mouse_ray(mouse), session.bodies(), box) : std::nullopt;
+        for (const BodyModel& b : session.bodies())
+          if (pick && b.id == pick->id)
+            body_drag.emplace(*pick, b, camera.forward(), box, renderer.box_size());
+        last_drag = now;
+        mouse_moved = drag_moving = false;
+        dragging = !body_drag;
+      }
+      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) {
+        dragging = false;
+        if (body_drag) {
+          // Let go: the body stays where it was put, at rest.
+          if (auto target = body_drag->update(mouse_ray(mouse), 0.0f))
+            session.move_body(body_drag->id(), target->position, Eigen::Vector3f::Zero());
+          body_drag.reset();
+        }
+      }
+      if (e.type == SDL_MOUSEMOTION && body_drag) {
+        mouse = to_drawable(e.motion.x, e.motion.y);
+        mouse_moved = true;
+      }
       if (e.type == SDL_MOUSEMOTION && dragging)
         camera.orbit(static_cast<float>(e.motion.xrel), static_cast<float>(e.motion.yrel));
       if (e.type == SDL_MOUSEWHEEL && !io.WantCaptureMouse)
@@ -162,8 +205,27 @@ int run(const Options& o) {
     }
     if (!ImGui::GetIO().WantCaptureKeyboard) move_camera(camera, seconds);
 
+    if (body_drag) {
+      // Once a frame: the drag's velocity over the frame, not over one mouse event. A mouse held
+      // still for a moment stops the body there.
+      const float dt = std::chrono::duration<float>(now - last_drag).count();
+      if (mouse_moved || (drag_moving && dt > 0.05f)) {
+        if (auto target = body_drag->update(mouse_ray(mouse), dt)) {
+          session.move_body(body_drag->id(), target->position,
+                            mouse_moved ? target->velocity : Eigen::Vector3f::Zero());
+          drag_moving = mouse_moved;
+        }
+        last_drag = now;
+        mouse_moved = false;
+      }
+    }
     session.update(now);
     connection = session.connection(now);
+    if (session.body_shapes_generation() != uploaded_body_shapes) {
+      renderer.set_body_shapes(session.bodies());
+      uploaded_body_shapes = session.body_shapes_generation();
+    }
+    if (body_drag && !session.may_steer()) body_drag.reset();
     if (session.particle_generation() != uploaded_particles && session.particles()) {
       const auto upload_start = Clock::now();
       renderer.upload_particles(*session.particles());
@@ -189,6 +251,8 @@ int run(const Options& o) {
     draw.mode = toggles.mode;
     draw.show_particles = toggles.show_particles;
     draw.surface = toggles.surface;
+    draw.bodies = &session.bodies();
+    draw.dragged_body = body_drag ? body_drag->id() : 0;
     // Pass times count the frames that have particles to draw.
     renderer.set_pass_times(o.pass_times && first_particles ? &pass_times : nullptr);
     renderer.draw(draw);
@@ -211,6 +275,7 @@ int run(const Options& o) {
                          speeds ? renderer.speed_scale() : 0.0f, toggles.mode});
       draw_connection_banner(session, connection);
       toggles = draw_panel(session, toggles, support);
+      draw_bodies_panel(session, body_drag ? body_drag->id() : 0);
     }
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -221,7 +286,14 @@ int run(const Options& o) {
     // In screenshot mode frames count once particles (and the mesh, when shown) are on screen,
     // or once waiting is over.
     const bool waited_out = std::chrono::duration<double>(now - started).count() > o.wait_seconds;
-    const bool on_screen = first_particles && (!session.mesh_visible() || uploaded_mesh != 0);
+    // Bodies count as on screen once the State gave the shape of every body the frame poses.
+    bool bodies_known = true;
+    if (const auto* f = session.particles())
+      for (const auto& pose : f->bodies())
+        bodies_known &= std::any_of(session.bodies().begin(), session.bodies().end(),
+                                    [&](const BodyModel& b) { return b.id == pose.id(); });
+    const bool on_screen =
+        first_particles && bodies_known && (!session.mesh_visible() || uploaded_mesh != 0);
     if (o.frames > 0 && (on_screen || waited_out)) ++frames_counted;
     if (o.frames > 0 && frames_counted >= o.frames) {
       if (!o.screenshot.empty()) write_screenshot(o.screenshot, w, h);
@@ -288,7 +360,8 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{
       "sph-viewer: draws an sph-server's fluid and steers it.\n"
-      "Keys: arrows and q/e move the camera, mouse drag orbits, wheel zooms, Tab cycles the\n"
+      "Keys: arrows and q/e move the camera, mouse drag orbits (on a kinematic or dynamic body:\n"
+      "drags it through the water, for every viewer to see), wheel zooms, Tab cycles the\n"
       "drawing mode (particles -> surface -> mesh), F6 full screen, Space or P pause/resume,\n"
       "Esc quits. Modes: particles (shaded spheres), surface (a smooth water surface made on\n"
       "the GPU from the particles; needs float render targets) and mesh (the server's\n"

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <string>
 
 #include "solver_hud.h"
@@ -208,6 +209,42 @@ DisplayToggles draw_panel(ViewerSession& session, DisplayToggles t,
   }
   ImGui::End();
   return t;
+}
+
+void draw_bodies_panel(const ViewerSession& session, std::uint32_t dragged) {
+  const auto& bodies = session.bodies();
+  if (bodies.empty()) return;
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos({10, io.DisplaySize.y - 10}, ImGuiCond_Always, {0, 1});
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("Bodies", nullptr, kOverlayFlags);
+  ImGui::TextUnformatted("Bodies");
+  if (ImGui::BeginTable("bodies", 4, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg)) {
+    for (const char* heading : {"id", "shape", "kind", "position (m, box frame)"})
+      ImGui::TableSetupColumn(heading);
+    ImGui::TableHeadersRow();
+    for (const BodyModel& b : bodies) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::Text("%s%u", b.id == dragged ? "> " : "", b.id);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.shape.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.kind.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%6.3f %6.3f %6.3f", b.position.x(), b.position.y(), b.position.z());
+    }
+    ImGui::EndTable();
+  }
+  const bool movable = std::any_of(bodies.begin(), bodies.end(),
+                                   [](const BodyModel& b) { return b.movable(); });
+  if (!session.may_steer())
+    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "this viewer may only watch: bodies cannot be dragged");
+  else if (movable)
+    ImGui::TextDisabled("drag a kinematic or dynamic body with the left mouse button");
+  else
+    ImGui::TextDisabled("static bodies only: nothing to drag");
+  ImGui::End();
 }
 
 }  // namespace sph::viewer

@@ -40,4 +40,9 @@ void draw_connection_banner(const ViewerSession& session, ConnectionState state)
 DisplayToggles draw_panel(ViewerSession& session, DisplayToggles toggles,
                           const DrawModeSupport& support);
 
+// The solid bodies (bottom left, only when there are any): id, shape, kind and position (box
+// frame) of each, the one being dragged (`dragged`, 0: none) marked, and how to drag, or why
+// this viewer cannot.
+void draw_bodies_panel(const ViewerSession& session, std::uint32_t dragged);
+
 }  // namespace sph::viewer

@@ -46,6 +46,11 @@ Renderer::Renderer(bool deny_float_targets)
       mesh_vertices_(make_buffer()),
       mesh_normals_(make_buffer()),
       mesh_index_buffer_(make_buffer()),
+      body_program_(build_program("body", shaders::kBodyVertex, shaders::kBodyFragment)),
+      body_mvp_(uniform_location(body_program_, "model_view_projection")),
+      body_rotation_(uniform_location(body_program_, "rotation")),
+      body_light_(uniform_location(body_program_, "light_direction")),
+      body_colour_(uniform_location(body_program_, "base_colour")),
       box_program_(build_program("box", shaders::kBoxVertex, shaders::kBoxFragment)),
       box_mvp_(uniform_location(box_program_, "model_view_projection")),
       box_tint_(uniform_location(box_program_, "tint")),
@@ -115,6 +120,58 @@ void Renderer::upload_mesh(const sph::v1::MeshFrame& frame) {
   mesh_indices_ = static_cast<GLsizei>(frame.triangle_count() * 3);
 }
 
+void Renderer::set_body_shapes(const std::vector<BodyModel>& bodies) {
+  body_buffers_.clear();
+  for (const BodyModel& b : bodies) {
+    const TriangleSoup soup = body_triangles(b);
+    BodyBuffers buffers{b.id, make_vertex_array(), make_buffer(), make_buffer(),
+                        static_cast<GLsizei>(soup.positions.size())};
+    glBindVertexArray(buffers.vao.get());
+    // Vector3f is packed: three floats a vertex.
+    glBindBuffer(GL_ARRAY_BUFFER, buffers.positions.get());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(soup.positions.size() * sizeof(Eigen::Vector3f)),
+                 soup.positions.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, buffers.normals.get());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(soup.normals.size() * sizeof(Eigen::Vector3f)),
+                 soup.normals.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    body_buffers_.push_back(std::move(buffers));
+  }
+  glBindVertexArray(0);
+}
+
+void Renderer::draw_bodies(const DrawSettings& s, const Eigen::Matrix4f& view_projection) {
+  if (!s.bodies || body_buffers_.empty()) return;
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glUseProgram(body_program_.get());
+  const Eigen::Vector3f light = Eigen::Vector3f(-0.4f, 0.8f, 0.5f).normalized();
+  glUniform3fv(body_light_, 1, light.data());
+  for (const BodyModel& b : *s.bodies) {
+    const auto it = std::find_if(body_buffers_.begin(), body_buffers_.end(),
+                                 [&](const BodyBuffers& buf) { return buf.id == b.id; });
+    if (it == body_buffers_.end() || it->vertices == 0) continue;
+    // The buffers hold the scaled shape: the model matrix is the pose alone.
+    BodyModel unscaled_pose = b;
+    unscaled_pose.scale = 1;
+    const Eigen::Affine3f model = body_to_world(unscaled_pose, box_orientation_);
+    const Eigen::Matrix4f mvp = view_projection * model.matrix();
+    const Eigen::Matrix3f rotation = model.linear();
+    glUniformMatrix4fv(body_mvp_, 1, GL_FALSE, mvp.data());
+    glUniformMatrix3fv(body_rotation_, 1, GL_FALSE, rotation.data());
+    const float* colour = b.id == s.dragged_body ? kDraggedBodyColour
+                          : b.kind == "kinematic" ? kKinematicBodyColour
+                          : b.kind == "dynamic"   ? kDynamicBodyColour
+                                                  : kStaticBodyColour;
+    glUniform3fv(body_colour_, 1, colour);
+    glBindVertexArray(it->vao.get());
+    glDrawArrays(GL_TRIANGLES, 0, it->vertices);
+  }
+}
+
 void Renderer::draw(const DrawSettings& s) {
   using Clock = std::chrono::steady_clock;
   Clock::time_point mark{}, start{};
@@ -150,6 +207,8 @@ void Renderer::draw(const DrawSettings& s) {
     // Opaque things first, then the see-through ones over them.
     if (s.show_particles) draw_particles(s, view_projection);
     pass_done("sprites");
+    draw_bodies(s, view_projection);
+    pass_done("bodies");
     if (s.mode == DrawMode::mesh) {
       draw_mesh(view_projection);
       pass_done("mesh");
@@ -186,6 +245,7 @@ void Renderer::draw_surface(const DrawSettings& s, const Eigen::Matrix4f& view_p
       in,
       [&] {
         clear_scene();
+        draw_bodies(s, view_projection);
         draw_box(view_projection);
       },
       pass_done);

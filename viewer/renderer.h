@@ -11,7 +11,9 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "bodies.h"
 #include "colours.h"
 #include "draw_mode.h"
 #include "gl_program.h"
@@ -33,6 +35,10 @@ struct DrawSettings {
   SurfaceStyle surface;
   // Speed (m/s) drawn as white when colouring by speed; the frames' own maximum when 0.
   float speed_scale = 0;
+  // The solid bodies with their poses (their shapes uploaded by set_body_shapes), drawn in every
+  // mode; the one with id `dragged_body` (0: none) in the dragged colour.
+  const std::vector<BodyModel>* bodies = nullptr;
+  std::uint32_t dragged_body = 0;
 };
 
 class Renderer {
@@ -54,6 +60,12 @@ class Renderer {
   void upload_particles(const sph::v1::ParticleFrame& frame);
   void upload_mesh(const sph::v1::MeshFrame& frame);
   void clear_mesh() { mesh_indices_ = 0; }
+  // The bodies' surfaces (bodies.h, body_triangles), one buffer each, in the order of `bodies`;
+  // drawing then takes each body's pose from DrawSettings::bodies.
+  void set_body_shapes(const std::vector<BodyModel>& bodies);
+  // The box orientation of the last particle frame, world from box frame.
+  const Eigen::Quaternionf& box_orientation() const { return box_orientation_; }
+  const Eigen::Vector3f& box_size() const { return box_size_; }
 
   void draw(const DrawSettings& settings);
 
@@ -70,6 +82,7 @@ class Renderer {
   void draw_surface(const DrawSettings& s, const Eigen::Matrix4f& view_projection,
                     const PassDone& pass_done);
   void draw_box(const Eigen::Matrix4f& view_projection, bool faces = true);
+  void draw_bodies(const DrawSettings& s, const Eigen::Matrix4f& view_projection);
 
   std::optional<SurfaceRenderer> surface_;
   std::string surface_unavailable_;
@@ -92,6 +105,16 @@ class Renderer {
   GlBuffer mesh_normals_;
   GlBuffer mesh_index_buffer_;
   GLsizei mesh_indices_ = 0;
+
+  GlProgram body_program_;
+  GLint body_mvp_, body_rotation_, body_light_, body_colour_;
+  struct BodyBuffers {
+    std::uint32_t id = 0;
+    GlVertexArray vao;
+    GlBuffer positions, normals;
+    GLsizei vertices = 0;
+  };
+  std::vector<BodyBuffers> body_buffers_;
 
   GlProgram box_program_;
   GLint box_mvp_, box_tint_;

@@ -79,4 +79,30 @@ out vec4 colour;
 void main() { colour = tint; }
 )";
 
+// Solid bodies (viewer/bodies.h): opaque, lit from the same side as the mesh, two-sided (a body
+// cut by the near plane shows its inside lit too).
+inline constexpr const char* kBodyVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;  // body frame, scaled
+layout(location = 1) in vec3 normal;
+uniform mat4 model_view_projection;
+uniform mat3 rotation;  // world from body frame
+out vec3 world_normal;
+void main() {
+  gl_Position = model_view_projection * vec4(position, 1.0);
+  world_normal = rotation * normal;
+}
+)";
+
+inline constexpr const char* kBodyFragment = R"(#version 330 core
+in vec3 world_normal;
+uniform vec3 light_direction;  // unit, world frame, towards the light
+uniform vec3 base_colour;
+out vec4 colour;
+void main() {
+  vec3 n = normalize(world_normal);
+  float diffuse = abs(dot(n, light_direction));
+  colour = vec4(base_colour * (0.3 + 0.7 * diffuse), 1.0);
+}
+)";
+
 }  // namespace sph::viewer::shaders

@@ -187,6 +187,7 @@ void ViewerSession::update(Clock::time_point now) {
   if (connection(now) == ConnectionState::disconnected) fresh_connection_ = true;
   take_published(now);
   take_replies(now);
+  send_waiting_move();
   // Heartbeat: a quiet server (paused, or gone) is asked for its state, one question at a time.
   const bool quiet = !last_heard_ || now - *last_heard_ >= settings_.heartbeat;
   if (quiet && now - last_asked_ >= settings_.heartbeat &&
@@ -223,6 +224,7 @@ void ViewerSession::take_published(Clock::time_point now) {
         fresh_connection_ = true;
       particles_ = std::move(*frame);
       ++particle_generation_;
+      apply_poses(particles_->bodies(), bodies_);
     }
   }
   // The compact mesh arrives decoded into the float32 layout; either topic fills the mesh.
@@ -278,18 +280,34 @@ void ViewerSession::take_state(const sph::v1::State& state, bool from_reply) {
   // per client: the slider model takes it from replies only (StateSource).
   const bool backwards = sliders_.has_state() && state.revision() < sliders_.revision();
   const StateSource source = from_reply ? StateSource::reply : StateSource::published;
+  bool reset = false;
   if (fresh_connection_ && from_reply) {
     sliders_.reset_state(state, source);
     fresh_connection_ = false;
+    reset = true;
   } else if (backwards && !from_reply) {
     sliders_.reset_state(state, source);
+    reset = true;
   } else {
     sliders_.apply_state(state, source);
+  }
+  // Shapes change only with a revision; a stale reply (an older revision) keeps the newer ones.
+  if (reset || state.revision() > body_shapes_revision_) {
+    bodies_ = bodies_from_state(state);
+    if (particles_) apply_poses(particles_->bodies(), bodies_);
+    body_shapes_revision_ = state.revision();
+    ++body_shapes_generation_;
   }
 }
 
 void ViewerSession::take_replies(Clock::time_point now) {
   for (auto& done : commands_->take_finished()) {
+    if (done.purpose == CommandPurpose::move_body) {
+      // A drag's moves: their state says nothing new (no revision); a refusal shows in the panel.
+      if (done.result.status != net::CommandStatus::no_server) last_heard_ = now;
+      last_command_error_ = done.result.ok() ? "" : done.result.error;
+      continue;
+    }
     const net::CommandResult& r = done.result;
     const bool answered = r.status != net::CommandStatus::no_server;
     if (answered) last_heard_ = now;
@@ -323,6 +341,22 @@ void ViewerSession::toggle_pause() {
     commands_->submit(CommandPurpose::resume, sph::net::commands::resume());
   else
     commands_->submit(CommandPurpose::pause, sph::net::commands::pause());
+}
+
+void ViewerSession::move_body(std::uint32_t id, const Eigen::Vector3f& position,
+                              const Eigen::Vector3f& velocity) {
+  if (sliders_.read_only()) return;
+  net::commands::BodyMotion motion;
+  motion.position = {position.x(), position.y(), position.z()};
+  motion.velocity = {velocity.x(), velocity.y(), velocity.z()};
+  waiting_move_ = net::commands::move_body(id, motion);
+  send_waiting_move();
+}
+
+void ViewerSession::send_waiting_move() {
+  if (!waiting_move_ || commands_->outstanding(CommandPurpose::move_body) > 0) return;
+  commands_->submit(CommandPurpose::move_body, std::move(*waiting_move_));
+  waiting_move_.reset();
 }
 
 }  // namespace sph::viewer

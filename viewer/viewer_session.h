@@ -17,6 +17,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "bodies.h"
 #include "client.h"
 #include "command_worker.h"
 #include "draw_mode.h"
@@ -113,6 +114,18 @@ class ViewerSession {
   void commit_slider(std::size_t i);
   void restart();
   void toggle_pause();
+  // False while the server says this client may only watch (or before it said anything).
+  bool may_steer() const { return !sliders_.read_only(); }
+
+  // The solid bodies: shapes from the latest State, poses from the latest particle frame. The
+  // generation grows whenever the shapes change (a body added or removed, a new scene).
+  const std::vector<BodyModel>& bodies() const { return bodies_; }
+  std::uint64_t body_shapes_generation() const { return body_shapes_generation_; }
+  // A dragged body's new pose and velocity, box frame (ignored while we may only watch). One
+  // move is in flight at a time: a newer target replaces one still waiting, so a slow link
+  // carries no backlog, and the last target of a drag is always sent.
+  void move_body(std::uint32_t id, const Eigen::Vector3f& position,
+                 const Eigen::Vector3f& velocity);
 
   ConnectionState connection(Clock::time_point now = Clock::now()) const;
   // Latest frames; nullptr until one arrived. The generation counters grow with each new frame,
@@ -156,6 +169,11 @@ class ViewerSession {
   bool colour_by_speed_ = false;
   std::optional<sph::v1::ParticleFrame> particles_;
   std::uint64_t particle_generation_ = 0;
+  std::vector<BodyModel> bodies_;
+  std::uint64_t body_shapes_generation_ = 0;
+  std::uint64_t body_shapes_revision_ = 0;  // of the State the shapes came from
+  std::optional<sph::v1::Command> waiting_move_;
+  void send_waiting_move();
   std::optional<sph::v1::MeshFrame> mesh_;
   std::uint64_t mesh_generation_ = 0;
   std::string last_command_error_;

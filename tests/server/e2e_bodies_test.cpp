@@ -289,7 +289,7 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
   push.velocity = {0.1, 0.0, 0.0};
   expect_error(client.send(net::commands::move_body(1, push)), v1::BAD_PARAMETER, "static");
   // All or nothing: a pose with a velocity the simulation refuses leaves the pose as it was.
-  push.position = {0.1, -0.35, 0.0};
+  push.position = {0.1, -0.3, 0.0};
   expect_error(client.send(net::commands::move_body(1, push)), v1::BAD_PARAMETER, "static");
 
   // Nothing moved, and the simulation is still stepping.

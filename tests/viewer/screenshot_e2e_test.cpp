@@ -17,6 +17,7 @@
 #include "camera.h"
 #include "client.h"
 #include "colours.h"
+#include "commands.h"
 #include "frame_geometry.h"
 #include "test_support.h"
 #include "topics.h"
@@ -207,6 +208,95 @@ TEST(ViewerScreenshot, ShowsTheCubesEdgesAndBlueParticlesWhereTheyAre) {
   const std::uint8_t* corner = img.at(3, 3);
   EXPECT_NEAR(corner[0], kBackgroundColour[0] * 255, 3);
   EXPECT_NEAR(corner[2], kBackgroundColour[2] * 255, 3);
+}
+
+// The static body's colour (colours.h), lit or in shadow: warm, its blue about 0.64 of its red.
+bool is_static_body(const std::uint8_t* p) {
+  return p[0] > 30 && p[2] > 0.45 * p[0] && p[2] < 0.8 * p[0] && p[1] < p[0];
+}
+// The kinematic body's orange: its blue about 0.2 of its red.
+bool is_kinematic_body(const std::uint8_t* p) {
+  return p[0] > 50 && p[2] < 0.4 * p[0] && p[1] < p[0];
+}
+
+// Of the points of a grid over `count` x `count` of a body's face (given by its centre and two
+// half-edge vectors, world frame), those no particle can hide, and how many of them show `colour`.
+std::pair<int, int> face_hits(const Image& img, const Eigen::Vector3f& centre,
+                              const Eigen::Vector3f& u, const Eigen::Vector3f& v,
+                              const std::vector<bool>& mask, const Camera& camera,
+                              bool (*colour)(const std::uint8_t*), int count = 7) {
+  const Eigen::Matrix4f vp = camera.projection(float(kWidth) / kHeight) * camera.view();
+  int tested = 0, hit = 0;
+  for (int i = 0; i < count; ++i)
+    for (int j = 0; j < count; ++j) {
+      // Inset from the face's edges, where the cube's edge lines and rounding may fall.
+      const float a = 0.7f * (2.0f * i / (count - 1) - 1), b = 0.7f * (2.0f * j / (count - 1) - 1);
+      const auto p = project_to_pixels(centre + a * u + b * v, vp, kWidth, kHeight);
+      const int x = int(p.pixel.x()), y = int(p.pixel.y());
+      if (x < 0 || y < 0 || x >= kWidth || y >= kHeight || mask[std::size_t(y) * kWidth + x])
+        continue;
+      ++tested;
+      hit += colour(img.at(x, y));
+    }
+  return {tested, hit};
+}
+
+TEST(ViewerScreenshot, DrawsTheScenesBodyAndAnAddedBodyWhereTheFramesPutIt) {
+  // The dam break onto a box (scenes/dam_break_obstacle.json), paused at its start, with a
+  // kinematic sphere added over the network and then moved.
+  const std::string scene = std::string(SPH_SCENES_DIR) + "/dam_break_obstacle.json";
+  auto server = test::start_server({"--scene", scene, "--paused", "--set", "particle_count=3000"});
+  const Eigen::Vector3f first_at(0.25f, 0.35f, 0.0f), moved_to(0.0f, 0.1f, 0.2f);
+  {
+    zmq::context_t context;
+    net::CommandClient client(context, server.endpoints.cmd, 10000ms);
+    v1::Body ball;
+    ball.set_shape("sphere");
+    ball.set_kind("kinematic");
+    ball.set_radius(0.08);
+    for (int k = 0; k < 3; ++k) ball.add_position(first_at[k]);
+    const auto added = client.add_body(ball);
+    ASSERT_TRUE(added.ok()) << added.error;
+    net::commands::BodyMotion motion;
+    motion.position = {moved_to.x(), moved_to.y(), moved_to.z()};
+    const auto moved = client.send(net::commands::move_body(added.body_id, motion));
+    ASSERT_TRUE(moved.ok()) << moved.error;
+  }
+  const v1::ParticleFrame frame = fetch_frame(server.endpoints.pub);
+  ASSERT_EQ(frame.bodies_size(), 2);
+  test::TempDir dir;
+  const Image img = screenshot(server.endpoints, dir);
+  ASSERT_EQ(img.width, kWidth);
+  const Camera camera;
+  const auto mask = particle_mask(project_particles(frame, camera));
+
+  // The box (half extents [0.08, 0.15, 0.2] at [0.2, -0.35, 0]): its front face towards the
+  // camera, and its top, which the camera sees from 20 degrees above.
+  const Eigen::Vector3f box_at(0.2f, -0.35f, 0.0f);
+  auto [tested, hit] = face_hits(img, box_at + Eigen::Vector3f(0, 0, 0.2f), {0.08f, 0, 0},
+                                 {0, 0.15f, 0}, mask, camera, is_static_body);
+  EXPECT_GT(tested, 30);
+  EXPECT_GT(hit, 0.9 * tested) << hit << " of " << tested << " front-face points";
+  std::tie(tested, hit) = face_hits(img, box_at + Eigen::Vector3f(0, 0.15f, 0), {0.08f, 0, 0},
+                                    {0, 0, 0.2f}, mask, camera, is_static_body);
+  EXPECT_GT(hit, 0.9 * tested) << hit << " of " << tested << " top-face points";
+
+  // The sphere where the frames put it, not where it was added; seen face on, a disc.
+  const Eigen::Vector3f towards_eye = (camera.eye() - moved_to).normalized();
+  const Eigen::Vector3f u = 0.08f * camera.right(), v = 0.08f * towards_eye.cross(camera.right());
+  std::tie(tested, hit) =
+      face_hits(img, moved_to, 0.6f * u, 0.6f * v, mask, camera, is_kinematic_body);
+  EXPECT_GT(tested, 30);
+  EXPECT_GT(hit, 0.9 * tested) << hit << " of " << tested << " points on the moved sphere";
+  std::tie(tested, hit) =
+      face_hits(img, first_at, 0.6f * u, 0.6f * v, mask, camera, is_kinematic_body);
+  EXPECT_EQ(hit, 0) << "the sphere is still drawn where it was added";
+
+  // Nothing warm far from both bodies: a corner of the picture and the empty upper right box.
+  EXPECT_FALSE(is_static_body(img.at(3, 3)) || is_kinematic_body(img.at(3, 3)));
+  std::tie(tested, hit) = face_hits(img, {0.3f, 0.3f, -0.3f}, {0.1f, 0, 0}, {0, 0.1f, 0}, mask,
+                                    camera, is_kinematic_body);
+  EXPECT_EQ(hit, 0);
 }
 
 TEST(ViewerScreenshot, TheSurfaceMeshIsDrawnOverTheFluidOnlyWhenSwitchedOn) {
