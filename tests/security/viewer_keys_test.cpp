@@ -96,5 +96,29 @@ TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
   EXPECT_TRUE(session.sliders().read_only());
 }
 
+TEST_F(ViewerWithKeys, WatchOnlyViewerCannotDragABody) {
+  zmq::context_t context;
+  net::CommandClient steer(context, server_->cmd(), 3000ms, settings("steer").security);
+  v1::Body ball;
+  ball.set_shape("sphere");
+  ball.set_kind("kinematic");
+  ball.set_radius(0.05);
+  for (double v : {0.0, 0.3, 0.0}) ball.add_position(v);
+  const auto added = steer.add_body(ball);
+  ASSERT_TRUE(added.ok()) << added.error;
+
+  ViewerSession session(settings("watch"));
+  run_until(session, [&] { return session.sliders().has_state() && !session.bodies().empty(); });
+  ASSERT_EQ(session.bodies().size(), 1u) << "a watcher sees the bodies";
+  EXPECT_FALSE(session.may_steer());
+  // A drag in a watch-only viewer sends nothing (the panel says it may only watch).
+  session.move_body(added.body_id, {0.2f, 0.3f, 0.0f}, {1.0f, 0.0f, 0.0f});
+  run(session, 1000ms);
+  EXPECT_EQ(session.last_command_error(), "") << "a move was sent and refused";
+  const auto after = steer.get_state();
+  ASSERT_TRUE(after.ok());
+  EXPECT_FLOAT_EQ(after.state.bodies(0).pose().position(0), 0.0f);
+}
+
 }  // namespace
 }  // namespace sph::test

@@ -215,7 +215,13 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
     EXPECT_EQ(r.code, code) << mentions << ": " << r.error;
     EXPECT_NE(r.error.find(mentions), std::string::npos) << r.error;
     EXPECT_EQ(r.state.revision(), before.state.revision()) << "something changed: " << mentions;
-    EXPECT_EQ(r.state.bodies_size(), before.state.bodies_size()) << mentions;
+    ASSERT_EQ(r.state.bodies_size(), before.state.bodies_size()) << mentions;
+    // The reply's state is made after the command: every body where it was.
+    for (int i = 0; i < r.state.bodies_size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        EXPECT_FLOAT_EQ(r.state.bodies(i).pose().position(k),
+                        before.state.bodies(i).pose().position(k))
+            << mentions << ": body " << r.state.bodies(i).id() << " moved";
   };
   const auto add = [&](v1::Body b) { return client.add_body(std::move(b)); };
 
@@ -292,14 +298,10 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
   push.position = {0.1, -0.3, 0.0};
   expect_error(client.send(net::commands::move_body(1, push)), v1::BAD_PARAMETER, "static");
 
-  // Nothing moved, and the simulation is still stepping.
+  // Nothing changed, and the simulation is still stepping.
   const auto after = client.get_state();
   ASSERT_TRUE(after.ok());
   EXPECT_EQ(after.state.revision(), before.state.revision());
-  for (int i = 0; i < after.state.bodies_size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      EXPECT_FLOAT_EQ(after.state.bodies(i).pose().position(k),
-                      before.state.bodies(i).pose().position(k));
   net::Subscriber sub(ctx, server.pub());
   sub.subscribe(net::kTopicParticles);
   auto f1 = wait_for_frame(sub);

@@ -9,6 +9,7 @@
 
 #include "client.h"
 #include "codec.h"
+#include "commands.h"
 #include "solver_hud.h"
 #include "test_support.h"
 #include "topics.h"
@@ -425,6 +426,65 @@ TEST(ViewerSession, FloatFramesThatAreMissedGiveWayToCompactOnes) {
   EXPECT_TRUE(lowered) << session.link().frames_missed << " frames missed";
   EXPECT_EQ(session.topics().count(std::string(net::kTopicParticles)), 0u);
   EXPECT_NE(session.link().note.find("compact"), std::string::npos) << session.link().note;
+}
+
+// The body with this id among the session's, or nullptr.
+const BodyModel* body_of(const ViewerSession& session, std::uint32_t id) {
+  for (const auto& b : session.bodies())
+    if (b.id == id) return &b;
+  return nullptr;
+}
+
+TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
+  auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
+  OtherClient other(server.endpoints.cmd);
+  v1::Body ball;
+  ball.set_shape("sphere");
+  ball.set_kind("kinematic");
+  ball.set_radius(0.05);
+  for (double v : {0.0, 0.3, 0.0}) ball.add_position(v);
+  const auto added = other.client.add_body(ball);
+  ASSERT_TRUE(added.ok()) << added.error;
+  const std::uint32_t id = added.body_id;
+
+  ViewerSession session(settings_for(server.endpoints)), second(settings_for(server.endpoints));
+  const auto both = [&] {
+    session.update();
+    second.update();
+  };
+  ASSERT_TRUE(eventually([&] { return body_of(session, id) && body_of(second, id); }, 15s, both));
+  EXPECT_EQ(body_of(session, id)->shape, "sphere");
+  EXPECT_TRUE(session.may_steer());
+  const auto generation = session.body_shapes_generation();
+
+  // Moved by someone else: no new revision, so no new State; the frames carry the pose.
+  net::commands::BodyMotion motion;
+  motion.position = {0.1, 0.25, -0.1};
+  ASSERT_TRUE(other.client.send(net::commands::move_body(id, motion)).ok());
+  EXPECT_TRUE(eventually(
+      [&] { return std::abs(body_of(session, id)->position.x() - 0.1f) < 1e-6f; }, 10s, both))
+      << "the frames' pose never reached the session";
+  EXPECT_EQ(session.body_shapes_generation(), generation) << "a move changes no shape";
+
+  // Dragged in this viewer: the server, and so the other viewer, see it.
+  // The first move goes at once, the second waits for its reply, the third replaces the second:
+  // the last target of a drag wins.
+  session.move_body(id, {-0.05f, 0.2f, 0.05f}, {0.5f, 0.0f, 0.0f});
+  session.move_body(id, {-0.1f, 0.2f, 0.05f}, {0.5f, 0.0f, 0.0f});
+  session.move_body(id, {-0.15f, 0.2f, 0.05f}, {0.0f, 0.0f, 0.0f});
+  EXPECT_TRUE(eventually(
+      [&] { return std::abs(body_of(second, id)->position.x() + 0.15f) < 1e-6f; }, 10s, both))
+      << "the drag never reached the other viewer";
+  const auto state = other.client.get_state();
+  ASSERT_TRUE(state.ok());
+  EXPECT_FLOAT_EQ(state.state.bodies(0).pose().position(0), -0.15f);
+  EXPECT_FLOAT_EQ(state.state.bodies(0).pose().velocity(0), 0.0f);
+  EXPECT_EQ(session.last_command_error(), "");
+
+  // Removed elsewhere: a new State, and the body goes.
+  ASSERT_TRUE(other.client.remove_body(id).ok());
+  EXPECT_TRUE(eventually([&] { return session.bodies().empty(); }, 10s, both));
+  EXPECT_GT(session.body_shapes_generation(), generation);
 }
 
 }  // namespace
