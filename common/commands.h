@@ -3,8 +3,8 @@
 // protocol_version and request_id.
 #pragma once
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>

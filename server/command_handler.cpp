@@ -34,7 +34,8 @@ v1::State make_state(const SimState& s) {
     fresh = s.body_shapes[i].id() == bodies[i].id;
   if (!fresh) {
     s.body_shapes.resize(bodies.size());
-    for (std::size_t i = 0; i < bodies.size(); ++i) net::fill_body_shape(bodies[i], s.body_shapes[i]);
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      net::fill_body_shape(bodies[i], s.body_shapes[i]);
     s.body_shapes_revision = s.revision;
   }
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -125,9 +126,9 @@ std::optional<Failure> find_body(const SimState& s, std::uint32_t id, const char
     }
     ids << (ids.tellp() > 0 ? ", " : "") << b.id;
   }
-  return Failure{v1::BAD_PARAMETER, std::string(command) + ": no body with id " +
-                                        std::to_string(id) + " (bodies: " +
-                                        (ids.tellp() > 0 ? ids.str() : std::string("none")) + ")"};
+  return Failure{v1::BAD_PARAMETER,
+                 std::string(command) + ": no body with id " + std::to_string(id) +
+                     " (bodies: " + (ids.tellp() > 0 ? ids.str() : std::string("none")) + ")"};
 }
 
 std::optional<Failure> remove_body(const v1::RemoveBody& cmd, SimState& s) {

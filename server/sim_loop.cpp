@@ -182,8 +182,10 @@ void SimLoop::handle_command(std::uint64_t ticket, const zmq::message_t& body) {
   }
   // State first, then the reply: the network thread then answers a get_state that follows this
   // reply with the new state.
-  if (outcome.changed) publish_state();
-  else if (outcome.moved) send_snapshot();
+  if (outcome.changed)
+    publish_state();
+  else if (outcome.moved)
+    send_snapshot();
   send_reply(ticket, outcome.reply);
   if (outcome.changed) {
     // A rebuilt scene, a resumed run or new values start the real-time clock afresh.

@@ -53,7 +53,8 @@ Ray to_body(const Ray& ray, const BodyModel& body, const Eigen::Quaternionf& box
 // Smallest t >= 0 with |o + t d - c| = r.
 std::optional<float> hit_sphere(const Ray& r, const Eigen::Vector3f& centre, float radius) {
   const Eigen::Vector3f o = r.origin - centre;
-  const float a = r.direction.squaredNorm(), b = o.dot(r.direction), c = o.squaredNorm() - radius * radius;
+  const float a = r.direction.squaredNorm(), b = o.dot(r.direction),
+              c = o.squaredNorm() - radius * radius;
   const float disc = b * b - a * c;
   if (a <= 0 || disc < 0) return std::nullopt;
   const float root = std::sqrt(disc);
@@ -65,7 +66,8 @@ std::optional<float> hit_sphere(const Ray& r, const Eigen::Vector3f& centre, flo
 
 // Slabs (Kay & Kajiya 1986): the latest entry and the earliest exit over the three axes.
 std::optional<float> hit_box(const Ray& r, const Eigen::Vector3f& half) {
-  float enter = -std::numeric_limits<float>::infinity(), leave = std::numeric_limits<float>::infinity();
+  float enter = -std::numeric_limits<float>::infinity(),
+        leave = std::numeric_limits<float>::infinity();
   for (int k = 0; k < 3; ++k) {
     const float o = r.origin[k], d = r.direction[k];
     if (std::abs(d) < 1e-12f) {
@@ -122,8 +124,8 @@ std::optional<float> nearer(std::optional<float> a, std::optional<float> b) {
 
 // A surface of revolution about y: the profile's points (distance from the axis, height) with
 // their normals (in the same plane), turned in `segments` steps.
-void revolve(const std::vector<Eigen::Vector2f>& profile, const std::vector<Eigen::Vector2f>& normal,
-             int segments, TriangleSoup& out) {
+void revolve(const std::vector<Eigen::Vector2f>& profile,
+             const std::vector<Eigen::Vector2f>& normal, int segments, TriangleSoup& out) {
   const auto at = [&](std::size_t i, int s, Eigen::Vector3f& p, Eigen::Vector3f& n) {
     const float phi = 2.0f * std::numbers::pi_v<float> * float(s) / float(segments);
     const float c = std::cos(phi), si = std::sin(phi);
@@ -218,8 +220,8 @@ TriangleSoup body_triangles(const BodyModel& b, int segments) {
           corner[k][v] = (k & 2 ? 1 : -1) * h[v];
         }
         // Counter-clockwise seen from outside: u x v points along +axis.
-        const std::array<int, 6> order = sign > 0 ? std::array<int, 6>{0, 1, 2, 1, 3, 2}
-                                                  : std::array<int, 6>{0, 2, 1, 1, 2, 3};
+        const std::array<int, 6> order =
+            sign > 0 ? std::array<int, 6>{0, 1, 2, 1, 3, 2} : std::array<int, 6>{0, 2, 1, 1, 2, 3};
         for (int k : order) {
           out.positions.push_back(corner[k]);
           out.normals.push_back(n);
@@ -271,8 +273,8 @@ std::optional<float> ray_hit(const Ray& ray, const BodyModel& body, const Eigen:
   }
   std::optional<float> best;
   for (const auto& t : body.triangles)
-    best = nearer(best, hit_triangle(r, body.vertices[t[0]], body.vertices[t[1]],
-                                     body.vertices[t[2]]));
+    best = nearer(best,
+                  hit_triangle(r, body.vertices[t[0]], body.vertices[t[1]], body.vertices[t[2]]));
   return best;
 }
 
@@ -282,8 +284,7 @@ std::optional<Pick> pick_body(const Ray& ray, const std::vector<BodyModel>& bodi
   for (const auto& b : bodies) {
     if (!any && !b.movable()) continue;
     const auto t = ray_hit(ray, b, box);
-    if (t && (!best || *t < best->distance))
-      best = Pick{b.id, *t, ray.origin + *t * ray.direction};
+    if (t && (!best || *t < best->distance)) best = Pick{b.id, *t, ray.origin + *t * ray.direction};
   }
   return best;
 }

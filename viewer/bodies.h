@@ -71,7 +71,7 @@ std::optional<float> ray_hit(const Ray& ray, const BodyModel& body, const Eigen:
 
 struct Pick {
   std::uint32_t id = 0;
-  float distance = 0;           // along the ray, m
+  float distance = 0;              // along the ray, m
   Eigen::Vector3f point{0, 0, 0};  // world frame
 };
 // The nearest body the ray hits (movable ones only, unless `any`).

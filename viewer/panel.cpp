@@ -236,10 +236,11 @@ void draw_bodies_panel(const ViewerSession& session, std::uint32_t dragged) {
     }
     ImGui::EndTable();
   }
-  const bool movable = std::any_of(bodies.begin(), bodies.end(),
-                                   [](const BodyModel& b) { return b.movable(); });
+  const bool movable =
+      std::any_of(bodies.begin(), bodies.end(), [](const BodyModel& b) { return b.movable(); });
   if (!session.may_steer())
-    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1}, "this viewer may only watch: bodies cannot be dragged");
+    ImGui::TextColored({0.95f, 0.8f, 0.3f, 1},
+                       "this viewer may only watch: bodies cannot be dragged");
   else if (movable)
     ImGui::TextDisabled("drag a kinematic or dynamic body with the left mouse button");
   else

@@ -162,7 +162,7 @@ void Renderer::draw_bodies(const DrawSettings& s, const Eigen::Matrix4f& view_pr
     const Eigen::Matrix3f rotation = model.linear();
     glUniformMatrix4fv(body_mvp_, 1, GL_FALSE, mvp.data());
     glUniformMatrix3fv(body_rotation_, 1, GL_FALSE, rotation.data());
-    const float* colour = b.id == s.dragged_body ? kDraggedBodyColour
+    const float* colour = b.id == s.dragged_body  ? kDraggedBodyColour
                           : b.kind == "kinematic" ? kKinematicBodyColour
                           : b.kind == "dynamic"   ? kDynamicBodyColour
                                                   : kStaticBodyColour;

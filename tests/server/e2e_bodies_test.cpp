@@ -131,7 +131,8 @@ TEST(ServerBodies, AKinematicBodysPoseMovesAtItsVelocityInPlainAndCompactFrames)
   for (double v : {0.2, 0.0, -0.1}) b.add_velocity(v);
   const auto added = client.add_body(b);
   ASSERT_TRUE(added.ok()) << added.error;
-  for (const std::string topic : {std::string(net::kTopicParticles), net::compact_topic(false, 1)}) {
+  for (const std::string topic :
+       {std::string(net::kTopicParticles), net::compact_topic(false, 1)}) {
     net::Subscriber sub(ctx, server.pub());
     sub.subscribe(topic);
     const auto ours = [&](const net::Published& m) {
@@ -199,9 +200,8 @@ TEST(ServerBodies, TheScenesBodiesAndAMeshsTrianglesAreInTheState) {
 }
 
 TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
-  ServerProcess server(kServerBin,
-                       small_server({"--scene", scene_file("dam_break_obstacle.json"), "--set",
-                                     "particle_count=500"}));
+  ServerProcess server(kServerBin, small_server({"--scene", scene_file("dam_break_obstacle.json"),
+                                                 "--set", "particle_count=500"}));
   zmq::context_t ctx;
   net::CommandClient client(ctx, server.cmd());
   const auto ok = client.add_body(sphere(0.05, {-0.3, 0.3, 0.0}));

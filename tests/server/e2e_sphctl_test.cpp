@@ -205,8 +205,8 @@ TEST_F(Sphctl, BodyAddListMoveRemove) {
   r = ctl({"body", "add", "sphere", "--at", "0,0,0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--radius is required"), std::string::npos) << r.err;
-  r = ctl({"body", "add", "box", "--half-extents", "0.1,0.1,0.1", "--radius", "0.1", "--at",
-           "0,0,0"});
+  r = ctl(
+      {"body", "add", "box", "--half-extents", "0.1,0.1,0.1", "--radius", "0.1", "--at", "0,0,0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("a box has no --radius"), std::string::npos) << r.err;
   r = ctl({"body", "add", "sphere", "--radius", "0.1", "--at", "0,0"});

@@ -50,7 +50,7 @@ TEST(BodyPicking, ThePickRayThroughAPixelMeetsThePointThatProjectsThere) {
     for (float pitch : {20.0f, -35.0f}) {
       const View v(CameraPose{{0.1f, 0.0f, -0.2f}, yaw, pitch, 2.0f});
       for (const Eigen::Vector3f& p : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.3f, -0.4f, 0.2f),
-                                      Eigen::Vector3f(-0.45f, 0.45f, -0.45f)}) {
+                                       Eigen::Vector3f(-0.45f, 0.45f, -0.45f)}) {
         const Ray r = v.through(p);
         EXPECT_NEAR(r.direction.norm(), 1.0f, 1e-5f);
         EXPECT_LT(distance_to_ray(r, p), 2e-4f) << "yaw " << yaw << " pitch " << pitch;
@@ -61,7 +61,8 @@ TEST(BodyPicking, ThePickRayThroughAPixelMeetsThePointThatProjectsThere) {
     }
   // The picture's centre looks along the camera's forward axis.
   const View v;
-  const Ray centre = pick_ray(v.view, v.projection, {kWidth / 2.0f, kHeight / 2.0f}, kWidth, kHeight);
+  const Ray centre =
+      pick_ray(v.view, v.projection, {kWidth / 2.0f, kHeight / 2.0f}, kWidth, kHeight);
   EXPECT_GT(centre.direction.dot(v.camera.forward()), 1.0f - 1e-5f);
 }
 
@@ -85,7 +86,8 @@ TEST(BodyPicking, RaysHitEachShapeAtItsSurface) {
   EXPECT_FALSE(ray_hit(Ray{{0.25f, 2, 0.0f}, {0, 0, 1}}, b, box));
   EXPECT_NEAR(*ray_hit(Ray{{0.0f, 2, 0}, {0, -1, 0}}, b, box), 2 - 0.3f, 1e-5f);
   // The same body in a box turned back by -90 degrees lies along x again in the world.
-  const Eigen::Quaternionf back(Eigen::AngleAxisf(-std::numbers::pi_v<float> / 2, Eigen::Vector3f::UnitZ()));
+  const Eigen::Quaternionf back(
+      Eigen::AngleAxisf(-std::numbers::pi_v<float> / 2, Eigen::Vector3f::UnitZ()));
   EXPECT_NEAR(*ray_hit(Ray{{-2, 0.0f, 0}, {1, 0, 0}}, b, back), 2 - 0.3f, 1e-5f);
   EXPECT_FALSE(ray_hit(Ray{{-2, 0.25f, 0}, {1, 0, 0}}, b, back));
 
@@ -224,7 +226,8 @@ TEST(BodyState, EveryShapesSurfaceEnclosesItsVolume) {
   const auto volume = [](const TriangleSoup& s) {
     double v = 0;
     for (std::size_t i = 0; i + 2 < s.positions.size(); i += 3) {
-      const Eigen::Vector3d a = s.positions[i].cast<double>(), b = s.positions[i + 1].cast<double>(),
+      const Eigen::Vector3d a = s.positions[i].cast<double>(),
+                            b = s.positions[i + 1].cast<double>(),
                             c = s.positions[i + 2].cast<double>();
       v += a.dot(b.cross(c)) / 6.0;
     }

@@ -122,7 +122,7 @@ std::array<double, N> parse_numbers(const std::string& text, const std::string& 
 // What `sphctl body add` and `body move` read from the command line, as typed.
 struct BodyOptions {
   std::string shape, kind = "static", at, velocity, angular_velocity, half_extents, file, axis,
-      orientation;
+                     orientation;
   double radius = 0, half_length = 0, density = 0, scale = 1, angle = 0;
   std::uint32_t id = 0;
   bool json = false;
@@ -167,8 +167,7 @@ sph::v1::Body body_from_options(const BodyOptions& o, const CLI::App& add) {
 sph::net::commands::BodyMotion motion_from_options(const BodyOptions& o, const CLI::App& move) {
   sph::net::commands::BodyMotion m;
   if (move.count("--at")) m.position = parse_numbers<3>(o.at, "--at");
-  if (move.count("--orientation"))
-    m.orientation = parse_numbers<4>(o.orientation, "--orientation");
+  if (move.count("--orientation")) m.orientation = parse_numbers<4>(o.orientation, "--orientation");
   if (move.count("--velocity")) m.velocity = parse_numbers<3>(o.velocity, "--velocity");
   if (move.count("--angular-velocity"))
     m.angular_velocity = parse_numbers<3>(o.angular_velocity, "--angular-velocity");
@@ -387,13 +386,14 @@ int main(int argc, char** argv) {
       return report(r, false, false);
     }
     if (*body_move)
-      return report(client.send(sph::net::commands::move_body(bo.id, motion_from_options(bo, *body_move))),
-                    false, false);
+      return report(
+          client.send(sph::net::commands::move_body(bo.id, motion_from_options(bo, *body_move))),
+          false, false);
     if (*body_remove) return report(client.remove_body(bo.id), false, false);
     if (*body_list) {
       const auto r = client.get_state();
-      if (r.ok()) std::cout << (bo.json ? sphctl::bodies_json(r.state) + "\n"
-                                        : sphctl::bodies_text(r.state));
+      if (r.ok())
+        std::cout << (bo.json ? sphctl::bodies_json(r.state) + "\n" : sphctl::bodies_text(r.state));
       return report(r, false, false);
     }
     if (*seek) return report(client.send(sph::net::commands::seek(seek_time)), false, false);

@@ -53,8 +53,7 @@ std::string sizes(const sph::v1::BodyShape& b) {
   if (b.shape() == "box") out << "half_extents " << triple(b.half_extents());
   if (b.shape() == "sphere" || b.shape() == "capsule") out << "radius " << b.radius();
   if (b.shape() == "capsule") out << " half_length " << b.half_length();
-  if (b.shape() == "mesh")
-    out << b.mesh_name() << " (" << b.triangle_count() << " triangles)";
+  if (b.shape() == "mesh") out << b.mesh_name() << " (" << b.triangle_count() << " triangles)";
   if (b.scale() != 1) out << " scale " << b.scale();
   if (b.density() > 0) out << " density " << b.density();
   return out.str();
@@ -65,7 +64,8 @@ std::string bodies_text(const sph::v1::State& s) {
   std::ostringstream out;
   if (s.bodies().empty()) return "no bodies\n";
   out << std::left << std::setw(5) << "id" << std::setw(9) << "shape" << std::setw(11) << "kind"
-      << std::setw(22) << "position (m)" << std::setw(22) << "velocity (m/s)" << "size (m)\n";
+      << std::setw(22) << "position (m)" << std::setw(22) << "velocity (m/s)"
+      << "size (m)\n";
   for (const auto& b : s.bodies())
     out << std::left << std::setw(5) << b.id() << std::setw(9) << b.shape() << std::setw(11)
         << b.kind() << std::setw(22) << triple(b.pose().position()) << std::setw(22)
