@@ -117,6 +117,7 @@ TEST_F(ViewerWithKeys, WatchOnlyViewerCannotDragABody) {
   EXPECT_EQ(session.last_command_error(), "") << "a move was sent and refused";
   const auto after = steer.get_state();
   ASSERT_TRUE(after.ok());
+  ASSERT_EQ(after.state.bodies_size(), 1);
   EXPECT_FLOAT_EQ(after.state.bodies(0).pose().position(0), 0.0f);
 }
 

@@ -96,6 +96,7 @@ TEST(ServerBodies, AddListMoveRemoveRoundTrip) {
   ASSERT_TRUE(moved.ok()) << moved.error;
   EXPECT_EQ(moved.state.revision(), paused.state.revision()) << "a move is no new revision";
   auto state = client.get_state();  // answered from the snapshot the move refreshed
+  ASSERT_NE(find_body(state.state, id), nullptr);
   const v1::BodyPose& pose = find_body(state.state, id)->pose();
   EXPECT_FLOAT_EQ(pose.position(1), 0.25f);
   EXPECT_FLOAT_EQ(pose.position(2), 0.05f);
@@ -105,6 +106,7 @@ TEST(ServerBodies, AddListMoveRemoveRoundTrip) {
   spin.angular_velocity = {0.0, 1.5, 0.0};
   ASSERT_TRUE(client.send(net::commands::move_body(id, spin)).ok());
   state = client.get_state();
+  ASSERT_NE(find_body(state.state, id), nullptr);
   const v1::BodyPose& spun = find_body(state.state, id)->pose();
   EXPECT_FLOAT_EQ(spun.angular_velocity(1), 1.5f);
   EXPECT_FLOAT_EQ(spun.position(1), 0.25f) << "a velocity alone keeps the pose";

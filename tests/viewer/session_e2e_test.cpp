@@ -453,6 +453,7 @@ TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
     second.update();
   };
   ASSERT_TRUE(eventually([&] { return body_of(session, id) && body_of(second, id); }, 15s, both));
+  ASSERT_NE(body_of(session, id), nullptr);
   EXPECT_EQ(body_of(session, id)->shape, "sphere");
   EXPECT_TRUE(session.may_steer());
   const auto generation = session.body_shapes_generation();
@@ -462,7 +463,11 @@ TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
   motion.position = {0.1, 0.25, -0.1};
   ASSERT_TRUE(other.client.send(net::commands::move_body(id, motion)).ok());
   EXPECT_TRUE(eventually(
-      [&] { return std::abs(body_of(session, id)->position.x() - 0.1f) < 1e-6f; }, 10s, both))
+      [&] {
+        const BodyModel* b = body_of(session, id);
+        return b && std::abs(b->position.x() - 0.1f) < 1e-6f;
+      },
+      10s, both))
       << "the frames' pose never reached the session";
   EXPECT_EQ(session.body_shapes_generation(), generation) << "a move changes no shape";
 
@@ -473,10 +478,15 @@ TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
   session.move_body(id, {-0.1f, 0.2f, 0.05f}, {0.5f, 0.0f, 0.0f});
   session.move_body(id, {-0.15f, 0.2f, 0.05f}, {0.0f, 0.0f, 0.0f});
   EXPECT_TRUE(eventually(
-      [&] { return std::abs(body_of(second, id)->position.x() + 0.15f) < 1e-6f; }, 10s, both))
+      [&] {
+        const BodyModel* b = body_of(second, id);
+        return b && std::abs(b->position.x() + 0.15f) < 1e-6f;
+      },
+      10s, both))
       << "the drag never reached the other viewer";
   const auto state = other.client.get_state();
   ASSERT_TRUE(state.ok());
+  ASSERT_EQ(state.state.bodies_size(), 1);
   EXPECT_FLOAT_EQ(state.state.bodies(0).pose().position(0), -0.15f);
   EXPECT_FLOAT_EQ(state.state.bodies(0).pose().velocity(0), 0.0f);
   EXPECT_EQ(session.last_command_error(), "");
