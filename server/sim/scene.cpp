@@ -21,6 +21,12 @@ SceneDesc default_scene() {
   return scene;
 }
 
+SceneDesc builtin_scene() {
+  SceneDesc scene = default_scene();
+  scene.params.solver = double(Solver::dfsph);
+  return scene;
+}
+
 namespace {
 
 bool finite(const Eigen::Vector3f& v) {

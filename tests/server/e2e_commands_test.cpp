@@ -234,10 +234,28 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   }));
 }
 
+// Without a scene file the server runs the reference dam break under DFSPH (sph/scene.h:
+// builtin_scene()), and its frames say so.
+TEST(ServerCommands, TheBuiltInSceneIsTheDamBreakUnderDfsph) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  const auto state = client.get_state();
+  ASSERT_TRUE(state.ok()) << state.error;
+  EXPECT_EQ(state.state.scene_name(), "dam_break");
+  EXPECT_EQ(value(state.state, "solver"), 1);
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  const auto frame = wait_for_frame(sub);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->particles()->stats().solver(), "dfsph");
+}
+
 TEST(ServerCommands, BadSolverValuesAreRefusedAndDfsphKeepsStepping) {
   // The set command carries numbers (SetParameters); a solver is its index among the choices
-  // the State lists, so the wire's solver=foo is an index that names none.
-  ServerProcess server(kServerBin, small_server());
+  // the State lists, so the wire's solver=foo is an index that names none. The run starts from
+  // Müller's solver (the built-in scene's is DFSPH), so that a good value switches it.
+  ServerProcess server(kServerBin, small_server({"--set", "solver=mueller2003"}));
   zmq::context_t ctx;
   net::CommandClient client(ctx, server.cmd());
   const auto before = client.get_state();

@@ -77,6 +77,11 @@ TEST_F(Sphctl, SolverByNameAndItsBadValues) {
     const std::string name = std::string(bad).substr(0, std::string(bad).find('='));
     EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
   }
+  // The built-in scene runs DFSPH; the names switch it either way.
+  r = ctl({"get", "--json"});
+  EXPECT_NE(r.out.find("\"name\":\"solver\",\"value\":1"), std::string::npos) << r.out;
+  r = ctl({"set", "solver=mueller2003"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   r = ctl({"get", "--json"});
   EXPECT_NE(r.out.find("\"name\":\"solver\",\"value\":0"), std::string::npos) << r.out;
   r = ctl({"set", "solver=dfsph"});

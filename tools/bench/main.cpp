@@ -68,10 +68,10 @@ Result run(long particles, int steps, int warmup, bool surface_tension, double s
   return r;
 }
 
-// The built-in scene as a user gets it (default_scene(), its parameters), stepped for `seconds`
+// The built-in scene as a user gets it (builtin_scene(), its parameters), stepped for `seconds`
 // of simulated time: simulated over wall seconds, sub-steps and solver iterations per second.
 int run_realtime(double seconds, bool json, const std::string& solver_name) {
-  sph::SceneDesc scene = sph::default_scene();
+  sph::SceneDesc scene = sph::builtin_scene();
   if (!solver_name.empty()) scene.params.solver = double(solver_name == "dfsph");
   sph::Simulation sim(scene);
   long substeps = 0, iterations = 0;

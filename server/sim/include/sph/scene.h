@@ -74,8 +74,16 @@ struct SceneDesc {
   Parameters params;
 };
 
-// The built-in default scene: a dam break in the unit cube.
+// The reference dam break in the unit cube, with the parameter table's defaults (Müller's
+// solver): the base of the tests', the stability suite's and the benchmarks' set-ups, and what a
+// scene file's missing fields default to.
 SceneDesc default_scene();
+
+// The scene a user gets without a scene file (sph-server, sph-run, sph-bench --realtime): the
+// reference dam break under DFSPH. It steps 1.6 times as fast as under Müller's solver and stays
+// within 2.5% of the rest density where Müller's compresses by up to 10% (README, "The built-in
+// scene"). tests/server: ServerCommands.TheBuiltInSceneIsTheDamBreakUnderDfsph.
+SceneDesc builtin_scene();
 
 // Checks that do not need the parameter table's ranges (those are checked where values are set):
 // box size positive, fluid inside the box, no empty volume; bodies: sizes finite and positive,
