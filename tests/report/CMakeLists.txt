@@ -4,7 +4,7 @@ add_executable(report_measures_tests measures_test.cpp child_process_test.cpp th
 target_link_libraries(report_measures_tests PRIVATE sph_report GTest::gtest_main)
 gtest_discover_tests(report_measures_tests DISCOVERY_TIMEOUT 30)
 
-add_executable(report_stability_tests stability_test.cpp)
+add_executable(report_stability_tests stability_test.cpp droplet_sigma_test.cpp)
 target_link_libraries(report_stability_tests PRIVATE sph_report GTest::gtest_main)
 gtest_discover_tests(report_stability_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
@@ -19,3 +19,10 @@ add_test(NAME report_refuses_a_bad_wall_slip
          COMMAND sph-report --wall-slip 2 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_slip)
 set_tests_properties(report_refuses_a_bad_wall_slip PROPERTIES
                      PASS_REGULAR_EXPRESSION "--wall-slip: Value 2 not in range")
+
+# A surface tension out of range is refused with the option named (the droplet's frequency
+# against sigma: droplet_sigma_test.cpp).
+add_test(NAME report_refuses_a_bad_droplet_sigma
+         COMMAND sph-report --droplet-sigma 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_sigma)
+set_tests_properties(report_refuses_a_bad_droplet_sigma PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--droplet-sigma: Value 0 not in range")

@@ -108,6 +108,12 @@ int main(int argc, char** argv) {
                  "(the default), 0 no slip (the parameter wall_slip)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  app.add_option("--droplet-sigma", opt.droplet_sigma,
+                 "the droplet's surface tension, N/m: its frequency error against Rayleigh's "
+                 "omega^2 = 8 sigma / (rho R^3) at other values than water's tells whether the "
+                 "oscillation is the surface tension's")
+      ->check(CLI::Range(1e-4, 10.0))
+      ->capture_default_str();
   std::vector<std::string> notes;
   app.add_option("--note", notes, "a line for the report's head (e.g. the commit built)");
   // Child modes (used by the report itself to isolate crashes and hangs).

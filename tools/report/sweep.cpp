@@ -53,6 +53,7 @@ Plan make_plan(const SweepOptions& o) {
   DropletConfig drop;
   still.perturb_seed = dam.perturb_seed = drop.perturb_seed = o.perturb_seed;
   still.wall_slip = dam.wall_slip = o.wall_slip;
+  drop.surface_tension = o.droplet_sigma;
   if (o.quick) {
     // Small and short: the whole quick report fits the test suite's 2-minute budget on 2 cores.
     still.settle_time = 0.4;  // long enough for the start's sloshing to die down (docs/design.md)
@@ -264,6 +265,9 @@ Report run_report(const SweepOptions& o, std::ostream& progress) {
   if (o.wall_slip != Parameters{}.wall_slip)
     report.notes.push_back("wall_slip = " + std::to_string(o.wall_slip) +
                            " in the still water and the dam break (--wall-slip)");
+  if (o.droplet_sigma != DropletConfig{}.surface_tension)
+    report.notes.push_back("the droplet's surface tension " + std::to_string(o.droplet_sigma) +
+                           " N/m (--droplet-sigma)");
   const std::filesystem::path out(o.out_dir);
   // The Markdown report is rewritten after every part (and every validation run), so an
   // interrupted run still leaves a readable report of what it measured.

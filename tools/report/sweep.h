@@ -34,6 +34,10 @@ struct SweepOptions {
   unsigned perturb_seed = 0;  // the validation cases' perturb_positions (0: none)
   // The walls' slip in the still water and the dam break (the droplet has no walls).
   double wall_slip = Parameters{}.wall_slip;
+  // The droplet's surface tension, N/m (water's by default): Rayleigh's frequency goes as
+  // sqrt(sigma), so the droplet's frequency error at other values tells whether the oscillation
+  // is the surface tension's (README, "Surface tension").
+  double droplet_sigma = DropletConfig{}.surface_tension;
 };
 
 Report run_report(const SweepOptions& options, std::ostream& progress);
