@@ -3,10 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -130,9 +132,9 @@ inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int o
 // w_ij (x_i - x_j), over the sub-step's pairs (fluid and ghosts; the particle itself and the
 // padding have w = 0). Returns the sum of each(i, D rho_i/Dt).
 template <class Each>
-double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
+double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRecord* rec,
+                         Each&& each) {
   const PairList& pl = df.pairs;
-  const SolveRecord* rec = df.records.data();
   const std::uint32_t* js = pl.j.data();
   const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
@@ -166,15 +168,18 @@ double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
   return total;
 }
 
+template <class Each>
+double density_rate(StageContext& ctx, const DfsphFields& df, Each&& each) {
+  return density_rate_over(ctx, df, df.records.data(), std::forward<Each>(each));
+}
+
 // v_i -= sum_j m (q_i + q_j) grad W_ij with q = kappa dt / rho (2017, eq. 9 with the dt taken
 // into q), over fluid and ghosts (a ghost's q is its source's), into fields.v*.
-void correct_velocities(StageContext& ctx, const DfsphFields& df) {
-  FluidFields& f = ctx.fields;
-  const PairList& pl = df.pairs;
-  const SolveRecord* rec = df.records.data();
+// The pass itself over `records` (their q): out -= sum, or out = -sum when `assign`.
+void correct_pass(const PairList& pl, const SolveRecord* rec, std::ptrdiff_t n, float* out_x,
+                  float* out_y, float* out_z, bool assign) {
   const std::uint32_t* js = pl.j.data();
   const float* ws = pl.w.data();
-  const std::ptrdiff_t n = std::ptrdiff_t(f.x.size());
 #pragma omp parallel if (n > kParallelBelow)
   for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
@@ -198,10 +203,18 @@ void correct_velocities(StageContext& ctx, const DfsphFields& df) {
       sx += w * (ri.x - rj.x), sy += w * (ri.y - rj.y), sz += w * (ri.z - rj.z);
     }
 #endif
-    f.vx[i] -= sx;
-    f.vy[i] -= sy;
-    f.vz[i] -= sz;
+    if (assign) {
+      out_x[i] = -sx, out_y[i] = -sy, out_z[i] = -sz;
+    } else {
+      out_x[i] -= sx, out_y[i] -= sy, out_z[i] -= sz;
+    }
   }
+}
+
+void correct_velocities(StageContext& ctx, const DfsphFields& df) {
+  FluidFields& f = ctx.fields;
+  correct_pass(df.pairs, df.records.data(), std::ptrdiff_t(f.x.size()), f.vx.data(), f.vy.data(),
+               f.vz.data(), false);
 }
 
 void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
@@ -272,7 +285,9 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   const float fdt = float(dt);
   SolveResult result;
   if (n == 0) return result;
-  if (warm_start) {
+  if (warm < 0) {
+    // Continuing a solve: kappa is already in the velocities.
+  } else if (warm_start) {
     // 2017, Sect. 4.3: the last step's kappa as the first correction.
     bool any = false;
 #pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelBelow)
@@ -317,6 +332,189 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     refresh_images(ctx, df);
     ++result.iterations;
   }
+  return result;
+}
+
+
+// The same solve by conjugate gradients (dfsph_solver.h: SolveMethod), preconditioned by the
+// Jacobi step's inverse diagonal alpha_i q_scale / rho_i. The system: applying a correction q
+// (every particle's, its images carrying their source's) changes the sources by -A q, and A is
+// symmetric and positive semi-definite: the velocity update is the transpose of the rate's pair
+// sum (dv_i = -sum_j (q_i + q_j) m grad W_ij against D rho_i/Dt = sum_j (v_i - v_j) . m grad W_ij),
+// and the mirror images keep it so. A run solves A q = source on the particles where the
+// constraint acts when it starts (compressed, or already pushing); each step builds the search
+// direction's velocity change and its sources' change on records of its own (an image's change
+// is its source's mirrored, a body's boundary particle's none), so a step costs the Jacobi step's
+// two pair passes. A run ends when its error stops falling, then the stiffness that came out
+// negative is taken back (a liquid pushes, never pulls) and a new run starts on the new set; after
+// kCgRuns runs the projected Jacobi iteration finishes. Warm start as the Jacobi iteration's.
+// Measured in docs/performance.md ("DFSPH"): 7.6 corrections a sub-step against 18.7 in the
+// flowing dam break at 20k, the density solve 38% faster;
+// tests/sim: Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobi.
+constexpr int kCgRuns = 3;
+template <class Measure>
+SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& kappa, double dt,
+                       float warm, float q_scale, double error_scale, double tol,
+                       int max_iterations, bool warm_start, Measure&& measure) {
+  Particles& ps = ctx.particles;
+  FluidFields& f = ctx.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
+  const float fdt = float(dt);
+  SolveResult result;
+  if (n == 0) return result;
+  const bool par = n > kParallelBelow;
+  const auto apply = [&](auto&& q_of) {
+    bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any) if (par)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      df.q[i] = q_of(i);
+      any = any || df.q[i] != 0;
+    }
+    if (!any) return;
+    spread_q_to_ghosts(ctx, df);
+    correct_velocities(ctx, df);
+    refresh_images(ctx, df);
+  };
+  if (warm_start) {
+    apply([&](std::ptrdiff_t i) {
+      kappa[i] *= warm;
+      return kappa[i] * fdt;
+    });
+  } else {
+    std::fill(kappa.begin(), kappa.end(), 0.0f);
+  }
+  const std::size_t un = std::size_t(n);
+  std::vector<float> src(un), lin(un), z(un), dir(un), pre(un);
+  std::vector<std::uint8_t> active(un);
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    pre[i] = df.alpha[i] * q_scale * f.inv_density[i];
+  const auto measure_all = [&] {
+    const double sum = density_rate(ctx, df, [&](std::uint32_t i, float rate) {
+      const float v = measure(i, rate);
+      src[i] = v;
+      return v > 0 || kappa[i] > 0 ? double(std::abs(v)) : 0.0;
+    });
+    return sum / double(n) * error_scale;
+  };
+  const WallGhosts& gh = ctx.ghosts;
+  const bool rotated = ctx.box.rotated();
+  const Eigen::Matrix3f world_from_box = ctx.box.orientation.toRotationMatrix();
+  const Eigen::Matrix3f box_from_world = world_from_box.transpose();
+  std::vector<SolveRecord> drec(df.records);  // positions; q and velocities per direction
+  std::vector<float> dvx(un), dvy(un), dvz(un);
+  result.error = measure_all();
+  int runs = 0;
+  while (result.error > tol && result.iterations < max_iterations && runs++ < kCgRuns) {
+    double rz = 0;
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      active[i] = src[i] > 0 || kappa[i] > 0;
+      z[i] = active[i] ? pre[i] * src[i] : 0.0f;
+      dir[i] = z[i];
+      rz += active[i] ? double(src[i]) * z[i] : 0.0;
+    }
+    bool stalled = false;
+    // A run ends when its error stops falling (by 2% over three iterations): the system it
+    // solves is converged, and what is left are particles outside its active set.
+    std::array<double, 3> recent{};
+    recent.fill(std::numeric_limits<double>::infinity());
+    int in_run = 0;
+    while (result.error > tol && result.iterations < max_iterations) {
+      // The velocity change of the correction dir, dv = -sum_j (dir_i + dir_j) m grad W_ij, and
+      // the change of the sources it makes, on the direction's own records (its q and dv; an
+      // image's dv is its source's mirrored, a body's boundary particle's 0): the velocities
+      // themselves change once, by a dv.
+#pragma omp parallel for schedule(static) if (par)
+      for (std::ptrdiff_t i = 0; i < n; ++i) drec[i].q = dir[i];
+#pragma omp parallel for schedule(static) if (ghosts > kParallelBelow)
+      for (std::ptrdiff_t k = 0; k < ghosts; ++k) {
+        const std::uint32_t source = gh.source[k];
+        float q = 0;
+        if (!(source & WallGhosts::kBodyEntry)) {
+          q = dir[source];
+        } else {
+          for (std::uint32_t u = gh.body_start[k]; u < gh.body_start[k + 1]; ++u)
+            q += gh.body_weight[u] * dir[gh.body_fluid[u]];
+        }
+        drec[n + k].q = q;
+      }
+      correct_pass(df.pairs, drec.data(), n, dvx.data(), dvy.data(), dvz.data(), true);
+#pragma omp parallel for schedule(static) if (par)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
+        drec[i].vx = dvx[i], drec[i].vy = dvy[i], drec[i].vz = dvz[i];
+#pragma omp parallel for schedule(static) if (ghosts > kParallelBelow)
+      for (std::ptrdiff_t k = 0; k < ghosts; ++k) {
+        const std::uint32_t source = gh.source[k];
+        SolveRecord& g = drec[n + k];
+        if (source & WallGhosts::kBodyEntry) {
+          g.vx = g.vy = g.vz = 0;
+          continue;
+        }
+        Eigen::Vector3f v(dvx[source], dvy[source], dvz[source]);
+        if (rotated) v = box_from_world * v;
+        for (int a = 0; a < 3; ++a)
+          if ((gh.flips[k] >> a) & 1u) v[a] = -v[a];
+        if (rotated) v = world_from_box * v;
+        g.vx = v.x(), g.vy = v.y(), g.vz = v.z();
+      }
+      density_rate_over(ctx, df, drec.data(), [&](std::uint32_t i, float rate) {
+        lin[i] = measure(i, rate) - measure(i, 0.0f);
+        return 0.0;
+      });
+      double pap = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pap) if (par)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
+        if (active[i]) pap -= double(dir[i]) * lin[i];
+      ++result.iterations;
+      const float a = pap > 0 ? float(rz / pap) : 0.0f;
+      if (!(pap > 0)) stalled = true;
+      double err = 0, rz_next = 0;
+#pragma omp parallel for schedule(static) reduction(+ : err, rz_next) if (par)
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        f.vx[i] += a * dvx[i];
+        f.vy[i] += a * dvy[i];
+        f.vz[i] += a * dvz[i];
+        src[i] += a * lin[i];
+        kappa[i] += a * dir[i] / fdt;
+        if (src[i] > 0 || kappa[i] > 0) err += std::abs(src[i]);
+        z[i] = active[i] ? pre[i] * src[i] : 0.0f;
+        rz_next += active[i] ? double(src[i]) * z[i] : 0.0;
+      }
+      result.error = err / double(n) * error_scale;
+      if (stalled) break;
+      if (result.error > 0.98 * recent[std::size_t(in_run % 3)]) break;
+      recent[std::size_t(in_run++ % 3)] = result.error;
+      const float beta = rz > 0 ? float(rz_next / rz) : 0.0f;
+      rz = rz_next;
+#pragma omp parallel for schedule(static) if (par)
+      for (std::ptrdiff_t i = 0; i < n; ++i) dir[i] = z[i] + beta * dir[i];
+    }
+    // The pressure pushes, never pulls: a negative stiffness is taken back, and the run starts
+    // again on the new active set.
+    refresh_images(ctx, df);  // the records' velocities, for the next measure
+    bool clamped = false;
+    for (std::ptrdiff_t i = 0; i < n; ++i) clamped = clamped || kappa[i] < 0;
+    if (clamped) {
+      apply([&](std::ptrdiff_t i) {
+        const float back = kappa[i] < 0 ? -kappa[i] * fdt : 0.0f;
+        if (kappa[i] < 0) kappa[i] = 0;
+        return back;
+      });
+      result.error = measure_all();
+    } else {
+      result.error = measure_all();
+      if (stalled) break;
+    }
+  }
+  if (result.error > tol && result.iterations < max_iterations) {
+    // The active set still moves (particles leave and join the compressed region as the
+    // stiffness is taken back): the projected Jacobi iteration finishes the solve from here.
+    SolveResult rest = iterate(ctx, df, kappa, dt, -1.0f, q_scale, error_scale, tol,
+                               max_iterations - result.iterations, true, measure);
+    result.iterations += rest.iterations;
+    result.error = rest.error;
+  }
+  result.capped = result.error > tol;
   return result;
 }
 
@@ -506,17 +704,18 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 }
 
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
-                          int max_iterations, bool warm) {
+                          int max_iterations, bool warm, SolveMethod method) {
   Particles& ps = ctx.particles;
   velocities_to_fields(ctx, df);
   // kappa_i = (rho*_i - rho0) alpha_i / dt^2 (2015, eq. 12 of the 2017 paper's Algorithm 3), so
   // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
   const float rho0 = float(ctx.params.rest_density);
   const float fdt = float(dt);
-  SolveResult r = iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt, 1.0 / rho0,
-                          tol, max_iterations, warm, [&](std::uint32_t i, float rate) {
-                            return ps.density[i] + fdt * rate - rho0;
-                          });
+  const auto src = [&](std::uint32_t i, float rate) { return ps.density[i] + fdt * rate - rho0; };
+  SolveResult r = method == SolveMethod::conjugate_gradients ? iterate_cg(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
+                                  1.0 / rho0, tol, max_iterations, warm, src)
+                     : iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
+                               1.0 / rho0, tol, max_iterations, warm, src);
   fields_to_velocities(ctx);
   // p_i = kappa_i rho_i with kappa_i = (kappa/rho)_i rho_i, the stiffness both solves applied
   // (dfsph_solver.h).

@@ -90,7 +90,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df);
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                              int max_iterations, bool warm);
 
-// Constant-density solve (2017, Algorithm 3; eqs. 12-14): rho*_i = rho_i + dt sum_j m (v*_i -
+// Constant-density solve (2017, Algorithm 3; eqs. 12-14), by conjugate gradients on the same
+// system by default (below): rho*_i = rho_i + dt sum_j m (v*_i -
 // v*_j) . grad W_ij (eq. 12), kappa_i = (rho*_i - rho0) alpha_i / dt^2, the accumulated kappa
 // kept >= 0; the same
 // velocity update. Until the mean of max(rho* - rho0, 0)/rho0 is below tol. Reads the predicted
@@ -100,7 +101,11 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 // carries part of the weight: with the density solve's kappa alone, still water at 4225
 // particles and a 4 ms step showed 0.76 of the hydrostatic pressure, with both 0.99
 // (sph-report --parts validation --cases still_water --solvers dfsph --still-particles 4000).
+// method: conjugate gradients (the default; dfsph_solver.cpp: iterate_cg) or the papers' Jacobi
+// iteration (kept for the tests that compare the two).
+enum class SolveMethod { conjugate_gradients, jacobi };
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
-                          int max_iterations, bool warm);
+                          int max_iterations, bool warm,
+                          SolveMethod method = SolveMethod::conjugate_gradients);
 
 }  // namespace sph

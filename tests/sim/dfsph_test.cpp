@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -161,6 +162,66 @@ TEST(Dfsph, WarmStartCutsIterations) {
   EXPECT_FALSE(cold.capped);
   EXPECT_LT(warm.iterations, cold.iterations / 2)
       << "cold " << cold.iterations << ", warm " << warm.iterations;
+}
+
+// A column side x height x side on the lattice at rest on the floor of a box that fits it
+// (walls half a spacing away, the top open), falling at g dt: the first step of still water, whose
+// density solve must build the hydrostatic pressure from nothing.
+struct Column : StageState {
+  DfsphFields df;
+  Column(int side, int height, float dt) {
+    const float h = kernels.cubic.h, d = h / 2;
+    mass = calibrated_mass(1000.0f, Eigen::Vector3f::Constant(d), kernels.cubic);
+    params.solver = double(Solver::dfsph);
+    box.half_size = Eigen::Vector3f(side * d / 2, height * d, side * d / 2);
+    buffers.resize(std::size_t(std::max(1, omp_get_max_threads())));
+    ps.resize(std::size_t(side * side * height));
+    std::size_t k = 0;
+    for (int x = 0; x < side; ++x)
+      for (int y = 0; y < height; ++y)
+        for (int z = 0; z < side; ++z, ++k) {
+          ps.position[k] = -box.half_size + d * Eigen::Vector3f(x + 0.5f, y + 0.5f, z + 0.5f);
+          ps.velocity[k] = Eigen::Vector3f(0, -9.81f * dt, 0);
+        }
+    StageContext c = ctx();
+    sort_by_cell(c);
+    compute_density(c, kernels.cubic, df);
+    compute_alpha(c, df);
+  }
+};
+
+// The density solve by conjugate gradients (dfsph_solver.h: SolveMethod) reaches the same
+// tolerance as the papers' Jacobi iteration from the same state, in fewer corrections on a deep
+// column: its smooth, column-deep pressure mode is what the Jacobi iteration is slow on and what
+// conjugate gradients converge on first. Measured: 195 corrections against 569 (a 6 x 24 x 6
+// column at a 4 ms step, tolerance 5e-5; 1 and 2 threads), the same pressure at the base (8785
+// and 8782 Pa). A free cluster squeezed from all sides is the other
+// case: there the particles at its surface leave and join the compressed set, and conjugate
+// gradients took 55 corrections against Jacobi's 36 (14^3 particles at 1/s, tolerance 1e-4).
+TEST(Dfsph, ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn) {
+  const double dt = 0.004, tol = 5e-5;
+  const auto solve = [&](SolveMethod method) {
+    Column c(6, 24, float(dt));
+    StageContext ctx = c.ctx();
+    const SolveResult r = density_solve(ctx, c.df, dt, tol, 1000, false, method);
+    EXPECT_FALSE(r.capped);
+    EXPECT_LE(r.error, tol);
+    // The pressure the solve found at the column's base (both methods solve one system).
+    double base = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < c.ps.size(); ++i)
+      if (c.ps.position[i].y() < -c.box.half_size.y() + c.kernels.cubic.h / 2) {
+        base += c.ps.pressure[i];
+        ++count;
+      }
+    return std::pair{r, base / count};
+  };
+  const auto [jacobi, p_jacobi] = solve(SolveMethod::jacobi);
+  const auto [cg, p_cg] = solve(SolveMethod::conjugate_gradients);
+  std::printf("corrections: Jacobi %d, conjugate gradients %d; base pressure %.1f and %.1f Pa\n",
+              jacobi.iterations, cg.iterations, p_jacobi, p_cg);
+  EXPECT_LT(cg.iterations, jacobi.iterations / 2);
+  EXPECT_NEAR(p_cg, p_jacobi, 0.1 * p_jacobi);
 }
 
 TEST(Dfsph, BadSolverSettingsAreRefused) {
