@@ -352,6 +352,8 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 // flowing dam break at 20k, the density solve 38% faster;
 // tests/sim: Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobi.
 constexpr int kCgRuns = 3;
+constexpr int kJacobiFirst = 4;
+constexpr double kSpike = 5;
 template <class Measure>
 SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& kappa, double dt,
                        float warm, float q_scale, double error_scale, double tol,
@@ -361,8 +363,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
   const float fdt = float(dt);
-  SolveResult result;
-  if (n == 0) return result;
+  if (n == 0) return {};
   const bool par = n > kParallelBelow;
   const auto apply = [&](auto&& q_of) {
     bool any = false;
@@ -376,14 +377,12 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
     correct_velocities(ctx, df);
     refresh_images(ctx, df);
   };
-  if (warm_start) {
-    apply([&](std::ptrdiff_t i) {
-      kappa[i] *= warm;
-      return kappa[i] * fdt;
-    });
-  } else {
-    std::fill(kappa.begin(), kappa.end(), 0.0f);
-  }
+  // The first corrections by the Jacobi iteration: most solves end within them (a drop, the
+  // fluid at rest), and conjugate gradients take over the slow ones.
+  SolveResult result = iterate(ctx, df, kappa, dt, warm, q_scale, error_scale, tol,
+                               std::min(kJacobiFirst, max_iterations), warm_start, measure);
+  if (!result.capped) return result;
+  result.capped = false;
   const std::size_t un = std::size_t(n);
   std::vector<float> src(un), lin(un), z(un), dir(un), pre(un);
   std::vector<std::uint8_t> active(un);
@@ -405,7 +404,17 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
   std::vector<float> dvx(un), dvy(un), dvz(un);
   result.error = measure_all();
   int runs = 0;
-  while (result.error > tol && result.iterations < max_iterations && runs++ < kCgRuns) {
+  // Particles outside a run's active set can be squeezed while it runs (they were expanding when
+  // it started): a compression beyond kSpike times the tolerance starts another run with them.
+  const auto spike = [&] {
+    bool any = false;
+    for (std::ptrdiff_t i = 0; i < n && !any; ++i)
+      any = !active[i] && double(src[i]) * error_scale > kSpike * tol;
+    return any;
+  };
+  std::fill(active.begin(), active.end(), std::uint8_t(1));
+  while ((result.error > tol || spike()) && result.iterations < max_iterations &&
+         runs++ < kCgRuns) {
     double rz = 0;
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       active[i] = src[i] > 0 || kappa[i] > 0;
@@ -419,7 +428,8 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
     std::array<double, 3> recent{};
     recent.fill(std::numeric_limits<double>::infinity());
     int in_run = 0;
-    while (result.error > tol && result.iterations < max_iterations) {
+    for (int first = 1; (first || result.error > tol) && result.iterations < max_iterations;
+         first = 0) {
       // The velocity change of the correction dir, dv = -sum_j (dir_i + dir_j) m grad W_ij, and
       // the change of the sources it makes, on the direction's own records (its q and dv; an
       // image's dv is its source's mirrored, a body's boundary particle's 0): the velocities
