@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
       "over ZeroMQ.\nPrints 'listening pub=ENDPOINT cmd=ENDPOINT' once bound. Stops "
       "cleanly on SIGINT/SIGTERM (exit code 0); exit code 1 on a bad scene, option or "
       "endpoint."};
-  app.add_option("--scene", scene_path, "scene file (JSON); default: the built-in dam break (under DFSPH)")
+  app.add_option("--scene", scene_path,
+                 "scene file (JSON); default: the built-in dam break (under DFSPH)")
       ->check(CLI::ExistingFile);
   app.add_option("--pub", config.pub_endpoint,
                  "publish endpoint (frames, meshes, state); port * picks a free one")

@@ -335,22 +335,25 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   return result;
 }
 
-
-// The same solve by conjugate gradients (dfsph_solver.h: SolveMethod), preconditioned by the
-// Jacobi step's inverse diagonal alpha_i q_scale / rho_i. The system: applying a correction q
-// (every particle's, its images carrying their source's) changes the sources by -A q, and A is
-// symmetric and positive semi-definite: the velocity update is the transpose of the rate's pair
-// sum (dv_i = -sum_j (q_i + q_j) m grad W_ij against D rho_i/Dt = sum_j (v_i - v_j) . m grad W_ij),
-// and the mirror images keep it so. A run solves A q = source on the particles where the
-// constraint acts when it starts (compressed, or already pushing); each step builds the search
-// direction's velocity change and its sources' change on records of its own (an image's change
-// is its source's mirrored, a body's boundary particle's none), so a step costs the Jacobi step's
-// two pair passes. A run ends when its error stops falling, then the stiffness that came out
-// negative is taken back (a liquid pushes, never pulls) and a new run starts on the new set; after
-// kCgRuns runs the projected Jacobi iteration finishes. Warm start as the Jacobi iteration's.
-// Measured in docs/performance.md ("DFSPH"): 7.6 corrections a sub-step against 18.7 in the
-// flowing dam break at 20k, the density solve 38% faster;
-// tests/sim: Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobi.
+// The density solve as run (dfsph_solver.h: SolveMethod::conjugate_gradients). The first
+// kJacobiFirst corrections are the projected Jacobi iteration's (iterate, warm start included):
+// most solves end within them (a drop, the fluid at rest). The rest by conjugate gradients,
+// preconditioned by the Jacobi step's inverse diagonal alpha_i q_scale / rho_i. The system:
+// applying a correction q (every particle's, its images carrying their source's) changes the
+// sources by -A q, and A is symmetric and positive semi-definite: the velocity update is the
+// transpose of the rate's pair sum (dv_i = -sum_j (q_i + q_j) m grad W_ij against D rho_i/Dt =
+// sum_j (v_i - v_j) . m grad W_ij), and the mirror images keep it so. A run solves A q = source on
+// the particles where the constraint acts when it starts (compressed, or already pushing); each
+// step builds the search direction's velocity change and its sources' change on records of its
+// own (an image's change is its source's mirrored, a body's boundary particle's none), two pair
+// passes a step as the Jacobi step's. A run ends when its error stops falling; the stiffness that
+// came out negative is then taken back (a liquid pushes, never pulls), and a new run starts on
+// the new set, also when a particle outside the run's set was squeezed beyond kSpike times the
+// tolerance (without that check the still column's largest compression was 0.65-1.0%, with it
+// 0.10-0.25%). After kCgRuns runs the Jacobi iteration finishes. Measured (docs/performance.md,
+// "DFSPH"): the flowing dam break at 20k, 10.3 corrections a sub-step against 18.7; a 6 x 24 x 6
+// column's first step, 118 against 569 (tests/sim:
+// Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn).
 constexpr int kCgRuns = 3;
 constexpr int kJacobiFirst = 4;
 constexpr double kSpike = 5;
@@ -386,8 +389,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
   const std::size_t un = std::size_t(n);
   std::vector<float> src(un), lin(un), z(un), dir(un), pre(un);
   std::vector<std::uint8_t> active(un);
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    pre[i] = df.alpha[i] * q_scale * f.inv_density[i];
+  for (std::ptrdiff_t i = 0; i < n; ++i) pre[i] = df.alpha[i] * q_scale * f.inv_density[i];
   const auto measure_all = [&] {
     const double sum = density_rate(ctx, df, [&](std::uint32_t i, float rate) {
       const float v = measure(i, rate);
@@ -722,10 +724,11 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
   const float rho0 = float(ctx.params.rest_density);
   const float fdt = float(dt);
   const auto src = [&](std::uint32_t i, float rate) { return ps.density[i] + fdt * rate - rho0; };
-  SolveResult r = method == SolveMethod::conjugate_gradients ? iterate_cg(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
-                                  1.0 / rho0, tol, max_iterations, warm, src)
-                     : iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
-                               1.0 / rho0, tol, max_iterations, warm, src);
+  SolveResult r = method == SolveMethod::conjugate_gradients
+                      ? iterate_cg(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
+                                   1.0 / rho0, tol, max_iterations, warm, src)
+                      : iterate(ctx, df, ps.dfsph_density_kappa, dt, kWarmDensity, 1.0f / fdt,
+                                1.0 / rho0, tol, max_iterations, warm, src);
   fields_to_velocities(ctx);
   // p_i = kappa_i rho_i with kappa_i = (kappa/rho)_i rho_i, the stiffness both solves applied
   // (dfsph_solver.h).

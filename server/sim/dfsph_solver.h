@@ -101,8 +101,8 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 // carries part of the weight: with the density solve's kappa alone, still water at 4225
 // particles and a 4 ms step showed 0.76 of the hydrostatic pressure, with both 0.99
 // (sph-report --parts validation --cases still_water --solvers dfsph --still-particles 4000).
-// method: conjugate gradients (the default; dfsph_solver.cpp: iterate_cg) or the papers' Jacobi
-// iteration (kept for the tests that compare the two).
+// method: four Jacobi corrections, then conjugate gradients (the default; dfsph_solver.cpp:
+// iterate_cg), or the papers' Jacobi iteration throughout (kept for the tests that compare them).
 enum class SolveMethod { conjugate_gradients, jacobi };
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                           int max_iterations, bool warm,

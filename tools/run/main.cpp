@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--particles", particles, "particle count (overrides the scene)")
       ->check(CLI::Range(1L, 1'000'000L));
-  app.add_option("--scene", scene_file, "scene file (JSON); default: the built-in dam break (under DFSPH)")
+  app.add_option("--scene", scene_file,
+                 "scene file (JSON); default: the built-in dam break (under DFSPH)")
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides,
                  "override a parameter of the scene: name=value (repeatable; a choice by its "
