@@ -185,6 +185,69 @@ TEST_P(BodyMoves, AddedAndTeleportedBodiesLeaveNoFluidInside) {
               solver_name(GetParam()), expected, covered);
 }
 
+// A kinematic sphere dragged at 1.5 m/s through the pool: after every step no fluid particle is
+// inside it, the density stays bounded, and the fluid takes momentum in the direction of motion,
+// the fluid just in front of the sphere moving with it.
+TEST_P(BodyMoves, KinematicSphereDraggedFastThroughThePool) {
+  const Solver solver = GetParam();
+  SceneDesc scene = pool(2500, solver);
+  const float r = 0.05f, speed = 1.5f;
+  scene.bodies = {sphere_at({-0.16f, -0.1f, 0}, r, BodyKind::kinematic)};
+  scene.bodies[0].velocity = {speed, 0, 0};
+  Simulation sim(scene);
+  const double m = sim.particle_mass(), rho0 = scene.params.rest_density;
+  double density_max = 0, momentum = 0, ahead_speed = 0;
+  int steps = 0;
+  while (sim.time() < 0.16) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.body_inside, 0) << "at t = " << sim.time();
+    ASSERT_EQ(s.particles_outside, 0);
+    density_max = std::max(density_max, s.density_error_max);
+    ++steps;
+  }
+  const BodyState body = sim.bodies()[0];
+  EXPECT_NEAR(body.position.x(), -0.16f + speed * float(sim.time()), 1e-3f);
+  const Particles& ps = sim.particles();
+  int ahead = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    momentum += m * ps.velocity[i].x();
+    const Eigen::Vector3f rel = ps.position[i] - body.position;
+    if (rel.x() > r && rel.x() < r + 0.04f && std::hypot(rel.y(), rel.z()) < 0.6f * r) {
+      ahead_speed += ps.velocity[i].x();
+      ++ahead;
+    }
+  }
+  ASSERT_GT(ahead, 3);
+  ahead_speed /= ahead;
+  const double displaced = rho0 * 4.18879 * r * r * r;
+  std::printf("%s: %d steps, density error max %.3f, fluid momentum %.3f kg m/s (%.2f of the "
+              "displaced water's at the sphere's speed), fluid ahead at %.2f m/s\n",
+              solver_name(solver), steps, density_max, momentum, momentum / (displaced * speed),
+              ahead_speed);
+  EXPECT_GT(momentum, 0.3 * displaced * speed);
+  EXPECT_GT(ahead_speed, 0.3 * speed);
+  EXPECT_LT(density_max, 0.1);  // measured 0.015 (Müller), 0.022 (DFSPH)
+}
+
+// A kinematic body reflects from the walls: it never reaches outside the box, and its velocity's
+// component into the wall is reversed.
+TEST(BodyApi, KinematicBodyReflectsFromTheWalls) {
+  SceneDesc scene = pool(1500, Solver::dfsph);
+  scene.bodies = {sphere_at({0.15f, 0.12f, 0}, 0.04f, BodyKind::kinematic)};
+  scene.bodies[0].velocity = {2, 0, 0};
+  Simulation sim(scene);
+  bool reflected = false;
+  while (sim.time() < 0.1) {
+    sim.step();
+    const BodyState b = sim.bodies()[0];
+    ASSERT_LE(b.position.x() + 0.04f, 0.25f + 1e-5f);
+    reflected |= b.velocity.x() < 0;
+  }
+  EXPECT_TRUE(reflected);
+  EXPECT_FLOAT_EQ(sim.bodies()[0].velocity.x(), -2.0f);
+  EXPECT_LT(sim.bodies()[0].position.x(), 0.2f);
+}
+
 INSTANTIATE_TEST_SUITE_P(Solvers, BodyMoves, ::testing::Values(Solver::mueller2003, Solver::dfsph),
                          [](const ::testing::TestParamInfo<Solver>& info) {
                            return std::string(solver_name(info.param));
