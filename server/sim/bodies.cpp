@@ -240,6 +240,349 @@ void Bodies::sample(std::size_t b) {
       }
 }
 
+namespace {
+
+// The ghost slots holding body entries, in slot order.
+std::vector<std::uint32_t> body_slots(const WallGhosts& gh) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t s = 0; s < gh.size(); ++s)
+    if (gh.source[s] & WallGhosts::kBodyEntry) out.push_back(std::uint32_t(s));
+  return out;
+}
+
+// Calls visit(j, x_b - x_j, r^2) for every fluid particle j within h of x_b.
+template <class Visit>
+void fluid_near(const StageContext& ctx, const Eigen::Vector3f& xb, float h2, Visit&& visit) {
+  const FluidFields& f = ctx.fields;
+  std::array<IndexRange, 9> ranges;
+  const int count = ctx.grid.neighbour_ranges(int(ctx.grid.cell_of(xb)), ranges);
+  for (int r = 0; r < count; ++r)
+    for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
+      const Eigen::Vector3f d = xb - Eigen::Vector3f(f.x[j], f.y[j], f.z[j]);
+      const float r2 = d.squaredNorm();
+      if (r2 < h2) visit(j, d, r2);
+    }
+}
+
+}  // namespace
+
+Bodies::MassProperties Bodies::mass_properties(const BodyDesc& body) {
+  MassProperties out;
+  const double s = body.scale;
+  const double pi = std::numbers::pi;
+  switch (body.shape) {
+    case BodyShape::box: {
+      const Eigen::Vector3d h = s * body.half_extents.cast<double>();
+      out.volume = 8 * h.prod();
+      out.inertia.diagonal() = out.volume / 3 *
+                               Eigen::Vector3d(h.y() * h.y() + h.z() * h.z(),
+                                               h.x() * h.x() + h.z() * h.z(),
+                                               h.x() * h.x() + h.y() * h.y());
+      break;
+    }
+    case BodyShape::sphere: {
+      const double r = s * body.radius;
+      out.volume = 4.0 / 3.0 * pi * r * r * r;
+      out.inertia.diagonal().setConstant(0.4 * out.volume * r * r);
+      break;
+    }
+    case BodyShape::capsule: {
+      // A cylinder of length 2L along y and two hemispheres: each hemisphere's inertia about
+      // its own centre of mass (3r/8 from its flat face) is 83/320 m r^2 across the axis.
+      const double r = s * body.radius, l = s * body.half_length;
+      const double cylinder = pi * r * r * 2 * l, spheres = 4.0 / 3.0 * pi * r * r * r;
+      out.volume = cylinder + spheres;
+      const double axial = cylinder * r * r / 2 + spheres * 0.4 * r * r;
+      const double across = cylinder * (r * r / 4 + l * l / 3) +
+                            spheres * (83.0 / 320.0 * r * r + (l + 3 * r / 8) * (l + 3 * r / 8));
+      out.inertia.diagonal() = Eigen::Vector3d(across, axial, across);
+      break;
+    }
+    case BodyShape::mesh: {
+      // Each triangle (a, b, c) and the origin span a signed tetrahedron of volume
+      // a.(b x c) / 6, centroid (a + b + c) / 4 and second moment (v / 20) (a a^T + b b^T + c c^T
+      // + (a + b + c)(a + b + c)^T); the sums over a closed outward mesh are the solid's.
+      Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d first = Eigen::Vector3d::Zero();
+      for (const auto& t : body.mesh->triangles) {
+        const Eigen::Vector3d a = s * body.mesh->vertices[t[0]].cast<double>(),
+                              b = s * body.mesh->vertices[t[1]].cast<double>(),
+                              c = s * body.mesh->vertices[t[2]].cast<double>();
+        const double v = a.dot(b.cross(c)) / 6;
+        const Eigen::Vector3d sum = a + b + c;
+        out.volume += v;
+        first += v * sum / 4;
+        second += v / 20 *
+                  (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+      }
+      out.centre = first / out.volume;
+      // About the centre of mass: C - V c c^T; the inertia tensor is tr(C) 1 - C.
+      const Eigen::Matrix3d c = second - out.volume * out.centre * out.centre.transpose();
+      out.inertia = c.trace() * Eigen::Matrix3d::Identity() - c;
+      break;
+    }
+  }
+  return out;
+}
+
+void Bodies::apply_impulses(const Container& box) {
+  const Eigen::Matrix3f box_from_world = box.orientation.toRotationMatrix().transpose();
+  for (Body& body : bodies_) {
+    if (body.state.desc.kind != BodyKind::dynamic || body.impulse.isZero(0)) continue;
+    const Eigen::Vector3f j = fluid_mass_ * (box_from_world * body.impulse);
+    const Eigen::Vector3f arm = body.pose.rotation * body.centre;  // origin to centre of mass
+    const Eigen::Vector3f about_centre =
+        fluid_mass_ * (box_from_world * body.angular_impulse) - arm.cross(j);
+    const Eigen::Matrix3f r = body.pose.rotation;
+    const Eigen::Vector3f dw = r * body.inverse_inertia * r.transpose() * about_centre;
+    body.state.velocity += j / body.mass - dw.cross(arm);
+    body.state.angular_velocity += dw;
+    body.impulse.setZero();
+    body.angular_impulse.setZero();
+  }
+}
+
+void Bodies::set_pose_from_state(Body& body) {
+  body.pose = {body.state.orientation.toRotationMatrix(), body.state.position};
+}
+
+void Bodies::viscous_forces(StageContext& ctx) {
+  if (!(ctx.params.viscosity > 0)) return;
+  const WallGhosts& gh = ctx.ghosts;
+  const FluidFields& g = gh.fields;
+  const Particles& ps = ctx.particles;
+  const float m = ctx.mass;
+  const float h = ctx.kernels.viscosity.h;
+  // force_stage.cpp: fluid i takes m visc m lap_coef (h - r) (v_b - v_i) / (rho_i rho_b) from
+  // the boundary particle b; the body takes the opposite.
+  const float scale = float(ctx.params.viscosity) * m * m * ctx.kernels.viscosity.laplacian_coef;
+  const std::vector<std::uint32_t> slots = body_slots(gh);
+  const std::ptrdiff_t count = std::ptrdiff_t(slots.size());
+  std::vector<Eigen::Vector3f> slot_force(world_.size(), Eigen::Vector3f::Zero());
+  const FluidFields& f = ctx.fields;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t sl = slots[std::size_t(q)];
+    const Eigen::Vector3f vb(g.vx[sl], g.vy[sl], g.vz[sl]);
+    const float inv_rho_b = g.inv_density[sl];
+    Eigen::Vector3f force = Eigen::Vector3f::Zero();
+    fluid_near(ctx, Eigen::Vector3f(g.x[sl], g.y[sl], g.z[sl]), h * h,
+               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+                 force -= (scale * (h - std::sqrt(r2)) * f.inv_density[j] * inv_rho_b) *
+                          (vb - ps.velocity[j]);
+               });
+    slot_force[gh.source[sl] & ~WallGhosts::kBodyEntry] = force;
+  }
+  for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
+}
+
+void Bodies::advance(float dt, const Container& before, const Container& after, float gravity) {
+  const Eigen::Matrix3f rb = before.orientation.toRotationMatrix();
+  const Eigen::Matrix3f ra_t = after.orientation.toRotationMatrix().transpose();
+  const Eigen::Vector3f omega = before.angular_velocity;
+  const Eigen::Vector3f g(0, -gravity, 0);
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    Body& body = bodies_[b];
+    BodyState& s = body.state;
+    if (s.desc.kind == BodyKind::kinematic) {
+      if (s.velocity.isZero(0) && s.angular_velocity.isZero(0)) continue;
+      s.position += dt * s.velocity;
+      const float turn = s.angular_velocity.norm() * dt;
+      if (turn > 0)
+        s.orientation =
+            (Eigen::Quaternionf(Eigen::AngleAxisf(turn, s.angular_velocity.normalized())) *
+             s.orientation)
+                .normalized();
+      // The walls: the extreme points' overshoot, per axis and side, taken back.
+      BodyDesc at = s.desc;
+      at.position = s.position;
+      at.orientation = s.orientation;
+      Eigen::Vector3f over = Eigen::Vector3f::Zero(), under = Eigen::Vector3f::Zero();
+      const Eigen::Vector3f limit = half_box_ - Eigen::Vector3f::Constant(after.margin);
+      for (const Eigen::Vector3f& p : body_extreme_points(at)) {
+        over = over.cwiseMax(p - limit);
+        under = under.cwiseMax(-limit - p);
+      }
+      for (int a = 0; a < 3; ++a) {
+        if (over[a] > 0) {
+          s.position[a] -= over[a];
+          if (s.velocity[a] > 0) s.velocity[a] = -s.velocity[a];
+        } else if (under[a] > 0) {
+          s.position[a] += under[a];
+          if (s.velocity[a] < 0) s.velocity[a] = -s.velocity[a];
+        }
+      }
+      set_pose_from_state(body);
+      continue;
+    }
+    if (s.desc.kind != BodyKind::dynamic) continue;
+    // Into the world frame of the sub-step: the centre of mass, its velocity, the rotation.
+    const Eigen::Matrix3f r = body.pose.rotation;
+    const Eigen::Vector3f arm = r * body.centre;  // origin to centre of mass, box frame
+    Eigen::Vector3f x = rb * (s.position + arm);
+    Eigen::Vector3f v = rb * (s.velocity + s.angular_velocity.cross(arm)) + omega.cross(x);
+    Eigen::Vector3f w = rb * s.angular_velocity + omega;
+    Eigen::Quaternionf q = before.orientation * s.orientation;
+    const Eigen::Vector3f origin = rb * s.position;
+    // The fluid's force and torque (about the body's origin: moved to the centre of mass), with
+    // the projection's impulses as a force over the sub-step.
+    const Eigen::Vector3f force = forces_[b].force;
+    const Eigen::Vector3f torque = forces_[b].torque - (x - origin).cross(force);
+    const Eigen::Matrix3f rw = q.toRotationMatrix();
+    const Eigen::Matrix3f inertia = rw * body.inertia * rw.transpose();
+    const Eigen::Matrix3f inverse = rw * body.inverse_inertia * rw.transpose();
+    const Eigen::Vector3f accel = force / body.mass + g;
+    v += dt * accel;
+    w += dt * (inverse * (torque - w.cross(inertia * w)));
+    x += dt * v;
+    const float turn = w.norm() * dt;
+    if (turn > 0) q = (Eigen::Quaternionf(Eigen::AngleAxisf(turn, w.normalized())) * q).normalized();
+    // Back into the box frame at the new angle.
+    const Eigen::Matrix3f ra = ra_t.transpose();
+    s.orientation = (after.orientation.conjugate() * q).normalized();
+    const Eigen::Vector3f arm_after = s.orientation.toRotationMatrix() * body.centre;
+    s.angular_velocity = ra_t * (w - after.angular_velocity);
+    s.velocity = ra_t * (v - after.angular_velocity.cross(x)) - s.angular_velocity.cross(arm_after);
+    s.position = ra_t * x - arm_after;
+    body.accel = ra.transpose() * accel;
+    set_pose_from_state(body);
+    contacts(b, dt, gravity, after.restitution);
+  }
+}
+
+namespace {
+
+// The friction coefficient of the bodies' contacts (Coulomb), against the walls and each other.
+constexpr float kContactFriction = 0.4f;
+
+struct Penetration {
+  float depth = 0;                         // the deepest point's, m
+  Eigen::Vector3f point{0, 0, 0};          // the centroid of the points inside, box frame
+  Eigen::Vector3f normal{0, 0, 0};         // out of the other shape at the deepest point
+  int count = 0;
+};
+
+}  // namespace
+
+void Bodies::contacts(std::size_t b, float dt, float gravity, float restitution) {
+  Body& body = bodies_[b];
+  BodyState& s = body.state;
+  // The impulse P at the box-frame point c on body (and -P on other, when it is dynamic).
+  const auto inverse_inertia_box = [](const Body& x) {
+    const Eigen::Matrix3f r = x.pose.rotation;
+    return Eigen::Matrix3f(r * x.inverse_inertia * r.transpose());
+  };
+  const auto centre_of = [](const Body& x) {
+    return Eigen::Vector3f(x.pose.position + x.pose.rotation * x.centre);
+  };
+  const auto velocity_at = [&](const Body& x, const Eigen::Vector3f& c) {
+    return Eigen::Vector3f(x.state.velocity + x.state.angular_velocity.cross(c - x.pose.position));
+  };
+  const auto push = [&](Body& x, const Eigen::Vector3f& c, const Eigen::Vector3f& p) {
+    const Eigen::Vector3f centre = centre_of(x);
+    const Eigen::Vector3f dw = inverse_inertia_box(x) * (c - centre).cross(p);
+    // The origin's velocity: v_origin = v_centre + w x (origin - centre).
+    x.state.velocity += p / x.mass + dw.cross(x.pose.position - centre);
+    x.state.angular_velocity += dw;
+  };
+  // Normal velocity below this counts as resting: no bounce (gravity adds g dt each sub-step).
+  const float resting = 4 * gravity * dt;
+  const auto resolve = [&](Body* other, const Penetration& pen) {
+    const Eigen::Vector3f n = pen.normal, c = pen.point;
+    // Positions first: body (and other, by the inverse masses) moved apart to touching.
+    const float share = other && other->state.desc.kind == BodyKind::dynamic
+                            ? other->mass / (body.mass + other->mass)
+                            : 1.0f;
+    s.position += share * pen.depth * n;
+    set_pose_from_state(body);
+    const bool other_dynamic = other && other->state.desc.kind == BodyKind::dynamic;
+    if (other_dynamic) {
+      other->state.position -= (1 - share) * pen.depth * n;
+      set_pose_from_state(*other);
+    }
+    Eigen::Vector3f u = velocity_at(body, c);
+    if (other) u -= velocity_at(*other, c);
+    const float un = u.dot(n);
+    if (un >= 0) return;
+    const auto k_of = [&](const Eigen::Vector3f& dir) {
+      const Eigen::Vector3f ra = c - centre_of(body);
+      float k = 1 / body.mass + dir.dot((inverse_inertia_box(body) * ra.cross(dir)).cross(ra));
+      if (other_dynamic) {
+        const Eigen::Vector3f rb2 = c - centre_of(*other);
+        k += 1 / other->mass + dir.dot((inverse_inertia_box(*other) * rb2.cross(dir)).cross(rb2));
+      }
+      return k;
+    };
+    const float e = -un > resting ? restitution : 0.0f;
+    const float jn = -(1 + e) * un / k_of(n);
+    Eigen::Vector3f impulse = jn * n;
+    const Eigen::Vector3f ut = u - un * n;
+    const float ut_norm = ut.norm();
+    if (ut_norm > 1e-9f) {
+      const Eigen::Vector3f t = ut / ut_norm;
+      impulse -= std::min(kContactFriction * jn, ut_norm / k_of(t)) * t;
+    }
+    push(body, c, impulse);
+    if (other_dynamic) push(*other, c, -impulse);
+  };
+  // The walls: per wall, the body's points beyond it.
+  for (int a = 0; a < 3; ++a)
+    for (const float side : {-1.0f, 1.0f}) {
+      Penetration pen;
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (const Eigen::Vector3f& local : body.surface) {
+        const Eigen::Vector3f p = body.pose.position + body.pose.rotation * local;
+        const float depth = side * p[a] - half_box_[a];
+        if (depth <= 0) continue;
+        pen.depth = std::max(pen.depth, depth);
+        sum += p;
+        ++pen.count;
+      }
+      if (pen.count == 0) continue;
+      pen.point = sum / float(pen.count);
+      pen.normal.setZero();
+      pen.normal[a] = -side;
+      resolve(nullptr, pen);
+    }
+  // The other bodies: this body's surface points inside the other, and (for a dynamic other,
+  // whose turn may not come) the other's inside this one.
+  for (std::size_t o = 0; o < bodies_.size(); ++o) {
+    if (o == b) continue;
+    Body& other = bodies_[o];
+    if ((body.pose.position - other.pose.position).norm() >
+        body.geometry.bound().norm() + other.geometry.bound().norm())
+      continue;
+    const auto inside = [&](const Body& from, const Body& into) {
+      Penetration pen;
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (const Eigen::Vector3f& local : from.surface) {
+        const Eigen::Vector3f p = from.pose.position + from.pose.rotation * local;
+        const Eigen::Vector3f l = into.pose.rotation.transpose() * (p - into.pose.position);
+        if ((l.cwiseAbs().array() > into.geometry.bound().array()).any()) continue;
+        const float sd = into.geometry.distance(l);
+        if (sd >= 0) continue;
+        if (-sd > pen.depth) {
+          pen.depth = -sd;
+          pen.normal = into.pose.rotation * into.geometry.normal(l);
+        }
+        sum += p;
+        ++pen.count;
+      }
+      if (pen.count > 0) pen.point = sum / float(pen.count);
+      return pen;
+    };
+    Penetration pen = inside(body, other);
+    if (other.state.desc.kind == BodyKind::dynamic) {
+      Penetration back = inside(other, body);
+      if (back.count > 0 && back.depth > pen.depth) {
+        back.normal = -back.normal;
+        pen = back;
+      }
+    }
+    if (pen.count > 0) resolve(&other, pen);
+  }
+}
+
 std::vector<BodyState> Bodies::states() const {
   std::vector<BodyState> out;
   out.reserve(bodies_.size());
@@ -275,9 +618,30 @@ std::uint32_t Bodies::add(const BodyDesc& desc) {
     state.angular_velocity = desc.angular_velocity;
   }
   BodyGeometry geometry(desc, 0.5f * cell_.minCoeff());
-  bodies_.push_back(Body{state, std::move(geometry),
-                         Pose{state.orientation.toRotationMatrix(), state.position}});
+  Body body{state, std::move(geometry), Pose{state.orientation.toRotationMatrix(), state.position}};
+  if (desc.kind == BodyKind::dynamic) {
+    const MassProperties mp = mass_properties(desc);
+    const double rho = *desc.density;
+    body.mass = float(rho * mp.volume);
+    body.centre = mp.centre.cast<float>();
+    body.inertia = (rho * mp.inertia).cast<float>();
+    body.inverse_inertia = (rho * mp.inertia).inverse().cast<float>();
+  }
+  bodies_.push_back(std::move(body));
+  const std::size_t first = local_.size();
   sample(bodies_.size() - 1);
+  // The contact points: the outer layer of the boundary particles, projected onto the surface,
+  // and the shape's extreme points.
+  Body& added = bodies_.back();
+  const float layer = 0.75f * cell_.maxCoeff();
+  for (std::size_t k = first; k < local_.size(); ++k) {
+    const float sd = added.geometry.distance(local_[k]);
+    if (sd > -layer) added.surface.push_back(local_[k] - sd * added.geometry.normal(local_[k]));
+  }
+  BodyDesc origin = desc;
+  origin.position.setZero();
+  origin.orientation.setIdentity();
+  for (const Eigen::Vector3f& p : body_extreme_points(origin)) added.surface.push_back(p);
   forces_.push_back(BodyForce{});
   ++next_id_;
   return state.id;
@@ -364,41 +728,6 @@ float Bodies::max_speed() const {
   return out;
 }
 
-void Bodies::advance(float dt, const Container& box) {
-  for (Body& body : bodies_) {
-    BodyState& s = body.state;
-    if (s.desc.kind != BodyKind::kinematic) continue;
-    if (s.velocity.isZero(0) && s.angular_velocity.isZero(0)) continue;
-    s.position += dt * s.velocity;
-    const float turn = s.angular_velocity.norm() * dt;
-    if (turn > 0)
-      s.orientation =
-          (Eigen::Quaternionf(Eigen::AngleAxisf(turn, s.angular_velocity.normalized())) *
-           s.orientation)
-              .normalized();
-    // The walls: the extreme points' overshoot, per axis and side, taken back.
-    BodyDesc at = s.desc;
-    at.position = s.position;
-    at.orientation = s.orientation;
-    Eigen::Vector3f over = Eigen::Vector3f::Zero(), under = Eigen::Vector3f::Zero();
-    const Eigen::Vector3f limit = half_box_ - Eigen::Vector3f::Constant(box.margin);
-    for (const Eigen::Vector3f& p : body_extreme_points(at)) {
-      over = over.cwiseMax(p - limit);
-      under = under.cwiseMax(-limit - p);
-    }
-    for (int a = 0; a < 3; ++a) {
-      if (over[a] > 0) {
-        s.position[a] -= over[a];
-        if (s.velocity[a] > 0) s.velocity[a] = -s.velocity[a];
-      } else if (under[a] > 0) {
-        s.position[a] += under[a];
-        if (s.velocity[a] < 0) s.velocity[a] = -s.velocity[a];
-      }
-    }
-    body.pose = {s.orientation.toRotationMatrix(), s.position};
-  }
-}
-
 std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
   std::vector<Eigen::Vector3f> out;
   const Pose& pose = bodies_[b].pose;
@@ -452,8 +781,9 @@ void Bodies::place(const Container& box, const Particles& fluid, float h) {
     const Eigen::Vector3f u = world_from_box_ * point_velocity(b, xbox);
     world_.push_back(x);
     world_velocity_.push_back(u + omega_.cross(x));
-    world_accel_.push_back(omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
-                           world_from_box_ * s.angular_velocity.cross(s.angular_velocity.cross(r)));
+    world_accel_.push_back(
+        omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
+        world_from_box_ * (bodies_[b].accel + s.angular_velocity.cross(s.angular_velocity.cross(r))));
     placed_.push_back(std::uint32_t(k));
   }
 }
@@ -465,31 +795,6 @@ void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
 
-namespace {
-
-// The ghost slots holding body entries, in slot order.
-std::vector<std::uint32_t> body_slots(const WallGhosts& gh) {
-  std::vector<std::uint32_t> out;
-  for (std::size_t s = 0; s < gh.size(); ++s)
-    if (gh.source[s] & WallGhosts::kBodyEntry) out.push_back(std::uint32_t(s));
-  return out;
-}
-
-// Calls visit(j, x_b - x_j, r^2) for every fluid particle j within h of x_b.
-template <class Visit>
-void fluid_near(const StageContext& ctx, const Eigen::Vector3f& xb, float h2, Visit&& visit) {
-  const FluidFields& f = ctx.fields;
-  std::array<IndexRange, 9> ranges;
-  const int count = ctx.grid.neighbour_ranges(int(ctx.grid.cell_of(xb)), ranges);
-  for (int r = 0; r < count; ++r)
-    for (std::uint32_t j = ranges[r].begin; j < ranges[r].end; ++j) {
-      const Eigen::Vector3f d = xb - Eigen::Vector3f(f.x[j], f.y[j], f.z[j]);
-      const float r2 = d.squaredNorm();
-      if (r2 < h2) visit(j, d, r2);
-    }
-}
-
-}  // namespace
 
 void Bodies::mueller_boundary(StageContext& ctx) {
   WallGhosts& gh = ctx.ghosts;
@@ -582,9 +887,12 @@ void Bodies::mueller_boundary(StageContext& ctx) {
   }
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
   for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
+  fluid_mass_ = m;
 }
 
 void Bodies::dfsph_boundary(StageContext& ctx) {
+  std::fill(forces_.begin(), forces_.end(), BodyForce{});  // summed by the solves and viscosity
+  fluid_mass_ = ctx.mass;
   WallGhosts& gh = ctx.ghosts;
   const CubicSplineKernel& w = ctx.kernels.cubic;
   const float inv_rho0 = 1.0f / float(ctx.params.rest_density);
@@ -619,7 +927,6 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   const Particles& ps = ctx.particles;
   const PairList& pl = df.pairs;
   const float m = ctx.mass;
-  std::fill(forces_.begin(), forces_.end(), BodyForce{});
   // Both solves' stiffness summed over the sub-step, kappa + kappa^v, per fluid particle and,
   // averaged as in the solves, per body entry: the velocity corrections were
   // -dt (kappa_i + kappa_b) m grad W_ib.
@@ -650,7 +957,7 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   }
 }
 
-Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdiff_t only) const {
+Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdiff_t only) {
   const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
@@ -723,7 +1030,19 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
       const float un = u.dot(normal);
       if (un < 0) u -= (1 + e) * un * normal;
       ps.position[i] = x;
+      const Eigen::Vector3f before = ps.velocity[i];
       ps.velocity[i] = u + wall;
+      if (bodies_[b].state.desc.kind == BodyKind::dynamic) {
+        // The fluid's change of momentum, m (v' - v) per unit particle mass, taken from the
+        // body (advance scales by the particle mass: mass_of_fluid_).
+        const Eigen::Vector3f dp = ps.velocity[i] - before;
+        const Eigen::Vector3f arm = x - world_from_box * pose.position;
+#pragma omp critical(sph_body_impulse)
+        {
+          bodies_[b].impulse -= dp;
+          bodies_[b].angular_impulse -= arm.cross(dp);
+        }
+      }
     }
   }
   return {corrected, deepest};

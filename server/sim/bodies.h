@@ -114,7 +114,29 @@ class Bodies {
   // orientation turned by |omega| dt about omega. A body that would reach beyond a wall is put
   // back inside (its extreme points, body_extreme_points, at the wall less margin) and its
   // velocity's component into that wall reversed: it reflects from the walls.
-  void advance(float dt, const Container& box);
+  // Moves the dynamic bodies as rigid bodies (docs/design.md, "Solid bodies"), in the world frame
+  // of the sub-step's box `before`, by symplectic Euler: v += dt (F / M + g), omega += dt I^-1
+  // (tau - omega x I omega), then x += dt v and the orientation turned by omega dt; F and tau are
+  // the fluid's (forces(), plus the impulses of the projection), g along -y; then back into the
+  // frame of `after` (the box at the new angle), and the contacts (walls and other bodies; see
+  // contacts()) resolved there.
+  void advance(float dt, const Container& before, const Container& after, float gravity);
+
+  // Mass properties of a body of unit density in its own frame (scale applied): volume, centre
+  // of mass and the inertia tensor about it (primitives in closed form, meshes by the divergence
+  // theorem over the signed tetrahedra of their triangles: Tonon 2004, "Explicit exact formulas
+  // for the 3-D tetrahedron inertia tensor in terms of its vertex coordinates").
+  struct MassProperties {
+    double volume = 0;
+    Eigen::Vector3d centre{0, 0, 0};
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // per unit density, kg m^2 / (kg/m^3)
+  };
+  static MassProperties mass_properties(const BodyDesc& body);
+
+  // After the forces stage: the reaction of the viscosity pair term (force_stage.cpp) between
+  // the fluid and each body's boundary particles is added to forces() (with_viscosity false:
+  // nothing).
+  void viscous_forces(StageContext& ctx);
 
   // Removes the initial fluid points closer to a body than `clearance` (0 for a body on the
   // fluid's lattice; the lattice partition then gives each cell to one of them).
@@ -145,7 +167,10 @@ class Bodies {
   };
   // The safety net after the walls' collision (see above). only: a single body (body order), or
   // every body when negative.
-  Contact enforce(const Container& box, Particles& particles, std::ptrdiff_t only = -1) const;
+  // The momentum the projection takes from the fluid goes to the dynamic bodies (advance).
+  Contact enforce(const Container& box, Particles& particles, std::ptrdiff_t only = -1);
+  // The projection's impulses (enforce) into the dynamic bodies' velocities.
+  void apply_impulses(const Container& box);
   // Fluid particles inside a body (must be 0 after every step).
   int count_inside(const Container& box, const Particles& particles) const;
 
@@ -158,6 +183,17 @@ class Bodies {
     BodyState state;
     BodyGeometry geometry;
     Pose pose;  // of state, as a matrix
+    // Dynamic bodies: mass, centre of mass (body frame) and the inertia tensor about it (body
+    // frame) and its inverse; the last sub-step's acceleration (box frame) for the boundary
+    // pressure's extrapolation.
+    float mass = 0;
+    Eigen::Vector3f centre{0, 0, 0};
+    Eigen::Matrix3f inertia = Eigen::Matrix3f::Zero(), inverse_inertia = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f accel{0, 0, 0};
+    // The projection's impulse on it, per unit fluid particle mass (world frame; the angular
+    // one about the body's origin), until apply_impulses.
+    Eigen::Vector3f impulse{0, 0, 0}, angular_impulse{0, 0, 0};
+    std::vector<Eigen::Vector3f> surface;  // points on its surface (body frame), for contacts
   };
   std::vector<Body> bodies_;
   std::vector<Eigen::Vector3f> local_;  // boundary particles, body frame, grouped by body
@@ -171,8 +207,15 @@ class Bodies {
   Eigen::Matrix3f world_from_box_ = Eigen::Matrix3f::Identity();
   Eigen::Vector3f cell_{0, 0, 0}, half_box_{0, 0, 0};
   float depth_ = 0;
+  float fluid_mass_ = 0;  // the fluid particle mass of the last sub-step
   std::uint32_t next_id_ = 1;
   void add_force(std::uint32_t entry, const Eigen::Vector3f& f);
+  // Contacts of dynamic body b with the walls and the other bodies, in the box frame: each touching
+  // pair is pushed apart to touching (the deepest point's penetration) and, where the contact
+  // points approach, an impulse at their centroid takes out the normal velocity with the walls'
+  // restitution (none below a resting speed) and the tangential one up to Coulomb friction.
+  void contacts(std::size_t b, float dt, float gravity, float restitution);
+  void set_pose_from_state(Body& body);
   // Appends the boundary particles of bodies_[b], sampled on the fluid lattice about its
   // position.
   void sample(std::size_t b);

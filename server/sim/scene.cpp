@@ -48,10 +48,11 @@ std::string positive(float v) {
 std::string validate_body(const BodyDesc& body, const std::string& field,
                           const Eigen::Vector3f& half) {
   std::ostringstream err;
-  if (body.kind == BodyKind::dynamic)
-    return field + ".kind: 'dynamic' bodies are not supported yet (only 'static' and 'kinematic')";
-  if (body.kind != BodyKind::fixed && body.kind != BodyKind::kinematic)
+  if (body.kind != BodyKind::fixed && body.kind != BodyKind::kinematic &&
+      body.kind != BodyKind::dynamic)
     return field + ".kind: not a kind of body";
+  if (body.kind == BodyKind::dynamic && !body.density)
+    return field + ".density: a dynamic body needs a density (kg/m^3)";
   if (!finite(body.position)) return field + ".position: must be finite numbers";
   if (!body.orientation.coeffs().allFinite() || body.orientation.norm() < 1e-6f)
     return field + ": the orientation must be a finite rotation";

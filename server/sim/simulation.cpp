@@ -246,6 +246,7 @@ void Simulation::Impl::place_bodies(const Container& box) {
 void Simulation::Impl::keep_out_of_bodies(StepStats& s) {
   if (!bodies.active()) return;
   const Bodies::Contact contact = bodies.enforce(container(), particles);
+  bodies.apply_impulses(container());
   s.body_corrections += contact.corrected;
   s.body_penetration_max = std::max(s.body_penetration_max, double(contact.deepest));
 }
@@ -267,7 +268,10 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
     if (bodies.active()) bodies.mueller_boundary(ctx);
   });
   if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
-  timed(s, Stage::forces, [&] { compute_forces(ctx, viscosity, surface_tension); });
+  timed(s, Stage::forces, [&] {
+    compute_forces(ctx, viscosity, surface_tension);
+    if (bodies.active()) bodies.viscous_forces(ctx);
+  });
 
   SubstepResult result{.dt = std::min(cap, remaining), .accepted = true};
   timed(s, Stage::integrate, [&] {
@@ -284,7 +288,7 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * result.dt, 2 * std::numbers::pi);
   timed(s, Stage::boundary, [&] {  // at the new angle
-    if (bodies.active()) bodies.advance(float(result.dt), container());
+    if (bodies.active()) bodies.advance(float(result.dt), box, container(), float(active.gravity));
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
     keep_out_of_bodies(s);
@@ -346,6 +350,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     // Non-pressure accelerations only: the solves carry the pressure (density_solve sets the
     // particles' pressure).
     compute_forces(ctx, active.viscosity > 0, surface_tension, /*with_pressure=*/false);
+    if (bodies.active()) bodies.viscous_forces(ctx);
   });
   timed(s, Stage::density_solve, [&] {
     velocity_before = particles.velocity;
@@ -371,7 +376,7 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   if (!result.accepted) return result;
   angle = std::fmod(angle + active.rotation_speed * dt, 2 * std::numbers::pi);
   timed(s, Stage::boundary, [&] {  // at the new angle
-    if (bodies.active()) bodies.advance(float(dt), container());
+    if (bodies.active()) bodies.advance(float(dt), box, container(), float(active.gravity));
     s.wall_penetration_max =
         std::max(s.wall_penetration_max, double(enforce_container(container(), particles)));
     keep_out_of_bodies(s);

@@ -235,8 +235,8 @@ TEST_F(SceneBodies, BadBodiesNameTheField) {
   expect(R"({"shape": "box", "half_extents": [0.1, 0.1, 0.1]},
             {"shape": "box", "half_extents": [0.1, 0.1, 0.1], "position": [0, -0.45, 0]})",
          "bodies[1]: the box");
-  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "dynamic", "density": 500})",
-         "bodies[0].kind: 'dynamic' bodies are not supported yet");
+  expect(R"({"shape": "sphere", "radius": 0.1, "kind": "dynamic"})",
+         "bodies[0].density: a dynamic body needs a density");
   expect(R"({"shape": "sphere", "radius": 0.1, "kind": "kinematic", "velocity": [1, 0]})",
          "bodies[0].velocity");
   expect(R"({"shape": "sphere", "radius": 0.1, "kind": "floating"})", "bodies[0].kind: unknown");

@@ -288,7 +288,10 @@ TEST(BodyValidation, ErrorsNameTheField) {
   EXPECT_NE(error_of(b).find("bodies[0].density"), std::string::npos);
   b = ok;
   b.kind = BodyKind::dynamic;
-  EXPECT_NE(error_of(b).find("not supported yet"), std::string::npos);
+  EXPECT_NE(error_of(b).find("bodies[0].density: a dynamic body needs a density"),
+            std::string::npos);
+  b.density = 500.0f;
+  EXPECT_EQ(error_of(b), "");
   b = ok;
   b.shape = BodyShape::mesh;
   EXPECT_NE(error_of(b).find("no triangles"), std::string::npos);

@@ -1,0 +1,301 @@
+// Dynamic bodies (bodies.h: Bodies::advance, contacts; docs/design.md, "Solid bodies"): mass
+// properties, floating and sinking with known answers, contact with the floor and other bodies,
+// and the momentum of fluid plus bodies in a closed box without gravity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "bodies.h"
+#include "sph/mesh_io.h"
+#include "sph/simulation.h"
+
+namespace sph {
+namespace {
+
+const char* solver_name(Solver s) {
+  return s == Solver::dfsph ? "dfsph" : "mueller2003";
+}
+
+bool verbose() {
+  return std::getenv("VERBOSE") != nullptr;
+}
+
+// A closed cube mesh of half size 1 about (ox, 0, 0): its centre of mass is off the origin.
+std::shared_ptr<const TriangleMesh> cube_mesh(float ox) {
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (int c = 0; c < 8; ++c)
+    mesh->vertices.push_back({ox + (c & 1 ? 1.0f : -1.0f), c & 2 ? 1.0f : -1.0f,
+                              c & 4 ? 1.0f : -1.0f});
+  // Two outward triangles per face.
+  mesh->triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                     {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  check_closed(*mesh, "cube");
+  return mesh;
+}
+
+TEST(BodyMass, VolumesCentresAndInertiaOfTheShapes) {
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  box.half_extents = {0.1f, 0.2f, 0.3f};
+  box.scale = 2;
+  auto mp = Bodies::mass_properties(box);
+  EXPECT_NEAR(mp.volume, 8 * 0.2 * 0.4 * 0.6, 1e-6);
+  EXPECT_NEAR(mp.inertia(0, 0), mp.volume / 3 * (0.16 + 0.36), 1e-6);
+  EXPECT_NEAR(mp.inertia(2, 2), mp.volume / 3 * (0.04 + 0.16), 1e-6);
+  // The same box as a mesh (a unit cube scaled), off its origin: the same volume and inertia
+  // about its centre of mass, which is found.
+  BodyDesc mesh;
+  mesh.shape = BodyShape::mesh;
+  mesh.mesh = cube_mesh(0.5f);
+  mesh.scale = 0.1f;
+  mp = Bodies::mass_properties(mesh);
+  EXPECT_NEAR(mp.volume, 0.008, 1e-7);
+  EXPECT_NEAR(mp.centre.x(), 0.05, 1e-6);
+  EXPECT_NEAR(mp.centre.y(), 0, 1e-6);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(mp.inertia(a, a), 0.008 / 3 * 0.02, 1e-9);
+  EXPECT_NEAR(mp.inertia(0, 1), 0, 1e-9);
+  BodyDesc sphere;
+  sphere.shape = BodyShape::sphere;
+  sphere.radius = 0.1f;
+  mp = Bodies::mass_properties(sphere);
+  EXPECT_NEAR(mp.volume, 4.18879e-3, 1e-7);
+  EXPECT_NEAR(mp.inertia(1, 1), 0.4 * mp.volume * 0.01, 1e-9);
+  // A capsule: against a count of lattice points inside it (volume and second moments).
+  BodyDesc capsule;
+  capsule.shape = BodyShape::capsule;
+  capsule.radius = 0.1f;
+  capsule.half_length = 0.15f;
+  mp = Bodies::mass_properties(capsule);
+  const BodyGeometry g(capsule, 0);
+  double volume = 0, ixx = 0, iyy = 0;
+  const double step = 0.0025, cell = step * step * step;
+  for (double x = -0.1 + step / 2; x < 0.1; x += step)
+    for (double y = -0.25 + step / 2; y < 0.25; y += step)
+      for (double z = -0.1 + step / 2; z < 0.1; z += step)
+        if (g.distance(Eigen::Vector3f(float(x), float(y), float(z))) < 0) {
+          volume += cell;
+          ixx += cell * (y * y + z * z);
+          iyy += cell * (x * x + z * z);
+        }
+  EXPECT_NEAR(mp.volume / volume, 1, 0.005);
+  EXPECT_NEAR(mp.inertia(0, 0) / ixx, 1, 0.01);
+  EXPECT_NEAR(mp.inertia(1, 1) / iyy, 1, 0.01);
+}
+
+// A tank 0.4 x 0.5 x 0.4 m with water to y = top, d = 0.02 m at 5000 particles.
+SceneDesc tank(int particles, Solver solver, float top = 0.0f) {
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.5f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.25f, -0.2f}, {0.2f, top, 0.2f}, {0, 0, 0}}};
+  scene.params.particle_count = particles;
+  scene.params.solver = double(solver);
+  return scene;
+}
+
+// The free surface's height away from the body: the mean over the outer columns of the top
+// particle's height plus half a spacing.
+double surface_level(const Simulation& sim, float keep_out) {
+  const Particles& ps = sim.particles();
+  const float d = sim.spacing();
+  const Eigen::Vector3f half = 0.5f * sim.scene().box_size;
+  const int nx = int(std::round(2 * half.x() / d)), nz = int(std::round(2 * half.z() / d));
+  std::vector<float> top(std::size_t(nx * nz), -1e9f);
+  for (const auto& x : ps.position) {
+    const int i = std::clamp(int((x.x() + half.x()) / d), 0, nx - 1);
+    const int k = std::clamp(int((x.z() + half.z()) / d), 0, nz - 1);
+    top[std::size_t(i + nx * k)] = std::max(top[std::size_t(i + nx * k)], x.y());
+  }
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) {
+      const float cx = -half.x() + (float(i) + 0.5f) * d, cz = -half.z() + (float(k) + 0.5f) * d;
+      if (std::max(std::abs(cx), std::abs(cz)) < keep_out) continue;
+      if (top[std::size_t(i + nx * k)] < -1e8f) continue;
+      sum += top[std::size_t(i + nx * k)];
+      ++n;
+    }
+  return n > 0 ? sum / n + 0.5 * d : 0;
+}
+
+struct FloatResult {
+  double draft_ratio = 0;  // mean draft over the expected one, last third of the run
+  double lowest = 1e9;     // the body's lowest point over the run, m
+  double final_speed = 0;
+  double final_lowest = 0;  // the body's lowest point at the end, m
+  int inside = 0;  // fluid particles inside the body, summed over the steps
+};
+
+// A body of the given density released into the tank with its bottom at the expected draft
+// plus `lift`: its draft (the free surface far from it less its lowest point) over the expected
+// one, averaged over the last third of the run.
+FloatResult float_body(Solver solver, const BodyDesc& body, double expected_draft,
+                       double seconds, int particles = 5000) {
+  SceneDesc scene = tank(particles, solver);
+  scene.bodies = {body};
+  Simulation sim(scene);
+  FloatResult out;
+  double sum = 0;
+  int samples = 0;
+  const auto lowest_point = [&] {
+    const BodyState s = sim.bodies()[0];
+    BodyDesc at = s.desc;
+    at.position = s.position;
+    at.orientation = s.orientation;
+    double low = 1e9;
+    for (const auto& p : body_extreme_points(at)) low = std::min(low, double(p.y()));
+    return low;
+  };
+  while (sim.time() < seconds) {
+    const StepStats& st = sim.step();
+    out.inside += st.body_inside;
+    const double low = lowest_point();
+    out.lowest = std::min(out.lowest, low);
+    const double draft = surface_level(sim, 0.12f) - low;
+    if (verbose() && sim.frame() % 10 == 0)
+      std::printf("t %.2f draft %.4f (%.3f) y %.4f vy %.4f substeps %d\n", sim.time(), draft,
+                  draft / expected_draft, sim.bodies()[0].position.y(),
+                  sim.bodies()[0].velocity.y(), st.substeps);
+    if (sim.time() > seconds * 2 / 3) {
+      sum += draft;
+      ++samples;
+    }
+  }
+  out.draft_ratio = sum / samples / expected_draft;
+  out.final_speed = sim.bodies()[0].velocity.norm();
+  out.final_lowest = lowest_point();
+  return out;
+}
+
+BodyDesc floating_box(float density, float bottom) {
+  BodyDesc b;
+  b.shape = BodyShape::box;
+  b.kind = BodyKind::dynamic;
+  b.density = density;
+  b.half_extents = {0.06f, 0.06f, 0.06f};
+  b.position = {0, bottom + 0.06f, 0};
+  return b;
+}
+
+class Floating : public ::testing::TestWithParam<Solver> {};
+
+// Released with its bottom 0.04 m under the surface (the answer is 0.06 m), a box of 500 kg/m^3
+// settles with its draft at half its height: DFSPH within the 5%; Müller's solver rides
+// deeper, as its pressure under a body falls short of rho0 g depth (SubmergedBox: 0.9 of it), and
+// is held to 12% (docs/design.md, "Solid bodies", for the figures).
+TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
+  const Solver solver = GetParam();
+  const double expected = 0.5 * 0.12;
+  const FloatResult r = float_body(solver, floating_box(500, -0.04f), expected, 1.2);
+  std::printf("%s: box 500 kg/m^3: draft / expected %.4f, final speed %.4f m/s\n",
+              solver_name(solver), r.draft_ratio, r.final_speed);
+  EXPECT_EQ(r.inside, 0);
+  EXPECT_NEAR(r.draft_ratio, 1, solver == Solver::dfsph ? 0.05 : 0.12);
+  EXPECT_LT(r.final_speed, 0.05);
+}
+
+// A box of 2000 kg/m^3 sinks and rests on the floor, never through it.
+TEST_P(Floating, HeavyBoxSinksAndRestsOnTheFloor) {
+  const Solver solver = GetParam();
+  const FloatResult r = float_body(solver, floating_box(2000, -0.04f), 0.12, 0.9);
+  std::printf("%s: box 2000 kg/m^3: lowest point %.5f m (floor -0.25), final speed %.4f m/s\n",
+              solver_name(solver), r.lowest, r.final_speed);
+  EXPECT_EQ(r.inside, 0);
+  EXPECT_GE(r.lowest, -0.25 - 1e-4);
+  EXPECT_LT(r.final_lowest, -0.25 + 0.01);  // on the floor: within half a spacing
+  EXPECT_LT(r.final_speed, 0.05);
+}
+
+// The volume of a sphere of radius r below the plane at height h above its lowest point.
+double cap_fraction(double h, double r) {
+  h = std::clamp(h, 0.0, 2 * r);
+  return h * h * (3 * r - h) / (4 * r * r * r);
+}
+
+// A sphere of 900 kg/m^3 floats with 0.9 of its volume under the surface.
+TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
+  const Solver solver = GetParam();
+  BodyDesc sphere;
+  sphere.shape = BodyShape::sphere;
+  sphere.kind = BodyKind::dynamic;
+  sphere.density = 900;
+  sphere.radius = 0.07f;
+  sphere.position = {0, 0.0f, 0};
+  const double r = sphere.radius;
+  const FloatResult res = float_body(solver, sphere, 1.0, 1.2);
+  const double fraction = cap_fraction(res.draft_ratio, r);
+  std::printf("%s: sphere 900 kg/m^3: draft %.4f m, submerged fraction %.4f (0.9), final speed "
+              "%.4f m/s\n",
+              solver_name(solver), res.draft_ratio, fraction, res.final_speed);
+  EXPECT_EQ(res.inside, 0);
+  EXPECT_NEAR(fraction, 0.9, 0.09);
+  EXPECT_LT(res.final_speed, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, Floating, ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(solver_name(info.param));
+                         });
+
+// Without gravity, a fluid ball in the middle of the box and a dynamic sphere shot into it: the
+// fluid's and the body's momentum together stay what the sphere started with (the walls, the
+// only outside force, are never reached: checked), while the fluid takes a good part of it.
+class Momentum : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(Momentum, FluidPlusBodyKeepTheirMomentumWithoutGravity) {
+  const Solver solver = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.5f, 0.5f, 0.5f};
+  scene.blocks.clear();
+  scene.spheres = {FluidSphere{{0.02f, 0, 0}, 0.11f, {0, 0, 0}}};
+  scene.params.gravity = 0;
+  scene.params.particle_count = 3000;
+  scene.params.solver = double(solver);
+  BodyDesc ball;
+  ball.shape = BodyShape::sphere;
+  ball.kind = BodyKind::dynamic;
+  ball.density = 1000;
+  ball.radius = 0.04f;
+  ball.position = {-0.16f, 0.01f, 0};
+  ball.velocity = {1.0f, 0, 0};
+  scene.bodies = {ball};
+  Simulation sim(scene);
+  const double m = sim.particle_mass();
+  const double mass = 1000 * 4.18879 * 0.04 * 0.04 * 0.04;
+  const auto momentum = [&] {
+    Eigen::Vector3d p = mass * sim.bodies()[0].velocity.cast<double>();
+    for (const auto& v : sim.particles().velocity) p += m * v.cast<double>();
+    return p;
+  };
+  const Eigen::Vector3d start = momentum();
+  const float h = sim.support_radius();
+  double drift = 0;
+  while (sim.time() < 0.15) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.body_inside, 0);
+    for (const auto& x : sim.particles().position)
+      ASSERT_LT(x.cwiseAbs().maxCoeff(), 0.25f - h) << "the fluid reached a wall";
+    drift = std::max(drift, (momentum() - start).norm());
+  }
+  double fluid = 0;
+  for (const auto& v : sim.particles().velocity) fluid += m * v.x();
+  std::printf("%s: momentum %.5f kg m/s at the start; the fluid took %.3f of it; largest drift "
+              "%.2e kg m/s (%.2e of it); the body at %.3f m/s\n",
+              solver_name(solver), start.x(), fluid / start.x(), drift, drift / start.norm(),
+              sim.bodies()[0].velocity.x());
+  EXPECT_GT(fluid, 0.2 * start.x());  // the body did push the fluid
+  // Float sums of 3000 particles: measured 6.6e-7 (Müller), 8.6e-8 (DFSPH) of the momentum.
+  EXPECT_LT(drift, 1e-5 * start.norm());
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, Momentum, ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(solver_name(info.param));
+                         });
+
+}  // namespace
+}  // namespace sph
