@@ -335,7 +335,9 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   return result;
 }
 
-// The density solve as run (dfsph_solver.h: SolveMethod::conjugate_gradients). The first
+// The density solve by conjugate gradients (dfsph_solver.h: SolveMethod::conjugate_gradients;
+// measured, not the default: it spiked the Martin & Moyce dam break's impact on the far wall to
+// 1.70 rho0, README "A second pressure solver"). The first
 // kJacobiFirst corrections are the projected Jacobi iteration's (iterate, warm start included):
 // most solves end within them (a drop, the fluid at rest). The rest by conjugate gradients,
 // preconditioned by the Jacobi step's inverse diagonal alpha_i q_scale / rho_i. The system:
@@ -351,8 +353,8 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 // the new set, also when a particle outside the run's set was squeezed beyond kSpike times the
 // tolerance (without that check the still column's largest compression was 0.65-1.0%, with it
 // 0.10-0.25%). After kCgRuns runs the Jacobi iteration finishes. Measured (docs/performance.md,
-// "DFSPH"): the flowing dam break at 20k, 10.3 corrections a sub-step against 18.7; a 6 x 24 x 6
-// column's first step, 118 against 569 (tests/sim:
+// "DFSPH: what did not help"): the flowing dam break at 20k, 10.3 corrections a sub-step against
+// 18.7; a 6 x 24 x 6 column's first step, 118 against 569 (tests/sim:
 // Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn).
 constexpr int kCgRuns = 3;
 constexpr int kJacobiFirst = 4;

@@ -90,8 +90,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df);
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
                              int max_iterations, bool warm);
 
-// Constant-density solve (2017, Algorithm 3; eqs. 12-14), by conjugate gradients on the same
-// system by default (below): rho*_i = rho_i + dt sum_j m (v*_i -
+// Constant-density solve (2017, Algorithm 3; eqs. 12-14): rho*_i = rho_i + dt sum_j m (v*_i -
 // v*_j) . grad W_ij (eq. 12), kappa_i = (rho*_i - rho0) alpha_i / dt^2, the accumulated kappa
 // kept >= 0; the same
 // velocity update. Until the mean of max(rho* - rho0, 0)/rho0 is below tol. Reads the predicted
@@ -101,11 +100,11 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 // carries part of the weight: with the density solve's kappa alone, still water at 4225
 // particles and a 4 ms step showed 0.76 of the hydrostatic pressure, with both 0.99
 // (sph-report --parts validation --cases still_water --solvers dfsph --still-particles 4000).
-// method: four Jacobi corrections, then conjugate gradients (the default; dfsph_solver.cpp:
-// iterate_cg), or the papers' Jacobi iteration throughout (kept for the tests that compare them).
-enum class SolveMethod { conjugate_gradients, jacobi };
+// method: the papers' Jacobi iteration (the default), or four Jacobi corrections and then
+// conjugate gradients (dfsph_solver.cpp: iterate_cg; measured, not the default: README, "A
+// second pressure solver").
+enum class SolveMethod { jacobi, conjugate_gradients };
 SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,
-                          int max_iterations, bool warm,
-                          SolveMethod method = SolveMethod::conjugate_gradients);
+                          int max_iterations, bool warm, SolveMethod method = SolveMethod::jacobi);
 
 }  // namespace sph

@@ -4,9 +4,9 @@
 // a mode of DFSPH's solves) would stay where it was, half of the new theoretical one: an error
 // of 0.5: with the run's sigma a quarter of the theory's (the frequency of water's drop against
 // the theory at 4 sigma) this test measures 0.70 (Müller) and 0.38 (DFSPH). Measured at 461
-// particles over two periods (the quick sweep's droplet): 0.064 and 0.061 at 4 sigma, 0.12 and
-// 0.008 at water's; at 1021 particles over 2.5 periods 0.049 and 0.057 at 4 sigma, 0.031 and
-// 0.050 at water's (README, "Surface tension").
+// particles over two periods (the quick sweep's droplet): 0.064 and 0.033 at 4 sigma (0.018 at
+// 0.291 N/m), 0.12 and 0.008 at water's; at 1021 particles over 2.5 periods 0.049 and 0.056 at
+// 4 sigma, 0.031 and 0.015 at water's (README, "Surface tension").
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -29,9 +29,9 @@ TEST_P(DropletSigma, TheFrequencyFollowsTheSurfaceTension) {
   ASSERT_TRUE(r.ok) << r.note;
   std::printf("%s at sigma = %.4f N/m: frequency error %.4f\n", r.solver.c_str(),
               config.surface_tension, r.error);
-  // Müller's quick gate of water's droplet (tools/report/thresholds.cpp), 0.23, for both: far
-  // below the 0.5 of a frequency that ignores sigma.
-  EXPECT_LT(r.error, 0.23);
+  // The quick gates of water's droplet (tools/report/thresholds.cpp): 0.23 for Müller's
+  // solver, 0.104 for DFSPH; both far below the 0.5 of a frequency that ignores sigma.
+  EXPECT_LT(r.error, GetParam() == 0 ? 0.23 : 0.104);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, DropletSigma, ::testing::Values(0.0, 1.0),

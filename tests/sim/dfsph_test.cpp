@@ -190,13 +190,13 @@ struct Column : StageState {
   }
 };
 
-// The density solve as run (four Jacobi corrections, then conjugate gradients: dfsph_solver.h,
-// SolveMethod) reaches the same tolerance as the papers' Jacobi iteration from the same state, in
-// fewer corrections on a deep column: its smooth, column-deep pressure mode is what the Jacobi
-// iteration is slow on and what conjugate gradients converge on first. Measured: 118
-// corrections against 569 (a 6 x 24 x 6 column at a 4 ms step, tolerance 5e-5; 1 and 2
-// threads), the same pressure at the base (8788 and 8782 Pa); conjugate gradients from the first
-// correction on took 195. A free cluster squeezed from all sides is the other case: there the
+// The density solve by conjugate gradients (four Jacobi corrections, then conjugate gradients:
+// dfsph_solver.h, SolveMethod; not the default) reaches the same tolerance as the papers' Jacobi
+// iteration from the same state, in fewer corrections on a deep column: its smooth, column-deep
+// pressure mode is what the Jacobi iteration is slow on and what conjugate gradients converge on
+// first. Measured: 118 corrections against 569 (a 6 x 24 x 6 column at a 4 ms step, tolerance 5e-5;
+// 1 and 2 threads), the same pressure at the base (8788 and 8782 Pa); conjugate gradients from the
+// first correction on took 195. A free cluster squeezed from all sides is the other case: there the
 // particles at its surface leave and join the compressed set, and conjugate gradients alone took
 // 55 corrections against Jacobi's 36 (14^3 particles at 1/s, tolerance 1e-4), which is why the
 // first corrections are Jacobi's.

@@ -133,58 +133,56 @@ constexpr Gate kGates[] = {
     // DFSPH, quick run only (the full sweep's DFSPH figures are in docs/report, not gated yet),
     // at 468/637/461 particles; the same method: twelve runs, --perturb 0-5 at both policies,
     // gated at the median of the adaptive six plus 1.5 r, except where the droplet says otherwise.
-    // The density solve: four Jacobi corrections, then conjugate gradients (dfsph_solver.cpp:
-    // iterate_cg).
     // Still water (the pressure is both solves' stiffness, dfsph_solver.h). Pressure RMS of
-    // rho0 g H: 0.0159-0.0255, median 0.0191 (r = 0.0095). Scale s: 0.9697-0.9953, median 0.9861
-    // (r = 0.0256). Shape RMS: 0.0157-0.0190, median 0.0178 (r = 0.0033). Largest settled speed,
-    // m/s: 0.0080-0.0258, median 0.0178 (r = 0.0178). The bottom compression against g H / k
+    // rho0 g H: 0.0180-0.0216, median 0.0184 (r = 0.0036). Scale s: 0.9765-0.9944, median 0.9887
+    // (r = 0.0179). Shape RMS: 0.0165-0.0177, median 0.0172 (r = 0.0011). Largest settled speed,
+    // m/s: 0.0101-0.0215, median 0.0191 (r = 0.0114). The bottom compression against g H / k
     // does not apply (incompressible: the density solve holds the compression near its
-    // tolerance); instead the run's largest compression (rho - rho0) / rho0: 0.0010-0.0025,
-    // median 0.0020 (r = 0.0015).
-    {"still_water", "error", 0, 0.0334, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)",
-     "dfsph"},
-    {"still_water", "pressure_scale", 0.948, 1.024, Sweep::quick, 0, kAny,
+    // tolerance); instead the run's largest compression (rho - rho0) / rho0: 0.0003-0.0020,
+    // median 0.0009 (r = 0.0017).
+    {"still_water", "error", 0, 0.024, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
+    {"still_water", "pressure_scale", 0.962, 1.016, Sweep::quick, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))", "dfsph"},
-    {"still_water", "pressure_shape_rms", 0, 0.0228, Sweep::quick, 0, kAny,
+    {"still_water", "pressure_shape_rms", 0, 0.019, Sweep::quick, 0, kAny,
      "pressure shape RMS (after the scale)", "dfsph"},
-    {"still_water", "max_speed_settled", 0, 0.0445, Sweep::quick, 0, kAny,
+    {"still_water", "max_speed_settled", 0, 0.036, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)", "dfsph"},
-    {"still_water", "max_density_error", 0, 0.0043, Sweep::quick, 0, kAny,
+    {"still_water", "max_density_error", 0, 0.0034, Sweep::quick, 0, kAny,
      "largest compression (rho - rho0) / rho0", "dfsph"},
-    // Dam break. Raw front RMS: 0.3227-0.3391, median 0.3235 (r = 0.0165). Front Z at T = 3.33:
-    // 4.5732-4.6044, median 4.5759 (r = 0.0312). Its lead dT: 0.2576-0.2688, median 0.2580
-    // (r = 0.0112); RMS after it: 0.0315-0.0319, median 0.0317 (r = 0.0004). Front speed dZ/dT
-    // over the data's T range: 1.2223-1.2299, median 1.2231 (r = 0.0076; the data's 1.124). The
+    // Dam break. Raw front RMS: 0.3260-0.3350, median 0.3269 (r = 0.0090). Front Z at T = 3.33:
+    // 4.5785-4.5958, median 4.5822 (r = 0.0173). Its lead dT: 0.2599-0.2662, median 0.2603
+    // (r = 0.0063); RMS after it: 0.0312-0.0317, median 0.0316 (r = 0.0005). Front speed dZ/dT
+    // over the data's T range: 1.2249-1.2271, median 1.2259 (r = 0.0022; the data's 1.124). The
     // fixed runs (a constant 1.58 ms against the adaptive 1.08 ms) lead a little more. The
     // largest compression, where the fluid strikes the far wall, is not gated.
-    {"dam_break", "error", 0, 0.348, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
-    {"dam_break", "Z_at_last_reference_T", 4.529, 4.623, Sweep::quick, 0, kAny,
+    {"dam_break", "error", 0, 0.341, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
+    {"dam_break", "Z_at_last_reference_T", 4.556, 4.609, Sweep::quick, 0, kAny,
      "front Z at T = 3.33", "dfsph"},
-    {"dam_break", "time_shift", 0.241, 0.275, Sweep::quick, 0, kAny,
+    {"dam_break", "time_shift", 0.251, 0.270, Sweep::quick, 0, kAny,
      "front's lead dT over the data", "dfsph"},
-    {"dam_break", "rms_after_shift", 0, 0.0323, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0324, Sweep::quick, 0, kAny,
      "front RMS after the best time shift", "dfsph"},
-    {"dam_break", "front_speed", 1.211, 1.235, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
+    {"dam_break", "front_speed", 1.222, 1.230, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
     // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest)
     // against the adaptive run's output interval (1.3 ms) moves the drop differently from
     // round-off, so these gates take the six adaptive runs' range and hold adaptive runs only
-    // (the fixed six: R^2 0.982-0.998, frequency error 0.002-0.009, mean kinetic energy
-    // 1.48-1.66 times the mode's). Frequency error: 0.0021-0.0380, median 0.0090 (r = 0.0359).
-    // R^2: 0.953-0.997, median 0.989 (r = 0.044). Kinetic energy over the mode's, mean:
-    // 1.42-1.62, median 1.54 (r = 0.20); largest: 2.42-3.15, median 2.82 (r = 0.73). Drift, m/s:
-    // 0.0023-0.0083, median 0.0035 (r = 0.0061). The relaxed drop over 2 sigma/R (before the
-    // policy applies): 0.863-1.101, median 1.052 (r = 0.239).
-    {"droplet", "error", 0, 0.063, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
+    // (the fixed six: R^2 0.983-0.996, frequency error 0.0002-0.047, mean kinetic energy
+    // 1.58-1.73 times the mode's). Frequency error: 0.0012-0.0632, median 0.0111 (r = 0.0620):
+    // one seed of six is far from the others, as the summation order of the solves moves it.
+    // R^2: 0.976-0.996, median 0.994 (r = 0.020). Kinetic energy over the mode's, mean:
+    // 1.48-1.80, median 1.61 (r = 0.32); largest: 2.69-3.53, median 3.22 (r = 0.85). Drift, m/s:
+    // 0.0020-0.0074, median 0.0046 (r = 0.0054). The relaxed drop over 2 sigma/R (before the
+    // policy applies): 0.903-1.071, median 1.052 (r = 0.169).
+    {"droplet", "error", 0, 0.104, Sweep::quick, 0, kAny, "frequency error |omega/omega_th - 1|",
      "dfsph", true},
-    {"droplet", "fit_r_squared", 0.923, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
-    {"droplet", "run_ke_over_mode_ke", 0, 1.84, Sweep::quick, 0, kAny,
+    {"droplet", "fit_r_squared", 0.963, 1, Sweep::quick, 0, kAny, "fit R^2", "dfsph", true},
+    {"droplet", "run_ke_over_mode_ke", 0, 2.09, Sweep::quick, 0, kAny,
      "mean kinetic energy over the mode's (the drop boils above)", "dfsph", true},
-    {"droplet", "run_ke_max_over_mode_ke", 0, 3.91, Sweep::quick, 0, kAny,
+    {"droplet", "run_ke_max_over_mode_ke", 0, 4.50, Sweep::quick, 0, kAny,
      "largest kinetic energy over the mode's (the drop heats up above)", "dfsph", true},
     {"droplet", "drift_speed_max", 0, 0.0126, Sweep::quick, 0, kAny,
      "drift of the centre of mass (m/s)", "dfsph", true},
-    {"droplet", "laplace_pressure_ratio", 0.693, 1.410, Sweep::quick, 0, kAny,
+    {"droplet", "laplace_pressure_ratio", 0.799, 1.306, Sweep::quick, 0, kAny,
      "relaxed inner pressure over 2 sigma/R", "dfsph", true},
 };
 
