@@ -101,14 +101,24 @@ void NetLoop::on_subscription() {
     zmq::message_t event;
     if (!xpub_.recv(event, zmq::recv_flags::dontwait)) break;
     // Subscription events are one byte (1 subscribe, 0 unsubscribe) then the topic. The XPUB
-    // reports each topic's first subscriber and its last unsubscribe only, so a set suffices.
+    // reports every subscribe (xpub_verbose) but only a topic's last unsubscribe, so a set
+    // suffices.
     if (event.size() < 1) continue;
     const auto* bytes = static_cast<const char*>(event.data());
     std::string topic(bytes + 1, event.size() - 1);
-    if (bytes[0] == 1)
+    if (bytes[0] == 1) {
+      // The state is published on changes only: a client subscribing to it gets the last one now
+      // (the others that get it take it as the latest again), not at the next change, which may
+      // never come (ServerCommands.ALateStateSubscriberGetsTheStateAtOnce).
+      if (!last_state_.empty() && net::kTopicState.starts_with(topic)) {
+        std::array<zmq::message_t, 2> out{zmq::message_t(net::kTopicState),
+                                          zmq::message_t(last_state_)};
+        zmq::send_multipart(xpub_, out, zmq::send_flags::dontwait);
+      }
       subscriptions_.insert(std::move(topic));
-    else if (bytes[0] == 0)
+    } else if (bytes[0] == 0) {
       subscriptions_.erase(topic);
+    }
   }
   send_wants();
 }

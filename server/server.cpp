@@ -63,6 +63,9 @@ Server::Server(const SceneDesc& scene, const ServerConfig& config) : config_(con
   zmq::socket_t xpub(context_, zmq::socket_type::xpub);
   xpub.set(zmq::sockopt::linger, 0);
   xpub.set(zmq::sockopt::sndhwm, config.subscriber_queue);
+  // Every subscription is reported, not only a topic's first: a client that subscribes to the
+  // state is sent the last one at once (NetLoop::on_subscription).
+  xpub.set(zmq::sockopt::xpub_verbose, 1);
   zmq::socket_t router(context_, zmq::socket_type::router);
   router.set(zmq::sockopt::linger, 0);
   // A command is small (a scene is a few kB of JSON): bigger messages are hostile or broken, and

@@ -234,6 +234,34 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
   }));
 }
 
+// The state is published on changes only; a client that subscribes to it later (a relay, a
+// viewer that joins) is sent the last one at once instead of waiting for a change that may never
+// come (net_loop.cpp: on_subscription). Without that it sees nothing here.
+TEST(ServerCommands, ALateStateSubscriberGetsTheStateAtOnce) {
+  ServerProcess server(kServerBin, small_server());
+  zmq::context_t ctx;
+  net::CommandClient client(ctx, server.cmd());
+  const auto r = client.set({{"viscosity", 0.75}});
+  ASSERT_TRUE(r.ok()) << r.error;
+  std::this_thread::sleep_for(Millis(300));  // the change's state is out before we subscribe
+  const auto state_of = [](net::Subscriber& sub) {
+    return wait_for(
+        sub, [](const net::Published& m) { return m.state() != nullptr; }, Millis(3000));
+  };
+  // The topic's first subscriber, then a second while the first stays (the XPUB reports every
+  // subscription, not only a topic's first).
+  net::Subscriber first(ctx, server.pub());
+  first.subscribe(net::kTopicState);
+  const auto a = state_of(first);
+  ASSERT_TRUE(a) << "the first late subscriber got no state";
+  EXPECT_EQ(value(*a->state(), "viscosity"), 0.75);
+  net::Subscriber second(ctx, server.pub());
+  second.subscribe(net::kTopicState);
+  const auto b = state_of(second);
+  ASSERT_TRUE(b) << "the second late subscriber got no state";
+  EXPECT_EQ(value(*b->state(), "viscosity"), 0.75);
+}
+
 // Without a scene file the server runs the reference dam break under DFSPH (sph/scene.h:
 // builtin_scene()), and its frames say so.
 TEST(ServerCommands, TheBuiltInSceneIsTheDamBreakUnderDfsph) {
