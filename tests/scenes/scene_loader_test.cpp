@@ -10,6 +10,7 @@
 
 #include "scene.pb.h"
 #include "scene_loader.h"
+#include "sph/simulation.h"
 
 namespace {
 
@@ -51,6 +52,33 @@ TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
   ASSERT_EQ(mesh.bodies.size(), 1u);
   ASSERT_TRUE(mesh.bodies[0].mesh);
   EXPECT_EQ(mesh.bodies[0].mesh->triangles.size(), 256u);  // scenes/meshes/torus.stl
+}
+
+// The moving-body scenes (docs/design.md, "Solid bodies"): their bodies as written, and a short
+// run at a tenth of their particles: the floating box stays afloat in the turning tank, the
+// stirred sphere moves, and no fluid particle is ever inside a body.
+TEST(SceneFiles, ShippedMovingBodyScenesRun) {
+  auto tank = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/floating_box_rotating_tank.json");
+  ASSERT_EQ(tank.bodies.size(), 1u);
+  EXPECT_EQ(tank.bodies[0].kind, sph::BodyKind::dynamic);
+  EXPECT_FLOAT_EQ(tank.bodies[0].density.value_or(0), 500.0f);
+  EXPECT_GT(tank.params.rotation_speed, 0);
+  auto pool = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/stirred_pool.json");
+  ASSERT_EQ(pool.bodies.size(), 1u);
+  EXPECT_EQ(pool.bodies[0].kind, sph::BodyKind::kinematic);
+  EXPECT_GT(pool.bodies[0].velocity.norm(), 0.5f);
+  for (auto* scene : {&tank, &pool}) {
+    SCOPED_TRACE(scene->name);
+    scene->params.particle_count = 2000;
+    scene->params.solver = 1;  // DFSPH: the quicker at this size
+    sph::Simulation sim(*scene);
+    const Eigen::Vector3f start = sim.bodies()[0].position;
+    while (sim.time() < 0.3) ASSERT_EQ(sim.step().body_inside, 0);
+    const sph::BodyState body = sim.bodies()[0];
+    EXPECT_GT((body.position - start).norm(), 0.01f);
+    EXPECT_LT(body.position.cwiseAbs().maxCoeff(), 0.5f);
+    if (scene == &tank) EXPECT_GT(body.position.y(), -0.3f);  // afloat, not sunk
+  }
 }
 
 TEST(SceneFiles, ParametersAndDefaults) {

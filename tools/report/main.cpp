@@ -90,9 +90,10 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
-  std::string cases = "still_water,dam_break,droplet";
+  std::string cases = "still_water,dam_break,droplet,floating_box";
   app.add_option("--cases", cases,
-                 "comma-separated subset of the validation cases: still_water, dam_break, droplet")
+                 "comma-separated subset of the validation cases: still_water, dam_break, "
+                 "droplet, floating_box")
       ->capture_default_str();
   std::string solvers = "mueller2003,dfsph";
   app.add_option("--solvers", solvers,
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  opt.still_water = opt.dam_break = opt.droplet = false;
+  opt.still_water = opt.dam_break = opt.droplet = opt.floating_box = false;
   {
     std::istringstream case_list(cases);
     for (std::string name; std::getline(case_list, name, ',');) {
@@ -160,9 +161,11 @@ int main(int argc, char** argv) {
         opt.dam_break = true;
       else if (name == "droplet")
         opt.droplet = true;
+      else if (name == "floating_box")
+        opt.floating_box = true;
       else {
         std::cerr << "sph-report: --cases: unknown case '" << name
-                  << "' (known: still_water, dam_break, droplet)\n";
+                  << "' (known: still_water, dam_break, droplet, floating_box)\n";
         return 2;
       }
     }

@@ -18,6 +18,7 @@ struct Plan {
   std::vector<StillWaterConfig> still;
   std::vector<DamBreakConfig> dam;
   std::vector<DropletConfig> drop;
+  std::vector<FloatingBoxConfig> floating;
   std::vector<double> dt_stiffness;
   int dt_particles = 1000;
   int dt_steps = 300;
@@ -51,7 +52,9 @@ Plan make_plan(const SweepOptions& o) {
   StillWaterConfig still;
   DamBreakConfig dam;
   DropletConfig drop;
+  FloatingBoxConfig floating;
   still.perturb_seed = dam.perturb_seed = drop.perturb_seed = o.perturb_seed;
+  floating.perturb_seed = o.perturb_seed;
   still.wall_slip = dam.wall_slip = o.wall_slip;
   if (o.quick) {
     // Small and short: the whole quick report fits the test suite's 2-minute budget on 2 cores.
@@ -61,6 +64,8 @@ Plan make_plan(const SweepOptions& o) {
     add_runs(plan.still, still, {500}, 0);
     add_runs(plan.dam, dam, {600}, 0);
     add_runs(plan.drop, drop, {500}, 0);  // 461 particles, the smallest the README states
+    // d = 0.02 m: the 0.12 m box's draft of 0.06 m is 3 d.
+    add_runs(plan.floating, floating, {5000}, 0);
     plan.dt_stiffness = {1e5};
     plan.dt_particles = 600;
     plan.dt_steps = 150;
@@ -70,6 +75,10 @@ Plan make_plan(const SweepOptions& o) {
     add_runs(plan.still, still, {500, 1000, 2000}, 2);
     add_runs(plan.dam, dam, {1000, 2000}, 1);
     add_runs(plan.drop, drop, {500, 1000}, 1);
+    // Longer: d = 0.02 and 0.016 m; the draft 3 and 3.75 d.
+    floating.settle_time = 1.2;
+    floating.end_time = 1.8;
+    add_runs(plan.floating, floating, {5000, 10000}, 0);
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
     plan.dt_steps = 200;
   }
@@ -97,6 +106,7 @@ Plan make_plan(const SweepOptions& o) {
   if (!o.still_water) plan.still.clear();
   if (!o.dam_break) plan.dam.clear();
   if (!o.droplet) plan.drop.clear();
+  if (!o.floating_box) plan.floating.clear();
   // Every run once per solver, the solvers in the order asked for.
   auto per_solver = [&](auto& configs) {
     const auto base = configs;
@@ -110,6 +120,7 @@ Plan make_plan(const SweepOptions& o) {
   per_solver(plan.still);
   per_solver(plan.dam);
   per_solver(plan.drop);
+  per_solver(plan.floating);
   // DFSPH's dam break has counts of its own: --dfsph-dam-particles, or in the full sweep (without
   // --dam-particles) 1k-32k, where the issue's targets and the peer's figures are (issue 14).
   std::vector<int> dfsph_counts = o.dfsph_dam_counts;
@@ -184,6 +195,21 @@ std::vector<std::string> setup_lines(const Plan& plan) {
          "above 1: the drop boils), and the largest speed of its centre of mass over the run (its "
          "drift; the l = 2 start has none).";
     lines.push_back(s.str());
+    s.str("");
+  }
+  if (!plan.floating.empty()) {
+    const auto& c = plan.floating.front();
+    s << "floating box: a dynamic box of " << 2 * c.half_size << " m and " << c.density
+      << " kg/m^3 (docs/design.md, \"Solid bodies\") released " << c.lift
+      << " of its expected draft too high into still water " << c.depth << " m deep in a tank "
+      << c.tank_width << " m square; table defaults except sigma = 0; draft = the water's still "
+         "level from its volume (N d^3 and the box's submerged part) less the box's lowest "
+         "corner, averaged from t = "
+      << c.settle_time << " to " << c.end_time
+      << " s (full sweep: 1.2-1.8 s); error = |draft / (rho_b / rho0 of its height) - 1|; "
+         "surface_draft_over_expected: the same with the level from the top particles' height "
+         "plus d/2 over the columns within 4.5 d of the walls.";
+    lines.push_back(s.str());
   }
   lines.push_back(
       "fixed dt = one constant step predicted before the run, with adaptive_time_step = 0: for "
@@ -246,6 +272,11 @@ void run_validation(const SweepOptions& o, const Plan& plan, Report& report, std
     announce("droplet", c);
     report.cases.push_back(run_droplet(c, progress));
     report.droplet_runs.push_back({solver_name(c.solver), c.particles, c.policy, file});
+    saved();
+  }
+  for (const auto& c : plan.floating) {
+    announce("floating box", c);
+    report.cases.push_back(run_floating_box(c, progress));
     saved();
   }
 }

@@ -43,7 +43,7 @@ double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_
                        Parameters& params);
 
 struct CaseResult {
-  std::string case_name;  // still_water, dam_break, droplet
+  std::string case_name;  // still_water, dam_break, droplet, floating_box
   int requested_particles = 0;
   int particles = 0;                   // as seeded by the library
   std::string solver = "mueller2003";  // the parameter `solver` the run used, by name
@@ -118,6 +118,26 @@ struct DropletConfig {
   std::string series_csv;        // where to write t/T, q, kinetic energy / mode's ("" for nowhere)
 };
 CaseResult run_droplet(const DropletConfig& config, std::ostream& progress);
+
+// A box of density rho_b floating in a square tank of still water (floating_box.cpp): the draft,
+// the water's still level (from its volume, N d^3, and the box's submerged part) less the box's
+// lowest corner, averaged from settle_time to end_time, against Archimedes' rho_b / rho0 of its
+// height. Also listed: the draft from the top particles' height plus d/2 near the walls.
+struct FloatingBoxConfig {
+  int particles = 5000;
+  unsigned perturb_seed = 0;  // perturb_positions after seeding
+  DtPolicy policy = DtPolicy::adaptive;
+  double solver = 0;            // the parameter `solver`: 0 mueller2003, 1 dfsph
+  double tank_width = 0.4;      // m, square
+  double depth = 0.25;          // still water, m (the tank twice as high)
+  double half_size = 0.06;      // the box's half edge, m
+  double density = 500;         // rho_b, kg/m^3
+  double rest_density = 1000;   // rho0
+  double lift = 0.3;            // released this fraction of the expected draft too high
+  double settle_time = 0.8;     // s
+  double end_time = 1.2;        // s
+};
+CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progress);
 
 // omega^2 = 8 sigma / (rho R^3): the l = 2 mode of an inviscid drop (Rayleigh 1879, Lamb 1932).
 double droplet_omega(double sigma, double rho, double radius);

@@ -1,0 +1,169 @@
+// Floating box: a box of half the water's density released into still water settles with its
+// draft at half its height (Archimedes: rho_b H = rho0 draft). The box is a dynamic body
+// (server/sim/bodies.h; docs/design.md, "Solid bodies"): gravity, the fluid's pressure and viscous
+// forces and the equal and opposite force on the fluid.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <ostream>
+
+#include "validation.h"
+
+namespace sph::report {
+
+namespace {
+
+// The free surface's height away from the body: the mean over the columns of the floor's
+// lattice at least keep_out from the tank's centre line of the top particle's height, plus d/2.
+double surface_level(const Simulation& sim, float keep_out) {
+  const Particles& ps = sim.particles();
+  const float d = sim.spacing();
+  const Eigen::Vector3f half = 0.5f * sim.scene().box_size;
+  const int nx = std::max(1, int(std::round(2 * half.x() / d)));
+  const int nz = std::max(1, int(std::round(2 * half.z() / d)));
+  std::vector<float> top(std::size_t(nx * nz), -std::numeric_limits<float>::infinity());
+  for (const auto& x : ps.position) {
+    const int i = std::clamp(int((x.x() + half.x()) / d), 0, nx - 1);
+    const int k = std::clamp(int((x.z() + half.z()) / d), 0, nz - 1);
+    top[std::size_t(i + nx * k)] = std::max(top[std::size_t(i + nx * k)], x.y());
+  }
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) {
+      const float cx = -half.x() + (float(i) + 0.5f) * d, cz = -half.z() + (float(k) + 0.5f) * d;
+      const float t = top[std::size_t(i + nx * k)];
+      if (std::max(std::abs(cx), std::abs(cz)) < keep_out || !std::isfinite(t)) continue;
+      sum += t;
+      ++n;
+    }
+  return n > 0 ? sum / n + 0.5 * d : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The still level L the water's volume gives with an upright box of cross-section `section`
+// whose lowest corner is at `low`: A (L - floor) = N d^3 + section (L - low) (each particle holds
+// d^3 at rest; the fluid's compression, 0.1-0.3% here, left out).
+double volume_level(const Simulation& sim, double low, double section, double height) {
+  const SceneDesc& scene = sim.scene();
+  const double area = double(scene.box_size.x()) * scene.box_size.z();
+  const double floor = -0.5 * scene.box_size.y();
+  const double d = sim.spacing();
+  const double water = double(sim.particles().size()) * d * d * d;
+  double level = floor + water / area;
+  for (int it = 0; it < 20; ++it)
+    level = floor + (water + section * std::clamp(level - low, 0.0, height)) / area;
+  return level;
+}
+
+// The lowest corner of a box body, m.
+double lowest_corner(const BodyState& s) {
+  double low = std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3f r = s.orientation.toRotationMatrix();
+  const Eigen::Vector3f h = s.desc.scale * s.desc.half_extents;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3f corner(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(),
+                                 c & 4 ? h.z() : -h.z());
+    low = std::min(low, double((s.position + r * corner).y()));
+  }
+  return low;
+}
+
+}  // namespace
+
+CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progress) {
+  CaseResult out;
+  out.case_name = "floating_box";
+  out.requested_particles = config.particles;
+  out.policy = config.policy;
+  out.error_name = "|draft / expected draft - 1|";
+  out.solver = solver_name(config.solver);
+
+  SceneDesc scene;
+  scene.name = "report_floating_box";
+  scene.description = "a box of density rho_b released into still water";
+  const float w = float(config.tank_width), depth = float(config.depth);
+  scene.box_size = Eigen::Vector3f(w, 2 * depth, w);
+  const float floor_y = -depth;
+  scene.blocks.push_back(
+      {Eigen::Vector3f(-0.5f * w, floor_y, -0.5f * w), Eigen::Vector3f(0.5f * w, 0, 0.5f * w), {}});
+  const float half = float(config.half_size);
+  const double expected = config.density / config.rest_density * 2 * half;
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  box.kind = BodyKind::dynamic;
+  box.density = float(config.density);
+  box.half_extents = Eigen::Vector3f::Constant(half);
+  // Released with its bottom at (1 - lift) of the expected draft under the still surface (y = 0).
+  box.position = {0, float(-(1 - config.lift) * expected) + half, 0};
+  scene.bodies = {box};
+  scene.params.particle_count = config.particles;
+  scene.params.surface_tension = 0;
+  scene.params.rest_density = config.rest_density;
+  scene.params.solver = config.solver;
+
+  Simulation sim(scene);
+  perturb_positions(sim, config.perturb_seed);
+  out.particles = int(sim.particles().size());
+  Parameters params = sim.parameters();
+  // Speed scale: the box's fall from its release, sqrt(2 g lift draft), with the long wave's.
+  const DtScales scales{sim.support_radius(), sim.spacing(),
+                        std::sqrt(std::abs(params.gravity) * config.depth)};
+  out.fixed_dt = apply_dt_policy(config.policy, scales, params.time_step, params);
+  sim.set_parameters(params);
+
+  RunMonitor run(sim);
+  run.check();
+  double sum = 0, sum2 = 0, surface_sum = 0, lowest = std::numeric_limits<double>::infinity(), speed_max = 0;
+  long samples = 0;
+  int inside = 0;
+  double next_report = 0.2;
+  while (sim.time() < config.end_time - 1e-12) {
+    inside += run.step().body_inside;
+    if (run.health().non_finite) break;
+    const BodyState s = sim.bodies().at(0);
+    const double low = lowest_corner(s);
+    lowest = std::min(lowest, low);
+    if (sim.time() >= config.settle_time) {
+      run.start_late_phase();
+      const double draft = volume_level(sim, low, 4.0 * half * half, 2.0 * half) - low;
+      sum += draft;
+      sum2 += draft * draft;
+      surface_sum += surface_level(sim, 0.5f * w - 4.5f * sim.spacing()) - low;
+      speed_max = std::max(speed_max, double(s.velocity.norm()));
+      ++samples;
+    }
+    if (sim.time() >= next_report) {
+      progress << "  floating box " << out.solver << " " << out.particles << ": t = " << sim.time()
+               << " s, wall " << run.health().wall_s << " s\n"
+               << std::flush;
+      next_report += 0.2;
+    }
+  }
+  out.health = run.health();
+  if (out.health.non_finite || samples == 0) {
+    out.ok = false;
+    out.note = out.health.non_finite ? "non-finite value" : "no sample after settling";
+    out.error = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  const double mean = sum / double(samples);
+  const double spread = std::sqrt(std::max(0.0, sum2 / double(samples) - mean * mean));
+  out.error = std::abs(mean / expected - 1);
+  out.measures = {
+      {"draft_over_expected", mean / expected},
+      {"draft_m", mean},
+      {"draft_std_over_expected", spread / expected},
+      {"surface_draft_over_expected", surface_sum / double(samples) / expected},
+      {"expected_draft_m", expected},
+      {"draft_over_d", mean / sim.spacing()},
+      {"box_speed_max_settled", speed_max},
+      {"lowest_over_floor_m", lowest - floor_y},
+      {"fluid_inside_body", double(inside)},
+      {"h", sim.support_radius()},
+  };
+  if (inside > 0) out.ok = false, out.note += " fluid inside the body";
+  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+  return out;
+}
+
+}  // namespace sph::report
