@@ -41,6 +41,12 @@ struct Gate {
 
 constexpr int kAny = 1 << 30;
 
+// floating_box (floating_box.cpp) has no gate yet: its quick run at --perturb 0 read a draft of
+// 0.82 of the expected (DFSPH) and 1.31 (Müller's solver, whose level from the water's volume
+// disagrees with its top particles' 0.90), and the perturbed DFSPH runs at seeds 1 and 2 did not
+// reach t = 0.2 s within 70 CPU seconds (seed 0: the whole 1.2 s in 2.6), so there is no spread
+// to derive a gate from (docs/design.md, "Solid bodies").
+
 // In the comments: full = the full sweep's range over the counts gated; quick = the twelve quick
 // runs' range, with the median of the adaptive six; r = that range.
 constexpr Gate kGates[] = {
