@@ -14,7 +14,7 @@ namespace sph {
 namespace v1 {
 class Body;
 class Scene;
-}
+}  // namespace v1
 
 // A scene that cannot be used. The message names the field and what was wrong with it.
 class SceneError : public std::runtime_error {

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "codec.h"
-#include "sph.pb.h"
 #include "server_parameters.h"
+#include "sph.pb.h"
 #include "sph/parameters.h"
 #include "sph/simulation.h"
 #include "sph/surface_mesh.h"

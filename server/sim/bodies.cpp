@@ -274,10 +274,10 @@ Bodies::MassProperties Bodies::mass_properties(const BodyDesc& body) {
     case BodyShape::box: {
       const Eigen::Vector3d h = s * body.half_extents.cast<double>();
       out.volume = 8 * h.prod();
-      out.inertia.diagonal() = out.volume / 3 *
-                               Eigen::Vector3d(h.y() * h.y() + h.z() * h.z(),
-                                               h.x() * h.x() + h.z() * h.z(),
-                                               h.x() * h.x() + h.y() * h.y());
+      out.inertia.diagonal() =
+          out.volume / 3 *
+          Eigen::Vector3d(h.y() * h.y() + h.z() * h.z(), h.x() * h.x() + h.z() * h.z(),
+                          h.x() * h.x() + h.y() * h.y());
       break;
     }
     case BodyShape::sphere: {
@@ -312,8 +312,9 @@ Bodies::MassProperties Bodies::mass_properties(const BodyDesc& body) {
         const Eigen::Vector3d sum = a + b + c;
         out.volume += v;
         first += v * sum / 4;
-        second += v / 20 *
-                  (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+        second +=
+            v / 20 *
+            (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
       }
       out.centre = first / out.volume;
       // About the centre of mass: C - V c c^T; the inertia tensor is tr(C) 1 - C.
@@ -436,7 +437,8 @@ void Bodies::advance(float dt, const Container& before, const Container& after, 
     w += dt * (inverse * (torque - w.cross(inertia * w)));
     x += dt * v;
     const float turn = w.norm() * dt;
-    if (turn > 0) q = (Eigen::Quaternionf(Eigen::AngleAxisf(turn, w.normalized())) * q).normalized();
+    if (turn > 0)
+      q = (Eigen::Quaternionf(Eigen::AngleAxisf(turn, w.normalized())) * q).normalized();
     // Back into the box frame at the new angle.
     const Eigen::Matrix3f ra = ra_t.transpose();
     s.orientation = (after.orientation.conjugate() * q).normalized();
@@ -456,9 +458,9 @@ namespace {
 constexpr float kContactFriction = 0.4f;
 
 struct Penetration {
-  float depth = 0;                         // the deepest point's, m
-  Eigen::Vector3f point{0, 0, 0};          // the centroid of the points inside, box frame
-  Eigen::Vector3f normal{0, 0, 0};         // out of the other shape at the deepest point
+  float depth = 0;                  // the deepest point's, m
+  Eigen::Vector3f point{0, 0, 0};   // the centroid of the points inside, box frame
+  Eigen::Vector3f normal{0, 0, 0};  // out of the other shape at the deepest point
   int count = 0;
 };
 
@@ -699,11 +701,9 @@ void Bodies::set_velocity(std::uint32_t id, const Eigen::Vector3f& velocity,
   const std::size_t b = index_of(id);
   const std::string field = body_field(id);
   if (bodies_[b].state.desc.kind == BodyKind::fixed)
-    throw std::invalid_argument(field +
-                                " is static: it takes no velocity (a kinematic body does)");
+    throw std::invalid_argument(field + " is static: it takes no velocity (a kinematic body does)");
   if (!velocity.allFinite() || !angular_velocity.allFinite())
-    throw std::invalid_argument(field +
-                                ": velocity and angular velocity must be finite numbers");
+    throw std::invalid_argument(field + ": velocity and angular velocity must be finite numbers");
   bodies_[b].state.velocity = velocity;
   bodies_[b].state.angular_velocity = angular_velocity;
 }
@@ -723,8 +723,8 @@ Eigen::Vector3f Bodies::point_velocity(std::size_t b, const Eigen::Vector3f& x_b
 float Bodies::max_speed() const {
   float out = 0;
   for (const Body& b : bodies_)
-    out = std::max(out, b.state.velocity.norm() +
-                            b.state.angular_velocity.norm() * b.geometry.bound().norm());
+    out = std::max(
+        out, b.state.velocity.norm() + b.state.angular_velocity.norm() * b.geometry.bound().norm());
   return out;
 }
 
@@ -781,9 +781,9 @@ void Bodies::place(const Container& box, const Particles& fluid, float h) {
     const Eigen::Vector3f u = world_from_box_ * point_velocity(b, xbox);
     world_.push_back(x);
     world_velocity_.push_back(u + omega_.cross(x));
-    world_accel_.push_back(
-        omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
-        world_from_box_ * (bodies_[b].accel + s.angular_velocity.cross(s.angular_velocity.cross(r))));
+    world_accel_.push_back(omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
+                           world_from_box_ * (bodies_[b].accel + s.angular_velocity.cross(
+                                                                     s.angular_velocity.cross(r))));
     placed_.push_back(std::uint32_t(k));
   }
 }
@@ -794,7 +794,6 @@ void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   forces_[b].force += f;
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
-
 
 void Bodies::mueller_boundary(StageContext& ctx) {
   WallGhosts& gh = ctx.ghosts;

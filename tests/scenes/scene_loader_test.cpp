@@ -58,7 +58,8 @@ TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
 // run at a tenth of their particles: the floating box stays afloat in the turning tank, the
 // stirred sphere moves, and no fluid particle is ever inside a body.
 TEST(SceneFiles, ShippedMovingBodyScenesRun) {
-  auto tank = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/floating_box_rotating_tank.json");
+  auto tank =
+      sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/floating_box_rotating_tank.json");
   ASSERT_EQ(tank.bodies.size(), 1u);
   EXPECT_EQ(tank.bodies[0].kind, sph::BodyKind::dynamic);
   EXPECT_FLOAT_EQ(tank.bodies[0].density.value_or(0), 500.0f);

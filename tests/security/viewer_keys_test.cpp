@@ -75,7 +75,8 @@ TEST_F(ViewerWithKeys, SteeringKeyGetsLiveSliders) {
 
 TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
   ViewerSession session(settings("watch"));
-  run_until(session, [&] { return session.particles() != nullptr && session.sliders().has_state(); });
+  run_until(session,
+            [&] { return session.particles() != nullptr && session.sliders().has_state(); });
   ASSERT_NE(session.particles(), nullptr) << "a watch-only key must get frames";
   EXPECT_TRUE(session.sliders().read_only());
   // Someone with a steering key changes something: the published state reaches the watcher and

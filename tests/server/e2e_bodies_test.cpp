@@ -304,13 +304,7 @@ TEST(ServerBodies, EveryBadBodyInputGetsItsErrorAndSteppingContinues) {
   const auto after = client.get_state();
   ASSERT_TRUE(after.ok());
   EXPECT_EQ(after.state.revision(), before.state.revision());
-  net::Subscriber sub(ctx, server.pub());
-  sub.subscribe(net::kTopicParticles);
-  auto f1 = wait_for_frame(sub);
-  ASSERT_TRUE(f1);
-  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
-    return m.particles() && m.particles()->frame() > f1->particles()->frame();
-  })) << "the simulation stopped stepping";
+  EXPECT_TRUE(keeps_stepping(ctx, server.pub())) << "the simulation stopped stepping";
 }
 
 }  // namespace

@@ -225,13 +225,7 @@ TEST(ServerCommands, EveryBadInputGetsItsErrorAndSteppingContinues) {
     if (!stepped) std::this_thread::sleep_for(Millis(50));
   }
   EXPECT_TRUE(stepped) << "the simulation stopped stepping";
-  net::Subscriber sub(ctx, server.pub());
-  sub.subscribe(net::kTopicParticles);
-  auto f1 = wait_for_frame(sub);
-  ASSERT_TRUE(f1);
-  EXPECT_TRUE(wait_for(sub, [&](const net::Published& m) {
-    return m.particles() && m.particles()->frame() > f1->particles()->frame();
-  }));
+  EXPECT_TRUE(keeps_stepping(ctx, server.pub()));
 }
 
 // The state is published on changes only; a client that subscribes to it later (a relay, a

@@ -44,4 +44,14 @@ inline std::optional<net::Published> wait_for_frame(net::Subscriber& sub,
       sub, [](const net::Published& m) { return m.particles() != nullptr; }, timeout);
 }
 
+// Whether the server still steps: a particle frame later than the next one arrives.
+inline bool keeps_stepping(zmq::context_t& ctx, const std::string& pub) {
+  net::Subscriber sub(ctx, pub);
+  sub.subscribe(net::kTopicParticles);
+  const auto f1 = wait_for_frame(sub);
+  return f1 && wait_for(sub, [&](const net::Published& m) {
+           return m.particles() && m.particles()->frame() > f1->particles()->frame();
+         });
+}
+
 }  // namespace sph::test

@@ -28,8 +28,8 @@ bool verbose() {
 std::shared_ptr<const TriangleMesh> cube_mesh(float ox) {
   auto mesh = std::make_shared<TriangleMesh>();
   for (int c = 0; c < 8; ++c)
-    mesh->vertices.push_back({ox + (c & 1 ? 1.0f : -1.0f), c & 2 ? 1.0f : -1.0f,
-                              c & 4 ? 1.0f : -1.0f});
+    mesh->vertices.push_back(
+        {ox + (c & 1 ? 1.0f : -1.0f), c & 2 ? 1.0f : -1.0f, c & 4 ? 1.0f : -1.0f});
   // Two outward triangles per face.
   mesh->triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                      {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
@@ -146,14 +146,14 @@ struct FloatResult {
   double lowest = 1e9;     // the body's lowest point over the run, m
   double final_speed = 0;
   double final_lowest = 0;  // the body's lowest point at the end, m
-  int inside = 0;  // fluid particles inside the body, summed over the steps
+  int inside = 0;           // fluid particles inside the body, summed over the steps
 };
 
 // A body of the given density released into the tank with its bottom at the expected draft
 // plus `lift`: its draft (the free surface far from it less its lowest point) over the expected
 // one, averaged over the last third of the run.
-FloatResult float_body(Solver solver, const BodyDesc& body, double expected_draft,
-                       double seconds, int particles = 5000) {
+FloatResult float_body(Solver solver, const BodyDesc& body, double expected_draft, double seconds,
+                       int particles = 5000) {
   // The body's volume under a plane h above its lowest point (upright box, or sphere).
   const auto submerged = [&](double h) {
     if (body.shape == BodyShape::sphere) {
@@ -186,10 +186,10 @@ FloatResult float_body(Solver solver, const BodyDesc& body, double expected_draf
     out.lowest = std::min(out.lowest, low);
     const double draft = volume_level(sim, low, submerged) - low;
     if (verbose() && sim.frame() % 10 == 0)
-      std::printf("t %.2f draft %.4f (%.3f; top particles' level %.4f) y %.4f vy %.4f substeps %d\n",
-                  sim.time(), draft, draft / expected_draft, surface_level(sim, 0.12f) - low,
-                  sim.bodies()[0].position.y(),
-                  sim.bodies()[0].velocity.y(), st.substeps);
+      std::printf(
+          "t %.2f draft %.4f (%.3f; top particles' level %.4f) y %.4f vy %.4f substeps %d\n",
+          sim.time(), draft, draft / expected_draft, surface_level(sim, 0.12f) - low,
+          sim.bodies()[0].position.y(), sim.bodies()[0].velocity.y(), st.substeps);
     if (sim.time() > seconds * 2 / 3) {
       sum += draft;
       ++samples;
@@ -215,9 +215,9 @@ class Floating : public ::testing::TestWithParam<Solver> {};
 
 // Released with its bottom 0.04 m under the surface (the answer is 0.06 m), a box of 500 kg/m^3
 // settles with its draft at half its height, the level taken from the water's volume. DFSPH only:
-// measured 1.064-1.104 here (still settling at 0.8-1.2 s), held to 15%, not the 5%. Müller's
-// draft reads 0.90-1.31 by the two measures of sph-report's floating_box (its fluid's volume is
-// not N d^3), so it is reported there, not tested (docs/design.md, "Solid bodies").
+// measured 1.064-1.104 here (still settling at 0.8-1.2 s), held to 15%, not the 5%.
+// Müller's draft reads 0.90-1.31 by the two measures of sph-report's floating_box (its fluid's
+// volume is not N d^3), so it is reported there, not tested (docs/design.md, "Solid bodies").
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   const Solver solver = GetParam();
   const double expected = 0.5 * 0.12;
@@ -262,9 +262,10 @@ TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   const double r = sphere.radius;
   const FloatResult res = float_body(solver, sphere, 1.0, 1.2);
   const double fraction = cap_fraction(res.draft_ratio, r);
-  std::printf("%s: sphere 900 kg/m^3: draft %.4f m, submerged fraction %.4f (0.9), final speed "
-              "%.4f m/s\n",
-              solver_name(solver), res.draft_ratio, fraction, res.final_speed);
+  std::printf(
+      "%s: sphere 900 kg/m^3: draft %.4f m, submerged fraction %.4f (0.9), final speed "
+      "%.4f m/s\n",
+      solver_name(solver), res.draft_ratio, fraction, res.final_speed);
   EXPECT_EQ(res.inside, 0);
   EXPECT_NEAR(fraction, 0.9, 0.09);
   EXPECT_LT(res.final_speed, 0.05);
@@ -317,10 +318,11 @@ TEST_P(Momentum, FluidPlusBodyKeepTheirMomentumWithoutGravity) {
   }
   double fluid = 0;
   for (const auto& v : sim.particles().velocity) fluid += m * v.x();
-  std::printf("%s: momentum %.5f kg m/s at the start; the fluid took %.3f of it; largest drift "
-              "%.2e kg m/s (%.2e of it); the body at %.3f m/s\n",
-              solver_name(solver), start.x(), fluid / start.x(), drift, drift / start.norm(),
-              sim.bodies()[0].velocity.x());
+  std::printf(
+      "%s: momentum %.5f kg m/s at the start; the fluid took %.3f of it; largest drift "
+      "%.2e kg m/s (%.2e of it); the body at %.3f m/s\n",
+      solver_name(solver), start.x(), fluid / start.x(), drift, drift / start.norm(),
+      sim.bodies()[0].velocity.x());
   EXPECT_GT(fluid, 0.2 * start.x());  // the body did push the fluid
   // Float sums of 3000 particles: measured 6.6e-7 (Müller), 8.6e-8 (DFSPH) of the momentum.
   EXPECT_LT(drift, 1e-5 * start.norm());

@@ -18,8 +18,7 @@ const char* solver_name(Solver s) {
   return s == Solver::dfsph ? "dfsph" : "mueller2003";
 }
 
-BodyDesc sphere_at(const Eigen::Vector3f& at, float radius,
-                   BodyKind kind = BodyKind::fixed) {
+BodyDesc sphere_at(const Eigen::Vector3f& at, float radius, BodyKind kind = BodyKind::fixed) {
   BodyDesc b;
   b.shape = BodyShape::sphere;
   b.radius = radius;
@@ -99,38 +98,50 @@ TEST(BodyApi, BadValuesAreRefusedAndChangeNothing) {
   };
   const float nan = std::nanf("");
   EXPECT_NE(error_of([&] { sim.remove_body(99); }).find("99"), std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_pose(7, {0, 0, 0}, Eigen::Quaternionf::Identity()); })
-                .find("body 7"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_pose(7, {0, 0, 0}, Eigen::Quaternionf::Identity());
+            }).find("body 7"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_velocity(0, {0, 0, 0}, {0, 0, 0}); }).find("body 0"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_velocity(0, {0, 0, 0}, {0, 0, 0});
+            }).find("body 0"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_pose(1, {nan, 0, 0}, Eigen::Quaternionf::Identity()); })
-                .find("position"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_pose(1, {nan, 0, 0}, Eigen::Quaternionf::Identity());
+            }).find("position"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               sim.set_body_pose(1, {0, 0, 0}, Eigen::Quaternionf(nan, 0, 0, 0));
             }).find("orientation"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_pose(1, {0.23f, 0, 0}, Eigen::Quaternionf::Identity()); })
-                .find("outside the box"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_pose(1, {0.23f, 0, 0}, Eigen::Quaternionf::Identity());
+            }).find("outside the box"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_velocity(2, {0, nan, 0}, {0, 0, 0}); }).find("finite"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_velocity(2, {0, nan, 0}, {0, 0, 0});
+            }).find("finite"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               sim.set_body_velocity(2, {0, 0, 0}, {0, 0, std::numeric_limits<float>::infinity()});
             }).find("finite"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.set_body_velocity(1, {1, 0, 0}, {0, 0, 0}); }).find("static"),
+  EXPECT_NE(error_of([&] {
+              sim.set_body_velocity(1, {1, 0, 0}, {0, 0, 0});
+            }).find("static"),
             std::string::npos);
   for (const float density : {0.0f, -500.0f, nan}) {
     BodyDesc b = sphere_at({0, 0.1f, 0}, 0.03f);
     b.density = density;
     EXPECT_NE(error_of([&] { sim.add_body(b); }).find("density"), std::string::npos) << density;
   }
-  EXPECT_NE(error_of([&] { sim.add_body(sphere_at({0, 0.1f, 0}, 0)); }).find("radius"),
+  EXPECT_NE(error_of([&] {
+              sim.add_body(sphere_at({0, 0.1f, 0}, 0));
+            }).find("radius"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { sim.add_body(sphere_at({0, 0.19f, 0}, 0.03f)); })
-                .find("outside the box"),
+  EXPECT_NE(error_of([&] {
+              sim.add_body(sphere_at({0, 0.19f, 0}, 0.03f));
+            }).find("outside the box"),
             std::string::npos);
   BodyDesc b = sphere_at({0, 0.1f, 0}, 0.03f, BodyKind::kinematic);
   b.velocity = {nan, 0, 0};
@@ -181,8 +192,8 @@ TEST_P(BodyMoves, AddedAndTeleportedBodiesLeaveNoFluidInside) {
     ASSERT_EQ(s.body_inside, 0) << "step " << i;
     ASSERT_EQ(s.particles_outside, 0);
   }
-  std::printf("%s: %d removed by the add, %d pushed out by the teleport\n",
-              solver_name(GetParam()), expected, covered);
+  std::printf("%s: %d removed by the add, %d pushed out by the teleport\n", solver_name(GetParam()),
+              expected, covered);
 }
 
 // A kinematic sphere dragged at 1.5 m/s through the pool: after every step no fluid particle is
@@ -220,10 +231,11 @@ TEST_P(BodyMoves, KinematicSphereDraggedFastThroughThePool) {
   ASSERT_GT(ahead, 3);
   ahead_speed /= ahead;
   const double displaced = rho0 * 4.18879 * r * r * r;
-  std::printf("%s: %d steps, density error max %.3f, fluid momentum %.3f kg m/s (%.2f of the "
-              "displaced water's at the sphere's speed), fluid ahead at %.2f m/s\n",
-              solver_name(solver), steps, density_max, momentum, momentum / (displaced * speed),
-              ahead_speed);
+  std::printf(
+      "%s: %d steps, density error max %.3f, fluid momentum %.3f kg m/s (%.2f of the "
+      "displaced water's at the sphere's speed), fluid ahead at %.2f m/s\n",
+      solver_name(solver), steps, density_max, momentum, momentum / (displaced * speed),
+      ahead_speed);
   EXPECT_GT(momentum, 0.3 * displaced * speed);
   EXPECT_GT(ahead_speed, 0.3 * speed);
   EXPECT_LT(density_max, 0.1);  // measured 0.015 (Müller), 0.022 (DFSPH)

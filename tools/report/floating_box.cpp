@@ -113,7 +113,8 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
 
   RunMonitor run(sim);
   run.check();
-  double sum = 0, sum2 = 0, surface_sum = 0, lowest = std::numeric_limits<double>::infinity(), speed_max = 0;
+  double sum = 0, sum2 = 0, surface_sum = 0, lowest = std::numeric_limits<double>::infinity(),
+         speed_max = 0;
   long samples = 0;
   int inside = 0;
   double next_report = 0.2;

@@ -205,7 +205,8 @@ std::vector<std::string> setup_lines(const Plan& plan) {
     s << "floating box: a dynamic box of " << 2 * c.half_size << " m and " << c.density
       << " kg/m^3 (docs/design.md, \"Solid bodies\") released " << c.lift
       << " of its expected draft too high into still water " << c.depth << " m deep in a tank "
-      << c.tank_width << " m square; table defaults except sigma = 0; draft = the water's still "
+      << c.tank_width
+      << " m square; table defaults except sigma = 0; draft = the water's still "
          "level from its volume (N d^3 and the box's submerged part) less the box's lowest "
          "corner, averaged from t = "
       << c.settle_time << " to " << c.end_time

@@ -127,15 +127,15 @@ struct FloatingBoxConfig {
   int particles = 5000;
   unsigned perturb_seed = 0;  // perturb_positions after seeding
   DtPolicy policy = DtPolicy::adaptive;
-  double solver = 0;            // the parameter `solver`: 0 mueller2003, 1 dfsph
-  double tank_width = 0.4;      // m, square
-  double depth = 0.25;          // still water, m (the tank twice as high)
-  double half_size = 0.06;      // the box's half edge, m
-  double density = 500;         // rho_b, kg/m^3
-  double rest_density = 1000;   // rho0
-  double lift = 0.3;            // released this fraction of the expected draft too high
-  double settle_time = 0.8;     // s
-  double end_time = 1.2;        // s
+  double solver = 0;           // the parameter `solver`: 0 mueller2003, 1 dfsph
+  double tank_width = 0.4;     // m, square
+  double depth = 0.25;         // still water, m (the tank twice as high)
+  double half_size = 0.06;     // the box's half edge, m
+  double density = 500;        // rho_b, kg/m^3
+  double rest_density = 1000;  // rho0
+  double lift = 0.3;           // released this fraction of the expected draft too high
+  double settle_time = 0.8;    // s
+  double end_time = 1.2;       // s
 };
 CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progress);
 

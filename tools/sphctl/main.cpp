@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "client.h"
+#include "codec.h"
 #include "commands.h"
 #include "security_cli.h"
-#include "codec.h"
 #include "sphctl_print.h"
 #include "sphctl_record.h"
 #include "topics.h"
@@ -83,8 +83,7 @@ void resolve_choices(const Assignments& in, const sph::v1::State& state,
       }
       known += (known.empty() ? "" : ", ") + p->choices(i);
     }
-    if (!known.empty())
-      throw UsageError("set " + name + "=" + text + ": not one of " + known);
+    if (!known.empty()) throw UsageError("set " + name + "=" + text + ": not one of " + known);
   }
 }
 
@@ -285,12 +284,14 @@ int main(int argc, char** argv) {
   sphctl::RecordOptions ro;
   double record_limit_mb = 0;
   auto* record_cmd = app.add_subcommand(
-      "record", "write what the server publishes to FILE (docs/recording.md) until --seconds "
-                "pass or SIGINT");
+      "record",
+      "write what the server publishes to FILE (docs/recording.md) until --seconds "
+      "pass or SIGINT");
   record_cmd->add_option("FILE", ro.file, "recording to write")->required();
   record_cmd->add_option("--seconds", ro.seconds, "stop after this long (0: on SIGINT)")
       ->check(CLI::NonNegativeNumber);
-  record_cmd->add_flag("--mesh", ro.mesh, "record surface meshes too (the server then builds them)");
+  record_cmd->add_flag("--mesh", ro.mesh,
+                       "record surface meshes too (the server then builds them)");
   record_cmd->add_option("--zstd", ro.writer.zstd_level, "zstd level for the messages (0: off)")
       ->check(CLI::Range(0, 19));
   record_cmd->add_option("--limit", record_limit_mb, "end before the file passes this many MB")
