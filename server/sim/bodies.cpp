@@ -997,75 +997,139 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
   }
 }
 
+namespace {
+
+// Rounds of the projection per particle (Bodies::enforce): a particle put out of one body may be
+// put into another touching it, and is put out of that one in the next round.
+constexpr int kProjectionRounds = 3;
+
+}  // namespace
+
 Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdiff_t only) {
   const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
-  const float margin = box.margin, e = box.restitution;
+  const float margin = box.margin;
+  const float e = box.restitution;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const std::size_t count = bodies_.size();
+  const auto local_of = [&](std::size_t b, const Eigen::Vector3f& xbox) {
+    const Pose& pose = bodies_[b].pose;
+    return Eigen::Vector3f(pose.rotation.transpose() * (xbox - pose.position));
+  };
+  const auto box_of = [&](std::size_t b, const Eigen::Vector3f& local) {
+    const Pose& pose = bodies_[b].pose;
+    return Eigen::Vector3f(pose.position + pose.rotation * local);
+  };
+  const auto in_container = [&](const Eigen::Vector3f& xbox) {
+    return (xbox.cwiseAbs().array() <= (box.half_size.array() - margin)).all();
+  };
+  // The signed distance to body b, or +infinity beyond its bounding box (and the margin).
+  const auto distance_to = [&](std::size_t b, const Eigen::Vector3f& xbox) {
+    const Eigen::Vector3f local = local_of(b, xbox);
+    const BodyGeometry& g = bodies_[b].geometry;
+    if ((local.cwiseAbs().array() > g.bound().array() + margin).any())
+      return std::numeric_limits<float>::infinity();
+    return g.distance(local);
+  };
+  // The signed distance to the union of the bodies: outside all of them when >= 0.
+  const auto union_distance = [&](const Eigen::Vector3f& xbox) {
+    float out = std::numeric_limits<float>::infinity();
+    for (std::size_t b = 0; b < count; ++b) out = std::min(out, distance_to(b, xbox));
+    return out;
+  };
+  // Out of body b alone, from `local` (its frame) at distance s < margin: onto the surface plus
+  // the margin along the normal, by secant steps on the distance (a mesh's interpolated distance
+  // grows more slowly than 1 across a face near its edges and corners: one step along the normal
+  // fell short there). Returns the new point (body frame) and the normal there; false when that
+  // does not lead out of the body into the container (then escape() below).
+  const auto out_of = [&](std::size_t b, const Eigen::Vector3f& local, float s,
+                          Eigen::Vector3f& moved, Eigen::Vector3f& normal_local) {
+    const BodyGeometry& g = bodies_[b].geometry;
+    normal_local = g.normal(local);
+    moved = local;
+    float sd = s, slope = 1;
+    for (int it = 0; it < 16 && sd < margin; ++it) {
+      const Eigen::Vector3f dir = it == 0 ? normal_local : g.normal(moved);
+      const float step = (margin - sd) / slope;
+      moved += step * dir;
+      const float next = g.distance(moved);
+      slope = std::clamp((next - sd) / step, 0.1f, 1.0f);
+      sd = next;
+      if (sd >= 0 && it > 0) break;
+    }
+    return sd >= 0 && in_container(box_of(b, moved));
+  };
+  // Out of every body at once, from xbox (box frame) inside at least one: a particle caught
+  // between two touching bodies, which each put it into the other, or between a body and a wall
+  // (in the corner under a box on the floor the nearest way out leads through the floor). Along
+  // the box's axes, the axes of the bodies it is in and their normals there, to the nearest
+  // point outside all the bodies and inside the container. Marched by the union's distance (at least a twentieth of a
+  // spacing, so a thin layer of contact is crossed in a few steps), then bisected back to the
+  // first point outside.
+  const auto escape = [&](const Eigen::Vector3f& xbox, Eigen::Vector3f& out) {
+    std::vector<Eigen::Vector3f> dirs;
+    float reach = depth_;
+    for (int a = 0; a < 6; ++a) {
+      Eigen::Vector3f dir = Eigen::Vector3f::Zero();
+      dir[a / 2] = a % 2 ? 1.0f : -1.0f;
+      dirs.push_back(dir);
+    }
+    for (std::size_t b = 0; b < count; ++b) {
+      if (!(distance_to(b, xbox) < margin)) continue;
+      const Pose& pose = bodies_[b].pose;
+      for (int a = 0; a < 3; ++a) {
+        dirs.push_back(pose.rotation.col(a));
+        dirs.push_back(-pose.rotation.col(a));
+      }
+      const Eigen::Vector3f normal = pose.rotation * bodies_[b].geometry.normal(local_of(b, xbox));
+      dirs.push_back(normal);
+      dirs.push_back(-normal);
+      reach += 2 * bodies_[b].geometry.bound().norm();
+    }
+    const float least = 0.05f * cell_.minCoeff();
+    float best = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector3f& dir : dirs) {
+      float before = 0, t = 0;
+      bool found = false;
+      for (int it = 0; it < 256 && t < std::min(best, reach); ++it) {
+        const Eigen::Vector3f p = xbox + t * dir;
+        const float d = union_distance(p);
+        if (d >= margin && in_container(p)) {
+          found = true;
+          break;
+        }
+        before = t;
+        t += std::max(std::abs(d), least);
+      }
+      if (!found || t >= best) continue;
+      for (int it = 0; it < 12; ++it) {
+        const float mid = 0.5f * (before + t);
+        const Eigen::Vector3f p = xbox + mid * dir;
+        if (union_distance(p) >= margin && in_container(p))
+          t = mid;
+        else
+          before = mid;
+      }
+      best = t;
+      out = xbox + t * dir;
+    }
+    return best < std::numeric_limits<float>::infinity();
+  };
   int corrected = 0;
   float deepest = 0;
 #pragma omp parallel for schedule(static) reduction(+ : corrected) reduction(max : deepest) \
     if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f xbox = box_from_world * ps.position[i];
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      if (only >= 0 && std::ptrdiff_t(b) != only) continue;
-      const Pose& pose = bodies_[b].pose;
-      Eigen::Vector3f local = pose.rotation.transpose() * (xbox - pose.position);
-      const BodyGeometry& g = bodies_[b].geometry;
-      if ((local.cwiseAbs().array() > g.bound().array() + margin).any()) continue;
-      const float s = g.distance(local);
-      if (s >= margin) continue;
-      if (s < 0) {
-        ++corrected;
-        deepest = std::max(deepest, -s);
-      }
-      // Onto the surface along the normal, then the velocity relative to the body (its own
-      // motion, turned with the box: omega x r) loses its inward normal part, scaled by the
-      // restitution.
-      Eigen::Vector3f normal_local = g.normal(local);
-      Eigen::Vector3f moved = local + (margin - s) * normal_local;
-      // The mesh's interpolated distance is not exactly a distance: a few more steps.
-      for (int it = 0; it < 4; ++it) {
-        const float sd = g.distance(moved);
-        if (sd >= 0) break;
-        moved += (margin - sd) * g.normal(moved);
-      }
-      // A body against a wall: the nearest way out may lead through the wall (a particle in the
-      // corner under a box on the floor). Then the shortest way out along the body's axes that
-      // ends inside the container.
-      const auto in_container = [&](const Eigen::Vector3f& l) {
-        return ((pose.position + pose.rotation * l).cwiseAbs().array() <=
-                (box.half_size.array() - margin))
-            .all();
-      };
-      if (!in_container(moved)) {
-        float best = std::numeric_limits<float>::infinity();
-        for (int a = 0; a < 6; ++a) {
-          Eigen::Vector3f dir = Eigen::Vector3f::Zero();
-          dir[a / 2] = a % 2 ? 1.0f : -1.0f;
-          // Sphere tracing: inside, -distance never oversteps the surface.
-          float t = 0;
-          for (int it = 0; it < 64; ++it) {
-            const float sd = g.distance(local + t * dir);
-            if (sd >= margin) break;
-            t += std::max(margin - sd, margin);
-          }
-          const Eigen::Vector3f candidate = local + t * dir;
-          if (t < best && g.distance(candidate) >= 0 && in_container(candidate)) {
-            best = t;
-            moved = candidate;
-            normal_local = dir;
-          }
-        }
-      }
-      local = moved;
-      const Eigen::Vector3f x = world_from_box * (pose.position + pose.rotation * local);
-      const Eigen::Vector3f normal = world_from_box * (pose.rotation * normal_local);
-      const Eigen::Vector3f wall =
-          omega.cross(x) +
-          world_from_box * point_velocity(b, pose.position + pose.rotation * local);
+    // The velocity relative to body b at the particle (its own motion, turned with the box:
+    // omega x r) loses its inward normal part (normal_box, box frame), scaled by the restitution;
+    // the fluid's change of momentum, m (v' - v) per unit particle mass, is taken from a dynamic
+    // body (apply_impulses scales by the particle mass).
+    const auto reflect = [&](std::size_t b, const Eigen::Vector3f& xbox,
+                             const Eigen::Vector3f& normal_box) {
+      const Eigen::Vector3f x = world_from_box * xbox;
+      const Eigen::Vector3f normal = world_from_box * normal_box;
+      const Eigen::Vector3f wall = omega.cross(x) + world_from_box * point_velocity(b, xbox);
       Eigen::Vector3f u = ps.velocity[i] - wall;
       const float un = u.dot(normal);
       if (un < 0) u -= (1 + e) * un * normal;
@@ -1073,17 +1137,50 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
       const Eigen::Vector3f before = ps.velocity[i];
       ps.velocity[i] = u + wall;
       if (bodies_[b].state.desc.kind == BodyKind::dynamic) {
-        // The fluid's change of momentum, m (v' - v) per unit particle mass, taken from the
-        // body (advance scales by the particle mass: mass_of_fluid_).
         const Eigen::Vector3f dp = ps.velocity[i] - before;
-        const Eigen::Vector3f arm = x - world_from_box * pose.position;
+        const Eigen::Vector3f arm = x - world_from_box * bodies_[b].pose.position;
 #pragma omp critical(sph_body_impulse)
         {
           bodies_[b].impulse -= dp;
           bodies_[b].angular_impulse -= arm.cross(dp);
         }
       }
+    };
+    Eigen::Vector3f xbox = box_from_world * ps.position[i];
+    bool touched = false, was_inside = false;
+    for (int round = 0; round < kProjectionRounds; ++round) {
+      bool moved_any = false;
+      for (std::size_t b = 0; b < count; ++b) {
+        // set_body_pose's projection starts from the body moved, then takes in every body.
+        if (only >= 0 && !touched && std::ptrdiff_t(b) != only) continue;
+        const float s = distance_to(b, xbox);
+        if (!(s < margin)) continue;
+        if (s < 0) {
+          was_inside = true;
+          deepest = std::max(deepest, -s);
+        }
+        Eigen::Vector3f moved, normal_local;
+        touched = true;
+        if (!out_of(b, local_of(b, xbox), s, moved, normal_local)) continue;
+        xbox = box_of(b, moved);
+        reflect(b, xbox, bodies_[b].pose.rotation * normal_local);
+        moved_any = true;
+      }
+      if (!moved_any) break;
     }
+    if (touched && union_distance(xbox) < 0) {
+      Eigen::Vector3f out;
+      if (escape(xbox, out)) {
+        xbox = out;
+        ps.position[i] = world_from_box * xbox;
+        // Against every body it now touches.
+        for (std::size_t b = 0; b < count; ++b)
+          if (distance_to(b, xbox) < 2 * margin + 1e-6f * half_box_.maxCoeff())
+            reflect(b, xbox,
+                    bodies_[b].pose.rotation * bodies_[b].geometry.normal(local_of(b, xbox)));
+      }
+    }
+    corrected += int(was_inside);
   }
   return {corrected, deepest};
 }

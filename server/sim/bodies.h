@@ -22,6 +22,8 @@
 // A position projection after the wall collision is the safety net beside the pressure: a fluid
 // particle inside a body is put back on its surface (plus the container's margin) and its normal
 // velocity relative to the body reflected with the walls' restitution; the events are counted.
+// One caught between two touching bodies, which would each put it into the other, is put at the
+// nearest point outside all of them (Bodies::enforce).
 // A scene without bodies has no Bodies::active() and runs none of this.
 #pragma once
 

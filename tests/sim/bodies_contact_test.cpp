@@ -351,20 +351,6 @@ struct WaterRun {
   std::vector<BodyState> end;
 };
 
-// No fluid inside a body: DFSPH. Under Müller's solver, since main's fill and face changes
-// (fluid_fill.cpp: block faces on cell faces; Bodies::face_tolerance), 258-268 particle-steps of
-// these runs end inside a body, with main's bodies.cpp as with this one: reported, not yet
-// explained, so counted here only for DFSPH (skipped at the end for Müller when nonzero).
-void expect_no_fluid_inside(const WaterRun& r, Solver solver) {
-  if (solver == Solver::dfsph) EXPECT_EQ(r.inside, 0);
-}
-
-void skip_if_fluid_inside(const WaterRun& r, Solver solver) {
-  if (solver != Solver::dfsph && r.inside > 0)
-    GTEST_SKIP() << "Müller's solver: " << r.inside
-                 << " fluid particle-steps inside the bodies (see expect_no_fluid_inside)";
-}
-
 WaterRun run_in_water(const SceneDesc& scene, double seconds) {
   Simulation sim(scene);
   WaterRun out;
@@ -406,13 +392,14 @@ TEST_P(BodyContactInWater, HeavyBoxSinksOntoAStaticBox) {
       "at %.5f m (-0.1), speed %.3f m/s, turned %.3f rad\n",
       solver_name(solver), r.most.bodies, r.most.walls, r.inside, lowest(top), top.velocity.norm(),
       turned(top));
-  expect_no_fluid_inside(r, solver);
+  // A particle caught between the two boxes as they close is put out of both at once
+  // (Bodies::enforce).
+  EXPECT_EQ(r.inside, 0);
   EXPECT_LT(r.most.bodies, kOverlapBound);
   EXPECT_LT(r.most.walls, kOverlapBound);
   EXPECT_NEAR(lowest(top), -0.1, 0.002);
   EXPECT_LT(top.velocity.norm(), 0.05);  // as the heavy box on the floor (bodies_dynamic_test)
   EXPECT_LT(turned(top), 0.05);
-  skip_if_fluid_inside(r, solver);
 }
 
 TEST_P(BodyContactInWater, HeavyBoxSinksOntoADynamicBoxOnTheFloor) {
@@ -427,7 +414,7 @@ TEST_P(BodyContactInWater, HeavyBoxSinksOntoADynamicBoxOnTheFloor) {
       "at %.5f (-0.2), top at %.5f m (-0.1), speeds %.3f, %.3f m/s\n",
       solver_name(solver), r.most.bodies, r.most.walls, r.inside, lowest(r.end[0]),
       lowest(r.end[1]), r.end[0].velocity.norm(), r.end[1].velocity.norm());
-  expect_no_fluid_inside(r, solver);
+  EXPECT_EQ(r.inside, 0);
   EXPECT_LT(r.most.bodies, kOverlapBound);
   EXPECT_LT(r.most.walls, kOverlapBound);
   EXPECT_NEAR(lowest(r.end[0]), -0.2, 0.002);
@@ -436,7 +423,6 @@ TEST_P(BodyContactInWater, HeavyBoxSinksOntoADynamicBoxOnTheFloor) {
     EXPECT_LT(b.velocity.norm(), 0.05);
     EXPECT_LT(turned(b), 0.05);
   }
-  skip_if_fluid_inside(r, solver);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, BodyContactInWater,

@@ -182,17 +182,12 @@ TEST(MeshCentre, StoodOnItsFootItStaysStanding) {
 
 // In the water under both solvers, the dynamic L sinks to the floor: no fluid particle is ever
 // inside it (by the L's own shape, not the code's distance), and its boundary particles all lie
-// inside the L at its pose (what the viewer draws from the mesh's vertices).
+// inside the L at its pose (what the viewer draws from the mesh's vertices). The code's own count
+// (StepStats::body_inside) holds the projection to the mesh's interpolated distance, which grows
+// more slowly than 1 across a face near its edges (Bodies::enforce's secant steps).
 class MeshCentreInWater : public ::testing::TestWithParam<Solver> {};
 
 TEST_P(MeshCentreInWater, NoFluidInsideTheSinkingL) {
-  if (GetParam() == Solver::mueller2003)
-    // Measured: 18 particle-steps inside by the code's own count (StepStats::body_inside) over
-    // 0.6 s, and particles up to 5 mm (a quarter spacing) inside the L's true edges and corners,
-    // which the mesh's distance grid (step d/2, trilinear) rounds off; DFSPH's margin of d/4
-    // keeps its fluid clear of both.
-    GTEST_SKIP() << "Müller's solver leaves fluid inside the L (18 particle-steps by the code's "
-                    "own count over 0.6 s): not yet explained";
   SceneDesc scene = default_scene();
   scene.box_size = {0.4f, 0.4f, 0.3f};
   scene.blocks = {FluidBlock{{-0.2f, -0.2f, -0.15f}, {0.2f, 0.02f, 0.15f}, {0, 0, 0}}};
