@@ -1009,7 +1009,15 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
   const Eigen::Matrix3f world_from_box = box.orientation.toRotationMatrix();
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
-  const float margin = box.margin;
+  // A particle is put this far outside a body: the walls' least margin (container.h), 1e-4 h,
+  // under both solvers. DFSPH's walls keep d/4 for their mirror images (Simulation::container);
+  // a body's boundary particles are no images, and the fluid lattice puts its first layer
+  // anywhere from 0.01 d (Bodies::face_tolerance) to d off a face: a margin of d/4 would move the
+  // particles nearer than that at the first sub-step, a density error of 8% beside the face that
+  // the density solve answers by throwing the water, and a body in it, upwards
+  // (Floating.HeavyBoxReleasedAtRestNeverRises).
+  const float margin =
+      std::min(box.margin, std::max(1e-4f * depth_, 1e-6f * half_box_.maxCoeff()));
   const float e = box.restitution;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   const std::size_t count = bodies_.size();
@@ -1021,8 +1029,9 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
     const Pose& pose = bodies_[b].pose;
     return Eigen::Vector3f(pose.position + pose.rotation * local);
   };
+  // Where the walls' collision leaves a particle (enforce_container): within the walls' margin.
   const auto in_container = [&](const Eigen::Vector3f& xbox) {
-    return (xbox.cwiseAbs().array() <= (box.half_size.array() - margin)).all();
+    return (xbox.cwiseAbs().array() <= (box.half_size.array() - box.margin)).all();
   };
   // The signed distance to body b, or +infinity beyond its bounding box (and the margin).
   const auto distance_to = [&](std::size_t b, const Eigen::Vector3f& xbox) {

@@ -215,6 +215,49 @@ TEST_P(Floating, HeavyBoxSinksAndRestsOnTheFloor) {
   EXPECT_LT(r.final_speed, 0.05);
 }
 
+// A cube of 2500 kg/m^3 released at rest under the surface (its top 0.06 m under it, its bottom
+// 0.12 m over the floor): denser than water, it accelerates downwards from the start, at
+// g (rho_b - rho0) / (rho_b + C rho0) with C the added-mass coefficient (about 0.7 for a cube),
+// and never rises. The fluid's own start carries it a little under DFSPH: the water falls freely
+// until its compression reaches the solver's tolerance and the floor then stops it, the cube
+// with it (measured: a rise of 0.016 d). Held to a twentieth of the spacing over the first 0.05 s
+// at a step of 0.25 ms. In this tank the fluid lattice's first layer beside the face x = 0.03 m
+// lies 2.1 mm (0.1 d) off it: a projection margin wider than that moves those particles at the
+// first sub-step (Bodies::enforce).
+TEST_P(Floating, HeavyBoxReleasedAtRestNeverRises) {
+  const Solver solver = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.3f, 0.4f, 0.3f};
+  scene.blocks = {FluidBlock{{-0.15f, -0.2f, -0.15f}, {0.15f, 0.06f, 0.15f}, {0, 0, 0}}};
+  scene.params.particle_count = 2500;
+  scene.params.solver = double(solver);
+  scene.params.time_step = 0.00025;
+  BodyDesc box = floating_box(2500, 0);
+  box.half_extents = {0.04f, 0.04f, 0.04f};
+  box.position = {-0.01f, -0.04f, 0};
+  scene.bodies = {box};
+  Simulation sim(scene);
+  const double d = sim.spacing();
+  const double y0 = sim.bodies()[0].position.y();
+  double rise = 0, upward = 0;
+  int inside = 0;
+  while (sim.time() < 0.05) {
+    inside += sim.step().body_inside;
+    const BodyState s = sim.bodies()[0];
+    rise = std::max(rise, double(s.position.y()) - y0);
+    upward = std::max(upward, double(s.velocity.y()));
+    if (verbose())
+      std::printf("t %.5f rise %+.3e m vy %+.4f m/s\n", sim.time(), s.position.y() - y0,
+                  s.velocity.y());
+  }
+  std::printf("%s: cube of 2500 kg/m^3 released at rest: largest rise %.2e m (%.3f d), largest "
+              "upward speed %.4f m/s, at 0.05 s %.4f m/s\n",
+              solver_name(solver), rise, rise / d, upward, sim.bodies()[0].velocity.y());
+  EXPECT_EQ(inside, 0);
+  EXPECT_LT(rise, 0.05 * d);
+  EXPECT_LT(sim.bodies()[0].velocity.y(), 0);  // sinking by then
+}
+
 // The volume of a sphere of radius r below the plane at height h above its lowest point.
 double cap_fraction(double h, double r) {
   h = std::clamp(h, 0.0, 2 * r);
