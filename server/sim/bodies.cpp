@@ -452,19 +452,20 @@ void Bodies::advance(float dt, const Container& before, const Container& after, 
     body.accel = ra.transpose() * accel;
     set_pose_from_state(body);
   }
-  // The contacts once every body has moved: passes over all of them (Gauss-Seidel), each body
-  // against the walls and every other, so that one body's push on another (a box on a box on
-  // the floor pushes the lower one into the floor) is taken up by the next pass; then a last pass
-  // from the lowest body up in which each treats the dynamic bodies below it as fixed (shock
-  // propagation: Guendelman, Bridson & Fedkiw 2003, "Nonconvex rigid bodies with stacking", ACM
-  // Trans. Graph. 22(3)), so a stack settles instead of rocking and creeping
-  // (BodyContact.TwoDynamicBoxesStackOnTheFloor).
+  // The contacts once every body has moved. Positions: passes over all of them (Gauss-Seidel),
+  // each body against the walls and every other, so that one body's push on another (a box on a
+  // box on the floor pushes the lower one into the floor) is taken up by the next pass; then a
+  // last pass from the lowest body up in which each treats the dynamic bodies below it as fixed
+  // (shock propagation: Guendelman, Bridson & Fedkiw 2003, "Nonconvex rigid bodies with
+  // stacking", ACM Trans. Graph. 22(3)). Velocities: contact_velocities() over every touching
+  // pair at once (BodyContact.TwoDynamicBoxesStackOnTheFloorAndRest,
+  // BodyContact.OffCentreStackComesToRest).
   std::vector<std::size_t> order;
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     if (bodies_[b].state.desc.kind == BodyKind::dynamic) order.push_back(b);
   if (order.empty()) return;
   for (int pass = 0; pass < kContactPasses; ++pass)
-    for (const std::size_t b : order) contacts(b, dt, gravity, after.restitution, {});
+    for (const std::size_t b : order) separate(b, {});
   // Heights along the world's up (gravity's -y) in the box frame at the new angle.
   const Eigen::Vector3f up = ra_t * Eigen::Vector3f(0, 1, 0);
   const auto height = [&](std::size_t b) {
@@ -474,103 +475,71 @@ void Bodies::advance(float dt, const Container& before, const Container& after, 
                    [&](std::size_t a, std::size_t b) { return height(a) < height(b); });
   std::vector<char> fixed(bodies_.size(), 0);
   for (const std::size_t b : order) {
-    contacts(b, dt, gravity, after.restitution, fixed);
+    separate(b, fixed);
     fixed[b] = 1;
   }
+  contact_velocities(dt, gravity, after.restitution);
 }
 
 namespace {
 
 // The friction coefficient of the bodies' contacts (Coulomb), against the walls and each other.
 constexpr float kContactFriction = 0.4f;
+// Iterations of the contacts' sequential impulses per sub-step (Bodies::contact_velocities).
+constexpr int kContactIterations = 40;
+// The wall a contact is against, in ContactPoint::other: 6 of them, after the bodies.
+constexpr std::uint32_t kNoBody = 0xffffffffu;
 
 struct Penetration {
   float depth = 0;                  // the deepest point's, m
-  Eigen::Vector3f point{0, 0, 0};   // the centroid of the points inside, box frame
   Eigen::Vector3f normal{0, 0, 0};  // out of the other shape at the deepest point
   int count = 0;
 };
 
+// One contact point of a pair: a surface point of one body on or near the other (or a wall).
+struct ContactPoint {
+  std::uint32_t body = 0, other = kNoBody;  // other: a body, or kNoBody for a wall
+  std::uint64_t key = 0;
+  Eigen::Vector3f point{0, 0, 0};   // box frame
+  Eigen::Vector3f normal{0, 0, 0};  // pushes `body` out of `other`
+  float gap = 0;                    // > 0 apart, < 0 inside, m
+  float target = 0;                 // the least normal relative velocity after the solve, m/s
+  float mass_normal = 0;            // 1 / (n . K n), K the pair's inverse mass at the point
+  float normal_impulse = 0;
+  Eigen::Vector3f tangent_impulse{0, 0, 0};
+};
+
 }  // namespace
 
-void Bodies::contacts(std::size_t b, float dt, float gravity, float restitution,
-                      std::span<const char> fixed) {
+void Bodies::separate(std::size_t b, std::span<const char> fixed) {
   Body& body = bodies_[b];
   BodyState& s = body.state;
-  // The impulse P at the box-frame point c on body (and -P on other, when it is dynamic).
-  const auto inverse_inertia_box = [](const Body& x) {
-    const Eigen::Matrix3f r = x.pose.rotation;
-    return Eigen::Matrix3f(r * x.inverse_inertia * r.transpose());
-  };
-  const auto centre_of = [](const Body& x) {
-    return Eigen::Vector3f(x.pose.position + x.pose.rotation * x.centre);
-  };
-  const auto velocity_at = [&](const Body& x, const Eigen::Vector3f& c) {
-    return Eigen::Vector3f(x.state.velocity + x.state.angular_velocity.cross(c - x.pose.position));
-  };
-  const auto push = [&](Body& x, const Eigen::Vector3f& c, const Eigen::Vector3f& p) {
-    const Eigen::Vector3f centre = centre_of(x);
-    const Eigen::Vector3f dw = inverse_inertia_box(x) * (c - centre).cross(p);
-    // The origin's velocity: v_origin = v_centre + w x (origin - centre).
-    x.state.velocity += p / x.mass + dw.cross(x.pose.position - centre);
-    x.state.angular_velocity += dw;
-  };
-  // Normal velocity below this counts as resting: no bounce (gravity adds g dt each sub-step).
-  const float resting = 4 * gravity * dt;
   const auto resolve = [&](Body* other, const Penetration& pen) {
-    const Eigen::Vector3f n = pen.normal, c = pen.point;
-    // Positions first: body (and other, by the inverse masses) moved apart to touching.
-    // A dynamic other counts as fixed where `fixed` says so (the bottom-up pass).
+    // Body (and other, by the inverse masses) moved apart to touching. A dynamic other counts as
+    // fixed where `fixed` says so (the bottom-up pass).
     const bool other_dynamic = other && other->state.desc.kind == BodyKind::dynamic &&
                                !(std::size_t(other - bodies_.data()) < fixed.size() &&
                                  fixed[std::size_t(other - bodies_.data())]);
     const float share = other_dynamic ? other->mass / (body.mass + other->mass) : 1.0f;
-    s.position += share * pen.depth * n;
+    s.position += share * pen.depth * pen.normal;
     set_pose_from_state(body);
     if (other_dynamic) {
-      other->state.position -= (1 - share) * pen.depth * n;
+      other->state.position -= (1 - share) * pen.depth * pen.normal;
       set_pose_from_state(*other);
     }
-    Eigen::Vector3f u = velocity_at(body, c);
-    if (other) u -= velocity_at(*other, c);
-    const float un = u.dot(n);
-    if (un >= 0) return;
-    const auto k_of = [&](const Eigen::Vector3f& dir) {
-      const Eigen::Vector3f ra = c - centre_of(body);
-      float k = 1 / body.mass + dir.dot((inverse_inertia_box(body) * ra.cross(dir)).cross(ra));
-      if (other_dynamic) {
-        const Eigen::Vector3f rb2 = c - centre_of(*other);
-        k += 1 / other->mass + dir.dot((inverse_inertia_box(*other) * rb2.cross(dir)).cross(rb2));
-      }
-      return k;
-    };
-    const float e = -un > resting ? restitution : 0.0f;
-    const float jn = -(1 + e) * un / k_of(n);
-    Eigen::Vector3f impulse = jn * n;
-    const Eigen::Vector3f ut = u - un * n;
-    const float ut_norm = ut.norm();
-    if (ut_norm > 1e-9f) {
-      const Eigen::Vector3f t = ut / ut_norm;
-      impulse -= std::min(kContactFriction * jn, ut_norm / k_of(t)) * t;
-    }
-    push(body, c, impulse);
-    if (other_dynamic) push(*other, c, -impulse);
   };
   // The walls: per wall, the body's points beyond it.
   for (int a = 0; a < 3; ++a)
     for (const float side : {-1.0f, 1.0f}) {
       Penetration pen;
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (const Eigen::Vector3f& local : body.surface) {
         const Eigen::Vector3f p = body.pose.position + body.pose.rotation * local;
         const float depth = side * p[a] - half_box_[a];
         if (depth <= 0) continue;
         pen.depth = std::max(pen.depth, depth);
-        sum += p;
         ++pen.count;
       }
       if (pen.count == 0) continue;
-      pen.point = sum / float(pen.count);
       pen.normal.setZero();
       pen.normal[a] = -side;
       resolve(nullptr, pen);
@@ -587,7 +556,6 @@ void Bodies::contacts(std::size_t b, float dt, float gravity, float restitution,
       continue;
     const auto inside = [&](const Body& from, const Body& into) {
       Penetration pen;
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (const Eigen::Vector3f& local : from.surface) {
         const Eigen::Vector3f p = from.pose.position + from.pose.rotation * local;
         const Eigen::Vector3f l = into.pose.rotation.transpose() * (p - into.pose.position);
@@ -598,10 +566,8 @@ void Bodies::contacts(std::size_t b, float dt, float gravity, float restitution,
           pen.depth = -sd;
           pen.normal = into.pose.rotation * into.geometry.normal(l);
         }
-        sum += p;
         ++pen.count;
       }
-      if (pen.count > 0) pen.point = sum / float(pen.count);
       return pen;
     };
     Penetration pen = inside(body, other);
@@ -614,6 +580,213 @@ void Bodies::contacts(std::size_t b, float dt, float gravity, float restitution,
     }
     if (pen.count > 0) resolve(&other, pen);
   }
+}
+
+void Bodies::contact_velocities(float dt, float gravity, float restitution) {
+  // A point this close to the other shape (or nearer, or inside) is in contact: a little more than
+  // gravity moves a resting body in a sub-step, g dt^2, so that a body at rest keeps its contacts
+  // from step to step.
+  const float skin = std::max(0.02f * cell_.minCoeff(), 4 * gravity * dt * dt);
+  // Normal velocity below this counts as resting: no bounce (gravity adds g dt each sub-step).
+  const float resting = 4 * gravity * dt;
+  const auto centre_of = [](const Body& x) {
+    return Eigen::Vector3f(x.pose.position + x.pose.rotation * x.centre);
+  };
+  const auto inverse_inertia_box = [](const Body& x) {
+    const Eigen::Matrix3f r = x.pose.rotation;
+    return Eigen::Matrix3f(r * x.inverse_inertia * r.transpose());
+  };
+  const auto velocity_at = [&](const Body& x, const Eigen::Vector3f& c) {
+    return Eigen::Vector3f(x.state.velocity + x.state.angular_velocity.cross(c - x.pose.position));
+  };
+  const auto dynamic = [&](std::uint32_t i) {
+    return i != kNoBody && bodies_[i].state.desc.kind == BodyKind::dynamic;
+  };
+  // The impulse p at the box-frame point c on body x.
+  const auto push = [&](Body& x, const Eigen::Vector3f& c, const Eigen::Vector3f& p) {
+    const Eigen::Vector3f centre = centre_of(x);
+    const Eigen::Vector3f dw = inverse_inertia_box(x) * (c - centre).cross(p);
+    // The origin's velocity: v_origin = v_centre + w x (origin - centre).
+    x.state.velocity += p / x.mass + dw.cross(x.pose.position - centre);
+    x.state.angular_velocity += dw;
+  };
+  const auto relative_velocity = [&](const ContactPoint& k) {
+    Eigen::Vector3f u = velocity_at(bodies_[k.body], k.point);
+    if (k.other != kNoBody) u -= velocity_at(bodies_[k.other], k.point);
+    return u;
+  };
+  // dir . K dir: the pair's inverse mass at the point along dir.
+  const auto inverse_mass = [&](const ContactPoint& k, const Eigen::Vector3f& dir) {
+    float out = 0;
+    for (const std::uint32_t i : {k.body, k.other}) {
+      if (!dynamic(i)) continue;
+      const Body& x = bodies_[i];
+      const Eigen::Vector3f rc = (k.point - centre_of(x)).cross(dir);
+      out += 1 / x.mass + rc.dot(inverse_inertia_box(x) * rc);
+    }
+    return out;
+  };
+  const auto apply = [&](const ContactPoint& k, const Eigen::Vector3f& p) {
+    push(bodies_[k.body], k.point, p);
+    if (dynamic(k.other)) push(bodies_[k.other], k.point, -p);
+  };
+
+  // The contact points. Per touching pair, of the candidates within the skin (this body's surface
+  // points near the other and the other's near this one): the deepest, and the farthest along
+  // eight directions in the plane across its normal, the corners of the support polygon (a load
+  // off its centre needs them: one impulse at the points' centroid cannot hold it).
+  std::vector<ContactPoint> points;
+  struct Candidate {
+    std::uint32_t index;
+    Eigen::Vector3f point, normal;
+    float gap;
+  };
+  std::vector<Candidate> candidates;
+  const auto add_pair = [&](std::uint32_t body, std::uint32_t other, std::uint64_t code) {
+    if (candidates.empty()) return;
+    // One normal for the pair: of the candidates' normals, the one nearest their mean weighted by
+    // depth within the skin. On an edge or a corner of either shape the distance's gradient turns
+    // sideways (a face's points just beyond the edge of a box standing on it, the box's corners
+    // on it), and after separate() many points touch at depth 0, so the deepest alone may be such
+    // a point; points whose normal is off the pair's are left out.
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    for (const Candidate& c : candidates) mean += (skin - c.gap) * c.normal;
+    std::size_t deepest = 0;
+    for (std::size_t c = 1; c < candidates.size(); ++c)
+      if (candidates[c].normal.dot(mean) > candidates[deepest].normal.dot(mean) + 1e-4f * mean.norm() ||
+          (candidates[c].normal.dot(mean) >= candidates[deepest].normal.dot(mean) - 1e-4f * mean.norm() &&
+           candidates[c].gap < candidates[deepest].gap))
+        deepest = c;
+    const Eigen::Vector3f n = candidates[deepest].normal;
+    const Eigen::Vector3f t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const auto aligned = [&](std::size_t c) { return candidates[c].normal.dot(n) > 0.7f; };
+    std::vector<std::size_t> chosen{deepest};
+    for (int k = 0; k < 8; ++k) {
+      const float angle = float(k) * float(std::numbers::pi) / 4;
+      const Eigen::Vector3f dir = std::cos(angle) * t1 + std::sin(angle) * t2;
+      std::size_t best = deepest;
+      for (std::size_t c = 0; c < candidates.size(); ++c)
+        if (aligned(c) && candidates[c].point.dot(dir) > candidates[best].point.dot(dir) + 1e-7f)
+          best = c;
+      if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+    }
+    for (const std::size_t c : chosen) {
+      ContactPoint k;
+      k.body = body;
+      k.other = other;
+      k.key = (code << 24) | (candidates[c].index & 0xffffffu);
+      k.point = candidates[c].point;
+      k.normal = n;
+      k.gap = candidates[c].gap;
+      points.push_back(k);
+    }
+    candidates.clear();
+  };
+  const std::uint32_t count = std::uint32_t(bodies_.size());
+  // A pair's key: the bodies' ids (never reused; a wall as 2^20 - 1 - its number), above the
+  // surface point's index, so that the warm start finds the same point.
+  const auto code_of = [&](std::uint32_t body, std::uint64_t other) {
+    return (std::uint64_t(bodies_[body].state.id & 0xfffffu) << 20) | (other & 0xfffffu);
+  };
+  for (std::uint32_t b = 0; b < count; ++b) {
+    const Body& body = bodies_[b];
+    if (body.state.desc.kind != BodyKind::dynamic) continue;
+    for (int a = 0; a < 3; ++a)
+      for (const float side : {-1.0f, 1.0f}) {
+        for (std::size_t q = 0; q < body.surface.size(); ++q) {
+          const Eigen::Vector3f p = body.pose.position + body.pose.rotation * body.surface[q];
+          const float gap = half_box_[a] - side * p[a];
+          if (gap >= skin) continue;
+          Eigen::Vector3f n = Eigen::Vector3f::Zero();
+          n[a] = -side;
+          candidates.push_back({std::uint32_t(q), p, n, gap});
+        }
+        add_pair(b, kNoBody, code_of(b, 0xfffffu - std::uint64_t(2 * a + (side > 0))));
+      }
+    for (std::uint32_t o = 0; o < count; ++o) {
+      if (o == b) continue;
+      const Body& other = bodies_[o];
+      // A pair of dynamic bodies once, from the first of them.
+      if (other.state.desc.kind == BodyKind::dynamic && o < b) continue;
+      if ((body.pose.position - other.pose.position).norm() >
+          body.geometry.bound().norm() + other.geometry.bound().norm() + skin)
+        continue;
+      // from's surface points near into; sign: +1 when from is `body` (then the point's index
+      // as it is, else above 2^23).
+      const auto near = [&](const Body& from, const Body& into, float sign) {
+        const std::uint32_t offset = sign > 0 ? 0u : 1u << 23;
+        for (std::size_t q = 0; q < from.surface.size(); ++q) {
+          const Eigen::Vector3f p = from.pose.position + from.pose.rotation * from.surface[q];
+          const Eigen::Vector3f l = into.pose.rotation.transpose() * (p - into.pose.position);
+          if ((l.cwiseAbs().array() > into.geometry.bound().array() + skin).any()) continue;
+          const float sd = into.geometry.distance(l);
+          if (sd >= skin) continue;
+          candidates.push_back({std::uint32_t(q) + offset, p,
+                                sign * (into.pose.rotation * into.geometry.normal(l)), sd});
+        }
+      };
+      near(body, other, 1.0f);
+      near(other, body, -1.0f);
+      add_pair(b, o, code_of(b, bodies_[o].state.id));
+    }
+  }
+  if (points.empty()) {
+    contact_impulses_.clear();
+    return;
+  }
+  // Targets and warm starts. An impact's impulses are no guess for the next sub-step (the floor's
+  // push under a stack that a box falls onto would throw the stack up): the impulses are kept only
+  // from a sub-step in which no point met faster than the resting speed.
+  bool impact = false;
+  for (ContactPoint& k : points) {
+    const float un = relative_velocity(k).dot(k.normal);
+    const float mass = inverse_mass(k, k.normal);
+    k.mass_normal = mass > 0 ? 1 / mass : 0;
+    // A point apart may approach by its gap within the sub-step (speculative contact); one that
+    // meets this sub-step faster than the resting speed rebounds with the restitution.
+    k.target = k.gap > 0 ? -k.gap / dt : 0.0f;
+    if (-un > resting && -un * dt >= k.gap) {
+      k.target = std::max(k.target, -restitution * un);
+      impact = true;
+    }
+    const auto it = std::lower_bound(
+        contact_impulses_.begin(), contact_impulses_.end(), k.key,
+        [](const ContactImpulse& c, std::uint64_t key) { return c.key < key; });
+    if (it != contact_impulses_.end() && it->key == k.key) {
+      k.normal_impulse = it->normal;
+      k.tangent_impulse = it->tangent - it->tangent.dot(k.normal) * k.normal;
+      apply(k, k.normal_impulse * k.normal + k.tangent_impulse);
+    }
+  }
+  for (int iteration = 0; iteration < kContactIterations; ++iteration)
+    for (ContactPoint& k : points) {
+      if (k.mass_normal == 0) continue;
+      // Normal: the accumulated impulse never pulls (>= 0).
+      const float un = relative_velocity(k).dot(k.normal);
+      const float next = std::max(k.normal_impulse + (k.target - un) * k.mass_normal, 0.0f);
+      apply(k, (next - k.normal_impulse) * k.normal);
+      k.normal_impulse = next;
+      // Friction: the accumulated tangential impulse within mu times the normal one.
+      Eigen::Vector3f ut = relative_velocity(k);
+      ut -= ut.dot(k.normal) * k.normal;
+      const float speed = ut.norm();
+      Eigen::Vector3f tangent = k.tangent_impulse;
+      if (speed > 1e-9f) {
+        const Eigen::Vector3f t = ut / speed;
+        const float mass_t = inverse_mass(k, t);
+        if (mass_t > 0) tangent -= (speed / mass_t) * t;
+      }
+      const float limit = kContactFriction * k.normal_impulse;
+      if (tangent.norm() > limit) tangent *= limit / tangent.norm();
+      apply(k, tangent - k.tangent_impulse);
+      k.tangent_impulse = tangent;
+    }
+  contact_impulses_.clear();
+  if (impact) return;
+  for (const ContactPoint& k : points)
+    contact_impulses_.push_back({k.key, k.normal_impulse, k.tangent_impulse});
+  std::sort(contact_impulses_.begin(), contact_impulses_.end(),
+            [](const ContactImpulse& x, const ContactImpulse& y) { return x.key < y.key; });
 }
 
 std::vector<BodyState> Bodies::states() const {

@@ -121,7 +121,7 @@ class Bodies {
   // (tau - omega x I omega), then x += dt v and the orientation turned by omega dt; F and tau are
   // the fluid's (forces(), plus the impulses of the projection), g along -y; then back into the
   // frame of `after` (the box at the new angle), and the contacts (walls and other bodies; see
-  // contacts()) resolved there.
+  // separate() and contact_velocities()) resolved there.
   void advance(float dt, const Container& before, const Container& after, float gravity);
 
   // Mass properties of a body of unit density in its own frame (scale applied): volume, centre
@@ -219,14 +219,23 @@ class Bodies {
   float fluid_mass_ = 0;  // the fluid particle mass of the last sub-step
   std::uint32_t next_id_ = 1;
   void add_force(std::uint32_t entry, const Eigen::Vector3f& f);
-  // Contacts of dynamic body b with the walls and the other bodies, in the box frame: each touching
-  // pair is pushed apart to touching (the deepest point's penetration) and, where the contact
-  // points approach, an impulse at their centroid takes out the normal velocity with the walls'
-  // restitution (none below a resting speed) and the tangential one up to Coulomb friction.
-  // fixed (by body order; empty: none): dynamic bodies that take neither push nor impulse here;
-  // when given, the dynamic bodies not in it are passed over.
-  void contacts(std::size_t b, float dt, float gravity, float restitution,
-                std::span<const char> fixed);
+  // Contacts of the dynamic bodies with the walls and the other bodies, in the box frame
+  // (docs/design.md, "Moving bodies"). separate(): dynamic body b and each body or wall it reaches
+  // into are moved apart to touching (the deepest point's penetration, shared by the inverse
+  // masses with a dynamic other); fixed (by body order; empty: none): dynamic bodies that are not
+  // moved here, and when given, the dynamic bodies not in it are passed over.
+  // contact_velocities(): sequential impulses (Catto 2005, "Iterative dynamics with temporal
+  // coherence", GDC) at up to nine points of each touching pair, each point's normal impulse
+  // accumulated over the iterations and kept >= 0, its friction within the Coulomb cone of it,
+  // warm-started from the last sub-step's impulses at the same points.
+  void separate(std::size_t b, std::span<const char> fixed);
+  void contact_velocities(float dt, float gravity, float restitution);
+  struct ContactImpulse {
+    std::uint64_t key;          // the pair and the surface point (contact_velocities)
+    float normal;               // accumulated normal impulse, N s
+    Eigen::Vector3f tangent;    // accumulated friction impulse, N s, box frame
+  };
+  std::vector<ContactImpulse> contact_impulses_;  // the last sub-step's, sorted by key
   void set_pose_from_state(Body& body);
   // Appends the boundary particles of bodies_[b], sampled on the fluid lattice about its
   // position.

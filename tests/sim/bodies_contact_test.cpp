@@ -207,9 +207,8 @@ TEST(BodyContact, DynamicBoxRestsOnTwoThinPillars) {
     if (k == 499) halfway = s[2].position;
   }
   const BodyState top = world.bodies.states()[2];
-  // It stands on them, but rocks between the two contacts (one impulse each, in turn) and creeps
-  // sideways: measured 2 mm over the last 0.5 s, held to 5 mm (the limit of the simple contact
-  // model, as BodyContact.OffCentreStackStandsAndCreepsSlowly).
+  // It stands on them, held at both (one impulse per pair at the centroid of the points inside
+  // rocked it between the two and let it creep 2 mm over the last 0.5 s).
   const double moved = (top.position - halfway).norm();
   std::printf(
       "box on pillars: deepest overlap %.2e m; rests at %.5f m (-0.05), moved %.2e m "
@@ -217,8 +216,8 @@ TEST(BodyContact, DynamicBoxRestsOnTwoThinPillars) {
       most.bodies, lowest(top), moved, top.velocity.norm());
   EXPECT_LT(most.bodies, kOverlapBound);
   EXPECT_NEAR(lowest(top), -0.05, kOverlapBound);
-  EXPECT_LT(moved, 5e-3);
-  EXPECT_LT(top.velocity.norm(), 0.02);
+  EXPECT_LT(moved, 1e-4);
+  EXPECT_LT(top.velocity.norm(), 1e-3);
   EXPECT_LT(turned(top), 0.01);
 }
 
@@ -278,16 +277,43 @@ TEST(BodyContact, TwoDynamicBoxesStackOnTheFloorAndRest) {
 }
 
 // Off centre (the upper box's centre of mass 0.02 m from the lower's, well over its top face),
-// the stack stands, but its one contact impulse per pair (at the centroid of the points inside)
-// cannot balance the off-centre load: the lower box rocks by a few mrad/s and the pair creeps
-// sideways at about 1 mm/s (measured 0.9-1.3 mm/s). Held to 3 mm/s: a known limit of the simple
-// contact model (docs/design.md, "Moving bodies").
-TEST(BodyContact, OffCentreStackStandsAndCreepsSlowly) {
+// the stack comes to rest: each touching pair is held at the corners of its support
+// (Bodies::contact_velocities); one impulse per pair at the centroid of the points inside could
+// not balance the off-centre load, and the pair rocked and crept sideways at about 1 mm/s.
+TEST(BodyContact, OffCentreStackComesToRest) {
   const Stack s = stack_two_boxes(-0.02f);
   for (const BodyState& b : s.end) {
-    EXPECT_LT(b.velocity.norm(), 3e-3);
-    EXPECT_LT(b.angular_velocity.norm(), 0.05);
+    EXPECT_LT(b.velocity.norm(), 1e-4);
+    EXPECT_LT(b.angular_velocity.norm(), 1e-3);
   }
+}
+
+// A box of 0.1 m set down at rest on a static box of 0.2 m, its centre 0.035 m off the other's
+// (0.015 m inside the edge): over 1 s it neither creeps nor tips nor turns. A creep of 1e-4 m/s
+// would move it 1e-4 m.
+TEST(BodyContact, OffCentreBoxOnABoxStaysPut) {
+  SceneDesc scene = empty_box({0.5f, 0.5f, 0.5f});
+  scene.bodies = {box_body({0, -0.15f, 0}, {0.1f, 0.1f, 0.1f}, BodyKind::fixed),
+                  box_body({0.085f, 0.0f, 0.02f}, {0.05f, 0.05f, 0.05f}, BodyKind::dynamic, 800)};
+  RigidBodies world(scene, 0.02f, 9.81f);
+  const Eigen::Vector3f start = world.bodies.states()[1].position;
+  Overlaps most;
+  for (int k = 0; k < 1000; ++k) {
+    world.step(kDt);
+    const auto s = world.bodies.states();
+    ASSERT_TRUE(finite(s[1])) << "step " << k;
+    most.add(s, 0.5f * scene.box_size);
+  }
+  const BodyState top = world.bodies.states()[1];
+  const double drift = (top.position - start).norm();
+  std::printf(
+      "off-centre box on box: moved %.2e m over 1 s, deepest overlap %.2e m, speed %.2e m/s, "
+      "turned %.2e rad\n",
+      drift, most.bodies, top.velocity.norm(), turned(top));
+  EXPECT_LT(drift, 1e-4);
+  EXPECT_LT(most.bodies, kOverlapBound);
+  EXPECT_LT(top.velocity.norm(), 1e-4);
+  EXPECT_LT(turned(top), 1e-3);
 }
 
 // Without gravity, two dynamic spheres of unequal mass meet head on: the contact's impulses are

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -156,28 +157,44 @@ TEST(MeshCentre, SpunAboutItsCentreOfMassItNeitherDriftsNorWobbles) {
 // Stood upright on its foot (the long arm along x on the floor, the short one up at its end),
 // its centre of mass is over the foot (0.044 m from the foot's end, of 0.12): dropped 0.01 m, it
 // lands and stays standing. Taken at its origin, 0.05 m beyond the foot's end, the centre would
-// hang over empty floor and the L would tip over. It rocks on the floor (the one contact impulse
-// at the centroid of the points inside, 0.016 m from below its centre of mass: the limit of
-// BodyContact.OffCentreStackStandsAndCreepsSlowly): measured 0.024 rad, 0.012 m/s after 1.5 s.
+// hang over empty floor and the L would tip over. It comes to rest upright and does not rock:
+// the floor holds it at the corners of its foot (Bodies::contact_velocities), where one impulse
+// at the centroid of the points inside, 0.016 m from below its centre of mass, rocked it by
+// 0.024 rad.
 TEST(MeshCentre, StoodOnItsFootItStaysStanding) {
   const Eigen::Vector3f size(0.6f, 0.4f, 0.4f);
   // Foot's bottom (y = offset) 0.01 m above the floor.
   BodyDesc l = l_body({-0.1f, -0.5f * size.y() + 0.01f - kOffset.y(), 0}, BodyKind::dynamic);
   FreeL world(l, size);
+  // The tilt: the angle of the L's own up axis from the world's (a turn about the vertical is no
+  // tilt), rad.
+  const auto tilt = [](const BodyState& s) {
+    return std::acos(std::clamp((s.orientation * Eigen::Vector3f(0, 1, 0)).y(), -1.0f, 1.0f));
+  };
+  double tilt_low = 1e9, tilt_high = 0, spin = 0;
   for (int k = 0; k < 1500; ++k) {
     world.bodies.advance(1e-3f, world.box, world.box, 9.81f);
-    ASSERT_TRUE(world.bodies.states()[0].position.allFinite());
+    const BodyState s = world.bodies.states()[0];
+    ASSERT_TRUE(s.position.allFinite());
+    if (k >= 1000) {  // the last 0.5 s
+      tilt_low = std::min(tilt_low, double(tilt(s)));
+      tilt_high = std::max(tilt_high, double(tilt(s)));
+      spin = std::max(spin, double(s.angular_velocity.norm()));
+    }
   }
   const BodyState s = world.bodies.states()[0];
-  const double turned = 2 * std::asin(std::min(1.0f, s.orientation.vec().norm()));
   double low = 1e9;
   for (const auto& v : l.mesh->vertices)
     low = std::min(low, double((s.position + s.orientation * v).y()));
-  std::printf("standing L: turned %.2e rad, lowest point %.5f m (floor %.2f), speed %.2e m/s\n",
-              turned, low, -0.5 * size.y(), s.velocity.norm());
-  EXPECT_LT(turned, 0.1);  // tipped over would be pi/2
+  std::printf(
+      "standing L: tilt %.2e-%.2e rad over the last 0.5 s, spin up to %.2e rad/s; lowest point "
+      "%.5f m (floor %.2f), speed %.2e m/s\n",
+      tilt_low, tilt_high, spin, low, -0.5 * size.y(), s.velocity.norm());
+  EXPECT_LT(tilt_high, 0.005);            // upright (tipped over would be pi/2)
+  EXPECT_LT(tilt_high - tilt_low, 1e-4);  // not rocking
+  EXPECT_LT(spin, 1e-3);
   EXPECT_NEAR(low, -0.5 * size.y(), 1e-3);
-  EXPECT_LT(s.velocity.norm(), 0.03);
+  EXPECT_LT(s.velocity.norm(), 1e-4);
 }
 
 // In the water under both solvers, the dynamic L sinks to the floor: no fluid particle is ever
