@@ -83,6 +83,9 @@ void fill_stats(const StepStats& stats, v1::StepStats& out) {
   out.set_solver_density_error(stats.solver_density_error);
   out.set_solver_divergence_error(stats.solver_divergence_error);
   out.set_iteration_cap_hits(static_cast<std::uint32_t>(stats.iteration_cap_hits));
+  out.set_fluid_inside_bodies(static_cast<std::uint32_t>(stats.body_inside));
+  out.set_body_corrections(static_cast<std::uint32_t>(stats.body_corrections));
+  out.set_body_penetration_max(stats.body_penetration_max);
   auto& stages = *out.mutable_stage_ms();
   stages.clear();
   for (int i = 0; i < kStageCount; ++i)

@@ -140,7 +140,9 @@ void draw_hud(const ViewerSession& session, const HudInputs& in) {
     ImGui::Text("dt           %.3g s (%u sub-steps)", st.dt(), st.substeps());
     ImGui::Text("Density err  %.2f %% mean, %.2f %% max", 100 * st.density_error_mean(),
                 100 * st.density_error_max());
-    for (const HudLine& line : solver_hud_lines(st, session.sliders())) {
+    auto lines = solver_hud_lines(st, session.sliders());
+    if (auto line = body_hud_line(st, f->bodies_size())) lines.push_back(*line);
+    for (const HudLine& line : lines) {
       if (line.warning)
         ImGui::TextColored({0.95f, 0.5f, 0.3f, 1}, "%s", line.text.c_str());
       else

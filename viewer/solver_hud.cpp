@@ -65,4 +65,13 @@ std::vector<HudLine> solver_hud_lines(const sph::v1::StepStats& st, const Slider
   return lines;
 }
 
+std::optional<HudLine> body_hud_line(const sph::v1::StepStats& st, int bodies) {
+  if (bodies <= 0) return std::nullopt;
+  std::string text = format("Bodies       %d, fluid inside %u", bodies, st.fluid_inside_bodies());
+  if (st.body_corrections() > 0)
+    text += format(", %u put back this step (deepest %.2g mm)", st.body_corrections(),
+                   1000 * st.body_penetration_max());
+  return HudLine{text, st.fluid_inside_bodies() > 0};
+}
+
 }  // namespace sph::viewer

@@ -5,6 +5,7 @@
 // that bounds its step. A frame that names no solver (an older server) gives no lines.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,5 +22,10 @@ struct HudLine {
 // Tolerances, cap and stiffness come from the model's sliders (the server's state); one the model
 // does not know is left out of the line.
 std::vector<HudLine> solver_hud_lines(const sph::v1::StepStats& stats, const SliderModel& model);
+
+// The HUD's line about the solid bodies of a frame with `bodies` of them (none without): the
+// fluid particles inside a body after the step (a warning when any: the boundary must hold them
+// off, docs/design.md "Solid bodies"), and those the step put back out of one, with the deepest.
+std::optional<HudLine> body_hud_line(const sph::v1::StepStats& stats, int bodies);
 
 }  // namespace sph::viewer

@@ -124,6 +124,45 @@ TEST(ServerBodies, AddListMoveRemoveRoundTrip) {
   }));
 }
 
+// The frames' statistics of the bodies (StepStats: fluid_inside_bodies, body_corrections,
+// body_penetration_max; the viewer's HUD shows them): a sphere put into still water by a move
+// has water inside it until the next step, which pushes that water out and says so.
+TEST(ServerBodies, FramesCountTheWaterPutBackOutOfABodyAndNoneLeftInside) {
+  ServerProcess server(kServerBin,
+                       small_server({"--paused", "--scene", scene_file("still_water.json"), "--set",
+                                     "particle_count=2000"}));
+  zmq::context_t ctx;
+  net::Subscriber sub(ctx, server.pub());
+  sub.subscribe(net::kTopicParticles);
+  ASSERT_TRUE(wait_for_frame(sub));
+  net::CommandClient client(ctx, server.cmd());
+  const auto added = client.add_body(sphere(0.06, {0.0, 0.3, 0.0}));  // above the water
+  ASSERT_TRUE(added.ok()) << added.error;
+  ASSERT_TRUE(client.step(1).ok());
+  const auto dry = wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() >= 1 && m.particles()->bodies_size() == 1;
+  });
+  ASSERT_TRUE(dry);
+  EXPECT_EQ(dry->particles()->stats().body_corrections(), 0u) << "no water near it yet";
+  EXPECT_EQ(dry->particles()->stats().fluid_inside_bodies(), 0u);
+
+  BodyMotion into;
+  into.position = {0.0, -0.2, 0.0};  // 0.3 m under the surface
+  ASSERT_TRUE(client.send(net::commands::move_body(added.body_id, into)).ok());
+  const std::uint64_t frame = dry->particles()->frame();
+  ASSERT_TRUE(client.step(1).ok());
+  const auto wet = wait_for(sub, [&](const net::Published& m) {
+    return m.particles() && m.particles()->frame() > frame;
+  });
+  ASSERT_TRUE(wet);
+  const v1::StepStats& st = wet->particles()->stats();
+  // The sphere holds 4/3 pi r^3 / d^3 of the fluid's lattice points: about 19 at d = 0.036 m.
+  EXPECT_GT(st.body_corrections(), 5u);
+  EXPECT_GT(st.body_penetration_max(), 0.0);
+  EXPECT_LE(st.body_penetration_max(), 0.06) << "no deeper than the sphere's radius";
+  EXPECT_EQ(st.fluid_inside_bodies(), 0u);
+}
+
 TEST(ServerBodies, AKinematicBodysPoseMovesAtItsVelocityInPlainAndCompactFrames) {
   // Paused and stepped by command, so the body stays in the box however fast the machine steps.
   ServerProcess server(kServerBin, small_server({"--paused"}));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "client.h"
@@ -495,6 +496,115 @@ TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
   ASSERT_TRUE(other.client.remove_body(id).ok());
   EXPECT_TRUE(eventually([&] { return session.bodies().empty(); }, 10s, both));
   EXPECT_GT(session.body_shapes_generation(), generation);
+}
+
+// The fluid particles of a frame within `radius` of `centre` (world frame; the test scene's box
+// does not turn).
+int particles_within(const v1::ParticleFrame& frame, const Eigen::Vector3f& centre, float radius) {
+  const auto& bytes = frame.positions();
+  const std::size_t n = bytes.size() / (3 * sizeof(float));
+  int inside = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    float p[3];
+    std::memcpy(p, bytes.data() + 3 * sizeof(float) * i, sizeof p);
+    if ((Eigen::Vector3f(p[0], p[1], p[2]) - centre).norm() < radius) ++inside;
+  }
+  return inside;
+}
+
+// A dynamic body dragged from a viewer (viewer/main.cpp sends the drag as these moves, the last
+// with no velocity when the button is let go): every viewer sees it where the drag put it, no
+// water is inside it at any step of the drag, and once let go it is the water's and gravity's
+// again: a ball of half the water's density let go under water rises (a kinematic one would stay)
+// and goes straight up.
+TEST(ViewerSession, ADynamicBodyDraggedIntoTheWaterIsPushedUpByItOnceLetGo) {
+  auto server = test::start_server({"--scene", test::pool_scene(), "--paused"});
+  OtherClient other(server.endpoints.cmd);
+  constexpr float radius = 0.08f;
+  v1::Body ball;
+  ball.set_shape("sphere");
+  ball.set_kind("dynamic");
+  ball.set_radius(radius);
+  ball.set_density(500);
+  for (double v : {0.0, 0.15, 0.0}) ball.add_position(v);  // above the water (y -0.3 .. 0)
+  const auto added = other.client.add_body(ball);
+  ASSERT_TRUE(added.ok()) << added.error;
+  const std::uint32_t id = added.body_id;
+
+  ViewerSession session(settings_for(server.endpoints)), second(settings_for(server.endpoints));
+  const auto both = [&] {
+    session.update();
+    second.update();
+  };
+  ASSERT_TRUE(
+      eventually([&] { return body_of(session, id) && body_of(second, id) && second.particles(); },
+                 15s, both));
+  EXPECT_EQ(body_of(second, id)->kind, "dynamic");
+  EXPECT_TRUE(session.may_steer());
+
+  // The drag, as the viewer sends it while the water runs: a target every 8 ms of simulated
+  // time (two steps), each with the drag's velocity, at 1 m/s down into the water and along it.
+  // Paused and stepped here, so that each target is taken before the water moves on.
+  const Eigen::Vector3f corners[] = {
+      {-0.15f, 0.15f, 0.0f}, {-0.15f, -0.19f, 0.0f}, {0.1f, -0.19f, 0.0f}};
+  constexpr float speed = 1.0f, every = 0.008f;
+  int moves = 0;
+  for (int leg = 0; leg < 2; ++leg) {
+    const Eigen::Vector3f from = corners[leg], to = corners[leg + 1];
+    const Eigen::Vector3f velocity = speed * (to - from).normalized();
+    const int n = int(std::ceil((to - from).norm() / (speed * every)));
+    for (int k = 1; k <= n; ++k) {
+      const Eigen::Vector3f target = from + (to - from) * (float(k) / float(n));
+      session.move_body(id, target, velocity);
+      ASSERT_TRUE(eventually(
+          [&] {
+            const BodyModel* b = body_of(second, id);
+            return b && (b->position - target).norm() < 1e-6f;
+          },
+          10s, both))
+          << "the drag to " << target.transpose() << " never reached the other viewer";
+      ASSERT_TRUE(other.client.step(2).ok());
+      ++moves;
+    }
+  }
+  // Each step of the drag kept the water out of the ball (the frame of the last).
+  ASSERT_TRUE(eventually([&] { return second.particles()->frame() >= std::uint64_t(2 * moves); },
+                         10s, both));
+  EXPECT_EQ(second.particles()->stats().fluid_inside_bodies(), 0u);
+  const Eigen::Vector3f let_go = corners[2];
+  session.move_body(id, let_go, Eigen::Vector3f::Zero());
+  ASSERT_TRUE(eventually(
+      [&] {
+        const BodyModel* b = body_of(second, id);
+        return b && b->velocity.norm() == 0.0f && (b->position - let_go).norm() < 1e-6f;
+      },
+      10s, both));
+  EXPECT_EQ(session.last_command_error(), "");
+
+  // The water around it: none inside it after a step, by the frame's positions too.
+  const std::uint64_t frame = second.particles()->frame();
+  ASSERT_TRUE(other.client.step(1).ok());
+  ASSERT_TRUE(eventually([&] { return second.particles()->frame() > frame; }, 10s, both));
+  EXPECT_EQ(second.particles()->stats().fluid_inside_bodies(), 0u);
+  const float spacing = 2 * second.particles()->particle_radius();
+  EXPECT_EQ(particles_within(*second.particles(), body_of(second, id)->position,
+                             radius - 0.25f * spacing),
+            0);
+
+  // Let go: a buoyancy of twice its weight lifts it. With the added mass of half the displaced
+  // water (a sphere's), a = g (rho_w - rho_b) / (rho_b + rho_w / 2) = g / 2: 0.1 m in 0.2 s were
+  // it free of drag; it must rise a third of that.
+  const std::uint64_t before = second.particles()->frame();
+  const double t0 = second.particles()->sim_time();
+  ASSERT_TRUE(other.client.step(50).ok());
+  ASSERT_TRUE(eventually([&] { return second.particles()->frame() >= before + 50; }, 30s, both));
+  const v1::ParticleFrame& after = *second.particles();
+  const double rose = body_of(second, id)->position.y() - let_go.y();
+  EXPECT_GT(rose, 0.033) << "let go under water, after " << after.sim_time() - t0 << " s it rose "
+                         << rose << " m";
+  EXPECT_LT(std::abs(body_of(second, id)->position.x() - let_go.x()), 0.05f)
+      << "let go at rest, it drifted sideways";
+  EXPECT_EQ(after.stats().fluid_inside_bodies(), 0u);
 }
 
 }  // namespace

@@ -478,5 +478,26 @@ TEST(SolverHud, MuellerShowsItsStiffnessAndNoIterations) {
   EXPECT_TRUE(solver_hud_lines(v1::StepStats{}, m).empty());
 }
 
+TEST(BodyHud, CountsTheFluidInsideAndPutBackAndWarnsOnlyWhenAnyIsInside) {
+  v1::StepStats st;
+  EXPECT_FALSE(body_hud_line(st, 0)) << "a scene without bodies has no bodies line";
+  const auto quiet = body_hud_line(st, 2);
+  ASSERT_TRUE(quiet);
+  EXPECT_EQ(quiet->text, "Bodies       2, fluid inside 0");
+  EXPECT_FALSE(quiet->warning);
+  st.set_body_corrections(5);
+  st.set_body_penetration_max(0.0012);
+  const auto put_back = body_hud_line(st, 2);
+  ASSERT_TRUE(put_back);
+  EXPECT_EQ(put_back->text,
+            "Bodies       2, fluid inside 0, 5 put back this step (deepest 1.2 mm)");
+  EXPECT_FALSE(put_back->warning) << "put back is the safety net working, not a fault";
+  st.set_fluid_inside_bodies(3);
+  const auto inside = body_hud_line(st, 2);
+  ASSERT_TRUE(inside);
+  EXPECT_NE(inside->text.find("fluid inside 3"), std::string::npos) << inside->text;
+  EXPECT_TRUE(inside->warning);
+}
+
 }  // namespace
 }  // namespace sph::viewer

@@ -44,6 +44,9 @@ inline std::string test_scene() {
   return std::string(SPH_VIEWER_TEST_DIR) + "/resting_block.json";
 }
 
+// Still water over the whole floor of a 0.6 m box, 0.3 m deep (bodies dragged into it).
+inline std::string pool_scene() { return std::string(SPH_VIEWER_TEST_DIR) + "/still_pool.json"; }
+
 // Runs `step` until `done` holds or `timeout` passes; returns whether it held.
 inline bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout,
                        const std::function<void()>& step = {}) {
