@@ -101,6 +101,7 @@ struct Simulation::Impl {
   DfsphFields dfsph;
   std::vector<Eigen::Vector3f> velocity_before;  // DFSPH: after the divergence-free solve
   float h = 0, d = 0;
+  Eigen::Vector3f cell{0, 0, 0};  // the initial lattice's spacing per axis
   // The particle mass, calibrated per solver to its density kernel (fluid_fill.h): switching the
   // solver keeps the particles and takes the other solver's mass, so that either sums rho0 at rest.
   float mueller_mass = 0, dfsph_mass = 0;
@@ -155,6 +156,7 @@ void Simulation::Impl::rebuild() {
   scene.params = requested;
   FluidLattice lattice = fill_fluid(scene, std::size_t(active.particle_count));
   d = lattice.spacing;
+  cell = lattice.cell;
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   bodies.build(scene, lattice.cell, h);
@@ -511,6 +513,9 @@ float Simulation::support_radius() const {
 }
 float Simulation::spacing() const {
   return impl_->d;
+}
+Eigen::Vector3f Simulation::cell() const {
+  return impl_->cell;
 }
 float Simulation::particle_mass() const {
   return impl_->mass();

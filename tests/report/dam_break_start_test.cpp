@@ -56,5 +56,25 @@ TEST(DamBreakStart, TheFrontMovesAsAColumnReleasedAtOnce) {
   }
 }
 
+// Released, the column reads as its own size: the front and the height are the outer particles'
+// centres plus half their cell along the measure's axis. The fill puts the column's faces on cell
+// faces, and at these counts its cells are not cubes of side d (the cube root of their volume):
+// at 3900 particles d/2 in place of the half cell reads Z = 0.99944.
+TEST(DamBreakStart, TheReleasedColumnReadsAsItsOwnSize) {
+  for (const int particles : {3900, 8000}) {
+    DamBreakConfig config;
+    config.particles = particles;
+    config.solver = 1;
+    config.end_T = 0.02;
+    config.reference_csv = SPH_REPORT_DATA_DIR "/dambreak_front_martin_moyce_1952.csv";
+    std::ostringstream progress;
+    DamBreakSeries series;
+    run_dam_break(config, progress, &series);
+    ASSERT_FALSE(series.Z.empty());
+    EXPECT_NEAR(series.Z.front(), 1.0, 1e-5) << particles << " particles";
+    EXPECT_NEAR(series.H.front(), 1.0, 1e-5) << particles << " particles";
+  }
+}
+
 }  // namespace
 }  // namespace sph::report

@@ -54,14 +54,16 @@ CaseResult run_dam_break(const DamBreakConfig& config, std::ostream& progress,
   sim.set_parameters(params);
 
   // Band and gap of the front measure: two particle spacings, so that one or two spray particles
-  // ahead of the surge do not count. The particle's own extent d/2 is added to its centre.
+  // ahead of the surge do not count. The particle's own extent, half its cell along the measure's
+  // axis (the column's faces are cell faces: fluid_fill), is added to its centre.
   const double d = sim.spacing();
   const double band = 2 * d, gap = 2 * d;
+  const double half_x = 0.5 * sim.cell().x(), half_y = 0.5 * sim.cell().y();
   DamBreakSeries series;
   auto sample = [&] {
     const auto& pos = sim.particles().position;
-    const double front = front_position(pos, lo.x(), lo.y(), band, gap) + 0.5 * d;
-    const double height = height_at_wall(pos, lo.x(), lo.y(), band, gap) + 0.5 * d;
+    const double front = front_position(pos, lo.x(), lo.y(), band, gap) + half_x;
+    const double height = height_at_wall(pos, lo.x(), lo.y(), band, gap) + half_y;
     series.T.push_back(sim.time() * time_scale);
     series.Z.push_back(front / config.a);
     series.H.push_back(height / (2 * config.a));

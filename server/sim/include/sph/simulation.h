@@ -68,6 +68,9 @@ class Simulation {
   Eigen::Quaternionf orientation() const;  // of the box, world from box frame
   float support_radius() const;            // h, m
   float spacing() const;                   // initial lattice spacing d, m
+  // The initial lattice's spacing along each box axis, m (fluid_fill: the cells fit each block,
+  // so they are not quite cubes; d is the cube root of their volume).
+  Eigen::Vector3f cell() const;
   float particle_mass() const;             // kg
   // One entry per body, in body order: the order of bodies() (the scene's bodies in the scene's
   // order, then those added; remove_body takes its entry out). Empty without bodies.
