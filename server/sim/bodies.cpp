@@ -487,7 +487,7 @@ namespace {
 constexpr float kContactFriction = 0.4f;
 // Iterations of the contacts' sequential impulses per sub-step (Bodies::contact_velocities).
 constexpr int kContactIterations = 40;
-// The wall a contact is against, in ContactPoint::other: 6 of them, after the bodies.
+// ContactPoint::other of a contact with a wall.
 constexpr std::uint32_t kNoBody = 0xffffffffu;
 
 struct Penetration {
@@ -583,9 +583,9 @@ void Bodies::separate(std::size_t b, std::span<const char> fixed) {
 }
 
 void Bodies::contact_velocities(float dt, float gravity, float restitution) {
-  // A point this close to the other shape (or nearer, or inside) is in contact: a little more than
-  // gravity moves a resting body in a sub-step, g dt^2, so that a body at rest keeps its contacts
-  // from step to step.
+  // A point this close to the other shape (or nearer, or inside) is in contact: a fiftieth of the
+  // fluid's spacing, and at least four times what gravity moves a resting body in a sub-step,
+  // g dt^2, so that a body at rest keeps its contacts from step to step.
   const float skin = std::max(0.02f * cell_.minCoeff(), 4 * gravity * dt * dt);
   // Normal velocity below this counts as resting: no bounce (gravity adds g dt each sub-step).
   const float resting = 4 * gravity * dt;
@@ -653,8 +653,10 @@ void Bodies::contact_velocities(float dt, float gravity, float restitution) {
     for (const Candidate& c : candidates) mean += (skin - c.gap) * c.normal;
     std::size_t deepest = 0;
     for (std::size_t c = 1; c < candidates.size(); ++c)
-      if (candidates[c].normal.dot(mean) > candidates[deepest].normal.dot(mean) + 1e-4f * mean.norm() ||
-          (candidates[c].normal.dot(mean) >= candidates[deepest].normal.dot(mean) - 1e-4f * mean.norm() &&
+      if (candidates[c].normal.dot(mean) >
+              candidates[deepest].normal.dot(mean) + 1e-4f * mean.norm() ||
+          (candidates[c].normal.dot(mean) >=
+               candidates[deepest].normal.dot(mean) - 1e-4f * mean.norm() &&
            candidates[c].gap < candidates[deepest].gap))
         deepest = c;
     const Eigen::Vector3f n = candidates[deepest].normal;
@@ -749,9 +751,9 @@ void Bodies::contact_velocities(float dt, float gravity, float restitution) {
       k.target = std::max(k.target, -restitution * un);
       impact = true;
     }
-    const auto it = std::lower_bound(
-        contact_impulses_.begin(), contact_impulses_.end(), k.key,
-        [](const ContactImpulse& c, std::uint64_t key) { return c.key < key; });
+    const auto it =
+        std::lower_bound(contact_impulses_.begin(), contact_impulses_.end(), k.key,
+                         [](const ContactImpulse& c, std::uint64_t key) { return c.key < key; });
     if (it != contact_impulses_.end() && it->key == k.key) {
       k.normal_impulse = it->normal;
       k.tangent_impulse = it->tangent - it->tangent.dot(k.normal) * k.normal;
@@ -1189,8 +1191,7 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
   // particles nearer than that at the first sub-step, a density error of 8% beside the face that
   // the density solve answers by throwing the water, and a body in it, upwards
   // (Floating.HeavyBoxReleasedAtRestNeverRises).
-  const float margin =
-      std::min(box.margin, std::max(1e-4f * depth_, 1e-6f * half_box_.maxCoeff()));
+  const float margin = std::min(box.margin, std::max(1e-4f * depth_, 1e-6f * half_box_.maxCoeff()));
   const float e = box.restitution;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   const std::size_t count = bodies_.size();
@@ -1246,9 +1247,9 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
   // between two touching bodies, which each put it into the other, or between a body and a wall
   // (in the corner under a box on the floor the nearest way out leads through the floor). Along
   // the box's axes, the axes of the bodies it is in and their normals there, to the nearest
-  // point outside all the bodies and inside the container. Marched by the union's distance (at least a twentieth of a
-  // spacing, so a thin layer of contact is crossed in a few steps), then bisected back to the
-  // first point outside.
+  // point outside all the bodies and inside the container. Marched by the union's distance (at
+  // least a twentieth of a spacing, so a thin layer of contact is crossed in a few steps), then
+  // bisected back to the first point outside.
   const auto escape = [&](const Eigen::Vector3f& xbox, Eigen::Vector3f& out) {
     std::vector<Eigen::Vector3f> dirs;
     float reach = depth_;

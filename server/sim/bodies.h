@@ -231,9 +231,9 @@ class Bodies {
   void separate(std::size_t b, std::span<const char> fixed);
   void contact_velocities(float dt, float gravity, float restitution);
   struct ContactImpulse {
-    std::uint64_t key;          // the pair and the surface point (contact_velocities)
-    float normal;               // accumulated normal impulse, N s
-    Eigen::Vector3f tangent;    // accumulated friction impulse, N s, box frame
+    std::uint64_t key;        // the pair and the surface point (contact_velocities)
+    float normal;             // accumulated normal impulse, N s
+    Eigen::Vector3f tangent;  // accumulated friction impulse, N s, box frame
   };
   std::vector<ContactImpulse> contact_impulses_;  // the last sub-step's, sorted by key
   void set_pose_from_state(Body& body);

@@ -250,9 +250,10 @@ TEST_P(Floating, HeavyBoxReleasedAtRestNeverRises) {
       std::printf("t %.5f rise %+.3e m vy %+.4f m/s\n", sim.time(), s.position.y() - y0,
                   s.velocity.y());
   }
-  std::printf("%s: cube of 2500 kg/m^3 released at rest: largest rise %.2e m (%.3f d), largest "
-              "upward speed %.4f m/s, at 0.05 s %.4f m/s\n",
-              solver_name(solver), rise, rise / d, upward, sim.bodies()[0].velocity.y());
+  std::printf(
+      "%s: cube of 2500 kg/m^3 released at rest: largest rise %.2e m (%.3f d), largest "
+      "upward speed %.4f m/s, at 0.05 s %.4f m/s\n",
+      solver_name(solver), rise, rise / d, upward, sim.bodies()[0].velocity.y());
   EXPECT_EQ(inside, 0);
   EXPECT_LT(rise, 0.05 * d);
   EXPECT_LT(sim.bodies()[0].velocity.y(), 0);  // sinking by then
