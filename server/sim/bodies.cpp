@@ -1250,7 +1250,7 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
   // point outside all the bodies and inside the container. Marched by the union's distance (at
   // least a twentieth of a spacing, so a thin layer of contact is crossed in a few steps), then
   // bisected back to the first point outside.
-  const auto escape = [&](const Eigen::Vector3f& xbox, Eigen::Vector3f& out) {
+  const auto escape = [&](const Eigen::Vector3f& xbox, Eigen::Vector3f& out, Eigen::Vector3f& way) {
     std::vector<Eigen::Vector3f> dirs;
     float reach = depth_;
     for (int a = 0; a < 6; ++a) {
@@ -1296,6 +1296,7 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
       }
       best = t;
       out = xbox + t * dir;
+      way = dir;
     }
     return best < std::numeric_limits<float>::infinity();
   };
@@ -1352,15 +1353,22 @@ Bodies::Contact Bodies::enforce(const Container& box, Particles& ps, std::ptrdif
       if (!moved_any) break;
     }
     if (touched && union_distance(xbox) < 0) {
-      Eigen::Vector3f out;
-      if (escape(xbox, out)) {
+      Eigen::Vector3f out, way;
+      if (escape(xbox, out, way)) {
+        const Eigen::Vector3f from = xbox;
         xbox = out;
         ps.position[i] = world_from_box * xbox;
-        // Against every body it now touches.
+        // Against every body it now touches: along the way out for those it came out of (on an
+        // edge, as where a box stands on the floor, the distance's gradient there is the edge's
+        // diagonal, and reflecting along it left the particle heading back in), else along the
+        // body's normal.
         for (std::size_t b = 0; b < count; ++b)
           if (distance_to(b, xbox) < 2 * margin + 1e-6f * half_box_.maxCoeff())
             reflect(b, xbox,
-                    bodies_[b].pose.rotation * bodies_[b].geometry.normal(local_of(b, xbox)));
+                    distance_to(b, from) < 0
+                        ? way
+                        : Eigen::Vector3f(bodies_[b].pose.rotation *
+                                          bodies_[b].geometry.normal(local_of(b, xbox))));
       }
     }
     corrected += int(was_inside);
