@@ -207,9 +207,11 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
   local_.clear();
   body_of_.clear();
   compression_.clear();
+  mass_ratio_.clear();
   forces_.clear();
   world_.clear();
   world_velocity_.clear();
+  world_mass_.clear();
   placed_.clear();
   depth_ = h;
   cell_ = cell;
@@ -220,25 +222,51 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
 
 void Bodies::sample(std::size_t b) {
   const BodyGeometry& g = bodies_[b].geometry;
-  const Eigen::Vector3f position = bodies_[b].state.position;
-  // The fluid lattice's points, -half_box + (i + 1/2) cell in the box frame, seen from the
-  // body's origin: for an unrotated body these are the fluid's own lattice points.
-  const Eigen::Vector3f offset = -half_box_ - position + 0.5f * cell_;
-  Eigen::Vector3i lo, hi;
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = int(std::floor((-g.bound()[a] - offset[a]) / cell_[a]));
-    hi[a] = int(std::ceil((g.bound()[a] - offset[a]) / cell_[a]));
+  const bool box = bodies_[b].state.desc.shape == BodyShape::box;
+  // The body's own lattice, in its own frame: points p_i = offset + i a (i integer) whose cells
+  // have their centre inside the shape (or on its surface), no deeper than depth_ below it.
+  //  - A box: per axis n_a = max(1, round(2 half_a / cell_a)) cells of a_a = 2 half_a / n_a
+  //    tile it exactly, centred on it: the outer layer lies a_a / 2 inside every face, so the
+  //    boundary's mass ends at the true face wherever the fluid's lattice falls.
+  //  - A sphere, capsule or mesh: the fluid's spacings, a = cell_, offset as the fluid's lattice
+  //    lies at the body's position when it is added (an unrotated body shares the fluid's
+  //    lattice). A curved surface cuts any lattice at every offset, so no offset is better; a
+  //    lattice centred on a sphere of radius 2.5 a instead puts 24 points 0.02 a inside its
+  //    surface, where the projection (enforce) puts the fluid, and the fluid pressed on them
+  //    drove the dragged sphere's flow wild (BodyMoves.KinematicSphereDraggedFastThroughThePool;
+  //    docs/design.md, "Solid bodies").
+  // Each boundary particle weighs the fluid's mass per volume times its cell's volume:
+  // m_b = (m / (cell_x cell_y cell_z)) a_x a_y a_z, rho0 a_x a_y a_z with the fluid's calibrated
+  // rest density (fluid_fill.h: calibrated_mass).
+  Eigen::Vector3f a = cell_, offset;
+  if (box) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const float n = float(std::max(1, int(std::lround(2 * g.bound()[axis] / cell_[axis]))));
+      a[axis] = 2 * g.bound()[axis] / n;
+      offset[axis] = -g.bound()[axis] + 0.5f * a[axis];  // the first cell's centre
+    }
+  } else {
+    offset = -half_box_ - bodies_[b].state.position + 0.5f * cell_;
   }
-  for (int k = lo.z(); k <= hi.z(); ++k)
-    for (int j = lo.y(); j <= hi.y(); ++j)
-      for (int i = lo.x(); i <= hi.x(); ++i) {
+  const float mass_ratio = a.prod() / cell_.prod();
+  Eigen::Vector3i first, last;
+  for (int axis = 0; axis < 3; ++axis) {
+    first[axis] = int(std::floor((-g.bound()[axis] - offset[axis]) / a[axis]));
+    last[axis] = int(std::ceil((g.bound()[axis] - offset[axis]) / a[axis]));
+  }
+  for (int k = first.z(); k <= last.z(); ++k)
+    for (int j = first.y(); j <= last.y(); ++j)
+      for (int i = first.x(); i <= last.x(); ++i) {
         const Eigen::Vector3f p =
-            offset + cell_.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
+            offset + a.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
         const float s = g.distance(p);
+        // On the surface counts as inside, as for the fluid (remove_fluid_inside): the fluid's
+        // lattice points are each the body's or the fluid's.
         if (s < face_tolerance() && s >= -depth_) {
           local_.push_back(p);
           body_of_.push_back(std::uint32_t(b));
           compression_.push_back(0);
+          mass_ratio_.push_back(mass_ratio);
         }
       }
 }
@@ -357,8 +385,9 @@ void Bodies::viscous_forces(StageContext& ctx) {
   const Particles& ps = ctx.particles;
   const float m = ctx.mass;
   const float h = ctx.kernels.viscosity.h;
-  // force_stage.cpp: fluid i takes m visc m lap_coef (h - r) (v_b - v_i) / (rho_i rho_b) from
-  // the boundary particle b; the body takes the opposite.
+  // force_stage.cpp: fluid i takes m visc m_b lap_coef (h - r) (v_b - v_i) / (rho_i rho_b) from
+  // the boundary particle b (its inv_density carries m_b / m: mueller_boundary, dfsph_boundary);
+  // the body takes the opposite.
   const float scale = float(ctx.params.viscosity) * m * m * ctx.kernels.viscosity.laplacian_coef;
   const std::vector<std::uint32_t> slots = body_slots(gh);
   const std::ptrdiff_t count = std::ptrdiff_t(slots.size());
@@ -697,16 +726,19 @@ void Bodies::remove(std::uint32_t id) {
     local_[kept] = local_[k];
     body_of_[kept] = body_of_[k] > b ? body_of_[k] - 1 : body_of_[k];
     compression_[kept] = compression_[k];
+    mass_ratio_[kept] = mass_ratio_[k];
     ++kept;
   }
   local_.resize(kept);
   body_of_.resize(kept);
   compression_.resize(kept);
+  mass_ratio_.resize(kept);
   bodies_.erase(bodies_.begin() + std::ptrdiff_t(b));
   forces_.erase(forces_.begin() + std::ptrdiff_t(b));
   // The placed entries name the old boundary particles: none until the next place().
   world_.clear();
   world_velocity_.clear();
+  world_mass_.clear();
   placed_.clear();
 }
 
@@ -776,15 +808,26 @@ std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
   return out;
 }
 
+std::vector<float> Bodies::boundary_volumes(std::size_t b) const {
+  std::vector<float> out;
+  for (std::size_t k = 0; k < local_.size(); ++k)
+    if (body_of_[k] == b) out.push_back(mass_ratio_[k] * cell_.prod());
+  return out;
+}
+
 void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                                  std::vector<Eigen::Vector3f>& velocity, float spacing) const {
+  std::vector<float> clearance;
+  for (const Body& body : bodies_)
+    clearance.push_back(body.state.desc.shape == BodyShape::box ||
+                                body.pose.rotation.isIdentity(1e-6f)
+                            ? face_tolerance()
+                            : 0.5f * spacing);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < position.size(); ++i) {
     bool inside = false;
-    for (std::size_t b = 0; b < bodies_.size() && !inside; ++b) {
-      const bool on_lattice = bodies_[b].pose.rotation.isIdentity(1e-6f);
-      inside = contains(b, position[i], on_lattice ? face_tolerance() : 0.5f * spacing);
-    }
+    for (std::size_t b = 0; b < bodies_.size() && !inside; ++b)
+      inside = contains(b, position[i], clearance[b]);
     if (inside) continue;
     position[kept] = position[i];
     velocity[kept] = velocity[i];
@@ -807,6 +850,7 @@ void Bodies::place(const Container& box, const Particles& fluid, float h) {
   world_.clear();
   world_velocity_.clear();
   world_accel_.clear();
+  world_mass_.clear();
   placed_.clear();
   for (std::size_t k = 0; k < local_.size(); ++k) {
     const std::uint32_t b = body_of_[k];
@@ -825,6 +869,7 @@ void Bodies::place(const Container& box, const Particles& fluid, float h) {
     world_accel_.push_back(omega_.cross(omega_.cross(x)) + 2 * omega_.cross(u) +
                            world_from_box_ * (bodies_[b].accel + s.angular_velocity.cross(
                                                                      s.angular_velocity.cross(r))));
+    world_mass_.push_back(mass_ratio_[k]);
     placed_.push_back(std::uint32_t(k));
   }
 }
@@ -872,9 +917,11 @@ void Bodies::mueller_boundary(StageContext& ctx) {
       rhob[std::size_t(q)] = std::max(rho0 + p / k, 0.5f * rho0);
     }
   };
-  // The boundary particles are on the uncompressed lattice, the fluid beside them is compressed
-  // by p / k: each boundary particle's share of the density sum is taken at its own density,
-  // m rho_b / rho0 (a fixed volume m / rho0), else the fluid beside a body sums too little and
+  // The density stage summed every boundary particle with the fluid's mass m; its own is
+  // m_b = r_b m (r_b = mass_ratio_: its cell's volume over the fluid's). And the boundary
+  // particles are on the uncompressed lattice, the fluid beside them is compressed by p / k: each
+  // boundary particle's share of the density sum is taken at its own density, m_b rho_b / rho0
+  // (a fixed volume m_b / rho0), else the fluid beside a body sums too little and
   // its pressure falls short of the hydrostatic one (0.77 of it under the submerged box of
   // tests/sim/bodies_flow_test.cpp). rho_b depends on the fluid's pressure and that on rho_b:
   // the last sub-step's rho_b starts each sub-step (a fixed-point iteration carried along the
@@ -887,7 +934,8 @@ void Bodies::mueller_boundary(StageContext& ctx) {
     for (std::ptrdiff_t q = 0; q < count; ++q) {
       const std::uint32_t s = slots[std::size_t(q)];
       const std::uint32_t particle = placed_[gh.source[s] & ~WallGhosts::kBodyEntry];
-      const float extra = m * w.value_coef * compression_[particle];
+      const float extra =
+          m * w.value_coef * (mass_ratio_[particle] * (1 + compression_[particle]) - 1);
       if (extra == 0) continue;
       fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
                  [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
@@ -915,13 +963,19 @@ void Bodies::mueller_boundary(StageContext& ctx) {
   for (std::ptrdiff_t q = 0; q < count; ++q) {
     const std::uint32_t s = slots[std::size_t(q)];
     const float p = pb[std::size_t(q)], rho = rhob[std::size_t(q)];
-    g.inv_density[s] = 1 / rho;
-    g.pressure_density[s] = p / rho;
-    // The reaction of the pressure pair term on the fluid (force_stage.cpp).
+    // The pair terms of force_stage.cpp are linear in the neighbour's 1/rho_j and p_j/rho_j and
+    // take the fluid's mass m for it: a boundary entry's carry its mass ratio, r_b / rho_b and
+    // r_b p_b / rho_b, so that its pressure and viscosity terms are m_b's.
+    const float ratio = world_mass_[gh.source[s] & ~WallGhosts::kBodyEntry];
+    g.inv_density[s] = ratio / rho;
+    g.pressure_density[s] = ratio * p / rho;
+    // The reaction of the pressure pair term on the fluid (force_stage.cpp),
+    // m m_b (p_j + p_b) / (rho_j rho_b) grad W_jb.
     Eigen::Vector3f force = Eigen::Vector3f::Zero();
+    const float mm = m * m * ratio;
     fluid_near(ctx, Eigen::Vector3f(g.x[s], g.y[s], g.z[s]), w.h2,
                [&](std::uint32_t j, const Eigen::Vector3f& d, float) {
-                 force -= (m * m * (ps.pressure[j] + p) * f.inv_density[j] / rho) * w.gradient(d);
+                 force -= (mm * (ps.pressure[j] + p) * f.inv_density[j] / rho) * w.gradient(d);
                });
     slot_force[gh.source[s] & ~WallGhosts::kBodyEntry] = force;
   }
@@ -942,7 +996,8 @@ void Bodies::dfsph_boundary(StageContext& ctx) {
   for (std::size_t s = 0; s < gh.size(); ++s) {
     gh.body_start[s] = std::uint32_t(gh.body_fluid.size());
     if (!(gh.source[s] & WallGhosts::kBodyEntry)) continue;
-    gh.fields.inv_density[s] = inv_rho0;
+    // 1/rho0 times the mass ratio (the viscosity's pair term: see mueller_boundary).
+    gh.fields.inv_density[s] = world_mass_[gh.source[s] & ~WallGhosts::kBodyEntry] * inv_rho0;
     gh.fields.pressure_density[s] = 0;
     // The Shepard weights W_bj / sum_j W_bj of the fluid around it: its stiffness in the solves
     // is theirs, as Adami et al. 2012 extrapolate the pressure (without the gravity term: the

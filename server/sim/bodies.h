@@ -86,6 +86,9 @@ class Bodies {
   std::size_t body_count() const { return bodies_.size(); }
   // The boundary particles of body b (in body order) in the box frame (for tests and pictures).
   std::vector<Eigen::Vector3f> boundary_particles(std::size_t b) const;
+  // Their volumes V_b, m^3, in the same order: each weighs rho0 V_b in every pair sum, rho0 the
+  // fluid's calibrated rest density m / (cell_x cell_y cell_z).
+  std::vector<float> boundary_volumes(std::size_t b) const;
   float sampling_depth() const { return depth_; }
 
   // The bodies in body order (the order of forces()): the scene's, then those added, a removed
@@ -138,8 +141,14 @@ class Bodies {
   // nothing).
   void viscous_forces(StageContext& ctx);
 
-  // Removes the initial fluid points closer to a body than `clearance` (0 for a body on the
-  // fluid's lattice; the lattice partition then gives each cell to one of them).
+  // Removes the initial fluid points inside a body or on its surface (closer than
+  // face_tolerance()): every fluid point outside the true shape stays. A fluid point's cell
+  // then begins between d/2 inside and d/2 outside the surface, as the lattice falls, on average
+  // at it (a larger clearance would leave a gap of d/2 on average), and the pressure evens out
+  // the rest within the first steps. A box's boundary particles lie at least a/2 inside its
+  // faces, an unrotated curved body's on the fluid's lattice (sample); a rotated curved body's
+  // lattice is turned against the fluid's, and its points may lie next to fluid points just
+  // outside it: for it the clearance is spacing / 2.
   void remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                            std::vector<Eigen::Vector3f>& velocity, float spacing) const;
 
@@ -148,6 +157,9 @@ class Bodies {
   void place(const Container& box, const Particles& fluid, float h);
   std::span<const Eigen::Vector3f> positions() const { return world_; }
   std::span<const Eigen::Vector3f> velocities() const { return world_velocity_; }
+  // Each placed boundary particle's mass in fluid particle masses, m_b / m (its cell's volume
+  // over the fluid's).
+  std::span<const float> masses() const { return world_mass_; }
 
   // After the density stage. Müller's solver: every boundary entry of ctx.ghosts takes the
   // extrapolated pressure above (1/rho_b and p_b/rho_b), and the pressure force the fluid puts
@@ -175,12 +187,12 @@ class Bodies {
   int count_inside(const Container& box, const Particles& particles) const;
 
  private:
-  // A lattice point this close to a body's surface, or closer, or inside, is the body's: a
-  // boundary particle, and no fluid there. Where a face runs through lattice points (a box whose
-  // half edge is a whole number of spacings from a cell centre), the two sides' points are
-  // otherwise split by round-off, with a fluid particle on a boundary particle on one face and a
-  // gap on the other: a floating box of 0.18 x 0.12 x 0.18 m at d = 0.02 m was pushed sideways by
-  // 14 N (its weight 19 N) and tipped by 20-40 degrees (sph-report's floating_box).
+  // A fluid lattice point this close to a body's surface, or closer, or inside, is removed
+  // (remove_fluid_inside). Where a face runs through fluid lattice points, the points on it are
+  // otherwise split by round-off, kept on one face and removed on another: a floating box of
+  // 0.18 x 0.12 x 0.18 m at d = 0.02 m was pushed sideways by 14 N (its weight 19 N) and tipped
+  // by 20-40 degrees (sph-report's floating_box;
+  // BodySampling.FacesThroughLatticePointsAreSeededAlikeOnEverySide).
   float face_tolerance() const { return 0.01f * cell_.minCoeff(); }
   struct Pose {
     Eigen::Matrix3f rotation;  // box frame from body frame
@@ -207,7 +219,9 @@ class Bodies {
   std::vector<std::uint32_t> body_of_;  // per boundary particle
   std::vector<float> compression_;      // per boundary particle: rho_b / rho0 - 1, last
                                         // sub-step (Müller's solver)
+  std::vector<float> mass_ratio_;       // per boundary particle: m_b / m
   std::vector<Eigen::Vector3f> world_, world_velocity_, world_accel_;
+  std::vector<float> world_mass_;  // mass_ratio_ of each entry of world_
   std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
   Eigen::Vector3f omega_{0, 0, 0};

@@ -534,30 +534,16 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
 
 }  // namespace
 
-void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
-  if (ctx.neighbours == nullptr)
-    throw std::logic_error("dfsph compute_density: the StageContext has no NeighbourList");
-  if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
+namespace {
+
+// The density sum of compute_density; kMasses: some neighbours have another mass than the
+// fluid's (SolveRecord::mass), else every neighbour is m.
+template <bool kMasses>
+void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
   const NeighbourList& lists = *ctx.neighbours;
   Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
-  const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-  const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
-  // The solves' records over the lists' index space: positions now, velocities and q as the
-  // solves go; the dummy far from every particle (the padding drops out by r < h like any pair
-  // beyond h), at rest, with q = 0.
-  df.records.resize(std::size_t(n + ghosts + 1));
-#pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
-    const bool fluid = k < n;
-    const std::size_t j = std::size_t(fluid ? k : k - n);
-    SolveRecord& r = df.records[std::size_t(k)];
-    r = SolveRecord{};
-    r.x = fluid ? f.x[j] : g.x[j], r.y = fluid ? f.y[j] : g.y[j], r.z = fluid ? f.z[j] : g.z[j];
-  }
-  df.records.back() = SolveRecord{};
-  df.records.back().x = df.records.back().y = df.records.back().z = kFarAway;
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
@@ -582,8 +568,10 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
       const __m256 inner = _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(6), _mm256_mul_ps(q, q)),
                                            _mm256_sub_ps(q, one), one);
       const __m256 outer = _mm256_mul_ps(_mm256_set1_ps(2), _mm256_mul_ps(t, _mm256_mul_ps(t, t)));
-      const __m256 wq = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
-      acc = _mm256_add_ps(acc, _mm256_and_ps(wq, _mm256_cmp_ps(r2, H2, _CMP_LT_OQ)));
+      __m256 wq = _mm256_and_ps(_mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ)),
+                                _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
+      if constexpr (kMasses) wq = _mm256_mul_ps(wq, load_quad(rec, js + k, 4).d);
+      acc = _mm256_add_ps(acc, wq);
     }
     const float sum = lane_sum(acc);
 #else
@@ -595,7 +583,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
       const float r2 = dx * dx + dy * dy + dz * dz;
       const float q = std::sqrt(r2) * inv_h, t = 1 - q;
       const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
-      sum += r2 < h2 ? wq : 0.0f;
+      sum += r2 < h2 ? (kMasses ? rec[j].mass : 1.0f) * wq : 0.0f;
     }
 #endif
     const float rho = scale * sum;  // > 0: the particle itself always counts
@@ -603,7 +591,42 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     f.inv_density[i] = 1.0f / rho;
     f.pressure_density[i] = 0;
   }
-  ctx.ghosts.copy_from_sources(f);
+}
+
+}  // namespace
+
+void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
+  if (ctx.neighbours == nullptr)
+    throw std::logic_error("dfsph compute_density: the StageContext has no NeighbourList");
+  if (!ctx.neighbours->current()) build_neighbour_lists(ctx);
+  const Particles& ps = ctx.particles;
+  const FluidFields& f = ctx.fields;
+  const WallGhosts& gh = ctx.ghosts;
+  const FluidFields& g = gh.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
+  const std::ptrdiff_t ghosts = std::ptrdiff_t(gh.size());
+  const bool masses = !gh.body_masses.empty();
+  // The solves' records over the lists' index space: positions and masses now, velocities and q
+  // as the solves go; the dummy far from every particle (the padding drops out by r < h like any
+  // pair beyond h), at rest, with q = 0.
+  df.records.resize(std::size_t(n + ghosts + 1));
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
+    const bool fluid = k < n;
+    const std::size_t j = std::size_t(fluid ? k : k - n);
+    SolveRecord& r = df.records[std::size_t(k)];
+    r = SolveRecord{};
+    r.x = fluid ? f.x[j] : g.x[j], r.y = fluid ? f.y[j] : g.y[j], r.z = fluid ? f.z[j] : g.z[j];
+    if (masses && !fluid && (gh.source[j] & WallGhosts::kBodyEntry))
+      r.mass = gh.body_masses[gh.source[j] & ~WallGhosts::kBodyEntry];
+  }
+  df.records.back() = SolveRecord{};
+  df.records.back().x = df.records.back().y = df.records.back().z = kFarAway;
+  if (masses)
+    density_sums<true>(ctx, w, df);
+  else
+    density_sums<false>(ctx, w, df);
+  ctx.ghosts.copy_from_sources(ctx.fields);
 }
 
 void compute_alpha(StageContext& ctx, DfsphFields& df) {
@@ -633,6 +656,9 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   pl.j.resize(pairs);
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
+  // kMasses: some neighbours have another mass than the fluid's (SolveRecord::mass), taken into
+  // w_ij; else every neighbour is m.
+  const auto pass = [&]<bool kMasses>() {
 #pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
   for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
     const std::uint32_t i = std::uint32_t(ii);
@@ -666,7 +692,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
       const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
       const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
                                            _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
-      const __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
+      __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
+      if constexpr (kMasses) w = _mm256_mul_ps(w, load_quad(rec, js + k, 4).d);
       _mm256_storeu_ps(out_w + k, w);
       ax = _mm256_fmadd_ps(w, dx, ax);
       ay = _mm256_fmadd_ps(w, dy, ay);
@@ -681,11 +708,11 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
       const std::uint32_t j = js[k];
       const float dx = xi - rec[j].x, dy = yi - rec[j].y, dz = zi - rec[j].z;
       const float r2 = dx * dx + dy * dy + dz * dz;
-      // m grad W_ij = G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
+      // m_j grad W_ij = (m_j / m) G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
       // padding) and for the particle itself.
       const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
       const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
-      const float w = r2 < h2 && j != i ? G * slope : 0.0f;
+      const float w = r2 < h2 && j != i ? G * slope * (kMasses ? rec[j].mass : 1.0f) : 0.0f;
       const float gx = w * dx, gy = w * dy, gz = w * dz;
       out_j[k] = j;
       out_w[k] = w;
@@ -699,6 +726,11 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
     df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
     df.sparse[i] = float(count) < sparse_below ? 1 : 0;
   }
+  };
+  if (ctx.ghosts.body_masses.empty())
+    pass.template operator()<false>();
+  else
+    pass.template operator()<true>();
 }
 
 SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, double tol,

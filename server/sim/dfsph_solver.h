@@ -13,7 +13,8 @@
 //
 // Notation (2017 paper, Sect. 4): density and kernel gradients use the cubic spline
 // (kernels.h: CubicSplineKernel), the kernel of the papers, so that the solves and the density
-// agree; all particles have the same mass m (calibrated to that kernel: fluid_fill.h).
+// agree; all fluid particles have the same mass m (calibrated to that kernel: fluid_fill.h), a
+// body's boundary particles their own (bodies.h; SolveRecord::mass).
 #pragma once
 
 #include "stages.h"
@@ -34,7 +35,9 @@ struct SolveResult {
 // fluid_count + k, the padding's dummy) and w_ij = m gradient_coef slope(r_ij^2), so that
 // m grad W_ij = w_ij (x_i - x_j); w is zero for the particle itself and the padding. Whole blocks
 // let the passes run without a remainder loop; a scalar a pair (8 bytes with j, against 16 with
-// the gradient's three components) halves what each pass streams.
+// the gradient's three components) halves what each pass streams. A neighbour of another mass
+// (a body's boundary particle) has it in w_ij: m_j grad W_ij = w_ij (x_i - x_j), so every pass
+// over the pairs (alpha, D rho/Dt, the velocity corrections, the forces on bodies) takes it.
 struct PairList {
   static constexpr std::uint32_t kBlock = NeighbourList::kPadding;
   std::vector<std::uint32_t> start, j;
@@ -42,11 +45,13 @@ struct PairList {
 };
 
 // What the solves' passes read of a neighbour j, one 32-byte record per index of the lists' index
-// space: its position, this correction's q = kappa dt / rho (a ghost: its source's) and its
-// velocity (a ghost: its image's; the dummy far away, at rest, q = 0).
+// space: its position, this correction's q = kappa dt / rho (a ghost: its source's), its
+// velocity (a ghost: its image's; the dummy far away, at rest, q = 0) and its mass in fluid
+// particle masses, m_j / m (1 but for a body's boundary particle: bodies.h), which the density
+// sum and the pair list's w_ij take.
 struct alignas(32) SolveRecord {
   float x = 0, y = 0, z = 0, q = 0;
-  float vx = 0, vy = 0, vz = 0, unused = 0;
+  float vx = 0, vy = 0, vz = 0, mass = 1;
 };
 
 // Per-particle scratch of the solves, in grid order (refilled every sub-step). The arrays over
@@ -66,7 +71,7 @@ struct DfsphFields {
   }
 };
 
-// rho_i = sum_j m W_ij with the cubic spline (kernels.h: CubicSplineKernel), over fluid and
+// rho_i = sum_j m_j W_ij with the cubic spline (kernels.h: CubicSplineKernel), over fluid and
 // ghosts; fills the particles' density and fields.inv_density (pressure_density 0: the solves
 // carry the pressure), and the ghosts' copies. Sums over the sub-step's neighbour lists
 // (ctx.neighbours, which must be set; built here when they are not current), which compute_alpha

@@ -236,11 +236,13 @@ void Simulation::Impl::place_bodies(const Container& box) {
   if (!bodies.active()) {
     ghosts.body_positions = {};
     ghosts.body_velocities = {};
+    ghosts.body_masses = {};
     return;
   }
   bodies.place(box, particles, h);
   ghosts.body_positions = bodies.positions();
   ghosts.body_velocities = bodies.velocities();
+  ghosts.body_masses = bodies.masses();
 }
 
 void Simulation::Impl::keep_out_of_bodies(StepStats& s) {

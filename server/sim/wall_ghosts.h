@@ -38,6 +38,9 @@ struct WallGhosts {
   // Set by the caller before build when the scene has bodies (bodies.h: Bodies::place); empty:
   // none, and nothing is added.
   std::span<const Eigen::Vector3f> body_positions, body_velocities;
+  // Each body entry's mass in fluid particle masses (Bodies::masses; a mirror image has its
+  // source's mass, the fluid's): DFSPH's pair sums take it (dfsph_solver.h: SolveRecord).
+  std::span<const float> body_masses;
   // DFSPH with bodies (bodies.h: Bodies::dfsph_boundary): a body entry k's stiffness is the
   // Shepard average of its fluid neighbours', sum over [body_start[k], body_start[k + 1]) of
   // body_weight times the q of fluid particle body_fluid. Empty: no bodies.

@@ -115,6 +115,63 @@ INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
                                   solver_name(info.param.solver);
                          });
 
+// The fluid beside a face of a body whose own lattice has another spacing than the fluid's sums
+// the rest density, under both solvers: a fixed box 0.07 m high in a tank full of fluid at rest
+// without gravity (d = 0.02 m), its top face on a cell face of the fluid, is sampled in 4 layers
+// of 0.0175 m (bodies.h: Bodies::sample), each boundary particle 0.875 of the fluid's mass. The
+// layer of fluid on that face then sums about the interior's density: measured 1.0075 rho0
+// (Müller's solver) and 1.0114 rho0 (DFSPH), the rest the quadrature of a lattice of another
+// spacing; with the fluid's mass for the boundary particles 1.040 and 1.034.
+class BoundaryMass : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(BoundaryMass, FluidOnAFaceOfAnotherSpacingHasTheRestDensity) {
+  const Solver solver = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.4f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, {0, 0, 0}}};
+  scene.params.particle_count = 8000;  // d = 0.02 m
+  scene.params.gravity = 0;
+  scene.params.time_step = 1e-5;  // one short step: the sums at the lattice's positions
+  scene.params.solver = double(solver);
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  box.half_extents = {0.06f, 0.035f, 0.06f};
+  box.position = {0, -0.035f, 0};  // the top face at y = 0, a cell face of the fluid
+  scene.bodies = {box};
+  Simulation sim(scene);
+  ASSERT_NEAR(sim.spacing(), 0.02f, 1e-5f);
+  sim.step();
+  const double rho0 = scene.params.rest_density;
+  double on_face = 0, interior = 0;
+  int n_face = 0, n_interior = 0;
+  const Particles& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Eigen::Vector3f& x = ps.position[i];
+    if (std::abs(x.x()) < 0.035f && std::abs(x.z()) < 0.035f && x.y() > 0 && x.y() < 0.02f) {
+      on_face += ps.density[i];
+      ++n_face;
+    }
+    if (std::abs(x.x()) < 0.035f && std::abs(x.z()) < 0.035f && x.y() > 0.08f && x.y() < 0.1f) {
+      interior += ps.density[i];
+      ++n_interior;
+    }
+  }
+  ASSERT_EQ(n_face, 16);
+  ASSERT_EQ(n_interior, 16);
+  on_face /= n_face * rho0;
+  interior /= n_interior * rho0;
+  std::printf("%s: density on the face %.4f rho0, in the interior %.4f rho0\n",
+              solver_name(solver), on_face, interior);
+  EXPECT_NEAR(interior, 1, 0.002);
+  EXPECT_NEAR(on_face, 1, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, BoundaryMass,
+                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(solver_name(info.param));
+                         });
+
 // A fixed box of 0.12 m submerged in still water, on the fluid's lattice (d = 0.02 m): the net
 // force of the fluid on it is the weight of the water it displaces (Archimedes), and the pressure
 // under its bottom face is rho0 g depth.

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -196,8 +198,9 @@ TEST(BodyGeometry, SignedDistancesOfTheShapes) {
   }
 }
 
-// The boundary particles: inside the shape, no deeper than h, on the fluid's lattice spacing,
-// and a full layer of them: a box on the lattice is filled to exactly its volume's count.
+// The boundary particles: inside the shape, no deeper than h, at the fluid's lattice spacing,
+// and a full layer of them: a box on the lattice is filled to exactly its volume's count (its
+// own lattice, bodies.h: Bodies::sample, is then the fluid's).
 TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
   SceneDesc scene = default_scene();
   scene.box_size = {0.4f, 0.6f, 0.4f};
@@ -264,12 +267,11 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
       }());
 }
 
-// A box whose faces run through lattice points (half edges of 3.5 d about a cell centre): the
-// points on each face are the body's on every side alike, so the body and the fluid left beside
-// it are mirror images across the box's planes of symmetry and no fluid particle sits on a
-// boundary particle. Split by round-off, one face kept its fluid on the boundary particles and
-// another had a gap: a floating box was pushed sideways by 14 N (its weight 19 N) and tipped
-// (bodies.h: Bodies::face_tolerance).
+// A box whose faces run through the fluid's lattice points (half edges of 3.5 d about a cell
+// centre): the fluid points on each face are removed on every side alike, so the body and the
+// fluid left beside it are mirror images across the box's planes of symmetry. Split by
+// round-off, one face kept its fluid and another lost it: a floating box was pushed sideways by
+// 14 N (its weight 19 N) and tipped (bodies.h: Bodies::face_tolerance).
 TEST(BodySampling, FacesThroughLatticePointsAreSeededAlikeOnEverySide) {
   SceneDesc scene = default_scene();
   scene.box_size = {0.4f, 0.6f, 0.4f};
@@ -306,15 +308,85 @@ TEST(BodySampling, FacesThroughLatticePointsAreSeededAlikeOnEverySide) {
     if (((p - box.position).cwiseAbs() - box.half_extents).maxCoeff() < 2 * h + 0.5f * d)
       near.push_back(p);
   balanced(near, "fluid");
-  // The faces' points are the body's: its outer layer lies on the faces, a full spacing from the
-  // first fluid layer.
+  // The body's own lattice puts its outer layer d/2 inside the faces, half a cell off the
+  // fluid's on every axis; the fluid on the faces is gone, its first layer a spacing outside
+  // them: the nearest pair is (1.5, 0.5, 0.5) d apart.
   float closest = 1e9f;
   for (const auto& f : near)
     for (const auto& b : boundary) closest = std::min(closest, (f - b).norm());
-  EXPECT_NEAR(closest, d, 1e-4f);
+  EXPECT_NEAR(closest, std::sqrt(2.75f) * d, 1e-4f);
   float highest = -1;
   for (const auto& p : boundary) highest = std::max(highest, p.y());
-  EXPECT_NEAR(highest, box.position.y() + box.half_extents.y(), 1e-5f);
+  EXPECT_NEAR(highest, box.position.y() + box.half_extents.y() - 0.5f * d, 1e-5f);
+}
+
+// A box whose faces fall between the fluid's lattice points is sampled on its own lattice of
+// cells that tile it exactly (bodies.h: Bodies::sample): on every side the outer layer lies half
+// its cell inside the face, so the boundary's mass ends at the true face (on the fluid's
+// lattice it ended up to d/2 short of the face or beyond it); each boundary particle has its
+// cell's volume, and together they have the volume of the shell they fill.
+TEST(BodySampling, OffLatticeBoxOwnLatticeEndsAtItsFacesWithItsVolume) {
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.6f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.3f, -0.2f}, {0.2f, 0.1f, 0.2f}, {0, 0, 0}}};
+  const FluidLattice lattice = fill_fluid(scene, 8000);
+  const float d = lattice.spacing, h = 2 * d;
+  ASSERT_NEAR(d, 0.02f, 1e-5f);
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  box.half_extents = {0.0537f, 0.0713f, 0.0461f};  // 5.37, 7.13, 4.61 spacings across
+  box.position = {0.013f, -0.0917f, -0.007f};
+  BodyDesc thin = box;  // thinner than 2 h on every axis: filled through
+  thin.half_extents = {0.0337f, 0.0291f, 0.0389f};
+  thin.position = {-0.1f, 0.0443f, 0.1f};
+  scene.bodies = {box, thin};
+  Bodies bodies;
+  bodies.build(scene, lattice.cell, h);
+  for (std::size_t b = 0; b < 2; ++b) {
+    const BodyDesc& body = scene.bodies[b];
+    const auto points = bodies.boundary_particles(b);
+    const auto volumes = bodies.boundary_volumes(b);
+    ASSERT_EQ(points.size(), volumes.size());
+    ASSERT_FALSE(points.empty());
+    Eigen::Vector3f cell;  // the layers' spacing per axis: the smallest gap between coordinates
+    for (int a = 0; a < 3; ++a) {
+      std::vector<float> u;
+      for (const auto& p : points) u.push_back(p[a]);
+      std::sort(u.begin(), u.end());
+      float gap = 1e9f;
+      for (std::size_t k = 1; k < u.size(); ++k)
+        if (u[k] - u[k - 1] > 1e-4f * d) gap = std::min(gap, u[k] - u[k - 1]);
+      cell[a] = gap;
+      // A whole number of cells across, about the fluid's spacing.
+      const float across = 2 * body.half_extents[a] / gap;
+      EXPECT_NEAR(across, std::round(across), 1e-3f) << "body " << b << ", axis " << a;
+      EXPECT_GT(gap, 0.66f * d);
+      EXPECT_LT(gap, 1.5f * d);
+      // The outer layer half a cell inside each face: the boundary's extent ends at the face.
+      const float face_hi = body.position[a] + body.half_extents[a];
+      const float face_lo = body.position[a] - body.half_extents[a];
+      EXPECT_NEAR(u.back() + 0.5f * gap, face_hi, 1e-3f * d) << "body " << b << ", axis " << a;
+      EXPECT_NEAR(u.front() - 0.5f * gap, face_lo, 1e-3f * d) << "body " << b << ", axis " << a;
+    }
+    double total = 0;
+    for (const float v : volumes) {
+      EXPECT_NEAR(v, cell.prod(), 1e-4f * cell.prod());
+      total += v;
+    }
+    const Eigen::Vector3d half = body.half_extents.cast<double>();
+    if (b == 1) {
+      // Filled through: the box's own volume.
+      EXPECT_NEAR(total, 8 * half.prod(), 1e-4 * 8 * half.prod());
+    } else {
+      // A shell between h - a/2 and h + a/2 thick (whole layers within h of a face).
+      const auto shell = [&](double t) {
+        return 8 * half.prod() - 8 * (half - Eigen::Vector3d::Constant(t)).cwiseMax(0).prod();
+      };
+      const double a = cell.maxCoeff();
+      EXPECT_GT(total, shell(h - 0.5 * a));
+      EXPECT_LT(total, shell(h + 0.5 * a));
+    }
+  }
 }
 
 TEST(BodyValidation, ErrorsNameTheField) {
