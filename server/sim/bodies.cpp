@@ -988,31 +988,43 @@ void Bodies::dfsph_boundary(StageContext& ctx) {
   std::fill(forces_.begin(), forces_.end(), BodyForce{});  // summed by the solves and viscosity
   fluid_mass_ = ctx.mass;
   WallGhosts& gh = ctx.ghosts;
+  const Particles& ps = ctx.particles;
   const CubicSplineKernel& w = ctx.kernels.cubic;
   const float inv_rho0 = 1.0f / float(ctx.params.rest_density);
+  const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
   gh.body_start.assign(gh.size() + 1, 0);
   gh.body_fluid.clear();
   gh.body_weight.clear();
+  gh.body_hydrostatic.assign(gh.size(), 0.0f);
   for (std::size_t s = 0; s < gh.size(); ++s) {
     gh.body_start[s] = std::uint32_t(gh.body_fluid.size());
     if (!(gh.source[s] & WallGhosts::kBodyEntry)) continue;
+    const std::uint32_t entry = gh.source[s] & ~WallGhosts::kBodyEntry;
     // 1/rho0 times the mass ratio (the viscosity's pair term: see mueller_boundary).
-    gh.fields.inv_density[s] = world_mass_[gh.source[s] & ~WallGhosts::kBodyEntry] * inv_rho0;
+    gh.fields.inv_density[s] = world_mass_[entry] * inv_rho0;
     gh.fields.pressure_density[s] = 0;
     // The Shepard weights W_bj / sum_j W_bj of the fluid around it: its stiffness in the solves
-    // is theirs, as Adami et al. 2012 extrapolate the pressure (without the gravity term: the
-    // solves' stiffness is not the hydrostatic pressure alone).
+    // is theirs, as Adami et al. 2012 extrapolate the pressure, and the hydrostatic difference
+    // between it and them, (g - a_b) . sum_j W_bj (x_b - x_j) / (rho0 sum_j W_bj), is added once
+    // a sub-step by the density solve; not below the stiffness they had, so that the boundary
+    // never pulls (a liquid's pressure pushes).
     const std::size_t first = gh.body_fluid.size();
-    float sum = 0;
+    float sum = 0, base = 0;
+    Eigen::Vector3f sum_d = Eigen::Vector3f::Zero();
     fluid_near(ctx, Eigen::Vector3f(gh.fields.x[s], gh.fields.y[s], gh.fields.z[s]), w.h2,
-               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+               [&](std::uint32_t j, const Eigen::Vector3f& d, float r2) {
                  const float wj = w.shape(r2);
                  if (!(wj > 0)) return;
                  gh.body_fluid.push_back(j);
                  gh.body_weight.push_back(wj);
                  sum += wj;
+                 sum_d += wj * d;
+                 base += wj * (ps.dfsph_density_kappa[j] + ps.dfsph_divergence_kappa[j]);
                });
+    if (!(sum > 0)) continue;
     for (std::size_t u = first; u < gh.body_weight.size(); ++u) gh.body_weight[u] /= sum;
+    const float hydrostatic = (gravity - world_accel_[entry]).dot(sum_d) / sum * inv_rho0;
+    gh.body_hydrostatic[s] = std::max(hydrostatic, -base / sum);
   }
   gh.body_start[gh.size()] = std::uint32_t(gh.body_fluid.size());
 }
@@ -1042,7 +1054,7 @@ void Bodies::dfsph_forces(StageContext& ctx, const DfsphFields& df) {
       const std::uint32_t slot = j - std::uint32_t(n);
       const std::uint32_t source = gh.source[slot];
       if (!(source & WallGhosts::kBodyEntry)) continue;
-      float kb = 0;
+      float kb = gh.body_hydrostatic[slot];
       for (std::uint32_t u = gh.body_start[slot]; u < gh.body_start[slot + 1]; ++u)
         kb += gh.body_weight[u] * kappa(gh.body_fluid[u]);
       if (ki + kb == 0) continue;

@@ -753,6 +753,22 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
                           int max_iterations, bool warm, SolveMethod method) {
   Particles& ps = ctx.particles;
   velocities_to_fields(ctx, df);
+  // The bodies' boundary particles: the hydrostatic part of their stiffness (wall_ghosts.h:
+  // body_hydrostatic), once, as a correction of its own before the solve.
+  if (const std::vector<float>& extra = ctx.ghosts.body_hydrostatic; !extra.empty()) {
+    const std::size_t n = ps.size();
+    std::fill(df.q.begin(), df.q.end(), 0.0f);
+    bool any = false;
+    for (std::size_t k = 0; k < extra.size(); ++k) {
+      df.q[n + k] = extra[k] * float(dt);
+      any = any || extra[k] != 0;
+    }
+    if (any) {
+      q_to_records(df);
+      correct_velocities(ctx, df);
+      refresh_images(ctx, df);
+    }
+  }
   // kappa_i = (rho*_i - rho0) alpha_i / dt^2 (2015, eq. 12 of the 2017 paper's Algorithm 3), so
   // q = kappa dt / rho = source alpha / (dt rho): q_scale 1/dt. Error: mean (rho* - rho0)/rho0.
   const float rho0 = float(ctx.params.rest_density);

@@ -46,6 +46,10 @@ struct WallGhosts {
   // body_weight times the q of fluid particle body_fluid. Empty: no bodies.
   std::vector<std::uint32_t> body_start, body_fluid;
   std::vector<float> body_weight;
+  // Per ghost: a body entry's hydrostatic part of its stiffness, (g - a_b) . sum_j W_bj (x_b -
+  // x_j) / (rho0 sum_j W_bj) (Adami et al. 2012, eq. 27, over rho0^2), which the density solve
+  // adds once a sub-step (dfsph_solver.h); 0 for a mirror ghost. Empty: no bodies.
+  std::vector<float> body_hydrostatic;
 
   // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
   // Fills positions and velocities; density and pressure follow with copy_from_sources.
