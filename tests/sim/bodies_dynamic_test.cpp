@@ -184,11 +184,9 @@ BodyDesc floating_box(float density, float bottom) {
 class Floating : public ::testing::TestWithParam<Solver> {};
 
 // Released with its bottom 0.05 m under the surface (the answer is 0.06 m), a box of 500 kg/m^3
-// settles with its draft at half its height, the level taken from the water's volume. A face
-// through lattice points takes them as the body's, and the body then reaches d/2 beyond it
-// (bodies.h: Bodies::face_tolerance): on the lattice before fluid_fill.h put block faces on cell
-// faces, this cube released at 0.04 m read 0.78, at 0.05 m 0.964. DFSPH only: measured 1.028
-// here, held to 10%.
+// settles with its draft at half its height, the level taken from the water's volume: the box on
+// its own lattice (bodies.h: Bodies::sample) displaces its true volume wherever the fluid's
+// lattice falls. DFSPH only: measured 0.975 here, held to the 5%.
 // Müller's draft is reported by sph-report's floating_box, read at the walls (its fluid's volume
 // is not N d^3, so the level from the volume does not hold for it; docs/design.md, "Solid bodies").
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
@@ -199,7 +197,7 @@ TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   std::printf("%s: box 500 kg/m^3: draft / expected %.4f, final speed %.4f m/s\n",
               solver_name(solver), r.draft_ratio, r.final_speed);
   EXPECT_EQ(r.inside, 0);
-  EXPECT_NEAR(r.draft_ratio, 1, 0.10);
+  EXPECT_NEAR(r.draft_ratio, 1, 0.05);
   EXPECT_LT(r.final_speed, 0.05);
 }
 

@@ -115,6 +115,66 @@ INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
                                   solver_name(info.param.solver);
                          });
 
+// Where still water settles beside a fixed box whose faces fall between the fluid's lattice
+// points (half edge 3.14 d, its bottom 2.5 d under the surface): the first layer of fluid
+// under its bottom and beside its sides lies d/2 from the face, as beside a wall, on average
+// over the last 0.4 s of 0.8 s: the boundary's effective face is the true one. Measured
+// (d = 0.0203 m) under the bottom 0.57 d (Müller's solver) and 0.62 d (DFSPH), beside the sides
+// 0.59 d and 0.50 d; the box sampled on the fluid's lattice read 0.25 d under it and 0.92 d
+// (or more than d) beside it, and DFSPH's boundary without its hydrostatic term (bodies.h)
+// 0.66 d and 0.65 d.
+class EffectiveFace : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(EffectiveFace, StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox) {
+  const Solver solver = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.5f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.25f, -0.2f}, {0.2f, 0.0f, 0.2f}, {0, 0, 0}}};
+  scene.params.particle_count = 5000;
+  scene.params.solver = double(solver);
+  BodyDesc box;
+  box.shape = BodyShape::box;
+  const float half = 0.0637f;
+  box.half_extents = {half, half, half};
+  box.position = {0, 0.013f, 0};
+  scene.bodies = {box};
+  Simulation sim(scene);
+  const float d = sim.spacing();
+  const float bottom = box.position.y() - half;
+  double under = 0, beside = 0;
+  int n_under = 0, n_beside = 0;
+  while (sim.time() < 0.8) {
+    ASSERT_EQ(sim.step().body_inside, 0);
+    if (sim.time() < 0.4) continue;
+    for (const auto& x : sim.particles().position) {
+      if (std::abs(x.x()) < 0.03f && std::abs(x.z()) < 0.03f && x.y() < bottom &&
+          x.y() > bottom - d) {
+        under += bottom - x.y();
+        ++n_under;
+      }
+      if (std::abs(x.z()) < 0.03f && x.y() > bottom + 0.02f && x.y() < -0.02f &&
+          std::abs(x.x()) > half && std::abs(x.x()) < half + d) {
+        beside += std::abs(x.x()) - half;
+        ++n_beside;
+      }
+    }
+  }
+  ASSERT_GT(n_under, 100);
+  ASSERT_GT(n_beside, 100);
+  under /= n_under * d;
+  beside /= n_beside * d;
+  std::printf("%s: the first layer %.3f d under the bottom, %.3f d beside the sides\n",
+              solver_name(solver), under, beside);
+  EXPECT_NEAR(under, 0.5, 0.15);
+  EXPECT_NEAR(beside, 0.5, 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, EffectiveFace,
+                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(solver_name(info.param));
+                         });
+
 // The fluid beside a face of a body whose own lattice has another spacing than the fluid's sums
 // the rest density, under both solvers: a fixed box 0.07 m high in a tank full of fluid at rest
 // without gravity (d = 0.02 m), its top face on a cell face of the fluid, is sampled in 4 layers
