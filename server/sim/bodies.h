@@ -221,7 +221,7 @@ class Bodies {
                                         // sub-step (Müller's solver)
   std::vector<float> mass_ratio_;       // per boundary particle: m_b / m
   std::vector<Eigen::Vector3f> world_, world_velocity_, world_accel_;
-  std::vector<float> world_mass_;  // mass_ratio_ of each entry of world_
+  std::vector<float> world_mass_;      // mass_ratio_ of each entry of world_
   std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
   Eigen::Vector3f omega_{0, 0, 0};

@@ -660,72 +660,72 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   const auto pass = [&]<bool kMasses>() {
 #pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
-  for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
-    const std::uint32_t i = std::uint32_t(ii);
-    const std::uint32_t* js = lists.padded(i);
-    const std::uint32_t padded = lists.padded_count(i);
-    const std::uint32_t base = pl.start[i];
-    std::uint32_t* out_j = pl.j.data() + base;
-    float* out_w = pl.w.data() + base;
-    const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
+    for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
+      const std::uint32_t i = std::uint32_t(ii);
+      const std::uint32_t* js = lists.padded(i);
+      const std::uint32_t padded = lists.padded_count(i);
+      const std::uint32_t base = pl.start[i];
+      std::uint32_t* out_j = pl.j.data() + base;
+      float* out_w = pl.w.data() + base;
+      const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
 #if defined(__AVX2__) && defined(__FMA__)
-    const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
-    const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h), GG = _mm256_set1_ps(G);
-    const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
-    const __m256i self = _mm256_set1_epi32(int(i));
-    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps(),
-           aq = _mm256_setzero_ps();
-    for (std::uint32_t k = 0; k < padded; k += kB) {
-      const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_j + k), jv);
-      const Quad p = load_quad(rec, js + k, 0);
-      const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
-                   dz = _mm256_sub_ps(Z, p.c);
-      const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
-      const __m256 r = _mm256_sqrt_ps(r2), q = _mm256_mul_ps(r, IH), t = _mm256_sub_ps(one, q);
-      // slope (kernels.h: CubicSplineKernel::slope): (3q - 2)/h inside q <= 1/2, -(1 - q)^2 / r
-      // beyond; 0 beyond h (the padding) and for the particle itself.
-      const __m256 inner =
-          _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
-      const __m256 outer = _mm256_div_ps(_mm256_sub_ps(_mm256_setzero_ps(), _mm256_mul_ps(t, t)),
-                                         _mm256_max_ps(r, _mm256_set1_ps(1e-30f)));
-      const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
-      const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
-                                           _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
-      __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
-      if constexpr (kMasses) w = _mm256_mul_ps(w, load_quad(rec, js + k, 4).d);
-      _mm256_storeu_ps(out_w + k, w);
-      ax = _mm256_fmadd_ps(w, dx, ax);
-      ay = _mm256_fmadd_ps(w, dy, ay);
-      az = _mm256_fmadd_ps(w, dz, az);
-      aq = _mm256_fmadd_ps(_mm256_mul_ps(w, w), r2, aq);
-    }
-    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az), sq = lane_sum(aq);
+      const __m256 X = _mm256_set1_ps(xi), Y = _mm256_set1_ps(yi), Z = _mm256_set1_ps(zi);
+      const __m256 H2 = _mm256_set1_ps(h2), IH = _mm256_set1_ps(inv_h), GG = _mm256_set1_ps(G);
+      const __m256 one = _mm256_set1_ps(1), half = _mm256_set1_ps(0.5f);
+      const __m256i self = _mm256_set1_epi32(int(i));
+      __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps(),
+             aq = _mm256_setzero_ps();
+      for (std::uint32_t k = 0; k < padded; k += kB) {
+        const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_j + k), jv);
+        const Quad p = load_quad(rec, js + k, 0);
+        const __m256 dx = _mm256_sub_ps(X, p.a), dy = _mm256_sub_ps(Y, p.b),
+                     dz = _mm256_sub_ps(Z, p.c);
+        const __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+        const __m256 r = _mm256_sqrt_ps(r2), q = _mm256_mul_ps(r, IH), t = _mm256_sub_ps(one, q);
+        // slope (kernels.h: CubicSplineKernel::slope): (3q - 2)/h inside q <= 1/2, -(1 - q)^2 / r
+        // beyond; 0 beyond h (the padding) and for the particle itself.
+        const __m256 inner =
+            _mm256_mul_ps(_mm256_fmsub_ps(_mm256_set1_ps(3), q, _mm256_set1_ps(2)), IH);
+        const __m256 outer = _mm256_div_ps(_mm256_sub_ps(_mm256_setzero_ps(), _mm256_mul_ps(t, t)),
+                                           _mm256_max_ps(r, _mm256_set1_ps(1e-30f)));
+        const __m256 slope = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ));
+        const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
+                                             _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
+        __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
+        if constexpr (kMasses) w = _mm256_mul_ps(w, load_quad(rec, js + k, 4).d);
+        _mm256_storeu_ps(out_w + k, w);
+        ax = _mm256_fmadd_ps(w, dx, ax);
+        ay = _mm256_fmadd_ps(w, dy, ay);
+        az = _mm256_fmadd_ps(w, dz, az);
+        aq = _mm256_fmadd_ps(_mm256_mul_ps(w, w), r2, aq);
+      }
+      const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az), sq = lane_sum(aq);
 #else
-    float sx = 0, sy = 0, sz = 0, sq = 0;
+      float sx = 0, sy = 0, sz = 0, sq = 0;
 #pragma omp simd reduction(+ : sx, sy, sz, sq)
-    for (std::uint32_t k = 0; k < padded; ++k) {
-      const std::uint32_t j = js[k];
-      const float dx = xi - rec[j].x, dy = yi - rec[j].y, dz = zi - rec[j].z;
-      const float r2 = dx * dx + dy * dy + dz * dz;
-      // m_j grad W_ij = (m_j / m) G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond h (the
-      // padding) and for the particle itself.
-      const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
-      const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
-      const float w = r2 < h2 && j != i ? G * slope * (kMasses ? rec[j].mass : 1.0f) : 0.0f;
-      const float gx = w * dx, gy = w * dy, gz = w * dz;
-      out_j[k] = j;
-      out_w[k] = w;
-      sx += gx, sy += gy, sz += gz;
-      sq += gx * gx + gy * gy + gz * gz;
-    }
+      for (std::uint32_t k = 0; k < padded; ++k) {
+        const std::uint32_t j = js[k];
+        const float dx = xi - rec[j].x, dy = yi - rec[j].y, dz = zi - rec[j].z;
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        // m_j grad W_ij = (m_j / m) G slope(r^2) d (kernels.h: CubicSplineKernel::slope), 0 beyond
+        // h (the padding) and for the particle itself.
+        const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
+        const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
+        const float w = r2 < h2 && j != i ? G * slope * (kMasses ? rec[j].mass : 1.0f) : 0.0f;
+        const float gx = w * dx, gy = w * dy, gz = w * dz;
+        out_j[k] = j;
+        out_w[k] = w;
+        sx += gx, sy += gy, sz += gz;
+        sq += gx * gx + gy * gy + gz * gz;
+      }
 #endif
-    // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
-    const float denominator = sx * sx + sy * sy + sz * sz + sq;
-    const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
-    df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
-    df.sparse[i] = float(count) < sparse_below ? 1 : 0;
-  }
+      // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
+      const float denominator = sx * sx + sy * sy + sz * sz + sq;
+      const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
+      df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
+      df.sparse[i] = float(count) < sparse_below ? 1 : 0;
+    }
   };
   if (ctx.ghosts.body_masses.empty())
     pass.template operator()<false>();

@@ -220,8 +220,8 @@ TEST_P(BoundaryMass, FluidOnAFaceOfAnotherSpacingHasTheRestDensity) {
   ASSERT_EQ(n_interior, 16);
   on_face /= n_face * rho0;
   interior /= n_interior * rho0;
-  std::printf("%s: density on the face %.4f rho0, in the interior %.4f rho0\n",
-              solver_name(solver), on_face, interior);
+  std::printf("%s: density on the face %.4f rho0, in the interior %.4f rho0\n", solver_name(solver),
+              on_face, interior);
   EXPECT_NEAR(interior, 1, 0.002);
   EXPECT_NEAR(on_face, 1, 0.02);
 }

@@ -137,21 +137,26 @@ constexpr Gate kGates[] = {
 
     // Floating box (floating_box.cpp), 4600 particles, the six adaptive runs at --perturb 0-5,
     // gated at their median plus 1.5 r. The draft as a gauge at the walls reads it over the
-    // expected 0.05 m: Müller 0.731-0.802, median 0.781 (r = 0.071); DFSPH 0.7540-0.7581, median
-    // 0.7565 (r = 0.0041): the box floats high, by the boundary sampling's volume error at 2.5 d
-    // (docs/design.md, "Solid bodies"; the 5% is not met). The box's largest tilt after
-    // settling, degrees: Müller 0.33-1.19, median 0.56 (r = 0.86); DFSPH 0.020-0.210, median
-    // 0.094 (r = 0.190); with a face split between body and fluid by round-off (bodies.h:
-    // Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid inside the box after any step.
-    {"floating_box", "draft_over_expected", 0.674, 0.887, Sweep::quick, 0, kAny,
+    // expected 0.05 m: Müller 0.758-0.794, median 0.783 (r = 0.037); DFSPH 0.9248-0.9318, median
+    // 0.9275 (r = 0.0070). The box is sampled on its own lattice, its boundary's mass ending at
+    // its faces (bodies.h), and the 5% is still not met by the gauge (docs/design.md,
+    // "Solid bodies"): under DFSPH the level the water's volume gives reads the draft at
+    // 0.988-0.992, the gauge's (the top particles plus d/2) stands 0.15 d below it; Müller's
+    // pressure rises 6% faster than rho0 g (still_water's scale) and vanishes about 0.2 d above
+    // the gauge's level. The box's largest tilt after settling, degrees: Müller 0.40-1.03, median
+    // 0.62
+    // (r = 0.63); DFSPH 0.044-0.155, median 0.073 (r = 0.110); with a face split between body and
+    // fluid by round-off (bodies.h: Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid
+    // inside the box after any step.
+    {"floating_box", "draft_over_expected", 0.728, 0.838, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)"},
-    {"floating_box", "tilt_max_settled_deg", 0, 1.85, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 1.57, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)"},
-    {"floating_box", "draft_over_expected", 0.750, 0.763, Sweep::quick, 0, kAny,
+    {"floating_box", "draft_over_expected", 0.917, 0.938, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)", "dfsph"},
-    {"floating_box", "tilt_max_settled_deg", 0, 0.38, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 0.24, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)", "dfsph"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)", "dfsph"},
