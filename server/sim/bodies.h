@@ -2,23 +2,29 @@
 // particles after Adami, Hu & Adams 2012, "A generalized wall boundary condition for smoothed
 // particle hydrodynamics" (J. Comput. Phys. 231), docs/design.md "Solid bodies".
 //
-// Each body is filled, in its own frame, on a lattice of the fluid's spacings, to a depth of the
-// kernel support below its surface: the lattice points whose cell centre is inside. For a body
-// the box does not rotate, the lattice is the fluid's own (fluid_fill.h), so the fluid and the
-// body share one lattice and a fluid particle beside a face sees a full neighbourhood, as inside
-// the fluid. Every sub-step the boundary particles join the wall ghosts (wall_ghosts.h) on the
-// fluid's grid, with the body's velocity (omega x r: a static body turns with the box), and take
-// part in every pair sum with the fluid particle mass m:
-//   - density (both solvers): rho_i += m W(x_i - x_b), as a fluid neighbour would;
+// Each body is filled, in its own frame, on a lattice of its own to a depth of the kernel support
+// below its surface: the lattice points whose cell centre is inside (sample). A box's cells tile
+// it exactly, about the fluid's spacings, its outer layer half a cell inside every face, so the
+// boundary's mass ends at the true face wherever the fluid's lattice falls; a curved shape keeps
+// the fluid's spacings, placed as the fluid's lattice lies when it is added (an unrotated one
+// shares it). Each boundary particle weighs m_b = rho0 V_b, V_b its cell's volume and rho0 the
+// fluid's calibrated rest density (m over the fluid's cell volume): a filled analogue of Akinci
+// et al. 2012's psi = rho0 V_b ("Versatile rigid-fluid coupling for incompressible SPH"). Every
+// sub-step the boundary particles join the wall ghosts (wall_ghosts.h) on the fluid's grid, with
+// the body's velocity (omega x r: a static body turns with the box), and take part in every pair
+// sum with their mass m_b (docs/design.md, "Solid bodies"; tests/sim: BoundaryMass.*,
+// EffectiveFace.*):
+//   - density (both solvers): rho_i += m_b W(x_i - x_b);
 //   - Müller's solver: each boundary particle's pressure extrapolated from the fluid around it
 //     (Adami et al. 2012, eq. 27):
 //       p_b = (sum_f p_f W_bf + (g - a_b) . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf,
 //     a_b = omega x (omega x x_b) the body's acceleration in the turning box, and its density
 //     from the equation of state, rho_b = rho0 + p_b / k; the pressure pair term is then the
-//     fluid's own, -m (p_i + p_b) / (rho_i rho_b) grad W_ib;
-//   - DFSPH (Bender & Koschier 2017): the boundary particle has no stiffness of its own (q_b = 0
-//     in the velocity corrections, as the boundary samples of Akinci et al. 2012 in Bender &
-//     Koschier's solver), and its velocity is the body's in D rho / Dt.
+//     fluid's own, the pair force -m m_b (p_i + p_b) / (rho_i rho_b) grad W_ib;
+//   - DFSPH (Bender & Koschier 2017): the boundary particle has no stiffness of its own: its
+//     stiffness is the Shepard average of the fluid's around it plus the extrapolation's
+//     hydrostatic term over rho0^2 (dfsph_boundary), and its velocity is the body's in
+//     D rho / Dt.
 // A position projection after the wall collision is the safety net beside the pressure: a fluid
 // particle inside a body is put back on its surface (plus the container's margin) and its normal
 // velocity relative to the body reflected with the walls' restitution; the events are counted.
@@ -78,8 +84,8 @@ std::string validate_body(const BodyDesc& body, const std::string& field,
 
 class Bodies {
  public:
-  // Samples every body of the scene on the fluid lattice's spacings `cell` to depth h; ids 1..n
-  // in the scene's order.
+  // Samples every body of the scene on its own lattice (about the fluid lattice's spacings
+  // `cell`) to depth h; ids 1..n in the scene's order.
   void build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h);
   bool active() const { return !bodies_.empty(); }
   std::size_t particle_count() const { return local_.size(); }
@@ -96,8 +102,8 @@ class Bodies {
   std::vector<BodyState> states() const;
   // Body order of an id; throws std::invalid_argument naming it when there is none.
   std::size_t index_of(std::uint32_t id) const;
-  // Checks the body (validate_body, and its velocities finite), samples it on the fluid lattice
-  // around its position and gives it the next id (one above the largest given since build, so an
+  // Checks the body (validate_body, and its velocities finite), samples it on its own lattice
+  // and gives it the next id (one above the largest given since build, so an
   // id is never reused). Throws std::invalid_argument and changes nothing when it is bad.
   std::uint32_t add(const BodyDesc& desc);
   void remove(std::uint32_t id);
@@ -161,9 +167,11 @@ class Bodies {
   // over the fluid's).
   std::span<const float> masses() const { return world_mass_; }
 
-  // After the density stage. Müller's solver: every boundary entry of ctx.ghosts takes the
-  // extrapolated pressure above (1/rho_b and p_b/rho_b), and the pressure force the fluid puts
-  // on each body is summed (forces()). DFSPH: 1/rho0 and no pressure (the solves carry it).
+  // After the density stage. Müller's solver: the fluid's density takes each boundary
+  // particle's own mass, every boundary entry of ctx.ghosts takes the extrapolated pressure
+  // above (m_b/m times 1/rho_b and p_b/rho_b), and the pressure force the fluid puts on each
+  // body is summed (forces()). DFSPH: m_b/m times 1/rho0, no pressure (the solves carry it), the
+  // Shepard weights and the hydrostatic term (WallGhosts::body_hydrostatic).
   void mueller_boundary(StageContext& ctx);
   void dfsph_boundary(StageContext& ctx);
   // After DFSPH's density solve: the force of both solves' pressures on each body,
@@ -240,8 +248,8 @@ class Bodies {
   void contacts(std::size_t b, float dt, float gravity, float restitution,
                 std::span<const char> fixed);
   void set_pose_from_state(Body& body);
-  // Appends the boundary particles of bodies_[b], sampled on the fluid lattice about its
-  // position.
+  // Appends the boundary particles of bodies_[b], sampled on its own lattice (see the head of
+  // this file), with their masses.
   void sample(std::size_t b);
   // The velocity of body b's point x (box frame) relative to the box, m/s.
   Eigen::Vector3f point_velocity(std::size_t b, const Eigen::Vector3f& x_box) const;
