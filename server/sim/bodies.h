@@ -2,23 +2,29 @@
 // particles after Adami, Hu & Adams 2012, "A generalized wall boundary condition for smoothed
 // particle hydrodynamics" (J. Comput. Phys. 231), docs/design.md "Solid bodies".
 //
-// Each body is filled, in its own frame, on a lattice of the fluid's spacings, to a depth of the
-// kernel support below its surface: the lattice points whose cell centre is inside. For a body
-// the box does not rotate, the lattice is the fluid's own (fluid_fill.h), so the fluid and the
-// body share one lattice and a fluid particle beside a face sees a full neighbourhood, as inside
-// the fluid. Every sub-step the boundary particles join the wall ghosts (wall_ghosts.h) on the
-// fluid's grid, with the body's velocity (omega x r: a static body turns with the box), and take
-// part in every pair sum with the fluid particle mass m:
-//   - density (both solvers): rho_i += m W(x_i - x_b), as a fluid neighbour would;
+// Each body is filled, in its own frame, on a lattice of its own to a depth of the kernel support
+// below its surface: the lattice points whose cell centre is inside (sample). A box's cells tile
+// it exactly, about the fluid's spacings, its outer layer half a cell inside every face, so the
+// boundary's mass ends at the true face wherever the fluid's lattice falls; a curved shape keeps
+// the fluid's spacings, placed as the fluid's lattice lies when it is added (an unrotated one
+// shares it). Each boundary particle weighs m_b = rho0 V_b, V_b its cell's volume and rho0 the
+// fluid's calibrated rest density (m over the fluid's cell volume): a filled analogue of Akinci
+// et al. 2012's psi = rho0 V_b ("Versatile rigid-fluid coupling for incompressible SPH"). Every
+// sub-step the boundary particles join the wall ghosts (wall_ghosts.h) on the fluid's grid, with
+// the body's velocity (omega x r: a static body turns with the box), and take part in every pair
+// sum with their mass m_b (docs/design.md, "Solid bodies"; tests/sim: BoundaryMass.*,
+// EffectiveFace.*):
+//   - density (both solvers): rho_i += m_b W(x_i - x_b);
 //   - Müller's solver: each boundary particle's pressure extrapolated from the fluid around it
 //     (Adami et al. 2012, eq. 27):
 //       p_b = (sum_f p_f W_bf + (g - a_b) . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf,
 //     a_b = omega x (omega x x_b) the body's acceleration in the turning box, and its density
 //     from the equation of state, rho_b = rho0 + p_b / k; the pressure pair term is then the
-//     fluid's own, -m (p_i + p_b) / (rho_i rho_b) grad W_ib;
-//   - DFSPH (Bender & Koschier 2017): the boundary particle has no stiffness of its own (q_b = 0
-//     in the velocity corrections, as the boundary samples of Akinci et al. 2012 in Bender &
-//     Koschier's solver), and its velocity is the body's in D rho / Dt.
+//     fluid's own, the pair force -m m_b (p_i + p_b) / (rho_i rho_b) grad W_ib;
+//   - DFSPH (Bender & Koschier 2017): the boundary particle has no stiffness of its own: its
+//     stiffness is the Shepard average of the fluid's around it plus the extrapolation's
+//     hydrostatic term over rho0^2 (dfsph_boundary), and its velocity is the body's in
+//     D rho / Dt.
 // A position projection after the wall collision is the safety net beside the pressure: a fluid
 // particle inside a body is put back on its surface (plus the container's margin) and its normal
 // velocity relative to the body reflected with the walls' restitution; the events are counted.
@@ -80,14 +86,17 @@ std::string validate_body(const BodyDesc& body, const std::string& field,
 
 class Bodies {
  public:
-  // Samples every body of the scene on the fluid lattice's spacings `cell` to depth h; ids 1..n
-  // in the scene's order.
+  // Samples every body of the scene on its own lattice (about the fluid lattice's spacings
+  // `cell`) to depth h; ids 1..n in the scene's order.
   void build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h);
   bool active() const { return !bodies_.empty(); }
   std::size_t particle_count() const { return local_.size(); }
   std::size_t body_count() const { return bodies_.size(); }
   // The boundary particles of body b (in body order) in the box frame (for tests and pictures).
   std::vector<Eigen::Vector3f> boundary_particles(std::size_t b) const;
+  // Their volumes V_b, m^3, in the same order: each weighs rho0 V_b in every pair sum, rho0 the
+  // fluid's calibrated rest density m / (cell_x cell_y cell_z).
+  std::vector<float> boundary_volumes(std::size_t b) const;
   float sampling_depth() const { return depth_; }
 
   // The bodies in body order (the order of forces()): the scene's, then those added, a removed
@@ -95,8 +104,8 @@ class Bodies {
   std::vector<BodyState> states() const;
   // Body order of an id; throws std::invalid_argument naming it when there is none.
   std::size_t index_of(std::uint32_t id) const;
-  // Checks the body (validate_body, and its velocities finite), samples it on the fluid lattice
-  // around its position and gives it the next id (one above the largest given since build, so an
+  // Checks the body (validate_body, and its velocities finite), samples it on its own lattice
+  // and gives it the next id (one above the largest given since build, so an
   // id is never reused). Throws std::invalid_argument and changes nothing when it is bad.
   std::uint32_t add(const BodyDesc& desc);
   void remove(std::uint32_t id);
@@ -140,8 +149,14 @@ class Bodies {
   // nothing).
   void viscous_forces(StageContext& ctx);
 
-  // Removes the initial fluid points closer to a body than `clearance` (0 for a body on the
-  // fluid's lattice; the lattice partition then gives each cell to one of them).
+  // Removes the initial fluid points inside a body or on its surface (closer than
+  // face_tolerance()): every fluid point outside the true shape stays. A fluid point's cell
+  // then begins between d/2 inside and d/2 outside the surface, as the lattice falls, on average
+  // at it (a larger clearance would leave a gap of d/2 on average), and the pressure evens out
+  // the rest within the first steps. A box's boundary particles lie at least a/2 inside its
+  // faces, an unrotated curved body's on the fluid's lattice (sample); a rotated curved body's
+  // lattice is turned against the fluid's, and its points may lie next to fluid points just
+  // outside it: for it the clearance is spacing / 2.
   void remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                            std::vector<Eigen::Vector3f>& velocity, float spacing) const;
 
@@ -150,10 +165,15 @@ class Bodies {
   void place(const Container& box, const Particles& fluid, float h);
   std::span<const Eigen::Vector3f> positions() const { return world_; }
   std::span<const Eigen::Vector3f> velocities() const { return world_velocity_; }
+  // Each placed boundary particle's mass in fluid particle masses, m_b / m (its cell's volume
+  // over the fluid's).
+  std::span<const float> masses() const { return world_mass_; }
 
-  // After the density stage. Müller's solver: every boundary entry of ctx.ghosts takes the
-  // extrapolated pressure above (1/rho_b and p_b/rho_b), and the pressure force the fluid puts
-  // on each body is summed (forces()). DFSPH: 1/rho0 and no pressure (the solves carry it).
+  // After the density stage. Müller's solver: the fluid's density takes each boundary
+  // particle's own mass, every boundary entry of ctx.ghosts takes the extrapolated pressure
+  // above (m_b/m times 1/rho_b and p_b/rho_b), and the pressure force the fluid puts on each
+  // body is summed (forces()). DFSPH: m_b/m times 1/rho0, no pressure (the solves carry it), the
+  // Shepard weights and the hydrostatic term (WallGhosts::body_hydrostatic).
   void mueller_boundary(StageContext& ctx);
   void dfsph_boundary(StageContext& ctx);
   // After DFSPH's density solve: the force of both solves' pressures on each body,
@@ -177,12 +197,12 @@ class Bodies {
   int count_inside(const Container& box, const Particles& particles) const;
 
  private:
-  // A lattice point this close to a body's surface, or closer, or inside, is the body's: a
-  // boundary particle, and no fluid there. Where a face runs through lattice points (a box whose
-  // half edge is a whole number of spacings from a cell centre), the two sides' points are
-  // otherwise split by round-off, with a fluid particle on a boundary particle on one face and a
-  // gap on the other: a floating box of 0.18 x 0.12 x 0.18 m at d = 0.02 m was pushed sideways by
-  // 14 N (its weight 19 N) and tipped by 20-40 degrees (sph-report's floating_box).
+  // A fluid lattice point this close to a body's surface, or closer, or inside, is removed
+  // (remove_fluid_inside). Where a face runs through fluid lattice points, the points on it are
+  // otherwise split by round-off, kept on one face and removed on another: a floating box of
+  // 0.18 x 0.12 x 0.18 m at d = 0.02 m was pushed sideways by 14 N (its weight 19 N) and tipped
+  // by 20-40 degrees (sph-report's floating_box;
+  // BodySampling.FacesThroughLatticePointsAreSeededAlikeOnEverySide).
   float face_tolerance() const { return 0.01f * cell_.minCoeff(); }
   struct Pose {
     Eigen::Matrix3f rotation;  // box frame from body frame
@@ -209,7 +229,9 @@ class Bodies {
   std::vector<std::uint32_t> body_of_;  // per boundary particle
   std::vector<float> compression_;      // per boundary particle: rho_b / rho0 - 1, last
                                         // sub-step (Müller's solver)
+  std::vector<float> mass_ratio_;       // per boundary particle: m_b / m
   std::vector<Eigen::Vector3f> world_, world_velocity_, world_accel_;
+  std::vector<float> world_mass_;      // mass_ratio_ of each entry of world_
   std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
   Eigen::Vector3f omega_{0, 0, 0};
@@ -237,8 +259,8 @@ class Bodies {
   };
   std::vector<ContactImpulse> contact_impulses_;  // the last sub-step's, sorted by key
   void set_pose_from_state(Body& body);
-  // Appends the boundary particles of bodies_[b], sampled on the fluid lattice about its
-  // position.
+  // Appends the boundary particles of bodies_[b], sampled on its own lattice (see the head of
+  // this file), with their masses.
   void sample(std::size_t b);
   // The velocity of body b's point x (box frame) relative to the box, m/s.
   Eigen::Vector3f point_velocity(std::size_t b, const Eigen::Vector3f& x_box) const;

@@ -38,11 +38,18 @@ struct WallGhosts {
   // Set by the caller before build when the scene has bodies (bodies.h: Bodies::place); empty:
   // none, and nothing is added.
   std::span<const Eigen::Vector3f> body_positions, body_velocities;
+  // Each body entry's mass in fluid particle masses (Bodies::masses; a mirror image has its
+  // source's mass, the fluid's): DFSPH's pair sums take it (dfsph_solver.h: SolveRecord).
+  std::span<const float> body_masses;
   // DFSPH with bodies (bodies.h: Bodies::dfsph_boundary): a body entry k's stiffness is the
   // Shepard average of its fluid neighbours', sum over [body_start[k], body_start[k + 1]) of
   // body_weight times the q of fluid particle body_fluid. Empty: no bodies.
   std::vector<std::uint32_t> body_start, body_fluid;
   std::vector<float> body_weight;
+  // Per ghost: a body entry's hydrostatic part of its stiffness, (g - a_b) . sum_j W_bj (x_b -
+  // x_j) / (rho0 sum_j W_bj) (Adami et al. 2012, eq. 27, over rho0^2), which the density solve
+  // adds once a sub-step (dfsph_solver.h); 0 for a mirror ghost. Empty: no bodies.
+  std::vector<float> body_hydrostatic;
 
   // Builds the images of particles (in grid order) within h of a wall and bins them on grid.
   // Fills positions and velocities; density and pressure follow with copy_from_sources.
