@@ -992,12 +992,20 @@ std::vector<float> Bodies::boundary_volumes(std::size_t b) const {
 
 void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                                  std::vector<Eigen::Vector3f>& velocity, float spacing) const {
+  // A box stands on a lattice of its own (its faces are its cells' faces), while the fluid's
+  // lattice falls where the fill puts it: a fluid point nearer a face than 0.35 of a spacing is
+  // taken out. Nearer, it starts compressed against the box's outer layer (a/2 inside the face),
+  // and the first density solve throws the water and a heavy box in it up: a cube of 2500
+  // kg/m^3 rose 1.07 d at 0.15 and 1.5 d at 0.01 (Floating.HeavyBoxReleasedAtRestNeverRises, 0.009
+  // d from 0.25 on). Farther out, the gap left is up to 1.35 d, which gravity closes under a
+  // face and DFSPH beside one, but Müller's solver does not beside a face near the surface
+  // (EffectiveFace.StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox). Other unrotated
+  // shapes stand on the fluid's lattice, which the lattice partition shares between the two.
   std::vector<float> clearance;
   for (const Body& body : bodies_)
-    clearance.push_back(body.state.desc.shape == BodyShape::box ||
-                                body.pose.rotation.isIdentity(1e-6f)
-                            ? face_tolerance()
-                            : 0.5f * spacing);
+    clearance.push_back(body.state.desc.shape == BodyShape::box ? 0.35f * cell_.minCoeff()
+                        : body.pose.rotation.isIdentity(1e-6f)  ? face_tolerance()
+                                                                : 0.5f * spacing);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < position.size(); ++i) {
     bool inside = false;
