@@ -164,6 +164,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   //   energy (tests/sim: Solver.InviscidColumnKeepsItsEnergy).
   // The kernel is the density's (kernels.h: DensityKernel): poly6 outside r* = h/sqrt(5), a
   // constant |grad W| inside, so particles closer than r* still push apart.
+  // Every neighbour is taken at the fluid's mass m: a body's boundary particle of another mass
+  // m_b (a box on its own lattice, bodies.h) carries m_b / m in its record's 1/rho and p/rho
+  // (Bodies::mueller_boundary), in which both terms are linear.
   const DensityKernel w = ctx.kernels.density;
   const float h = ctx.kernels.viscosity.h;  // all kernels share h
   const ForceConstants constants{h, h * h, w.core2};
