@@ -97,15 +97,15 @@ SolveResult divergence_solve(StageContext& ctx, DfsphFields& df, double dt, doub
 
 // Constant-density solve (2017, Algorithm 3; eqs. 12-14): rho*_i = rho_i + dt sum_j m (v*_i -
 // v*_j) . grad W_ij (eq. 12), kappa_i = (rho*_i - rho0) alpha_i / dt^2, the accumulated kappa
-// kept >= 0; the same
-// velocity update. With bodies, their boundary particles' hydrostatic stiffness
-// (wall_ghosts.h: body_hydrostatic) is applied first, once, as a correction of its own. Until the mean of max(rho* - rho0, 0)/rho0 is below tol. Reads the predicted
-// velocities from the particles and writes the corrected ones back. The particles' pressure is
-// what both solves of the sub-step applied: p_i = (kappa_i + kappa^v_i) rho_i (both correct the
-// velocities by the same pair term, eq. 9). In a deep column at a large step the divergence solve
-// carries part of the weight: with the density solve's kappa alone, still water at 4225
-// particles and a 4 ms step showed 0.76 of the hydrostatic pressure, with both 0.99
-// (sph-report --parts validation --cases still_water --solvers dfsph --still-particles 4000).
+// kept >= 0, the same velocity update, until the mean of max(rho* - rho0, 0)/rho0 is below tol.
+// With bodies, their boundary particles' hydrostatic stiffness (wall_ghosts.h: body_hydrostatic)
+// is applied first, once, as a correction of its own. Reads the predicted velocities from the
+// particles and writes the corrected ones back. The particles' pressure is what both solves of
+// the sub-step applied: p_i = (kappa_i + kappa^v_i) rho_i (both correct the velocities by the same
+// pair term, eq. 9). In a deep column at a large step the divergence solve carries part of the
+// weight: with the density solve's kappa alone, still water at 4225 particles and a 4 ms step
+// showed 0.76 of the hydrostatic pressure, with both 0.99 (sph-report --parts validation --cases
+// still_water --solvers dfsph --still-particles 4000).
 // method: the papers' Jacobi iteration (the default), or four Jacobi corrections and then
 // conjugate gradients (dfsph_solver.cpp: iterate_cg; measured, not the default: README, "A
 // second pressure solver").
