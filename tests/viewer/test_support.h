@@ -45,7 +45,9 @@ inline std::string test_scene() {
 }
 
 // Still water over the whole floor of a 0.6 m box, 0.3 m deep (bodies dragged into it).
-inline std::string pool_scene() { return std::string(SPH_VIEWER_TEST_DIR) + "/still_pool.json"; }
+inline std::string pool_scene() {
+  return std::string(SPH_VIEWER_TEST_DIR) + "/still_pool.json";
+}
 
 // Runs `step` until `done` holds or `timeout` passes; returns whether it held.
 inline bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout,

@@ -101,8 +101,8 @@ std::string frame_line(const sph::net::Published& msg, std::size_t body_bytes, b
           << " steps/s " << st.steps_per_second() << " max_speed " << st.max_speed()
           << " density_error_max " << st.density_error_max() << " mesh_ms " << st.mesh_ms();
       if (f->bodies_size() > 0)
-        out << " bodies " << f->bodies_size() << " fluid_inside_bodies "
-            << st.fluid_inside_bodies() << " body_corrections " << st.body_corrections();
+        out << " bodies " << f->bodies_size() << " fluid_inside_bodies " << st.fluid_inside_bodies()
+            << " body_corrections " << st.body_corrections();
     }
   } else if (const auto* m = msg.mesh()) {
     if (json) {

@@ -71,7 +71,7 @@ class Simulation {
   // The initial lattice's spacing along each box axis, m (fluid_fill: the cells fit each block,
   // so they are not quite cubes; d is the cube root of their volume).
   Eigen::Vector3f cell() const;
-  float particle_mass() const;             // kg
+  float particle_mass() const;  // kg
   // One entry per body, in body order: the order of bodies() (the scene's bodies in the scene's
   // order, then those added; remove_body takes its entry out). Empty without bodies.
   const std::vector<BodyForce>& body_forces() const;
