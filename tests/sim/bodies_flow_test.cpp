@@ -254,6 +254,12 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
   scene.bodies = {box};
   scene.params.particle_count = 8000;  // d = 0.02 m
   scene.params.solver = double(solver);
+  // Müller's column starts at rest density and compacts under gravity by g depth / k (0.35% at
+  // the floor at the default k = 1000); at the default viscosity that start's shear around the
+  // fixed box stays frozen in the particles' arrangement for seconds, and at no-slip walls (the
+  // default) it takes 10-12% off the force (docs/design.md, "Solid bodies: the start's
+  // compaction"). At k = 4000 the compaction is a quarter; DFSPH ignores k.
+  scene.params.stiffness = 4000;
   Simulation sim(scene);
   const float d = sim.spacing();
   ASSERT_NEAR(d, 0.02f, 1e-5f);
@@ -262,10 +268,12 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
   const double bottom = -0.16;
   double force_sum = 0, pressure_sum = 0, expected_pressure_sum = 0;
   int samples = 0;
-  while (sim.time() < 1.2) {
+  // Averaged over 0.8-1.6 s, after the start's sloshing and the compaction's transient.
+  constexpr double kSettled = 0.8, kEnd = 1.6;
+  while (sim.time() < kEnd) {
     const StepStats& s = sim.step();
     ASSERT_EQ(s.body_inside, 0);
-    if (sim.time() < 0.4) continue;
+    if (sim.time() < kSettled) continue;
     const Particles& ps = sim.particles();
     double top = -1, p = 0, expected = 0;
     int n = 0;

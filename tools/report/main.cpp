@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
                  "float ulps, at random from this seed (0: not at all): how far round-off moves "
                  "the figures");
   app.add_option("--wall-slip", opt.wall_slip,
-                 "the walls' tangential slip in the still water and the dam break: 1 free slip "
-                 "(the default), 0 no slip (the parameter wall_slip)")
+                 "the walls' tangential slip in the still water and the dam break: 0 no slip "
+                 "(the default), 1 free slip (the parameter wall_slip)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--droplet-sigma", opt.droplet_sigma,

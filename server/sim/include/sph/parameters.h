@@ -52,9 +52,9 @@ struct Parameters {
   double dfsph_max_iterations = 100;
   // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
   // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
-  // wall). Acts through the viscosity term (wall_ghosts.h). Water at a wall is no-slip (0); the
-  // default stays free slip until the validation cases are measured with 0.
-  double wall_slip = 1;
+  // wall). Acts through the viscosity term (wall_ghosts.h). The default is no slip: water at rest
+  // on a wall is no-slip (README, "Walls with friction", with both figures of each case).
+  double wall_slip = 0;
 };
 
 // The solver a parameter set selects.
