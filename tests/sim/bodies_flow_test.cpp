@@ -118,11 +118,17 @@ INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
 // Where still water settles beside a fixed box whose faces fall between the fluid's lattice
 // points (half edge 3.14 d, its bottom 2.5 d under the surface): the first layer of fluid
 // under its bottom and beside its sides lies d/2 from the face, as beside a wall, on average
-// over the last 0.4 s of 0.8 s: the boundary's effective face is the true one. Measured
-// (d = 0.0203 m) under the bottom 0.46 d (Müller's solver) and 0.61 d (DFSPH), beside the sides
-// 0.45 d (DFSPH; Müller's solver leaves the fill's gap there, below); the box sampled on the
-// fluid's lattice read 0.25 d under it and 0.92 d (or more than d) beside it, and DFSPH's
-// boundary without its hydrostatic term (bodies.h) 0.66 d and 0.65 d.
+// over 0.8-1.2 s: the boundary's effective face is the true one. The fill's first layer starts
+// 0.73 d under the bottom and rises into the gap as a slow flow of the viscous fluid: at no-slip
+// walls (the default) Müller's layer reads 0.73 d over 0.4-0.6 s, 0.60 d over 0.6-0.8 s and
+// 0.51-0.58 d from 0.8 to 2 s (0.56 d over the test's window); at free-slip walls 0.48 and
+// 0.44 d, then 0.35-0.42 d (docs/design.md, "Solid bodies"). DFSPH at no-slip walls: under the
+// bottom 0.61 d (0.4-0.8 s) and 0.60 d (0.8-1.2 s), beside the sides 0.44 d and 0.38 d, the
+// layer beside still closing in. Free slip over 0.4-0.8 s measured (d = 0.0203 m) under the
+// bottom 0.46 d (Müller's solver) and 0.61 d (DFSPH), beside the sides 0.45 d (DFSPH; Müller's
+// solver leaves the fill's gap there, below); the box sampled on the fluid's lattice read 0.25 d
+// under it and 0.92 d (or more than d) beside it, and DFSPH's boundary without its hydrostatic
+// term (bodies.h) 0.66 d and 0.65 d.
 class EffectiveFace : public ::testing::TestWithParam<Solver> {};
 
 TEST_P(EffectiveFace, StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox) {
@@ -143,9 +149,9 @@ TEST_P(EffectiveFace, StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox)
   const float bottom = box.position.y() - half;
   double under = 0, beside = 0;
   int n_under = 0, n_beside = 0;
-  while (sim.time() < 0.8) {
+  while (sim.time() < 1.2) {
     ASSERT_EQ(sim.step().body_inside, 0);
-    if (sim.time() < 0.4) continue;
+    if (sim.time() < 0.8) continue;
     for (const auto& x : sim.particles().position) {
       if (std::abs(x.x()) < 0.03f && std::abs(x.z()) < 0.03f && x.y() < bottom &&
           x.y() > bottom - d) {

@@ -45,34 +45,40 @@ constexpr int kAny = 1 << 30;
 // only: six runs, --perturb 0-5).
 
 // In the comments: full = the full sweep's range over the counts gated; quick = the twelve quick
-// runs' range, with the median of the adaptive six; r = that range.
+// runs' range, with the median of the adaptive six; r = that range. The quick figures of the
+// still water, the dam break and the floating box are at no-slip walls (wall_slip = 0, the
+// default); "free slip" gives the same twelve runs at --wall-slip 1 (the floating box's: its
+// six at wall_slip = 1), which the gates need not hold.
 constexpr Gate kGates[] = {
-    // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045; quick
-    // 0.032-0.066, median 0.039 (r = 0.034). Fitted scale s in p = s rho0 g (H - y): full
-    // 1.044-1.070; quick 1.049-1.108, median 1.062 (r = 0.060). Mueller's half pressure force
-    // gave 2.1-2.35; a pressure force 20% weak gave 1.35. Shape RMS (what the scale leaves): full
-    // 0.009-0.021; quick 0.010-0.022, median 0.016 (r = 0.012).
+    // Still water, 468-4225 particles. Pressure RMS of rho0 g H: full 0.028-0.045 (free slip);
+    // quick 0.0283-0.0418, median 0.0388 (r = 0.0135; free slip 0.0277-0.0734, median 0.0455).
+    // Fitted scale s in p = s rho0 g (H - y): full 1.044-1.070 (free slip); quick 1.040-1.055,
+    // median 1.052 (r = 0.0156; free slip 1.045-1.121, median 1.075). Mueller's half pressure
+    // force gave 2.1-2.35; a pressure force 20% weak gave 1.35. Shape RMS (what the scale
+    // leaves): full 0.009-0.021 (free slip); quick 0.0130-0.0289, median 0.0248 (r = 0.0159; free
+    // slip 0.0070-0.0301, median 0.0152).
     {"still_water", "error", 0, 0.096, Sweep::full, 0, kAny, "pressure RMS / (rho0 g H)"},
-    {"still_water", "error", 0, 0.090, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)"},
+    {"still_water", "error", 0, 0.060, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)"},
     {"still_water", "pressure_scale", 0.954, 1.16, Sweep::full, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))"},
-    {"still_water", "pressure_scale", 0.973, 1.152, Sweep::quick, 0, kAny,
+    {"still_water", "pressure_scale", 1.028, 1.076, Sweep::quick, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))"},
     {"still_water", "pressure_shape_rms", 0, 0.039, Sweep::full, 0, kAny,
      "pressure shape RMS (after the scale)"},
-    {"still_water", "pressure_shape_rms", 0, 0.034, Sweep::quick, 0, kAny,
+    {"still_water", "pressure_shape_rms", 0, 0.049, Sweep::quick, 0, kAny,
      "pressure shape RMS (after the scale)"},
-    // Bottom compression against g H / k: full 0.007-0.065; quick (profile averaged over 0.05 s,
-    // not 0.1) 0.007-0.110, median 0.055 (r = 0.103).
+    // Bottom compression against g H / k: full 0.007-0.065 (free slip); quick (profile averaged
+    // over 0.05 s, not 0.1) 0.004-0.135, median 0.059 (r = 0.132; free slip 0.009-0.177, median
+    // 0.072).
     {"still_water", "bottom_compression_rel_error", 0, 0.22, Sweep::full, 0, kAny,
      "bottom compression error against g H / k"},
-    {"still_water", "bottom_compression_rel_error", 0, 0.21, Sweep::quick, 0, kAny,
+    {"still_water", "bottom_compression_rel_error", 0, 0.26, Sweep::quick, 0, kAny,
      "bottom compression error against g H / k"},
-    // Largest speed after settling in the 0.19 m column, m/s: full 0.062-0.133; quick
-    // 0.102-0.155, median 0.127 (r = 0.053).
+    // Largest speed after settling in the 0.19 m column, m/s: full 0.062-0.133 (free slip); quick
+    // 0.101-0.183, median 0.138 (r = 0.082; free slip 0.102-0.166, median 0.118).
     {"still_water", "max_speed_settled", 0, 0.21, Sweep::full, 0, kAny,
      "largest settled speed (m/s)"},
-    {"still_water", "max_speed_settled", 0, 0.206, Sweep::quick, 0, kAny,
+    {"still_water", "max_speed_settled", 0, 0.262, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)"},
     // The walls' put-back (wall_penetration_over_d, in the tables) is not gated: a particle
     // moves about 0.01 h per sub-step under the sound limit, so walls without their ghosts (the
@@ -81,27 +87,29 @@ constexpr Gate kGates[] = {
     // which both miss their gates without the ghosts.
 
     // Dam break against Martin & Moyce's front. Front RMS of Z: full 0.248-0.358 at 1024-16000
-    // particles; quick (637 particles, below the README's 1k) 0.192-0.219, median 0.216
-    // (r = 0.028). The front at their last T = 3.33: full Z = 4.50-4.65 (the data: 4.11); quick
-    // 4.401-4.473, median 4.459 (r = 0.072). The quick figures are those of the column exactly
+    // particles (free slip); quick (637 particles, below the README's 1k) 0.183-0.220, median
+    // 0.214 (r = 0.037; free slip 0.190-0.218, median 0.214). The front at their last T = 3.33:
+    // full Z = 4.50-4.65 (free slip; the data: 4.11); quick 4.399-4.472, median 4.445
+    // (r = 0.073; free slip 4.399-4.471, median 4.457). The quick figures are those of the column exactly
     // a wide (fluid_fill.h: the block faces on cell faces; before, the 637 particles' column was
     // 1.029a wide and led by 0.04 more).
     {"dam_break", "error", 0, 0.38, Sweep::full, 1000, kAny, "front RMS of Z"},
-    {"dam_break", "error", 0, 0.257, Sweep::quick, 0, kAny, "front RMS of Z"},
+    {"dam_break", "error", 0, 0.269, Sweep::quick, 0, kAny, "front RMS of Z"},
     {"dam_break", "Z_at_last_reference_T", 4.44, 4.71, Sweep::full, 1000, kAny,
      "front Z at T = 3.33"},
-    {"dam_break", "Z_at_last_reference_T", 4.351, 4.566, Sweep::quick, 0, kAny,
+    {"dam_break", "Z_at_last_reference_T", 4.335, 4.555, Sweep::quick, 0, kAny,
      "front Z at T = 3.33"},
-    // The quick run's lead over the data and what is left after it: dT 0.1531-0.1718, median
-    // 0.1694 (r = 0.0187); RMS after the shift 0.0327-0.0370, median 0.0359 (r = 0.0042); front
-    // speed dZ/dT over the data's T range 1.183-1.204, median 1.201 (r = 0.021; the data's
-    // 1.124). Measured with --cases dam_break over the same twelve runs (the front RMS and Z
+    // The quick run's lead over the data and what is left after it: dT 0.1459-0.1722, median
+    // 0.1690 (r = 0.0264; free slip 0.1517-0.1704, median 0.1680); RMS after the shift
+    // 0.0328-0.0379, median 0.0351 (r = 0.0051; free slip 0.0329-0.0372, median 0.0362); front
+    // speed dZ/dT over the data's T range 1.178-1.208, median 1.200 (r = 0.029; free slip
+    // 1.183-1.204, median 1.201; the data's 1.124). Measured with --cases dam_break over the same twelve runs (the front RMS and Z
     // above too).
-    {"dam_break", "time_shift", 0.141, 0.197, Sweep::quick, 0, kAny,
+    {"dam_break", "time_shift", 0.129, 0.209, Sweep::quick, 0, kAny,
      "front's lead dT over the data"},
-    {"dam_break", "rms_after_shift", 0, 0.0422, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0428, Sweep::quick, 0, kAny,
      "front RMS after the best time shift"},
-    {"dam_break", "front_speed", 1.169, 1.233, Sweep::quick, 0, kAny, "front speed dZ/dT"},
+    {"dam_break", "front_speed", 1.155, 1.245, Sweep::quick, 0, kAny, "front speed dZ/dT"},
 
     // Droplet, 461-3911 particles. The l = 2 frequency against Rayleigh's: full 0.021-0.109;
     // quick (461 particles over 2 periods, not 2.5) 0.052-0.133, median 0.108 (r = 0.081).
@@ -136,27 +144,29 @@ constexpr Gate kGates[] = {
      "drift of the centre of mass (m/s)"},
 
     // Floating box (floating_box.cpp), 4600 particles, the six adaptive runs at --perturb 0-5,
-    // gated at their median plus 1.5 r. The draft as a gauge at the walls reads it over the
-    // expected 0.05 m: Müller 0.758-0.794, median 0.783 (r = 0.037); DFSPH 0.9248-0.9318, median
-    // 0.9275 (r = 0.0070). The box is sampled on its own lattice, its boundary's mass ending at
-    // its faces (bodies.h), and the 5% is still not met by the gauge (docs/design.md,
-    // "Solid bodies"): under DFSPH the level the water's volume gives reads the draft at
-    // 0.988-0.992, the gauge's (the top particles plus d/2) stands 0.15 d below it; Müller's
-    // pressure rises 6% faster than rho0 g (still_water's scale) and vanishes about 0.2 d above
-    // the gauge's level. The box's largest tilt after settling, degrees: Müller 0.40-1.03, median
-    // 0.62
-    // (r = 0.63); DFSPH 0.044-0.155, median 0.073 (r = 0.110); with a face split between body and
-    // fluid by round-off (bodies.h: Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid
-    // inside the box after any step.
-    {"floating_box", "draft_over_expected", 0.728, 0.838, Sweep::quick, 0, kAny,
+    // gated at their median plus 1.5 r, at no-slip walls (free slip: the six at wall_slip = 1).
+    // The draft as a gauge at the walls reads it over the expected 0.05 m: Müller 0.850-0.907,
+    // median 0.865 (r = 0.057; free slip 0.758-0.794, median 0.783); DFSPH 0.9258-0.9344, median
+    // 0.9283 (r = 0.0086; free slip 0.9248-0.9318, median 0.9275). The box is sampled on its own
+    // lattice, its boundary's mass ending at its faces (bodies.h), and the 5% is still
+    // not met by the gauge (docs/design.md, "Solid bodies"): under DFSPH the level the water's
+    // volume gives reads the draft at 0.988-0.992 (free slip), the gauge's (the top particles
+    // plus d/2) stands 0.15 d below it; Müller's pressure rises 6% faster than rho0 g
+    // (still_water's scale) and vanishes about 0.2 d above the gauge's level. The box's largest
+    // tilt after settling, degrees: Müller 0.43-1.10, median 0.84 (r = 0.66; free slip
+    // 0.40-1.03, median 0.62); DFSPH 0.069-0.256, median 0.093 (r = 0.187; free slip
+    // 0.044-0.155, median 0.073); with a face split between body and fluid by round-off
+    // (bodies.h: Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid inside the box after
+    // any step.
+    {"floating_box", "draft_over_expected", 0.779, 0.951, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)"},
-    {"floating_box", "tilt_max_settled_deg", 0, 1.57, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 1.84, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)"},
-    {"floating_box", "draft_over_expected", 0.917, 0.938, Sweep::quick, 0, kAny,
+    {"floating_box", "draft_over_expected", 0.915, 0.942, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)", "dfsph"},
-    {"floating_box", "tilt_max_settled_deg", 0, 0.24, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 0.374, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)", "dfsph"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)", "dfsph"},
@@ -164,37 +174,42 @@ constexpr Gate kGates[] = {
     // DFSPH, quick run only (the full sweep's DFSPH figures are in docs/report, not gated yet),
     // at 468/637/461 particles; the same method: twelve runs, --perturb 0-5 at both policies,
     // gated at the median of the adaptive six plus 1.5 r, except where the droplet says otherwise.
-    // Still water (the pressure is both solves' stiffness, dfsph_solver.h). Pressure RMS of
-    // rho0 g H: 0.0180-0.0216, median 0.0184 (r = 0.0036). Scale s: 0.9765-0.9944, median 0.9887
-    // (r = 0.0179). Shape RMS: 0.0165-0.0177, median 0.0172 (r = 0.0011). Largest settled speed,
-    // m/s: 0.0101-0.0215, median 0.0191 (r = 0.0114). The bottom compression against g H / k
-    // does not apply (incompressible: the density solve holds the compression near its
-    // tolerance); instead the run's largest compression (rho - rho0) / rho0: 0.0003-0.0020,
-    // median 0.0009 (r = 0.0017).
-    {"still_water", "error", 0, 0.024, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
-    {"still_water", "pressure_scale", 0.962, 1.016, Sweep::quick, 0, kAny,
+    // Still water (the pressure is both solves' stiffness, dfsph_solver.h), at no-slip walls
+    // (free slip: --wall-slip 1). Pressure RMS of rho0 g H: 0.0013-0.0129, median 0.0117
+    // (r = 0.0115; free slip 0.0015-0.0065, median 0.0053). Scale s: 0.9776-1.0006, median 0.9797
+    // (r = 0.0229; free slip 0.9887-0.9985, median 0.9910). Shape RMS: 0.00002-0.00129, median
+    // 0.00008 (r = 0.00127; free slip 0.00053-0.00120, median 0.00074). Largest settled speed,
+    // m/s: 0.0115-0.0158, median 0.0143 (r = 0.0043; free slip 0.0114-0.0168, median 0.0158).
+    // The bottom compression against g H / k does not apply (incompressible: the density solve
+    // holds the compression near its tolerance); instead the run's largest compression
+    // (rho - rho0) / rho0: 0.00054-0.00127, median 0.00105 (r = 0.00073; free slip
+    // 0.00034-0.00180, median 0.00101).
+    {"still_water", "error", 0, 0.029, Sweep::quick, 0, kAny, "pressure RMS / (rho0 g H)", "dfsph"},
+    {"still_water", "pressure_scale", 0.945, 1.015, Sweep::quick, 0, kAny,
      "pressure scale s (p = s rho0 g (H - y))", "dfsph"},
-    {"still_water", "pressure_shape_rms", 0, 0.019, Sweep::quick, 0, kAny,
+    {"still_water", "pressure_shape_rms", 0, 0.0020, Sweep::quick, 0, kAny,
      "pressure shape RMS (after the scale)", "dfsph"},
-    {"still_water", "max_speed_settled", 0, 0.036, Sweep::quick, 0, kAny,
+    {"still_water", "max_speed_settled", 0, 0.021, Sweep::quick, 0, kAny,
      "largest settled speed (m/s)", "dfsph"},
-    {"still_water", "max_density_error", 0, 0.0034, Sweep::quick, 0, kAny,
+    {"still_water", "max_density_error", 0, 0.0022, Sweep::quick, 0, kAny,
      "largest compression (rho - rho0) / rho0", "dfsph"},
-    // Dam break (the column exactly a wide, as Müller's above). Raw front RMS: 0.2786-0.2839,
-    // median 0.2794 (r = 0.0053). Front Z at T = 3.33: 4.5175-4.5278, median 4.5209
-    // (r = 0.0103). Its lead dT: 0.2209-0.2249, median 0.2213 (r = 0.0040); RMS after it:
-    // 0.0376-0.0378, median 0.0377 (r = 0.0002). Front speed dZ/dT over the data's T range:
-    // 1.2247-1.2286, median 1.2283 (r = 0.0039; the data's 1.124). The fixed runs (a constant
+    // Dam break (the column exactly a wide, as Müller's above), at no-slip walls. Raw front RMS:
+    // 0.2748-0.2814, median 0.2753 (r = 0.0066; free slip 0.2769-0.2823, median 0.2778). Front Z
+    // at T = 3.33: 4.5099-4.5257, median 4.5130 (r = 0.0158; free slip 4.516-4.526, median
+    // 4.519). Its lead dT: 0.2182-0.2228, median 0.2184 (r = 0.0046; free slip 0.2195-0.2235,
+    // median 0.2199); RMS after it: 0.0375-0.0381, median 0.0377 (r = 0.0005; free slip
+    // 0.0380-0.0382, median 0.0381). Front speed dZ/dT over the data's T range: 1.2239-1.2282,
+    // median 1.2263 (r = 0.0043; free slip 1.225-1.229, median 1.228; the data's 1.124). The fixed runs (a constant
     // 1.58 ms against the adaptive 1.08 ms) lead a little more. The
     // largest compression, where the fluid strikes the far wall, is not gated.
-    {"dam_break", "error", 0, 0.287, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
-    {"dam_break", "Z_at_last_reference_T", 4.506, 4.536, Sweep::quick, 0, kAny,
+    {"dam_break", "error", 0, 0.286, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
+    {"dam_break", "Z_at_last_reference_T", 4.489, 4.537, Sweep::quick, 0, kAny,
      "front Z at T = 3.33", "dfsph"},
-    {"dam_break", "time_shift", 0.215, 0.227, Sweep::quick, 0, kAny,
+    {"dam_break", "time_shift", 0.211, 0.226, Sweep::quick, 0, kAny,
      "front's lead dT over the data", "dfsph"},
-    {"dam_break", "rms_after_shift", 0, 0.0381, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0385, Sweep::quick, 0, kAny,
      "front RMS after the best time shift", "dfsph"},
-    {"dam_break", "front_speed", 1.222, 1.234, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
+    {"dam_break", "front_speed", 1.219, 1.233, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
     // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest)
     // against the adaptive run's output interval (1.3 ms) moves the drop differently from
     // round-off, so these gates take the six adaptive runs' range and hold adaptive runs only
