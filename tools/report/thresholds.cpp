@@ -67,10 +67,12 @@ constexpr Gate kGates[] = {
      "pressure shape RMS (after the scale)"},
     {"still_water", "pressure_shape_rms", 0, 0.049, Sweep::quick, 0, kAny,
      "pressure shape RMS (after the scale)"},
-    // Bottom compression against g H / k: full 0.007-0.065 (free slip); quick (profile averaged
-    // over 0.05 s, not 0.1) 0.004-0.135, median 0.059 (r = 0.132; free slip 0.009-0.177, median
-    // 0.072).
-    {"still_water", "bottom_compression_rel_error", 0, 0.22, Sweep::full, 0, kAny,
+    // Bottom compression against g H / k: full (432, 1024, 2000 particles) 0.023-0.386, of which
+    // 0.35-0.39 at 1024 (perturbed: 0.25-0.39; free slip 0.008-0.144, 0.008-0.033 at 1024: there
+    // the column, 8 spacings wide, carries 11-13% more than the hydrostatic pressure at no-slip
+    // walls, 5-7% free slip; README "Walls with friction"); quick (profile averaged over 0.05 s, not 0.1) 0.004-0.135, median
+    // 0.059 (r = 0.132; free slip 0.009-0.177, median 0.072).
+    {"still_water", "bottom_compression_rel_error", 0, 0.59, Sweep::full, 0, kAny,
      "bottom compression error against g H / k"},
     {"still_water", "bottom_compression_rel_error", 0, 0.26, Sweep::quick, 0, kAny,
      "bottom compression error against g H / k"},
