@@ -983,6 +983,17 @@ std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
   return out;
 }
 
+std::vector<SurfaceLoad> Bodies::surface_loads(std::size_t b) const {
+  std::vector<SurfaceLoad> out;
+  const Eigen::Matrix3f body_from_world =
+      (world_from_box_ * bodies_[b].pose.rotation).transpose();
+  for (std::size_t e = 0; e < entry_force_.size(); ++e) {
+    const std::uint32_t k = placed_[e];
+    if (body_of_[k] == b) out.push_back({local_[k], body_from_world * entry_force_[e]});
+  }
+  return out;
+}
+
 std::vector<float> Bodies::boundary_volumes(std::size_t b) const {
   std::vector<float> out;
   for (std::size_t k = 0; k < local_.size(); ++k)
@@ -1061,6 +1072,7 @@ void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   const std::uint32_t b = body_of_[placed_[entry]];
   const Eigen::Vector3f centre = world_from_box_ * bodies_[b].pose.position;
   forces_[b].force += f;
+  entry_force_[entry] += f;
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
 
@@ -1163,12 +1175,14 @@ void Bodies::mueller_boundary(StageContext& ctx) {
     slot_force[gh.source[s] & ~WallGhosts::kBodyEntry] = force;
   }
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());
   for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
   fluid_mass_ = m;
 }
 
 void Bodies::dfsph_boundary(StageContext& ctx) {
-  std::fill(forces_.begin(), forces_.end(), BodyForce{});  // summed by the solves and viscosity
+  std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());  // summed by the solves and viscosity
   fluid_mass_ = ctx.mass;
   WallGhosts& gh = ctx.ghosts;
   const Particles& ps = ctx.particles;

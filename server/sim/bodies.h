@@ -182,6 +182,9 @@ class Bodies {
   // The last sub-step's pressure force on each body and its torque about the body's position,
   // world frame, N and N m; in body order.
   const std::vector<BodyForce>& forces() const { return forces_; }
+  // The same force per boundary particle of body b: each particle's place and the force on it,
+  // both in the body's own frame (N; the particles out of the fluid's reach carry none).
+  std::vector<SurfaceLoad> surface_loads(std::size_t b) const;
 
   struct Contact {
     int corrected = 0;  // fluid particles put back out of a body
@@ -234,6 +237,7 @@ class Bodies {
   std::vector<float> world_mass_;      // mass_ratio_ of each entry of world_
   std::vector<std::uint32_t> placed_;  // boundary particle of each entry of world_
   std::vector<BodyForce> forces_;
+  std::vector<Eigen::Vector3f> entry_force_;  // world frame, per entry of world_ (add_force)
   Eigen::Vector3f omega_{0, 0, 0};
   Eigen::Matrix3f world_from_box_ = Eigen::Matrix3f::Identity();
   Eigen::Vector3f cell_{0, 0, 0}, half_box_{0, 0, 0};

@@ -525,6 +525,9 @@ float Simulation::particle_mass() const {
 const std::vector<BodyForce>& Simulation::body_forces() const {
   return impl_->bodies.forces();
 }
+std::vector<SurfaceLoad> Simulation::body_surface_loads(std::size_t b) const {
+  return impl_->bodies.surface_loads(b);
+}
 std::vector<Eigen::Vector3f> Simulation::body_boundary_particles(std::size_t b) const {
   return impl_->bodies.boundary_particles(b);
 }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "body_test_names.h"
@@ -239,8 +240,30 @@ INSTANTIATE_TEST_SUITE_P(Solvers, BoundaryMass,
 
 // A fixed box of 0.12 m submerged in still water, on the fluid's lattice (d = 0.02 m): the net
 // force of the fluid on it is the weight of the water it displaces (Archimedes), and the pressure
-// under its bottom face is rho0 g depth.
+// on its bottom face, the fluid's load on the face per area, is rho0 g depth.
 class SubmergedBox : public ::testing::TestWithParam<Solver> {};
+
+// The fluid's vertical load per area on the boundary particles of the box's lower (upper) half
+// whose columns lie within |x|, |z| < inner of its axis: those columns' footprint is the area.
+struct FaceLoads {
+  double bottom = 0, top = 0;  // Pa, both positive when the fluid pushes on the face
+};
+FaceLoads face_loads(const std::vector<SurfaceLoad>& loads, float inner) {
+  std::set<float> xs, zs;
+  double up = 0, down = 0;
+  for (const SurfaceLoad& l : loads) {
+    if (std::abs(l.position.x()) >= inner || std::abs(l.position.z()) >= inner) continue;
+    xs.insert(l.position.x());
+    zs.insert(l.position.z());
+    (l.position.y() < 0 ? up : down) += l.force.y();
+  }
+  // The columns' footprint: their count times the lattice's cell along each axis.
+  const auto cell = [](const std::set<float>& v) {
+    return v.size() < 2 ? 0.0 : double(*v.rbegin() - *v.begin()) / double(v.size() - 1);
+  };
+  const double area = double(xs.size()) * cell(xs) * double(zs.size()) * cell(zs);
+  return area > 0 ? FaceLoads{up / area, -down / area} : FaceLoads{};
+}
 
 TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
   const Solver solver = GetParam();
@@ -259,8 +282,9 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
   ASSERT_NEAR(d, 0.02f, 1e-5f);
   const double rho0 = scene.params.rest_density, g = scene.params.gravity;
   const double volume = 0.12 * 0.12 * 0.12;
-  const double bottom = -0.16;
-  double force_sum = 0, pressure_sum = 0, expected_pressure_sum = 0;
+  const double bottom = -0.16, top_face = -0.04;
+  double force_sum = 0, face_sum = 0, expected_face_sum = 0, top_sum = 0, expected_top_sum = 0;
+  double layer_sum = 0, expected_layer_sum = 0;
   int samples = 0;
   while (sim.time() < 1.2) {
     const StepStats& s = sim.step();
@@ -282,25 +306,31 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
       }
     }
     ASSERT_GT(n, 0);
-    pressure_sum += p / n;
-    expected_pressure_sum += expected / n;
+    layer_sum += p / n;
+    expected_layer_sum += expected / n;
+    const FaceLoads faces = face_loads(sim.body_surface_loads(0), 0.04f);
+    face_sum += faces.bottom;
+    expected_face_sum += rho0 * g * (top - bottom);
+    top_sum += faces.top;
+    expected_top_sum += rho0 * g * (top - top_face);
     force_sum += sim.body_forces()[0].force.y();
     ++samples;
   }
   ASSERT_GT(samples, 10);
   const double force_ratio = force_sum / samples / (rho0 * g * volume);
-  const double pressure_ratio = pressure_sum / expected_pressure_sum;
-  std::printf("%s: Archimedes force / (rho0 g V) = %.3f, bottom pressure / (rho0 g depth) = %.3f\n",
-              solver_name(solver), force_ratio, pressure_ratio);
-  // Averaged from 0.4 to 1.2 s, after the start's sloshing (docs/design.md, "Solid bodies"): the
-  // force 1.035 (Müller's solver) and 1.022 (DFSPH) of rho0 g V; averaged to 0.8 s only, Müller's
-  // read 0.989-1.057 with the boundary shifted by 1e-7 to 1e-6 m (round-off decides where in that
-  // spread a run falls). The pressure of the 16 particles under the face: DFSPH 0.972; Müller's
-  // 0.854 (0.859-0.899 to 0.8 s), where the far field at that depth has 0.98-1.02: the fluid
-  // beside a boundary sums short. The 5% is held on the force under both solvers and on
-  // DFSPH's pressure to 7%; Müller's pressure misses it, and its bound, 18%, is the spread above.
+  const double face_ratio = face_sum / expected_face_sum;
+  std::printf(
+      "%s: Archimedes force / (rho0 g V) = %.3f, bottom face's load per area / (rho0 g depth) = "
+      "%.3f (top face %.3f), the fluid layer under it %.3f\n",
+      solver_name(solver), force_ratio, face_ratio, top_sum / expected_top_sum,
+      layer_sum / expected_layer_sum);
+  // Averaged from 0.4 to 1.2 s, after the start's sloshing (docs/design.md, "Solid bodies", for
+  // the figures): both within the 5% under both solvers. The pressure of the fluid layer
+  // under the face is printed beside them: under Müller's solver it falls short of the face's load
+  // (the layers beside a boundary alternate above and below the hydrostatic pressure), so the face
+  // is measured by what the fluid does to it.
   EXPECT_NEAR(force_ratio, 1.0, 0.05);
-  EXPECT_NEAR(pressure_ratio, 1.0, solver == Solver::dfsph ? 0.07 : 0.18);
+  EXPECT_NEAR(face_ratio, 1.0, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox,

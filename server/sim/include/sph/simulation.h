@@ -24,6 +24,14 @@ struct BodyForce {
   Eigen::Vector3f torque{0, 0, 0};  // N m
 };
 
+// The fluid's force on one boundary particle of a body over the last sub-step (pressure and
+// viscosity), with the particle's place, both in the body's own frame: a body's load per area,
+// e.g. the pressure on one face (bodies.h).
+struct SurfaceLoad {
+  Eigen::Vector3f position{0, 0, 0};  // m, body frame
+  Eigen::Vector3f force{0, 0, 0};     // N, body frame
+};
+
 // A solid body as it is now (sph/scene.h: BodyDesc for its shape; docs/design.md, "Solid
 // bodies"). Poses and velocities are in the box frame (at the box's angle 0; the box's rotation
 // carries every body along), velocities relative to the box.
@@ -77,6 +85,8 @@ class Simulation {
   const std::vector<BodyForce>& body_forces() const;
   // The boundary particles of body b (body order) in the box frame (bodies.h).
   std::vector<Eigen::Vector3f> body_boundary_particles(std::size_t b) const;
+  // Its last sub-step's load per boundary particle (SurfaceLoad; body order).
+  std::vector<SurfaceLoad> body_surface_loads(std::size_t b) const;
 
   // The bodies now, in body order.
   std::vector<BodyState> bodies() const;
