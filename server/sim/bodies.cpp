@@ -213,6 +213,7 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
   world_velocity_.clear();
   world_mass_.clear();
   placed_.clear();
+  entry_force_.clear();
   depth_ = h;
   cell_ = cell;
   half_box_ = 0.5f * scene.box_size;
@@ -915,6 +916,7 @@ void Bodies::remove(std::uint32_t id) {
   world_velocity_.clear();
   world_mass_.clear();
   placed_.clear();
+  entry_force_.clear();
 }
 
 void Bodies::discard_last() {
@@ -985,9 +987,9 @@ std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
 
 std::vector<SurfaceLoad> Bodies::surface_loads(std::size_t b) const {
   std::vector<SurfaceLoad> out;
-  const Eigen::Matrix3f body_from_world =
-      (world_from_box_ * bodies_[b].pose.rotation).transpose();
-  for (std::size_t e = 0; e < entry_force_.size(); ++e) {
+  const Eigen::Matrix3f body_from_world = (world_from_box_ * bodies_[b].pose.rotation).transpose();
+  // entry_force_ follows the entries placed for the last sub-step (empty after a removal).
+  for (std::size_t e = 0; e < std::min(entry_force_.size(), placed_.size()); ++e) {
     const std::uint32_t k = placed_[e];
     if (body_of_[k] == b) out.push_back({local_[k], body_from_world * entry_force_[e]});
   }
@@ -1181,8 +1183,9 @@ void Bodies::mueller_boundary(StageContext& ctx) {
 }
 
 void Bodies::dfsph_boundary(StageContext& ctx) {
+  // Summed by the solves and viscosity.
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
-  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());  // summed by the solves and viscosity
+  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());
   fluid_mass_ = ctx.mass;
   WallGhosts& gh = ctx.ghosts;
   const Particles& ps = ctx.particles;
