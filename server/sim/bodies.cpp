@@ -213,6 +213,7 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
   world_velocity_.clear();
   world_mass_.clear();
   placed_.clear();
+  entry_force_.clear();
   depth_ = h;
   cell_ = cell;
   half_box_ = 0.5f * scene.box_size;
@@ -915,6 +916,7 @@ void Bodies::remove(std::uint32_t id) {
   world_velocity_.clear();
   world_mass_.clear();
   placed_.clear();
+  entry_force_.clear();
 }
 
 void Bodies::discard_last() {
@@ -980,6 +982,17 @@ std::vector<Eigen::Vector3f> Bodies::boundary_particles(std::size_t b) const {
   const Pose& pose = bodies_[b].pose;
   for (std::size_t k = 0; k < local_.size(); ++k)
     if (body_of_[k] == b) out.push_back(pose.position + pose.rotation * local_[k]);
+  return out;
+}
+
+std::vector<SurfaceLoad> Bodies::surface_loads(std::size_t b) const {
+  std::vector<SurfaceLoad> out;
+  const Eigen::Matrix3f body_from_world = (world_from_box_ * bodies_[b].pose.rotation).transpose();
+  // entry_force_ follows the entries placed for the last sub-step (empty after a removal).
+  for (std::size_t e = 0; e < std::min(entry_force_.size(), placed_.size()); ++e) {
+    const std::uint32_t k = placed_[e];
+    if (body_of_[k] == b) out.push_back({local_[k], body_from_world * entry_force_[e]});
+  }
   return out;
 }
 
@@ -1061,6 +1074,7 @@ void Bodies::add_force(std::uint32_t entry, const Eigen::Vector3f& f) {
   const std::uint32_t b = body_of_[placed_[entry]];
   const Eigen::Vector3f centre = world_from_box_ * bodies_[b].pose.position;
   forces_[b].force += f;
+  entry_force_[entry] += f;
   forces_[b].torque += (world_[entry] - centre).cross(f);
 }
 
@@ -1163,12 +1177,15 @@ void Bodies::mueller_boundary(StageContext& ctx) {
     slot_force[gh.source[s] & ~WallGhosts::kBodyEntry] = force;
   }
   std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());
   for (std::size_t e = 0; e < world_.size(); ++e) add_force(std::uint32_t(e), slot_force[e]);
   fluid_mass_ = m;
 }
 
 void Bodies::dfsph_boundary(StageContext& ctx) {
-  std::fill(forces_.begin(), forces_.end(), BodyForce{});  // summed by the solves and viscosity
+  // Summed by the solves and viscosity.
+  std::fill(forces_.begin(), forces_.end(), BodyForce{});
+  entry_force_.assign(world_.size(), Eigen::Vector3f::Zero());
   fluid_mass_ = ctx.mass;
   WallGhosts& gh = ctx.ghosts;
   const Particles& ps = ctx.particles;

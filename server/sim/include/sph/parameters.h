@@ -52,9 +52,10 @@ struct Parameters {
   double dfsph_max_iterations = 100;
   // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
   // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
-  // wall). Acts through the viscosity term (wall_ghosts.h). The default is no slip: water at rest
-  // on a wall is no-slip (README, "Walls with friction", with both figures of each case).
-  double wall_slip = 0;
+  // wall). Acts through the viscosity term (wall_ghosts.h). Water at a wall is no-slip (0); the
+  // default stays free slip while Müller's solver under no slip leaves a fixed submerged box
+  // 7-13% short of Archimedes for seconds after the start (README, "Walls with friction").
+  double wall_slip = 1;
 };
 
 // The solver a parameter set selects.
