@@ -57,7 +57,8 @@ struct BodyDesc {
   std::string mesh_path;                  // mesh: the file it was read from (resolved)
   std::shared_ptr<const TriangleMesh> mesh;
   std::optional<float> density;  // kg/m^3; for dynamic bodies (checked wherever given)
-  Eigen::Vector3f velocity{0, 0, 0}, angular_velocity{0, 0, 0};  // kinematic (not yet used)
+  // Kinematic: the motion (bodies.h); dynamic: the initial motion. Box frame, m/s and rad/s.
+  Eigen::Vector3f velocity{0, 0, 0}, angular_velocity{0, 0, 0};
 };
 
 std::string_view to_string(BodyShape shape);
