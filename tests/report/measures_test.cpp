@@ -218,5 +218,51 @@ TEST(Droplet, RayleighFrequency) {
   EXPECT_NEAR(droplet_omega(0.0728, 1000, 0.01), std::sqrt(582.4), 1e-6);
 }
 
+// The still level from the water's mass: M / rho0 spread over the tank's floor, plus the volume a
+// body puts under it. A tank 0.4 x 0.5 x 0.4 m (floor y = -0.25; float sizes, so 1e-7 m): 36 kg of water of 900 kg/m^3
+// (0.04 m^3) stands 0.25 m deep; an upright box 0.2 x 0.1 x 0.2 m with its bottom at y = -0.05
+// displaces 0.04 (L + 0.05), so L solves 0.16 (L + 0.25) = 0.04 + 0.04 (L + 0.05): L = 1/60 m.
+// Fully under (bottom at -0.2), it adds its whole 0.004 m^3: L = 0.025. The particle count and
+// spacing play no part (floating_box.cpp: a particle holds m / rho0, not d^3).
+TEST(MassLevel, WaterMassOverRestDensityPlusTheBodysSubmergedPart) {
+  const Eigen::Vector3f tank(0.4f, 0.5f, 0.4f);
+  const auto none = [](double) { return 0.0; };
+  EXPECT_NEAR(mass_level(36, 900, tank, 0, none), 0.0, 1e-7);
+  const auto box = [](double s) { return 0.04 * std::min(s, 0.1); };
+  EXPECT_NEAR(mass_level(36, 900, tank, -0.05, box), 1.0 / 60, 1e-7);
+  EXPECT_NEAR(mass_level(36, 900, tank, -0.2, box), 0.025, 1e-7);
+  // Twice the rest density, half the volume: 0.125 m deep without the body.
+  EXPECT_NEAR(mass_level(36, 1800, tank, 0, none), -0.125, 1e-7);
+}
+
+// The wall pressure's line: particles in the columns near the walls with p = 1.06 rho0 g (0.01 - y)
+// give that slope and zero; those in the middle (here at ten times the pressure) and those within
+// 2 d of the floor or above `top` are left out.
+TEST(WallPressureFit, FindsTheSlopeAndZeroOfTheWallColumnsOnly) {
+  const Eigen::Vector3f tank(0.4f, 0.5f, 0.4f);
+  const float d = 0.02f;
+  const double slope = 1.06 * 1000 * 9.81, zero = 0.01;
+  std::vector<Eigen::Vector3f> x;
+  std::vector<float> p;
+  for (int i = 0; i < 20; ++i)
+    for (int k = 0; k < 20; ++k)
+      for (int j = 0; j < 12; ++j) {
+        const float px = -0.19f + 0.02f * float(i), pz = -0.19f + 0.02f * float(k);
+        const float py = -0.24f + 0.02f * float(j);
+        const bool wall = std::max(std::abs(px), std::abs(pz)) >= 0.12f;
+        const bool kept = py > -0.25f + 2 * d && py < -0.03f;
+        x.emplace_back(px, py, pz);
+        p.push_back(float(slope * (zero - py) * (wall ? 1.0 : 10.0) + (kept ? 0.0 : 5000.0)));
+      }
+  const HydrostaticFit fit = wall_pressure_fit(x, p, tank, d, 0.12f, -0.03);
+  EXPECT_EQ(fit.points, long(400 - 144) * 9);  // 256 wall columns, 9 heights in (-0.21, -0.03)
+  EXPECT_NEAR(fit.slope / slope, 1, 1e-4);
+  EXPECT_NEAR(fit.zero, zero, 1e-5);
+  // A single height: no line.
+  const HydrostaticFit flat =
+      wall_pressure_fit(std::span(x).first(1), std::span(p).first(1), tank, d, 0.12f, 0);
+  EXPECT_EQ(flat.slope, 0);
+}
+
 }  // namespace
 }  // namespace sph::report

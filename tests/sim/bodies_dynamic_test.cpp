@@ -144,9 +144,10 @@ FloatResult float_body(Solver solver, const BodyDesc& body, double expected_draf
     out.inside += st.body_inside;
     const double low = lowest_point();
     out.lowest = std::min(out.lowest, low);
-    const double draft = report::volume_level(sim.particles().size(), sim.scene().box_size,
-                                              sim.spacing(), low, submerged) -
-                         low;
+    const double draft =
+        report::mass_level(double(sim.particle_mass()) * double(sim.particles().size()),
+                           sim.parameters().rest_density, sim.scene().box_size, low, submerged) -
+        low;
     if (verbose() && sim.frame() % 10 == 0)
       std::printf(
           "t %.2f draft %.4f (%.3f; top particles' level %.4f) y %.4f vy %.4f substeps %d\n",
@@ -184,20 +185,20 @@ BodyDesc floating_box(float density, float bottom) {
 class Floating : public ::testing::TestWithParam<Solver> {};
 
 // Released with its bottom 0.05 m under the surface (the answer is 0.06 m), a box of 500 kg/m^3
-// settles with its draft at half its height, the level taken from the water's volume: the box on
-// its own lattice (bodies.h: Bodies::sample) displaces its true volume wherever the fluid's
-// lattice falls. DFSPH only: measured 0.975 here, held to the 5%.
-// Müller's draft is reported by sph-report's floating_box, read at the walls (its fluid's volume
-// is not N d^3, so the level from the volume does not hold for it; docs/design.md, "Solid bodies").
+// settles with its draft at half its height, the level taken from the water's mass over rho0
+// (report::mass_level): the box on its own lattice (bodies.h: Bodies::sample) displaces its true
+// volume wherever the fluid's lattice falls. DFSPH: measured 1.0085, held to the 5%.
+// Müller's solver: 0.948, held to 8% (its fluid stands off the box's faces farther than d/2:
+// docs/design.md, "Solid bodies"); on N d^3 instead of M / rho0 (Müller's particle holds
+// 0.94 d^3) its level read 1.24.
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   const Solver solver = GetParam();
   const double expected = 0.5 * 0.12;
-  if (solver != Solver::dfsph) GTEST_SKIP() << "reported by sph-report's floating_box only";
   const FloatResult r = float_body(solver, floating_box(500, -0.05f), expected, 1.2);
   std::printf("%s: box 500 kg/m^3: draft / expected %.4f, final speed %.4f m/s\n",
               solver_name(solver), r.draft_ratio, r.final_speed);
   EXPECT_EQ(r.inside, 0);
-  EXPECT_NEAR(r.draft_ratio, 1, 0.05);
+  EXPECT_NEAR(r.draft_ratio, 1, solver == Solver::dfsph ? 0.05 : 0.08);
   EXPECT_LT(r.final_speed, 0.05);
 }
 
@@ -263,11 +264,11 @@ double cap_fraction(double h, double r) {
   return h * h * (3 * r - h) / (4 * r * r * r);
 }
 
-// A sphere of 900 kg/m^3 floats with 0.9 of its volume under the surface (DFSPH: 0.918 measured,
-// held to 10%; Müller's solver: see the box above).
+// A sphere of 900 kg/m^3 floats with 0.9 of its volume under the surface, the level from the
+// water's mass as above (measured 0.926 under DFSPH and 0.972 under Müller's solver, held to
+// 10%).
 TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   const Solver solver = GetParam();
-  if (solver != Solver::dfsph) GTEST_SKIP() << "its draft is not measured reliably (see above)";
   BodyDesc sphere;
   sphere.shape = BodyShape::sphere;
   sphere.kind = BodyKind::dynamic;

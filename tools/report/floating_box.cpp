@@ -71,11 +71,14 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
   sim.set_parameters(params);
 
   const Eigen::Vector3f tank = sim.scene().box_size;
+  const double fluid_mass = double(sim.particle_mass()) * double(sim.particles().size());
+  const double rho0 = sim.parameters().rest_density, g = std::abs(params.gravity);
+  const float d = sim.spacing(), gauge_keep_out = 0.5f * w - 4.5f * d;
   RunMonitor run(sim);
   run.check();
-  double sum = 0, sum2 = 0, volume_sum = 0, lowest = std::numeric_limits<double>::infinity(),
-         speed_max = 0, tilt_max = 0;
-  long samples = 0;
+  double sum = 0, sum2 = 0, gauge_sum = 0, zero_sum = 0, slope_sum = 0,
+         lowest = std::numeric_limits<double>::infinity(), speed_max = 0, tilt_max = 0;
+  long samples = 0, fits = 0;
   int inside = 0;
   double next_report = 0.2;
   while (sim.time() < config.end_time - 1e-12) {
@@ -86,17 +89,25 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
     lowest = std::min(lowest, low);
     if (sim.time() >= config.settle_time) {
       run.start_late_phase();
-      // The draft as a gauge at the walls reads it: the water's level there less the box's
-      // lowest corner; beside it, the level the water's volume gives.
-      const double draft = surface_level(sim.particles().position, tank, sim.spacing(),
-                                         0.5f * w - 4.5f * sim.spacing()) -
+      // The draft: the still level the water's mass gives (M / rho0 and the box's submerged
+      // part, an upright box of cross-section 4 hw^2 and height 2 hh) less the box's lowest
+      // corner: Archimedes' draft is measured from that level (measures.h: mass_level).
+      const double draft = mass_level(fluid_mass, rho0, tank, low,
+                                      [&](double z) { return 4.0 * hw * hw * std::min(z, 2.0 * hh); }) -
                            low;
       sum += draft;
       sum2 += draft * draft;
-      // An upright box of cross-section 4 hw^2 and height 2 hh.
-      volume_sum += volume_level(sim.particles().size(), tank, sim.spacing(), low,
-                                 [&](double s) { return 4.0 * hw * hw * std::min(s, 2.0 * hh); }) -
-                    low;
+      // Beside it, as a gauge at the walls would read it: the top particles' height plus d/2
+      // within 4.5 d of the walls; and the zero of the pressure fitted there, with its slope.
+      const double gauge = surface_level(sim.particles().position, tank, d, gauge_keep_out);
+      gauge_sum += gauge - low;
+      const HydrostaticFit fit = wall_pressure_fit(sim.particles().position, sim.particles().pressure,
+                                                   tank, d, gauge_keep_out, gauge - 2 * d);
+      if (fit.points > 2 && fit.slope > 0) {
+        zero_sum += fit.zero - low;
+        slope_sum += fit.slope / (rho0 * g);
+        ++fits;
+      }
       speed_max = std::max(speed_max, double(s.velocity.norm()));
       // The tilt: the angle between the box's own up axis and the world's.
       const Eigen::Vector3f up = s.orientation * Eigen::Vector3f::UnitY();
@@ -118,13 +129,16 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
     return out;
   }
   const double mean = sum / double(samples);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   const double spread = std::sqrt(std::max(0.0, sum2 / double(samples) - mean * mean));
   out.error = std::abs(mean / expected - 1);
   out.measures = {
       {"draft_over_expected", mean / expected},
       {"draft_m", mean},
       {"draft_std_over_expected", spread / expected},
-      {"volume_draft_over_expected", volume_sum / double(samples) / expected},
+      {"gauge_draft_over_expected", gauge_sum / double(samples) / expected},
+      {"pressure_zero_draft_over_expected", fits > 0 ? zero_sum / double(fits) / expected : nan},
+      {"wall_pressure_slope_over_rho0_g", fits > 0 ? slope_sum / double(fits) : nan},
       {"expected_draft_m", expected},
       {"draft_over_d", mean / sim.spacing()},
       {"box_speed_max_settled", speed_max},

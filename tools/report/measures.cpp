@@ -370,11 +370,38 @@ double surface_level(std::span<const Eigen::Vector3f> position, const Eigen::Vec
   return n > 0 ? sum / n + 0.5 * d : std::numeric_limits<double>::quiet_NaN();
 }
 
-double volume_level(std::size_t particles, const Eigen::Vector3f& box_size, double d, double low,
-                    const std::function<double(double)>& submerged) {
+HydrostaticFit wall_pressure_fit(std::span<const Eigen::Vector3f> position,
+                                 std::span<const float> pressure, const Eigen::Vector3f& box_size,
+                                 float d, float keep_out, double top) {
+  const Eigen::Vector3f half = 0.5f * box_size;
+  const int nx = std::max(1, int(std::round(2 * half.x() / d)));
+  const int nz = std::max(1, int(std::round(2 * half.z() / d)));
+  const double bottom = -half.y() + 2.0 * d;
+  double sy = 0, sp = 0, syy = 0, syp = 0;
+  HydrostaticFit fit;
+  for (std::size_t n = 0; n < position.size(); ++n) {
+    const Eigen::Vector3f& x = position[n];
+    const int i = std::clamp(int((x.x() + half.x()) / d), 0, nx - 1);
+    const int k = std::clamp(int((x.z() + half.z()) / d), 0, nz - 1);
+    const float cx = -half.x() + (float(i) + 0.5f) * d, cz = -half.z() + (float(k) + 0.5f) * d;
+    if (std::max(std::abs(cx), std::abs(cz)) < keep_out || x.y() < bottom || x.y() > top) continue;
+    const double y = x.y(), p = pressure[n];
+    sy += y, sp += p, syy += y * y, syp += y * p;
+    ++fit.points;
+  }
+  const double m = double(fit.points), det = m * syy - sy * sy;
+  if (fit.points < 2 || !(det > 1e-12 * m * m * d * d)) return {0, 0, fit.points};
+  const double b = (m * syp - sy * sp) / det, a = (sp - b * sy) / m;  // p = a + b y
+  fit.slope = -b;
+  fit.zero = b != 0 ? -a / b : 0;
+  return fit;
+}
+
+double mass_level(double fluid_mass, double rest_density, const Eigen::Vector3f& box_size,
+                  double low, const std::function<double(double)>& submerged) {
   const double area = double(box_size.x()) * box_size.z();
   const double floor = -0.5 * box_size.y();
-  const double water = double(particles) * d * d * d;
+  const double water = fluid_mass / rest_density;
   double level = floor + water / area;
   for (int it = 0; it < 20; ++it)
     level = floor + (water + submerged(std::max(0.0, level - low))) / area;

@@ -126,12 +126,29 @@ double quadrupole_deformation(std::span<const Eigen::Vector3f> position);
 double surface_level(std::span<const Eigen::Vector3f> position, const Eigen::Vector3f& box_size,
                      float d, float keep_out);
 
-// The still level L that the water's volume gives in that tank with a body whose volume under
-// a plane s above its lowest point `low` is submerged(s): A (L - floor) = N d^3 + submerged(L -
-// low), by fixed-point steps (the body's part is small beside A times the depth). Each particle
-// holds d^3 at rest (the lattice; its mass is calibrated to the kernel's sum, fluid_fill.h); the
-// fluid's compression is left out.
-double volume_level(std::size_t particles, const Eigen::Vector3f& box_size, double d, double low,
-                    const std::function<double(double)>& submerged);
+// The hydrostatic pressure at a tank's walls: the least-squares line p = slope (zero - y) through
+// the particles of surface_level's columns (max(|x|, |z|) >= keep_out on the floor's d lattice)
+// between 2 d above the floor and `top`. `points` counts them; slope and zero are 0 with fewer
+// than two distinct heights.
+struct HydrostaticFit {
+  double slope = 0;  // -dp/dy, Pa/m
+  double zero = 0;   // the height where the line reaches p = 0, m
+  long points = 0;
+};
+HydrostaticFit wall_pressure_fit(std::span<const Eigen::Vector3f> position,
+                                 std::span<const float> pressure, const Eigen::Vector3f& box_size,
+                                 float d, float keep_out, double top);
+
+// The still level L that the water's mass gives in that tank with a body whose volume under a
+// plane s above its lowest point `low` is submerged(s): A (L - floor) = M / rho0 + submerged(L -
+// low), by fixed-point steps (the body's part is small beside A times the depth). M / rho0 is the
+// water's volume at its rest density, the level Archimedes' draft is measured from; the fluid's
+// compression is left out (both solvers hold their deep density within 0.2% of rho0). Not
+// N d^3: a particle's mass is calibrated to its kernel's sum over the seeding lattice
+// (fluid_fill.h), and once the lattice has relaxed it holds m / rho0, which is 0.94 d^3 for
+// Müller's kernels (docs/design.md, "Solid bodies", "The floating draft").
+// tools/report/floating_box.cpp; tests/sim/bodies_dynamic_test.cpp.
+double mass_level(double fluid_mass, double rest_density, const Eigen::Vector3f& box_size,
+                  double low, const std::function<double(double)>& submerged);
 
 }  // namespace sph::report

@@ -204,13 +204,16 @@ std::vector<std::string> setup_lines(const Plan& plan) {
       << " m high of " << c.density << " kg/m^3 (docs/design.md, \"Solid bodies\") released "
       << c.lift << " of its expected draft too high into still water " << c.depth
       << " m deep in a tank " << c.tank_width
-      << " m square; table defaults except sigma = 0; draft = the water's level as a gauge at "
-         "the walls reads it (the top particles' height plus d/2 over the columns within 4.5 d "
-         "of the walls) less the box's lowest corner, averaged from t = "
+      << " m square; table defaults except sigma = 0; draft = the still level the water's mass "
+         "gives (its mass over rho0 and the box's submerged part) less the box's lowest corner, "
+         "averaged from t = "
       << c.settle_time << " to " << c.end_time
       << " s (full sweep: 1.2-1.8 s); error = |draft / (rho_b / rho0 of its height) - 1|; "
-         "volume_draft_over_expected: the same with the level the water's volume gives (N d^3 "
-         "and the box's submerged part); tilt_max_settled_deg: the box's largest tilt.";
+         "gauge_draft_over_expected: the same with the water's level as a gauge at the walls "
+         "reads it (the top particles' height plus d/2 over the columns within 4.5 d of the "
+         "walls); pressure_zero_draft_over_expected: with the zero of the pressure fitted over "
+         "those columns (wall_pressure_slope_over_rho0_g its slope); tilt_max_settled_deg: the "
+         "box's largest tilt.";
     lines.push_back(s.str());
   }
   lines.push_back(

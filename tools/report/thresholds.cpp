@@ -136,27 +136,31 @@ constexpr Gate kGates[] = {
      "drift of the centre of mass (m/s)"},
 
     // Floating box (floating_box.cpp), 4600 particles, the six adaptive runs at --perturb 0-5,
-    // gated at their median plus 1.5 r. The draft as a gauge at the walls reads it over the
-    // expected 0.05 m: Müller 0.758-0.794, median 0.783 (r = 0.037); DFSPH 0.9248-0.9318, median
-    // 0.9275 (r = 0.0070). The box is sampled on its own lattice, its boundary's mass ending at
-    // its faces (bodies.h), and the 5% is still not met by the gauge (docs/design.md,
-    // "Solid bodies"): under DFSPH the level the water's volume gives reads the draft at
-    // 0.988-0.992, the gauge's (the top particles plus d/2) stands 0.15 d below it; Müller's
-    // pressure rises 6% faster than rho0 g (still_water's scale) and vanishes about 0.2 d above
-    // the gauge's level. The box's largest tilt after settling, degrees: Müller 0.40-1.03, median
-    // 0.62
-    // (r = 0.63); DFSPH 0.044-0.155, median 0.073 (r = 0.110); with a face split between body and
+    // gated at their median plus 1.5 r. The draft from the still level the water's mass gives
+    // (M / rho0 and the box's submerged part: measures.h, mass_level) over the expected 0.05 m:
+    // Müller 0.9178-0.9418, median 0.9271 (r = 0.0240); DFSPH 0.9884-0.9921, median 0.9908
+    // (r = 0.0037). The same runs as a gauge at the walls reads it (the top particles plus d/2,
+    // which stand 0.16 d (DFSPH) and 0.34 d (Müller) under the mass's level: the free surface's
+    // layers pack closer than d; docs/design.md, "Solid bodies"): Müller 0.7577-0.7942, median
+    // 0.7831 (r = 0.0365); DFSPH 0.9255-0.9318, median 0.9279 (r = 0.0063). The draft read on
+    // N d^3 instead of M / rho0 (m = 0.94 rho0 d^3 for Müller's kernels) read Müller's at
+    // 1.30. The box's largest tilt after settling, degrees: Müller 0.40-1.03, median 0.62
+    // (r = 0.63); DFSPH 0.044-0.107, median 0.081 (r = 0.063); with a face split between body and
     // fluid by round-off (bodies.h: Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid
     // inside the box after any step.
-    {"floating_box", "draft_over_expected", 0.728, 0.838, Sweep::quick, 0, kAny,
+    {"floating_box", "draft_over_expected", 0.891, 0.963, Sweep::quick, 0, kAny,
+     "draft / expected draft (the level from the water's mass)"},
+    {"floating_box", "gauge_draft_over_expected", 0.728, 0.838, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)"},
     {"floating_box", "tilt_max_settled_deg", 0, 1.57, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)"},
-    {"floating_box", "draft_over_expected", 0.917, 0.938, Sweep::quick, 0, kAny,
+    {"floating_box", "draft_over_expected", 0.985, 0.997, Sweep::quick, 0, kAny,
+     "draft / expected draft (the level from the water's mass)", "dfsph"},
+    {"floating_box", "gauge_draft_over_expected", 0.918, 0.938, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)", "dfsph"},
-    {"floating_box", "tilt_max_settled_deg", 0, 0.24, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 0.18, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)", "dfsph"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)", "dfsph"},

@@ -120,9 +120,10 @@ struct DropletConfig {
 CaseResult run_droplet(const DropletConfig& config, std::ostream& progress);
 
 // A box of density rho_b floating in a square tank of still water (floating_box.cpp): the draft,
-// the water's still level (from its volume, N d^3, and the box's submerged part) less the box's
-// lowest corner, averaged from settle_time to end_time, against Archimedes' rho_b / rho0 of its
-// height. Also listed: the draft from the top particles' height plus d/2 near the walls.
+// the water's still level (from its mass over rho0, and the box's submerged part: mass_level)
+// less the box's lowest corner, averaged from settle_time to end_time, against Archimedes'
+// rho_b / rho0 of its height. Also listed: the draft from the top particles' height plus d/2 near
+// the walls (a gauge's), and from the zero of the pressure fitted there, with its slope.
 struct FloatingBoxConfig {
   int particles = 5000;
   unsigned perturb_seed = 0;  // perturb_positions after seeding
