@@ -190,7 +190,7 @@ class Floating : public ::testing::TestWithParam<Solver> {};
 // volume wherever the fluid's lattice falls. DFSPH: measured 1.0085, held to the 5%.
 // Müller's solver: 0.948, held to 8% (its fluid stands off the box's faces farther than d/2:
 // docs/design.md, "Solid bodies"); on N d^3 instead of M / rho0 (Müller's particle holds
-// 0.94 d^3) its level read 1.24.
+// 0.94 d^3) it read 1.22.
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   const Solver solver = GetParam();
   const double expected = 0.5 * 0.12;
