@@ -188,7 +188,7 @@ class Floating : public ::testing::TestWithParam<Solver> {};
 // settles with its draft at half its height, the level taken from the water's mass over rho0
 // (report::mass_level): the box on its own lattice (bodies.h: Bodies::sample) displaces its true
 // volume wherever the fluid's lattice falls. DFSPH: measured 1.0085, held to the 5%.
-// Müller's solver: 0.948, held to 8% (its fluid stands off the box's faces farther than d/2:
+// Müller's solver: 0.948, held to 8% (its draft nears the answer with the resolution, 3 d here:
 // docs/design.md, "Solid bodies"); on N d^3 instead of M / rho0 (Müller's particle holds
 // 0.94 d^3) it read 1.22.
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
