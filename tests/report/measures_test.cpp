@@ -219,11 +219,11 @@ TEST(Droplet, RayleighFrequency) {
 }
 
 // The still level from the water's mass: M / rho0 spread over the tank's floor, plus the volume a
-// body puts under it. A tank 0.4 x 0.5 x 0.4 m (floor y = -0.25; float sizes, so 1e-7 m): 36 kg of water of 900 kg/m^3
-// (0.04 m^3) stands 0.25 m deep; an upright box 0.2 x 0.1 x 0.2 m with its bottom at y = -0.05
-// displaces 0.04 (L + 0.05), so L solves 0.16 (L + 0.25) = 0.04 + 0.04 (L + 0.05): L = 1/60 m.
-// Fully under (bottom at -0.2), it adds its whole 0.004 m^3: L = 0.025. The particle count and
-// spacing play no part (floating_box.cpp: a particle holds m / rho0, not d^3).
+// body puts under it. A tank 0.4 x 0.5 x 0.4 m (floor y = -0.25; float sizes, so 1e-7 m): 36 kg of
+// water of 900 kg/m^3 (0.04 m^3) stands 0.25 m deep; an upright box 0.2 x 0.1 x 0.2 m with its
+// bottom at y = -0.05 displaces 0.04 (L + 0.05), so L solves 0.16 (L + 0.25) = 0.04 + 0.04 (L +
+// 0.05): L = 1/60 m. Fully under (bottom at -0.2), it adds its whole 0.004 m^3: L = 0.025. The
+// particle count and spacing play no part (floating_box.cpp: a particle holds m / rho0, not d^3).
 TEST(MassLevel, WaterMassOverRestDensityPlusTheBodysSubmergedPart) {
   const Eigen::Vector3f tank(0.4f, 0.5f, 0.4f);
   const auto none = [](double) { return 0.0; };

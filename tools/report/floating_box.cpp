@@ -92,17 +92,19 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
       // The draft: the still level the water's mass gives (M / rho0 and the box's submerged
       // part, an upright box of cross-section 4 hw^2 and height 2 hh) less the box's lowest
       // corner: Archimedes' draft is measured from that level (measures.h: mass_level).
-      const double draft = mass_level(fluid_mass, rho0, tank, low,
-                                      [&](double z) { return 4.0 * hw * hw * std::min(z, 2.0 * hh); }) -
-                           low;
+      const double draft =
+          mass_level(fluid_mass, rho0, tank, low,
+                     [&](double z) { return 4.0 * hw * hw * std::min(z, 2.0 * hh); }) -
+          low;
       sum += draft;
       sum2 += draft * draft;
       // Beside it, as a gauge at the walls would read it: the top particles' height plus d/2
       // within 4.5 d of the walls; and the zero of the pressure fitted there, with its slope.
       const double gauge = surface_level(sim.particles().position, tank, d, gauge_keep_out);
       gauge_sum += gauge - low;
-      const HydrostaticFit fit = wall_pressure_fit(sim.particles().position, sim.particles().pressure,
-                                                   tank, d, gauge_keep_out, gauge - 2 * d);
+      const HydrostaticFit fit =
+          wall_pressure_fit(sim.particles().position, sim.particles().pressure, tank, d,
+                            gauge_keep_out, gauge - 2 * d);
       if (fit.points > 2 && fit.slope > 0) {
         zero_sum += fit.zero - low;
         slope_sum += fit.slope / (rho0 * g);
