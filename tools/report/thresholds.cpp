@@ -186,17 +186,20 @@ constexpr Gate kGates[] = {
      "largest compression (rho - rho0) / rho0", "dfsph"},
     // Dam break (the column exactly a wide, as Müller's above). Raw front RMS: 0.2786-0.2839,
     // median 0.2794 (r = 0.0053). Front Z at T = 3.33: 4.5175-4.5278, median 4.5209
-    // (r = 0.0103). Its lead dT: 0.2209-0.2249, median 0.2213 (r = 0.0040); RMS after it:
-    // 0.0376-0.0378, median 0.0377 (r = 0.0002). Front speed dZ/dT over the data's T range:
-    // 1.2247-1.2286, median 1.2283 (r = 0.0039; the data's 1.124). The fixed runs (a constant
-    // 1.58 ms against the adaptive 1.08 ms) lead a little more. The
-    // largest compression, where the fluid strikes the far wall, is not gated.
+    // (r = 0.0103). Its lead dT: 0.2209-0.2249, median 0.2213 (r = 0.0040). Front speed dZ/dT
+    // over the data's T range: 1.2247-1.2286, median 1.2283 (r = 0.0039; the data's 1.124).
+    // Measured again with the front and height to the particles' extent (Simulation::cell), the
+    // twelve runs all within these gates (raw RMS 0.2769-0.2823, Z 4.5157-4.5260, dT
+    // 0.2195-0.2235, dZ/dT 1.2247-1.2286) but the RMS after the shift: 0.03796-0.03819, the
+    // adaptive six's median 0.03814 (r = 0.00023), so its gate is 0.0385. The fixed runs (a
+    // constant 1.58 ms against the adaptive 1.08 ms) lead a little more. The largest
+    // compression, where the fluid strikes the far wall, is not gated.
     {"dam_break", "error", 0, 0.287, Sweep::quick, 0, kAny, "raw front RMS of Z", "dfsph"},
     {"dam_break", "Z_at_last_reference_T", 4.506, 4.536, Sweep::quick, 0, kAny,
      "front Z at T = 3.33", "dfsph"},
     {"dam_break", "time_shift", 0.215, 0.227, Sweep::quick, 0, kAny,
      "front's lead dT over the data", "dfsph"},
-    {"dam_break", "rms_after_shift", 0, 0.0381, Sweep::quick, 0, kAny,
+    {"dam_break", "rms_after_shift", 0, 0.0385, Sweep::quick, 0, kAny,
      "front RMS after the best time shift", "dfsph"},
     {"dam_break", "front_speed", 1.222, 1.234, Sweep::quick, 0, kAny, "front speed dZ/dT", "dfsph"},
     // Droplet: the fixed policy's constant step (3.1 ms, the surface-tension limit at rest)
