@@ -31,7 +31,8 @@ FluidLattice fill_fluid(const SceneDesc& scene, std::size_t requested);
 // m = rho0 / sum_j W(|x_j|) (the solver's density kernel: DensityKernel for Müller's solver,
 // CubicSplineKernel for DFSPH) over an infinite lattice of these spacings, the particle itself
 // included, so that the density summation gives exactly rho0 inside a fluid at rest.
-// (m = rho0 d^3 would give about 1.01 rho0 with DensityKernel at h = 2d.)
+// At h = 2d on a cubic lattice m is 1.000 rho0 d^3 for CubicSplineKernel, 0.990 for plain poly6,
+// and 0.939 for DensityKernel, whose straight core raises the particle's own term.
 template <class Kernel>
 float calibrated_mass(float rest_density, const Eigen::Vector3f& cell, const Kernel& kernel) {
   const Eigen::Vector3i reach =
