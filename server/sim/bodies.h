@@ -149,14 +149,13 @@ class Bodies {
   // nothing).
   void viscous_forces(StageContext& ctx);
 
-  // Removes the initial fluid points inside a body or on its surface (closer than
-  // face_tolerance()): every fluid point outside the true shape stays. A fluid point's cell
-  // then begins between d/2 inside and d/2 outside the surface, as the lattice falls, on average
-  // at it (a larger clearance would leave a gap of d/2 on average), and the pressure evens out
-  // the rest within the first steps. A box's boundary particles lie at least a/2 inside its
-  // faces, an unrotated curved body's on the fluid's lattice (sample); a rotated curved body's
-  // lattice is turned against the fluid's, and its points may lie next to fluid points just
-  // outside it: for it the clearance is spacing / 2.
+  // Removes the initial fluid points inside a body or too near it, by shape: nearer a box's
+  // face than 0.35 of the smallest cell (the box's lattice is its own, its outer layer a/2
+  // inside each face; a point nearer starts compressed against it and the first density solve
+  // throws the water up: Floating.HeavyBoxReleasedAtRestNeverRises), on the surface of another
+  // unrotated shape (face_tolerance(): it shares the fluid's lattice), and nearer than
+  // spacing / 2 to a rotated curved body, whose lattice is turned against the fluid's
+  // (docs/design.md, "Solid bodies").
   void remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                            std::vector<Eigen::Vector3f>& velocity, float spacing) const;
 

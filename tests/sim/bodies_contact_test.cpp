@@ -451,11 +451,8 @@ TEST_P(BodyContactInWater, HeavyBoxSinksOntoADynamicBoxOnTheFloor) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, BodyContactInWater,
-                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, BodyContactInWater, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 }  // namespace
 }  // namespace sph

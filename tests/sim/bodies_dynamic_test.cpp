@@ -287,10 +287,8 @@ TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   EXPECT_LT(res.final_speed, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, Floating, ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, Floating, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 // Without gravity, a fluid ball in the middle of the box and a dynamic sphere shot into it: the
 // fluid's and the body's momentum together stay what the sphere started with (the walls, the
@@ -344,10 +342,8 @@ TEST_P(Momentum, FluidPlusBodyKeepTheirMomentumWithoutGravity) {
   EXPECT_LT(drift, 1e-5 * start.norm());
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, Momentum, ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, Momentum, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 }  // namespace
 }  // namespace sph

@@ -175,11 +175,8 @@ TEST_P(EffectiveFace, StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, EffectiveFace,
-                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, EffectiveFace, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 // The fluid beside a face of a body whose own lattice has another spacing than the fluid's sums
 // the rest density, under both solvers: a fixed box 0.07 m high in a tank full of fluid at rest
@@ -232,11 +229,8 @@ TEST_P(BoundaryMass, FluidOnAFaceOfAnotherSpacingHasTheRestDensity) {
   EXPECT_NEAR(on_face, 1, 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, BoundaryMass,
-                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, BoundaryMass, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 // A fixed box of 0.12 m submerged in still water, on the fluid's lattice (d = 0.02 m): the net
 // force of the fluid on it is the weight of the water it displaces (Archimedes), and the pressure
@@ -333,11 +327,8 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
   EXPECT_NEAR(face_ratio, 1.0, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox,
-                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 }  // namespace
 }  // namespace sph

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "bodies.h"
+#include "body_test_names.h"
 #include "container.h"
 #include "sph/mesh_io.h"
 #include "sph/simulation.h"
@@ -239,12 +240,8 @@ TEST_P(MeshCentreInWater, NoFluidInsideTheSinkingL) {
   EXPECT_EQ(stray, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, MeshCentreInWater,
-                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(info.param == Solver::dfsph ? "dfsph"
-                                                                          : "mueller2003");
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, MeshCentreInWater, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 }  // namespace
 }  // namespace sph

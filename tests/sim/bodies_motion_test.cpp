@@ -259,10 +259,8 @@ TEST(BodyApi, KinematicBodyReflectsFromTheWalls) {
   EXPECT_LT(sim.bodies()[0].position.x(), 0.2f);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, BodyMoves, ::testing::Values(Solver::mueller2003, Solver::dfsph),
-                         [](const ::testing::TestParamInfo<Solver>& info) {
-                           return std::string(solver_name(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, BodyMoves, body_tests::both_solvers(),
+                         body_tests::solver_param_name);
 
 }  // namespace
 }  // namespace sph
