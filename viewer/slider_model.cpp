@@ -15,7 +15,8 @@ std::vector<SliderSpec> default_sliders() {
           {"surface_tension", "Surface tension"},
           {"particle_count", "Particles"},
           {"time_step", "Timestep"},
-          {"rotation_speed", "Rotation Speed"}};
+          {"rotation_speed", "Rotation Speed"},
+          {"wall_slip", "Wall slip"}};
 }
 
 bool Slider::pending() const {

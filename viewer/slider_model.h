@@ -32,7 +32,8 @@ struct SliderSpec {
 };
 
 // The solver choice, then the original program's sliders in its order (viscosity, stiffness,
-// surface tension, Particles, Timestep, Rotation Speed) with DFSPH's own controls beside stiffness.
+// surface tension, Particles, Timestep, Rotation Speed) with DFSPH's own controls beside stiffness,
+// then the walls' slip (0 no slip .. 1 free slip), which the original program did not have.
 std::vector<SliderSpec> default_sliders();
 
 struct Slider {

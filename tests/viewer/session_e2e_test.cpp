@@ -41,6 +41,15 @@ struct OtherClient {
   net::CommandClient client;
 };
 
+// Until the first reply the session does not know whether it may steer (a state published to
+// every client says nothing about this one's key), and the panel takes no input: a test that
+// edits waits for both the state and that reply (a published state alone let a drag through
+// unsent, 3 of 12 runs).
+bool ready_to_steer(ViewerSession& session) {
+  return eventually([&] { return session.sliders().has_state() && !session.sliders().read_only(); },
+                    15s, [&] { session.update(); });
+}
+
 TEST(ViewerTopics, FollowTheDisplayToggles) {
   using S = std::set<std::string>;
   EXPECT_EQ(viewer_topics(false, false), (S{"state", "particles/plain"}));
@@ -161,8 +170,7 @@ TEST(ViewerSession, SpeedsOnlyWhenColouringBySpeed) {
 TEST(ViewerSession, ReleasedSliderSendsOneSetThatTheServerTakes) {
   auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
   ViewerSession session(settings_for(server.endpoints));
-  ASSERT_TRUE(
-      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  ASSERT_TRUE(ready_to_steer(session));
   OtherClient other(server.endpoints.cmd);
   const auto before = other.client.get_state();
   ASSERT_TRUE(before.ok()) << before.error;
@@ -185,8 +193,7 @@ TEST(ViewerSession, RefusedSetPutsTheSliderBackAndShowsWhy) {
   auto server =
       test::start_server({"--scene", test::test_scene(), "--paused", "--max-particles", "5000"});
   ViewerSession session(settings_for(server.endpoints));
-  ASSERT_TRUE(
-      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  ASSERT_TRUE(ready_to_steer(session));
   const std::size_t n = session.sliders().index_of("particle_count").value();
   const double before = session.sliders().slider(n).shown;
   session.sliders().edit(n, 200000);
@@ -214,8 +221,7 @@ TEST(ViewerSession, SlidersFollowChangesMadeElsewhere) {
 TEST(ViewerSession, ParticleCountIsPendingUntilRestartWhichKeepsTheValues) {
   auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
   ViewerSession session(settings_for(server.endpoints));
-  ASSERT_TRUE(
-      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  ASSERT_TRUE(ready_to_steer(session));
   auto& m = session.sliders();
   const std::size_t n = m.index_of("particle_count").value();
   const std::size_t visc = m.index_of("viscosity").value();
@@ -276,8 +282,7 @@ TEST(ViewerSession, PickingDfsphSwapsTheControlsAndKeepsTheRunGoing) {
 TEST(ViewerSession, PauseKeyTogglesThroughCommands) {
   auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
   ViewerSession session(settings_for(server.endpoints));
-  ASSERT_TRUE(
-      eventually([&] { return session.sliders().has_state(); }, 15s, [&] { session.update(); }));
+  ASSERT_TRUE(ready_to_steer(session));
   ASSERT_TRUE(session.sliders().paused());
   session.toggle_pause();
   EXPECT_TRUE(

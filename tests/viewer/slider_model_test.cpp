@@ -66,12 +66,36 @@ using Names = std::vector<std::string>;
 TEST(SliderModel, HasTheSeedsSixSlidersInOrderAfterTheSolverChoice) {
   SliderModel m;
   // Before any state nothing is solver-specific: the specs' order.
-  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
-                             "dfsph_divergence_tolerance", "dfsph_max_iterations",
-                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+  EXPECT_EQ(drawn(m),
+            (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
+                   "dfsph_divergence_tolerance", "dfsph_max_iterations", "surface_tension",
+                   "particle_count", "time_step", "rotation_speed", "wall_slip"}));
   EXPECT_EQ(m.slider(index(m, "particle_count")).spec.label, "Particles");
   EXPECT_EQ(m.slider(index(m, "time_step")).spec.label, "Timestep");
   EXPECT_EQ(m.slider(index(m, "rotation_speed")).spec.label, "Rotation Speed");
+}
+
+// The walls' friction (issue 14): a linear 0..1 slider under either solver that shows the
+// server's value, and a drag sends one set of the value released.
+TEST(SliderModel, TheWallSlipIsALinearSliderUnderBothSolvers) {
+  for (const Solver solver : {Solver::mueller2003, Solver::dfsph}) {
+    SliderModel m;
+    m.apply_state(make_state(1, with_solver(solver)));
+    const std::size_t i = index(m, "wall_slip");
+    const Slider& s = m.slider(i);
+    EXPECT_EQ(s.spec.label, "Wall slip");
+    EXPECT_TRUE(s.known);
+    EXPECT_DOUBLE_EQ(s.min, 0.0);
+    EXPECT_DOUBLE_EQ(s.max, 1.0);
+    EXPECT_FALSE(s.logarithmic());
+    EXPECT_DOUBLE_EQ(s.value, Parameters{}.wall_slip);
+    EXPECT_TRUE(m.enabled(i));
+    EXPECT_DOUBLE_EQ(m.edit(i, 0.5), 0.5);
+    const auto request = m.commit(i);
+    ASSERT_TRUE(request.has_value());
+    EXPECT_EQ(request->parameter, "wall_slip");
+    EXPECT_DOUBLE_EQ(request->value, 0.5);
+  }
 }
 
 TEST(SliderModel, TheSolverIsAChoiceOfTheNamesTheStateGives) {
@@ -116,10 +140,11 @@ TEST(SliderModel, UnderMuellersSolverItsStiffnessIsOnAndDfsphControlsAreGreyed) 
   SliderModel m;
   m.apply_state(make_state(1, with_solver(Solver::mueller2003)));
   EXPECT_EQ(enabled_ones(m), (Names{"solver", "viscosity", "stiffness", "surface_tension",
-                                    "particle_count", "time_step", "rotation_speed"}));
-  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
-                             "dfsph_divergence_tolerance", "dfsph_max_iterations",
-                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+                                    "particle_count", "time_step", "rotation_speed", "wall_slip"}));
+  EXPECT_EQ(drawn(m),
+            (Names{"solver", "viscosity", "stiffness", "dfsph_density_tolerance",
+                   "dfsph_divergence_tolerance", "dfsph_max_iterations", "surface_tension",
+                   "particle_count", "time_step", "rotation_speed", "wall_slip"}));
   // A greyed control takes no input and sends nothing, and says why.
   const std::size_t tol = index(m, "dfsph_density_tolerance");
   const double before = m.slider(tol).shown;
@@ -138,10 +163,11 @@ TEST(SliderModel, UnderDfsphItsOwnControlsTakeTheStiffnessSlidersPlace) {
   EXPECT_EQ(enabled_ones(m),
             (Names{"solver", "viscosity", "dfsph_density_tolerance", "dfsph_divergence_tolerance",
                    "dfsph_max_iterations", "surface_tension", "particle_count", "time_step",
-                   "rotation_speed"}));
-  EXPECT_EQ(drawn(m), (Names{"solver", "viscosity", "dfsph_density_tolerance",
-                             "dfsph_divergence_tolerance", "dfsph_max_iterations", "stiffness",
-                             "surface_tension", "particle_count", "time_step", "rotation_speed"}));
+                   "rotation_speed", "wall_slip"}));
+  EXPECT_EQ(drawn(m),
+            (Names{"solver", "viscosity", "dfsph_density_tolerance", "dfsph_divergence_tolerance",
+                   "dfsph_max_iterations", "stiffness", "surface_tension", "particle_count",
+                   "time_step", "rotation_speed", "wall_slip"}));
   const std::size_t k = index(m, "stiffness");
   EXPECT_DOUBLE_EQ(m.edit(k, 5000), Parameters{}.stiffness);
   EXPECT_FALSE(m.commit(k).has_value());
