@@ -256,8 +256,8 @@ TEST(ServerCommands, ALateStateSubscriberGetsTheStateAtOnce) {
   EXPECT_EQ(value(*b->state(), "viscosity"), 0.75);
 }
 
-// Without a scene file the server runs the reference dam break under DFSPH (sph/scene.h:
-// builtin_scene()), and its frames say so.
+// Without a scene file the server runs the reference dam break under DFSPH with no-slip walls
+// (sph/scene.h: builtin_scene()), and its frames say so.
 TEST(ServerCommands, TheBuiltInSceneIsTheDamBreakUnderDfsph) {
   ServerProcess server(kServerBin, small_server());
   zmq::context_t ctx;
@@ -266,6 +266,7 @@ TEST(ServerCommands, TheBuiltInSceneIsTheDamBreakUnderDfsph) {
   ASSERT_TRUE(state.ok()) << state.error;
   EXPECT_EQ(state.state.scene_name(), "dam_break");
   EXPECT_EQ(value(state.state, "solver"), 1);
+  EXPECT_EQ(value(state.state, "wall_slip"), 0);
   net::Subscriber sub(ctx, server.pub());
   sub.subscribe(net::kTopicParticles);
   const auto frame = wait_for_frame(sub);
