@@ -26,8 +26,9 @@ SceneDesc builtin_scene() {
   scene.params.solver = double(Solver::dfsph);
   // Water at a wall is no-slip. The parameter's default stays free slip for Müller's solver, whose
   // lattice start under no-slip walls keeps a shear a liquid cannot (README, "Walls with
-  // friction"); under DFSPH no slip costs nothing measured and changes no figure beyond the runs'
-  // spread (a fixed submerged box 1.016-1.030 of Archimedes under no slip, 1.015-1.017 free slip).
+  // friction"). Under DFSPH a fixed submerged box feels 1.016-1.030 of Archimedes under no slip
+  // (1.015-1.017 free slip), every quick still-water and dam-break gate holds, and this scene
+  // settles sooner in fewer sub-steps (README, "Walls with friction").
   scene.params.wall_slip = 0;
   return scene;
 }

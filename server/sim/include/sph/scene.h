@@ -81,9 +81,9 @@ struct SceneDesc {
 SceneDesc default_scene();
 
 // The scene a user gets without a scene file (sph-server, sph-run, sph-bench --realtime): the
-// reference dam break under DFSPH, its walls no-slip. It steps 1.6 times as fast as under Müller's solver and stays
-// within 2.5% of the rest density where Müller's compresses by up to 10% (README, "The built-in
-// scene"). tests/server: ServerCommands.TheBuiltInSceneIsTheDamBreakUnderDfsph.
+// reference dam break under DFSPH, its walls no-slip. It steps 1.6 times as fast as under Müller's
+// solver and stays within 2.5% of the rest density where Müller's compresses by up to 10% (README,
+// "The built-in scene"). tests/server: ServerCommands.TheBuiltInSceneIsTheDamBreakUnderDfsph.
 SceneDesc builtin_scene();
 
 // Checks that do not need the parameter table's ranges (those are checked where values are set):
