@@ -43,6 +43,25 @@ TEST(SceneFiles, EveryShippedSceneLoads) {
   EXPECT_GE(count, 4);  // dam break, drop into pool, still water, droplet at least
 }
 
+// scenes/dam_break.json is the scene a user gets without a file (sph/scene.h: builtin_scene()),
+// written out: the same tank, fluid and value of every parameter.
+TEST(SceneFiles, TheShippedDamBreakIsTheBuiltInScene) {
+  const auto file = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/dam_break.json");
+  const sph::SceneDesc built_in = sph::builtin_scene();
+  EXPECT_EQ(file.name, built_in.name);
+  EXPECT_EQ(file.box_size, built_in.box_size);
+  EXPECT_EQ(file.rotation_axis, built_in.rotation_axis);
+  ASSERT_EQ(file.blocks.size(), built_in.blocks.size());
+  for (std::size_t i = 0; i < file.blocks.size(); ++i) {
+    EXPECT_EQ(file.blocks[i].min, built_in.blocks[i].min);
+    EXPECT_EQ(file.blocks[i].max, built_in.blocks[i].max);
+    EXPECT_EQ(file.blocks[i].velocity, built_in.blocks[i].velocity);
+  }
+  EXPECT_TRUE(file.spheres.empty() && file.bodies.empty());
+  for (const auto& info : sph::parameter_table())
+    EXPECT_EQ(file.params.*(info.field), built_in.params.*(info.field)) << info.name;
+}
+
 TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
   const auto box = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/dam_break_obstacle.json");
   ASSERT_EQ(box.bodies.size(), 1u);
