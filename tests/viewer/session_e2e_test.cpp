@@ -394,8 +394,16 @@ TEST(ViewerSession, AViewerThatMissesFramesLowersItsOwnRate) {
   // reading for a while: the link (here the viewer itself) cannot keep up, frames are missed, and
   // the session asks for every second frame or fewer.
   // Paused: a paused server publishes at its rate however long a step of 20000 particles takes.
+  // Over ipc: a resting lattice's compact frame is about 600 bytes, and loopback TCP's kernel
+  // buffers (megabytes) held all 3 s of them, so not reading missed nothing; only the server's own
+  // queue of one dropped 9-13% of the frames while the session read, under the 15% that lowers
+  // the rate (the test failed 2 of 6 runs quiet, 5 of 8 beside two busy processes). A Unix
+  // socket's buffer (about 200 kB) holds a few hundred: the 3 s miss some 2600 of 2800.
+  test::TempDir dir;
   auto server = test::start_server({"--scene", test::test_scene(), "--paused", "--rate", "1000",
-                                    "--subscriber-queue", "1", "--set", "particle_count=20000"});
+                                    "--subscriber-queue", "1", "--set", "particle_count=20000"},
+                                   "ipc://" + (dir.path() / "pub").string(),
+                                   "ipc://" + (dir.path() / "cmd").string());
   SessionSettings settings = settings_for(server.endpoints);
   settings.frames = FrameChoice{true, 1, true};
   settings.rate_window = 1000ms;
