@@ -68,7 +68,9 @@ class ViewerWithKeys : public ::testing::Test {
 
 TEST_F(ViewerWithKeys, SteeringKeyGetsLiveSliders) {
   ViewerSession session(settings("steer"));
-  run(session, 2000ms);
+  // Until the sliders are live, not for a fixed 2 s: a loaded machine may take longer to answer.
+  run_until(session,
+            [&] { return session.particles() != nullptr && !session.sliders().read_only(); });
   EXPECT_NE(session.particles(), nullptr);
   EXPECT_FALSE(session.sliders().read_only());
 }

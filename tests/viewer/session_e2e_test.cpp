@@ -121,13 +121,15 @@ TEST(ViewerSession, ConnectingUntilAServerAnswers) {
 TEST(ViewerSession, JoinsLateGetsStateAndFrames) {
   auto server = test::start_server({"--scene", test::test_scene(), "--paused"});
   ViewerSession session(settings_for(server.endpoints));
+  // The frames and the published state may come before the first reply, which alone says that
+  // this client may steer: wait for all three.
   ASSERT_TRUE(eventually([&] { return session.particles() && session.sliders().has_state(); }, 15s,
                          [&] { session.update(); }))
       << server.process->process().output();
+  EXPECT_TRUE(ready_to_steer(session));
   EXPECT_EQ(session.connection(), ConnectionState::connected);
   EXPECT_GT(session.particles()->particle_count(), 0u);
   EXPECT_TRUE(session.sliders().paused());
-  EXPECT_FALSE(session.sliders().read_only());
   EXPECT_EQ(session.topics(), viewer_topics(false, false));
 }
 
@@ -469,7 +471,10 @@ TEST(ViewerSession, BodiesFollowTheFramesAndADragReachesEveryClient) {
   ASSERT_TRUE(eventually([&] { return body_of(session, id) && body_of(second, id); }, 15s, both));
   ASSERT_NE(body_of(session, id), nullptr);
   EXPECT_EQ(body_of(session, id)->shape, "sphere");
-  EXPECT_TRUE(session.may_steer());
+  // The bodies may come with a published state, before the reply that lets this session drag and
+  // that, as the first from this server, builds the shapes anew (a new generation): both failed
+  // 1 run in 30 beside two busy processes.
+  ASSERT_TRUE(ready_to_steer(session));
   const auto generation = session.body_shapes_generation();
 
   // Moved by someone else: no new revision, so no new State; the frames carry the pose.
@@ -553,7 +558,9 @@ TEST(ViewerSession, ADynamicBodyDraggedIntoTheWaterIsPushedUpByItOnceLetGo) {
       eventually([&] { return body_of(session, id) && body_of(second, id) && second.particles(); },
                  15s, both));
   EXPECT_EQ(body_of(second, id)->kind, "dynamic");
-  EXPECT_TRUE(session.may_steer());
+  // A drag before the first reply would be refused unsent (the bodies may come with a published
+  // state).
+  ASSERT_TRUE(ready_to_steer(session));
 
   // The drag, as the viewer sends it while the water runs: a target every 8 ms of simulated
   // time (two steps), each with the drag's velocity, at 1 m/s down into the water and along it.
