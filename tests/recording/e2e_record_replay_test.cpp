@@ -33,8 +33,12 @@ std::string slurp(const fs::path& path) {
 }
 
 // The server with its standard error going to `log` (ServerProcess reads only the listening line).
+// The log starts empty: the folder is named by the process id, so a repeated test (or a process
+// that got the id of an earlier run's) found the last server's "size limit" at once and read the
+// recording while the new server was still writing it.
 std::unique_ptr<ServerProcess> server_logging_to(const fs::path& log,
                                                  std::vector<std::string> args) {
+  fs::remove(log);
   const fs::path script = temp_dir() / ("server_" + log.filename().string() + ".sh");
   {
     std::ofstream out(script);
