@@ -54,32 +54,6 @@ constexpr std::ptrdiff_t kParallelBelow = 4000;
 // beyond h^2.
 constexpr float kFarAway = 1e15f;
 
-// The records' velocities, from fields.v* and the ghosts' (after every change of either); the
-// dummy's stay at rest.
-void unify_velocities(StageContext& ctx, DfsphFields& df) {
-  const FluidFields& f = ctx.fields;
-  const FluidFields& g = ctx.ghosts.fields;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
-  const std::ptrdiff_t total = n + std::ptrdiff_t(ctx.ghosts.size());
-  SolveRecord* r = df.records.data();
-#pragma omp parallel for schedule(static) if (total > kParallelBelow)
-  for (std::ptrdiff_t k = 0; k < total; ++k) {
-    const bool fluid = k < n;
-    const std::size_t j = std::size_t(fluid ? k : k - n);
-    r[k].vx = fluid ? f.vx[j] : g.vx[j];
-    r[k].vy = fluid ? f.vy[j] : g.vy[j];
-    r[k].vz = fluid ? f.vz[j] : g.vz[j];
-  }
-}
-
-// The records' q from df.q (fluid, then ghosts: spread_q_to_ghosts).
-void q_to_records(DfsphFields& df) {
-  const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
-  SolveRecord* r = df.records.data();
-#pragma omp parallel for schedule(static) if (total > kParallelBelow)
-  for (std::ptrdiff_t k = 0; k < total; ++k) r[k].q = df.q[std::size_t(k)];
-}
-
 constexpr std::uint32_t kB = PairList::kBlock;
 
 // The calling thread's share of particles [0, n) for a pass over the pairs: contiguous ranges with
@@ -94,6 +68,48 @@ std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::pt
     return std::lower_bound(pl.start.begin(), pl.start.begin() + n, target) - pl.start.begin();
   };
   return {at(t), at(t + 1)};
+}
+
+// The records' velocities, from fields.v* and the ghosts' (after every change of either); the
+// dummy's stay at rest. Each fluid record is written by the thread whose pair passes then read it
+// as their particle i (pair_share), so that it stays in that core's cache; the ghosts' in static
+// shares. With the static split of before, the records between the two splits moved between the
+// cores every correction: the built-in scene ran at 0.182-0.198 of real time against 0.221-0.224
+// now, the same run bit for bit (docs/performance.md, "Two threads against one").
+void unify_velocities(StageContext& ctx, DfsphFields& df) {
+  const FluidFields& f = ctx.fields;
+  const FluidFields& g = ctx.ghosts.fields;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
+  const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
+  SolveRecord* r = df.records.data();
+  const bool shares = df.pairs.start.size() == std::size_t(n) + 1;
+#pragma omp parallel if (n + ghosts > kParallelBelow)
+  {
+    // Before this sub-step's pair list (compute_alpha's first call) any split will do.
+    const auto [b, e] =
+        shares ? pair_share(df.pairs, n)
+               : std::pair<std::ptrdiff_t, std::ptrdiff_t>{omp_get_thread_num() == 0 ? 0 : n, n};
+    for (std::ptrdiff_t i = b; i < e; ++i) r[i].vx = f.vx[i], r[i].vy = f.vy[i], r[i].vz = f.vz[i];
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t k = 0; k < ghosts; ++k)
+      r[n + k].vx = g.vx[k], r[n + k].vy = g.vy[k], r[n + k].vz = g.vz[k];
+  }
+}
+
+// The records' q from df.q (fluid, then ghosts: spread_q_to_ghosts), the fluid's in the pair
+// passes' shares (unify_velocities).
+void q_to_records(DfsphFields& df) {
+  const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
+  const std::ptrdiff_t n =
+      std::clamp(std::ptrdiff_t(df.pairs.start.size()) - 1, std::ptrdiff_t(0), total);
+  SolveRecord* r = df.records.data();
+#pragma omp parallel if (total > kParallelBelow)
+  {
+    if (n > 0)
+      for (auto [i, e] = pair_share(df.pairs, n); i < e; ++i) r[i].q = df.q[std::size_t(i)];
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t k = n; k < total; ++k) r[k].q = df.q[std::size_t(k)];
+  }
 }
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -320,8 +336,9 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
-#pragma omp parallel for schedule(static) if (n > kParallelBelow)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    // In the pair passes' shares, as the records (unify_velocities).
+#pragma omp parallel if (n > kParallelBelow)
+    for (auto [i, e] = pair_share(df.pairs, n); i < e; ++i) {
       const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);
       df.q[i] = (next - kappa[i]) * fdt;
