@@ -74,7 +74,7 @@ std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::pt
 // dummy's stay at rest. Each fluid record is written by the thread whose pair passes then read it
 // as their particle i (pair_share), so that it stays in that core's cache; the ghosts' in static
 // shares. With the static split of before, the records between the two splits moved between the
-// cores every correction: the built-in scene ran at 0.182-0.198 of real time against 0.221-0.224
+// cores every correction: the built-in scene ran at 0.182-0.201 of real time against 0.221-0.226
 // now, the same run bit for bit (docs/performance.md, "Two threads against one").
 void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
