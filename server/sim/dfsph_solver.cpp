@@ -70,43 +70,46 @@ std::pair<std::ptrdiff_t, std::ptrdiff_t> pair_share(const PairList& pl, std::pt
   return {at(t), at(t + 1)};
 }
 
-// The records' velocities, from fields.v* and the ghosts' (after every change of either); the
-// dummy's stay at rest. Each fluid record is written by the thread whose pair passes then read it
-// as their particle i (pair_share), so that it stays in that core's cache; the ghosts' in static
-// shares. With the static split of before, the records between the two splits moved between the
-// cores every correction: the built-in scene ran at 0.182-0.201 of real time against 0.221-0.226
-// now, the same run bit for bit (docs/performance.md, "Two threads against one").
+// The calling thread's share of the fluid's n entries for the per-particle loops of a solve: the
+// pair passes' (pair_share) once this sub-step's pair list is built, so that each core writes the
+// records and sources its own passes then read as their particle i and they stay in its cache;
+// before it (compute_alpha's first copy of the velocities) an even split. With static shares
+// instead, the entries between the two splits moved between the cores every correction: the
+// built-in scene ran at 0.182-0.201 of real time against 0.221-0.226, the same run bit for bit
+// (docs/performance.md, "Two threads against one").
+std::pair<std::ptrdiff_t, std::ptrdiff_t> fluid_share(const PairList& pl, std::ptrdiff_t n) {
+  if (pl.start.size() == std::size_t(n) + 1) return pair_share(pl, n);
+  const std::ptrdiff_t t = omp_get_thread_num(), threads = omp_get_num_threads();
+  return {n * t / threads, n * (t + 1) / threads};
+}
+
+// The records' velocities, from fields.v* (fluid_share) and the ghosts' (static shares), after
+// every change of either; the dummy's stay at rest.
 void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
   SolveRecord* r = df.records.data();
-  const bool shares = df.pairs.start.size() == std::size_t(n) + 1;
 #pragma omp parallel if (n + ghosts > kParallelBelow)
   {
-    // Before this sub-step's pair list (compute_alpha's first call) any split will do.
-    const auto [b, e] =
-        shares ? pair_share(df.pairs, n)
-               : std::pair<std::ptrdiff_t, std::ptrdiff_t>{omp_get_thread_num() == 0 ? 0 : n, n};
-    for (std::ptrdiff_t i = b; i < e; ++i) r[i].vx = f.vx[i], r[i].vy = f.vy[i], r[i].vz = f.vz[i];
+    for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i)
+      r[i].vx = f.vx[i], r[i].vy = f.vy[i], r[i].vz = f.vz[i];
 #pragma omp for schedule(static) nowait
     for (std::ptrdiff_t k = 0; k < ghosts; ++k)
       r[n + k].vx = g.vx[k], r[n + k].vy = g.vy[k], r[n + k].vz = g.vz[k];
   }
 }
 
-// The records' q from df.q (fluid, then ghosts: spread_q_to_ghosts), the fluid's in the pair
-// passes' shares (unify_velocities).
+// The records' q from df.q: the fluid's n (df.alpha's count) in fluid_share, then the ghosts'
+// (spread_q_to_ghosts).
 void q_to_records(DfsphFields& df) {
   const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
-  const std::ptrdiff_t n =
-      std::clamp(std::ptrdiff_t(df.pairs.start.size()) - 1, std::ptrdiff_t(0), total);
+  const std::ptrdiff_t n = std::ptrdiff_t(df.alpha.size());
   SolveRecord* r = df.records.data();
 #pragma omp parallel if (total > kParallelBelow)
   {
-    if (n > 0)
-      for (auto [i, e] = pair_share(df.pairs, n); i < e; ++i) r[i].q = df.q[std::size_t(i)];
+    for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i) r[i].q = df.q[std::size_t(i)];
 #pragma omp for schedule(static) nowait
     for (std::ptrdiff_t k = n; k < total; ++k) r[k].q = df.q[std::size_t(k)];
   }
@@ -336,7 +339,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
-    // In the pair passes' shares, as the records (unify_velocities).
+    // In the shares of the records (fluid_share).
 #pragma omp parallel if (n > kParallelBelow)
     for (auto [i, e] = pair_share(df.pairs, n); i < e; ++i) {
       const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
