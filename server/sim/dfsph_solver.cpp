@@ -83,21 +83,29 @@ std::pair<std::ptrdiff_t, std::ptrdiff_t> fluid_share(const PairList& pl, std::p
   return {n * t / threads, n * (t + 1) / threads};
 }
 
+// A record's velocity and its s = v . x (SolveRecord).
+inline void set_velocity(SolveRecord& r, float vx, float vy, float vz) {
+  r.vx = vx, r.vy = vy, r.vz = vz;
+  r.s = vx * r.x + vy * r.y + vz * r.z;
+}
+
 // The records' velocities, from fields.v* (fluid_share) and the ghosts' (static shares), after
-// every change of either; the dummy's stay at rest.
+// every change of either, relative to the solve's reference velocity (DfsphFields::vref); the
+// dummy's stay at rest.
 void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const FluidFields& f = ctx.fields;
   const FluidFields& g = ctx.ghosts.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(f.vx.size());
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
   SolveRecord* r = df.records.data();
+  const float ux = df.vref[0], uy = df.vref[1], uz = df.vref[2];
 #pragma omp parallel if (n + ghosts > kParallelBelow)
   {
     for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i)
-      r[i].vx = f.vx[i], r[i].vy = f.vy[i], r[i].vz = f.vz[i];
+      set_velocity(r[i], f.vx[i] - ux, f.vy[i] - uy, f.vz[i] - uz);
 #pragma omp for schedule(static) nowait
     for (std::ptrdiff_t k = 0; k < ghosts; ++k)
-      r[n + k].vx = g.vx[k], r[n + k].vy = g.vy[k], r[n + k].vz = g.vz[k];
+      set_velocity(r[n + k], g.vx[k] - ux, g.vy[k] - uy, g.vz[k] - uz);
   }
 }
 
@@ -150,6 +158,17 @@ inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int o
 // source_i = sum_j m (v_i - v_j) . grad W_ij = D rho_i / Dt (2017, eq. 8) with m grad W_ij =
 // w_ij (x_i - x_j), over the sub-step's pairs (fluid and ghosts; the particle itself and the
 // padding have w = 0). Returns the sum of each(i, D rho_i/Dt).
+// Expanded, sum_j w_ij (v_i - v_j) . (x_i - x_j) = v_i . g_i - x_i . sum_j w_ij v_j +
+// sum_j w_ij s_j with g_i = sum_j w_ij (x_i - x_j) (DfsphFields::gx, fixed over the sub-step)
+// and s_j = v_j . x_j (SolveRecord::s): the pass reads four floats of a neighbour (its velocity
+// and s) instead of eight: the density solve at 20k took 7.5 ms a sub-step against 8.3
+// (docs/performance.md, "DFSPH: the rate
+// pass"). The sum is the same for velocities relative to any uniform one, and the records hold
+// them relative to the fluid's mean (DfsphFields::vref): the expansion's rounding grows with
+// |v| |x| / (|v_i - v_j| h), and a column falling as one at the start of a density solve
+// (v* = v + g dt) otherwise carried rounding noise into the sources that doubled the still
+// column's RMS speed (DfsphScene.ColumnAtRestIsHydrostaticAndStill). The positions are the
+// box's, centred at the origin.
 template <class Each>
 double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRecord* rec,
                          Each&& each) {
@@ -162,26 +181,26 @@ double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRe
   for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
-    const __m256 xi = _mm256_set1_ps(ri.x), yi = _mm256_set1_ps(ri.y), zi = _mm256_set1_ps(ri.z);
-    const __m256 vxi = _mm256_set1_ps(ri.vx), vyi = _mm256_set1_ps(ri.vy),
-                 vzi = _mm256_set1_ps(ri.vz);
-    __m256 acc = _mm256_setzero_ps();
+    __m256 ax = _mm256_setzero_ps(), ay = _mm256_setzero_ps(), az = _mm256_setzero_ps(),
+           as = _mm256_setzero_ps();
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; k += kB) {
-      const Quad p = load_quad(rec, js + k, 0), v = load_quad(rec, js + k, 4);
-      __m256 dot = _mm256_mul_ps(_mm256_sub_ps(vxi, v.a), _mm256_sub_ps(xi, p.a));
-      dot = _mm256_fmadd_ps(_mm256_sub_ps(vyi, v.b), _mm256_sub_ps(yi, p.b), dot);
-      dot = _mm256_fmadd_ps(_mm256_sub_ps(vzi, v.c), _mm256_sub_ps(zi, p.c), dot);
-      acc = _mm256_fmadd_ps(_mm256_loadu_ps(ws + k), dot, acc);
+      const Quad v = load_quad(rec, js + k, 4);  // vx, vy, vz, s
+      const __m256 w = _mm256_loadu_ps(ws + k);
+      ax = _mm256_fmadd_ps(w, v.a, ax);
+      ay = _mm256_fmadd_ps(w, v.b, ay);
+      az = _mm256_fmadd_ps(w, v.c, az);
+      as = _mm256_fmadd_ps(w, v.d, as);
     }
-    const float sum = lane_sum(acc);
+    const float sx = lane_sum(ax), sy = lane_sum(ay), sz = lane_sum(az), ss = lane_sum(as);
 #else
-    float sum = 0;
+    float sx = 0, sy = 0, sz = 0, ss = 0;
     for (std::uint32_t k = pl.start[i]; k < pl.start[i + 1]; ++k) {
       const SolveRecord& rj = rec[js[k]];
-      sum += ws[k] * ((ri.vx - rj.vx) * (ri.x - rj.x) + (ri.vy - rj.vy) * (ri.y - rj.y) +
-                      (ri.vz - rj.vz) * (ri.z - rj.z));
+      sx += ws[k] * rj.vx, sy += ws[k] * rj.vy, sz += ws[k] * rj.vz, ss += ws[k] * rj.s;
     }
 #endif
+    const float sum = ri.vx * df.gx[std::size_t(i)] + ri.vy * df.gy[std::size_t(i)] +
+                      ri.vz * df.gz[std::size_t(i)] - (ri.x * sx + ri.y * sy + ri.z * sz) + ss;
     total += each(std::uint32_t(i), sum);
   }
   return total;
@@ -267,12 +286,17 @@ void velocities_to_fields(StageContext& ctx, DfsphFields& df) {
   const Particles& ps = ctx.particles;
   FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+  double ux = 0, uy = 0, uz = 0;
+#pragma omp parallel for schedule(static) reduction(+ : ux, uy, uz) if (n > 20000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     f.vx[i] = ps.velocity[i].x();
     f.vy[i] = ps.velocity[i].y();
     f.vz[i] = ps.velocity[i].z();
+    ux += f.vx[i], uy += f.vy[i], uz += f.vz[i];
   }
+  // The solve's reference velocity: the fluid's mean (SolveRecord, density_rate_over).
+  const double inv = n > 0 ? 1.0 / double(n) : 0.0;
+  df.vref = {float(ux * inv), float(uy * inv), float(uz * inv)};
   refresh_images(ctx, df);
 }
 
@@ -474,14 +498,13 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
       }
       correct_pass(df.pairs, drec.data(), n, dvx.data(), dvy.data(), dvz.data(), true);
 #pragma omp parallel for schedule(static) if (par)
-      for (std::ptrdiff_t i = 0; i < n; ++i)
-        drec[i].vx = dvx[i], drec[i].vy = dvy[i], drec[i].vz = dvz[i];
+      for (std::ptrdiff_t i = 0; i < n; ++i) set_velocity(drec[i], dvx[i], dvy[i], dvz[i]);
 #pragma omp parallel for schedule(static) if (ghosts > kParallelBelow)
       for (std::ptrdiff_t k = 0; k < ghosts; ++k) {
         const std::uint32_t source = gh.source[k];
         SolveRecord& g = drec[n + k];
         if (source & WallGhosts::kBodyEntry) {
-          g.vx = g.vy = g.vz = 0;
+          set_velocity(g, 0, 0, 0);
           continue;
         }
         Eigen::Vector3f v(dvx[source], dvy[source], dvz[source]);
@@ -489,7 +512,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
         for (int a = 0; a < 3; ++a)
           if ((gh.flips[k] >> a) & 1u) v[a] = -v[a];
         if (rotated) v = world_from_box * v;
-        g.vx = v.x(), g.vy = v.y(), g.vz = v.z();
+        set_velocity(g, v.x(), v.y(), v.z());
       }
       density_rate_over(ctx, df, drec.data(), [&](std::uint32_t i, float rate) {
         lin[i] = measure(i, rate) - measure(i, 0.0f);
@@ -557,7 +580,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
 namespace {
 
 // The density sum of compute_density; kMasses: some neighbours have another mass than the
-// fluid's (SolveRecord::mass), else every neighbour is m.
+// fluid's (DfsphFields::mass), else every neighbour is m.
 template <bool kMasses>
 void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df) {
   const NeighbourList& lists = *ctx.neighbours;
@@ -567,6 +590,7 @@ void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df
   const float h2 = w.h2, inv_h = w.inv_h;
   const float scale = ctx.mass * w.value_coef;
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
+  [[maybe_unused]] const float* mass = df.mass.data();
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t* js = lists.padded(std::uint32_t(i));
@@ -590,7 +614,10 @@ void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df
       const __m256 outer = _mm256_mul_ps(_mm256_set1_ps(2), _mm256_mul_ps(t, _mm256_mul_ps(t, t)));
       __m256 wq = _mm256_and_ps(_mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, half, _CMP_LE_OQ)),
                                 _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
-      if constexpr (kMasses) wq = _mm256_mul_ps(wq, load_quad(rec, js + k, 4).d);
+      if constexpr (kMasses)
+        wq = _mm256_mul_ps(
+            wq, _mm256_i32gather_ps(
+                    mass, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js + k)), 4));
       acc = _mm256_add_ps(acc, wq);
     }
     const float sum = lane_sum(acc);
@@ -603,7 +630,7 @@ void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df
       const float r2 = dx * dx + dy * dy + dz * dz;
       const float q = std::sqrt(r2) * inv_h, t = 1 - q;
       const float wq = q <= 0.5f ? 6 * q * q * (q - 1) + 1 : 2 * t * t * t;
-      sum += r2 < h2 ? (kMasses ? rec[j].mass : 1.0f) * wq : 0.0f;
+      sum += r2 < h2 ? (kMasses ? mass[j] : 1.0f) * wq : 0.0f;
     }
 #endif
     const float rho = scale * sum;  // > 0: the particle itself always counts
@@ -626,10 +653,14 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   const std::ptrdiff_t ghosts = std::ptrdiff_t(gh.size());
   const bool masses = !gh.body_masses.empty();
-  // The solves' records over the lists' index space: positions and masses now, velocities and q
-  // as the solves go; the dummy far from every particle (the padding drops out by r < h like any
-  // pair beyond h), at rest, with q = 0.
+  // The solves' records over the lists' index space: positions now, velocities and q as the
+  // solves go; the dummy far from every particle (the padding drops out by r < h like any pair
+  // beyond h), at rest, with q = 0. The masses beside them, with bodies only.
   df.records.resize(std::size_t(n + ghosts + 1));
+  if (masses)
+    df.mass.assign(std::size_t(n + ghosts + 1), 1.0f);
+  else
+    df.mass.clear();
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
     const bool fluid = k < n;
@@ -638,7 +669,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     r = SolveRecord{};
     r.x = fluid ? f.x[j] : g.x[j], r.y = fluid ? f.y[j] : g.y[j], r.z = fluid ? f.z[j] : g.z[j];
     if (masses && !fluid && (gh.source[j] & WallGhosts::kBodyEntry))
-      r.mass = gh.body_masses[gh.source[j] & ~WallGhosts::kBodyEntry];
+      df.mass[std::size_t(k)] = gh.body_masses[gh.source[j] & ~WallGhosts::kBodyEntry];
   }
   df.records.back() = SolveRecord{};
   df.records.back().x = df.records.back().y = df.records.back().z = kFarAway;
@@ -676,8 +707,9 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   pl.j.resize(pairs);
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
-  // kMasses: some neighbours have another mass than the fluid's (SolveRecord::mass), taken into
+  // kMasses: some neighbours have another mass than the fluid's (DfsphFields::mass), taken into
   // w_ij; else every neighbour is m.
+  [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
 #pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
     for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
@@ -713,7 +745,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
         const __m256 keep = _mm256_andnot_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(jv, self)),
                                              _mm256_cmp_ps(r2, H2, _CMP_LT_OQ));
         __m256 w = _mm256_and_ps(_mm256_mul_ps(GG, slope), keep);
-        if constexpr (kMasses) w = _mm256_mul_ps(w, load_quad(rec, js + k, 4).d);
+        if constexpr (kMasses) w = _mm256_mul_ps(w, _mm256_i32gather_ps(mass, jv, 4));
         _mm256_storeu_ps(out_w + k, w);
         ax = _mm256_fmadd_ps(w, dx, ax);
         ay = _mm256_fmadd_ps(w, dy, ay);
@@ -732,7 +764,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
         // h (the padding) and for the particle itself.
         const float r = std::sqrt(r2), q = r * inv_h, t = 1 - q;
         const float slope = q <= 0.5f ? (3 * q - 2) * inv_h : -t * t / std::max(r, 1e-30f);
-        const float w = r2 < h2 && j != i ? G * slope * (kMasses ? rec[j].mass : 1.0f) : 0.0f;
+        const float w = r2 < h2 && j != i ? G * slope * (kMasses ? mass[j] : 1.0f) : 0.0f;
         const float gx = w * dx, gy = w * dy, gz = w * dz;
         out_j[k] = j;
         out_w[k] = w;
@@ -742,6 +774,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
 #endif
       // 2015, eq. 11: the i-th row's diagonal of the Jacobi step.
       const float denominator = sx * sx + sy * sy + sz * sz + sq;
+      df.gx[i] = sx, df.gy[i] = sy, df.gz[i] = sz;
       const std::uint32_t count = std::uint32_t(lists.of(i).size());  // itself included
       df.alpha[i] = count > 1 && denominator > 0 ? ps.density[i] / denominator : 0.0f;
       df.sparse[i] = float(count) < sparse_below ? 1 : 0;

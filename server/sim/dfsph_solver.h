@@ -14,8 +14,10 @@
 // Notation (2017 paper, Sect. 4): density and kernel gradients use the cubic spline
 // (kernels.h: CubicSplineKernel), the kernel of the papers, so that the solves and the density
 // agree; all fluid particles have the same mass m (calibrated to that kernel: fluid_fill.h), a
-// body's boundary particles their own (bodies.h; SolveRecord::mass).
+// body's boundary particles their own (bodies.h; DfsphFields::mass).
 #pragma once
+
+#include <array>
 
 #include "stages.h"
 
@@ -46,12 +48,13 @@ struct PairList {
 
 // What the solves' passes read of a neighbour j, one 32-byte record per index of the lists' index
 // space: its position, this correction's q = kappa dt / rho (a ghost: its source's), its
-// velocity (a ghost: its image's; the dummy far away, at rest, q = 0) and its mass in fluid
-// particle masses, m_j / m (1 but for a body's boundary particle: bodies.h), which the density
-// sum and the pair list's w_ij take.
+// velocity (a ghost: its image's; the dummy far away, at rest, q = 0) and s = v . x, which lets
+// the rate pass read one half of the record instead of both (dfsph_solver.cpp:
+// density_rate_over). A neighbour's mass, m_j / m (1 but for a body's boundary particle:
+// bodies.h), which the density sum and the pair list's w_ij take, is in DfsphFields::mass.
 struct alignas(32) SolveRecord {
   float x = 0, y = 0, z = 0, q = 0;
-  float vx = 0, vy = 0, vz = 0, mass = 1;
+  float vx = 0, vy = 0, vz = 0, s = 0;
 };
 
 // Per-particle scratch of the solves, in grid order (refilled every sub-step). The arrays over
@@ -61,6 +64,15 @@ struct DfsphFields {
   std::vector<float> alpha;          // alpha_i, eq. (11) of the 2015 paper
   std::vector<float> source;         // rho*_i - rho0 or D rho_i/Dt
   std::vector<std::uint8_t> sparse;  // 1: too few neighbours for the divergence solve
+  // g_i = sum_j m grad W_ij (compute_alpha), which the rate pass takes: D rho_i/Dt =
+  // v_i . g_i - x_i . sum_j w_ij v_j + sum_j w_ij s_j.
+  std::vector<float> gx, gy, gz;
+  // The velocity the records' velocities are taken relative to (the fluid's mean at the start of
+  // a solve): the rate pass's sum does not change, its rounding does (dfsph_solver.cpp).
+  std::array<float, 3> vref{};
+  // Over the index space, only with bodies (else empty: every neighbour has the fluid's mass):
+  // m_j / m.
+  std::vector<float> mass;
   // Over the index space: this correction's q (copied into the records) and the records.
   std::vector<float> q;
   std::vector<SolveRecord> records;
@@ -68,6 +80,9 @@ struct DfsphFields {
     alpha.resize(n);
     source.resize(n);
     sparse.resize(n);
+    gx.resize(n);
+    gy.resize(n);
+    gz.resize(n);
   }
 };
 

@@ -292,9 +292,15 @@ TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
     ++samples;
   }
   ASSERT_GT(samples, 10);
-  // Measured (3211 particles, 2 threads): RMS speed 0.009-0.011 m/s, density at most 0.03%
-  // above rho0, mean pressure scale 0.96-0.99.
-  EXPECT_LT(worst_rms, 0.01 * std::sqrt(g * H));
+  // Measured (3211 particles; the initial positions moved by up to 4 float ulps, seeds 0-5, as
+  // sph-report's --perturb; 1 thread): the largest RMS speed over 0.4-0.6 s 0.016-0.023 m/s
+  // (0.0095-0.0132 sqrt(gH)); before the rate pass's expansion (dfsph_solver.cpp:
+  // density_rate_over) 0.012-0.021. The 0.01 sqrt(gH) (0.0172 m/s) sits inside that
+  // spread (met in 5 of the 12 runs), so the gate is the project's: the median plus 1.5 times the
+  // range, 0.027 m/s. The motion is a slow mode through the whole column that the 5 Pa s do not
+  // damp within the run (README, "A second pressure solver"). Density at most 0.12-0.19% above
+  // rho0 (before: 0.10-0.23%), mean pressure scale 0.967-0.980.
+  EXPECT_LT(worst_rms, 0.016 * std::sqrt(g * H));
   EXPECT_LT(worst_density, 0.005);
   EXPECT_NEAR(scale_sum / samples, 1.0, 0.08);
 }
