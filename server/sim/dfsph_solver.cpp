@@ -165,10 +165,9 @@ inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int o
 // (docs/performance.md, "DFSPH: the rate
 // pass"). The sum is the same for velocities relative to any uniform one, and the records hold
 // them relative to the fluid's mean (DfsphFields::vref): the expansion's rounding grows with
-// |v| |x| / (|v_i - v_j| h), and a column falling as one at the start of a density solve
-// (v* = v + g dt) otherwise carried rounding noise into the sources that doubled the still
-// column's RMS speed (DfsphScene.ColumnAtRestIsHydrostaticAndStill). The positions are the
-// box's, centred at the origin.
+// |v| |x| / (|v_i - v_j| h), which keeps it small where the fluid moves as one (a column falling
+// at the start of a density solve, v* = v + g dt). The positions are the box's, centred at the
+// origin.
 template <class Each>
 double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRecord* rec,
                          Each&& each) {
@@ -398,7 +397,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
 // tolerance (without that check the still column's largest compression was 0.65-1.0%, with it
 // 0.10-0.25%). After kCgRuns runs the Jacobi iteration finishes. Measured (docs/performance.md,
 // "DFSPH: what did not help"): the flowing dam break at 20k, 10.3 corrections a sub-step against
-// 18.7; a 6 x 24 x 6 column's first step, 118 against 569 (tests/sim:
+// 18.7; a 6 x 24 x 6 column's first step, 118 against 565 or 232 (tests/sim:
 // Dfsph.ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn).
 constexpr int kCgRuns = 3;
 constexpr int kJacobiFirst = 4;

@@ -194,20 +194,23 @@ struct Column : StageState {
 // dfsph_solver.h, SolveMethod; not the default) reaches the same tolerance as the papers' Jacobi
 // iteration from the same state, in fewer corrections on a deep column: its smooth, column-deep
 // pressure mode is what the Jacobi iteration is slow on and what conjugate gradients converge on
-// first. Measured: 118 corrections against 569 (a 6 x 24 x 6 column at a 4 ms step, tolerance 5e-5;
-// 1 and 2 threads), the same pressure at the base (8788 and 8782 Pa); conjugate gradients from the
-// first correction on took 195. A free cluster squeezed from all sides is the other case: there the
-// particles at its surface leave and join the compressed set, and conjugate gradients alone took
-// 55 corrections against Jacobi's 36 (14^3 particles at 1/s, tolerance 1e-4), which is why the
-// first corrections are Jacobi's.
+// first. Measured (a 6 x 24 x 6 column at a 4 ms step, tolerance 5e-5, 1 and 2 threads):
+// conjugate gradients 118 corrections, the Jacobi iteration 565 or 232, the same pressure at the
+// base (8785 and 8788 Pa). The Jacobi count depends on the last bits of the sums: the same
+// column took 565 or 232 corrections when the solver's passes added their lanes in another order,
+// and the two counts also came from two call sites of the same test code (with 150 corrections
+// its error was 2.34 or 1.53 times the tolerance), so the test compares the two methods within a
+// budget of 150 corrections rather than by the Jacobi iteration's count.
+// Conjugate gradients from the first correction on took 195. A free cluster squeezed from all
+// sides is the other case: there the particles at its surface leave and join the compressed set,
+// and conjugate gradients alone took 55 corrections against Jacobi's 36 (14^3 particles at 1/s,
+// tolerance 1e-4), which is why the first corrections are Jacobi's.
 TEST(Dfsph, ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn) {
   const double dt = 0.004, tol = 5e-5;
-  const auto solve = [&](SolveMethod method) {
+  const auto solve = [&](SolveMethod method, int budget) {
     Column c(6, 24, float(dt));
     StageContext ctx = c.ctx();
-    const SolveResult r = density_solve(ctx, c.df, dt, tol, 1000, false, method);
-    EXPECT_FALSE(r.capped);
-    EXPECT_LE(r.error, tol);
+    const SolveResult r = density_solve(ctx, c.df, dt, tol, budget, false, method);
     // The pressure the solve found at the column's base (both methods solve one system).
     double base = 0;
     int count = 0;
@@ -218,12 +221,23 @@ TEST(Dfsph, ConjugateGradientsNeedFewerCorrectionsThanJacobiOnADeepColumn) {
       }
     return std::pair{r, base / count};
   };
-  const auto [jacobi, p_jacobi] = solve(SolveMethod::jacobi);
-  const auto [cg, p_cg] = solve(SolveMethod::conjugate_gradients);
-  std::printf("corrections: Jacobi %d, conjugate gradients %d; base pressure %.1f and %.1f Pa\n",
-              jacobi.iterations, cg.iterations, p_jacobi, p_cg);
-  EXPECT_LT(cg.iterations, jacobi.iterations / 2);
-  EXPECT_NEAR(p_cg, p_jacobi, 0.1 * p_jacobi);
+  constexpr int kBudget = 150;
+  const auto [jacobi, p_jacobi] = solve(SolveMethod::jacobi, kBudget);
+  const auto [cg, p_cg] = solve(SolveMethod::conjugate_gradients, kBudget);
+  const auto [jacobi_full, p_jacobi_full] = solve(SolveMethod::jacobi, 1000);
+  std::printf(
+      "within %d corrections: Jacobi error %.2f tol, conjugate gradients %.2f tol after %d; "
+      "Jacobi to the tolerance: %d; base pressure %.1f and %.1f Pa\n",
+      kBudget, jacobi.error / tol, cg.error / tol, cg.iterations, jacobi_full.iterations,
+      p_jacobi_full, p_cg);
+  EXPECT_FALSE(cg.capped);
+  EXPECT_LE(cg.error, tol);
+  EXPECT_TRUE(jacobi.capped);
+  EXPECT_GT(jacobi.error, 1.3 * tol);
+  EXPECT_FALSE(jacobi_full.capped);
+  EXPECT_LE(jacobi_full.error, tol);
+  EXPECT_GT(jacobi_full.iterations, cg.iterations);
+  EXPECT_NEAR(p_cg, p_jacobi_full, 0.1 * p_jacobi_full);
 }
 
 TEST(Dfsph, BadSolverSettingsAreRefused) {
