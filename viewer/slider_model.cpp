@@ -48,7 +48,7 @@ std::optional<std::size_t> SliderModel::index_of(const std::string& parameter) c
 bool SliderModel::apply_state(const sph::v1::State& state, StateSource source) {
   if (has_state_ && state.revision() < revision_) {
     // Stale values, but a reply still tells this client's role.
-    if (source == StateSource::reply) may_steer_ = state.may_steer();
+    if (source == StateSource::reply) may_steer_ = state.may_steer(), replied_ = true;
     return false;
   }
   take(state, source);
@@ -73,7 +73,7 @@ void SliderModel::set_replied(const std::string& parameter, bool ok, const std::
 
 void SliderModel::take(const sph::v1::State& state, StateSource source) {
   has_state_ = true;
-  if (source == StateSource::reply) may_steer_ = state.may_steer();
+  if (source == StateSource::reply) may_steer_ = state.may_steer(), replied_ = true;
   paused_ = state.paused();
   revision_ = state.revision();
   // The running solver: the name of the "solver" parameter's value among its choices.

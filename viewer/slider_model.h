@@ -115,6 +115,9 @@ class SliderModel {
   // No state yet, no reply yet, or the server says this client may only watch.
   bool read_only() const { return !has_state_ || !may_steer_; }
   bool has_state() const { return has_state_; }
+  // A reply came, so read_only() says what the server allows this client (before it, it says
+  // only that nothing is known yet).
+  bool replied() const { return replied_; }
   std::uint64_t revision() const { return revision_; }
   bool paused() const { return paused_; }
 
@@ -126,6 +129,7 @@ class SliderModel {
   std::vector<Slider> sliders_;
   bool has_state_ = false;
   bool may_steer_ = false;  // from the last reply; false until one came
+  bool replied_ = false;
   bool paused_ = false;
   std::uint64_t revision_ = 0;
   std::string solver_;

@@ -77,9 +77,13 @@ TEST_F(ViewerWithKeys, SteeringKeyGetsLiveSliders) {
 
 TEST_F(ViewerWithKeys, WatchOnlyKeyGetsFramesAndReadOnlySliders) {
   ViewerSession session(settings("watch"));
-  run_until(session,
-            [&] { return session.particles() != nullptr && session.sliders().has_state(); });
+  // Until the server has answered: read-only before any reply says nothing about the key.
+  run_until(session, [&] {
+    return session.particles() != nullptr && session.sliders().has_state() &&
+           session.sliders().replied();
+  });
   ASSERT_NE(session.particles(), nullptr) << "a watch-only key must get frames";
+  ASSERT_TRUE(session.sliders().replied()) << "the server never answered the watcher";
   EXPECT_TRUE(session.sliders().read_only());
   // Someone with a steering key changes something: the published state reaches the watcher and
   // must not make its sliders live.
@@ -111,8 +115,12 @@ TEST_F(ViewerWithKeys, WatchOnlyViewerCannotDragABody) {
   ASSERT_TRUE(added.ok()) << added.error;
 
   ViewerSession session(settings("watch"));
-  run_until(session, [&] { return session.sliders().has_state() && !session.bodies().empty(); });
+  run_until(session, [&] {
+    return session.sliders().has_state() && session.sliders().replied() &&
+           !session.bodies().empty();
+  });
   ASSERT_EQ(session.bodies().size(), 1u) << "a watcher sees the bodies";
+  ASSERT_TRUE(session.sliders().replied()) << "the server never answered the watcher";
   EXPECT_FALSE(session.may_steer());
   // A drag in a watch-only viewer sends nothing (the panel says it may only watch).
   session.move_body(added.body_id, {0.2f, 0.3f, 0.0f}, {1.0f, 0.0f, 0.0f});

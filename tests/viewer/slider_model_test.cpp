@@ -416,6 +416,23 @@ TEST(SliderModel, WatchOnlyClientsCannotSteer) {
   EXPECT_FALSE(m.commit(visc).has_value());
 }
 
+// replied() tells a read-only panel that knows (the server said "watch only") from one that does
+// not know yet: the end-to-end watch-only tests wait for it, so that they check the server's
+// answer and not the state before it.
+TEST(SliderModel, RepliedOnlyAfterAReplyEvenAStaleOne) {
+  SliderModel m;
+  EXPECT_FALSE(m.replied());
+  m.apply_state(make_state(2, Parameters{}), StateSource::published);
+  EXPECT_FALSE(m.replied());
+  m.apply_state(make_state(1, Parameters{}, /*may_steer=*/false), StateSource::reply);  // stale
+  EXPECT_TRUE(m.replied());
+  EXPECT_TRUE(m.read_only());
+  SliderModel fresh;
+  fresh.reset_state(make_state(1, Parameters{}), StateSource::reply);
+  EXPECT_TRUE(fresh.replied());
+  EXPECT_FALSE(fresh.read_only());
+}
+
 TEST(SliderModel, OnlyRepliesDecideWhetherThisClientMaySteer) {
   SliderModel m;
   // Published states go to every client; one saying "may steer" does not unlock the panel.
