@@ -49,7 +49,11 @@ struct Parameters {
   // when the mean |D rho/Dt| dt/rho0 is; neither takes more than dfsph_max_iterations corrections.
   double dfsph_density_tolerance = 0.0002;
   double dfsph_divergence_tolerance = 0.001;
-  double dfsph_max_iterations = 100;
+  // The cap: 200, not 100, since a column at rest 0.3 m deep at the 4 ms step (3211 particles)
+  // needed more than 100 in some steps, and the residual the cap left kept it moving: largest RMS
+  // speed 0.016-0.023 m/s at a cap of 100, 0.0115-0.0119 at 200 with as many corrections a step
+  // (51-53), and the same at 300 and 1000 (DfsphScene.ColumnAtRestIsHydrostaticAndStill).
+  double dfsph_max_iterations = 200;
   // Tangential velocity of the wall ghosts relative to the wall, as a fraction of the mirrored
   // particle's: 1 free slip, 0 no slip (reversed, so the velocity interpolates to zero at the
   // wall). Acts through the viscosity term (wall_ghosts.h). Water at a wall is no-slip (0); the
