@@ -169,16 +169,46 @@ class alignas(64) CandidateBuffer {
   std::size_t size_ = 0;
 };
 
-// Runs body(cell, buffer) for every non-empty cell, in parallel over cells, each thread with its
-// own buffer (buffers must hold omp_get_max_threads() entries).
+// Thread t's share of the particles for the passes of a sub-step that follow the grid: the
+// cells from the first whose particles start at or after n t / threads, so that every share is a
+// whole number of cells and about n / threads particles. The candidate pass (for_each_cell)
+// writes each particle's neighbour list from the thread whose share holds it, and the passes that
+// read the lists (the densities, DFSPH's alpha, the forces) take the same shares: each core reads
+// the lists it wrote. With cells handed out dynamically instead, those passes took 1.4-1.5 times
+// their one-thread CPU time on two threads (perf, the built-in scene; docs/performance.md).
+inline IndexRange cell_share(const NeighbourGrid& grid, int t, int threads) {
+  const int cells = grid.cell_count();
+  const std::uint64_t n = grid.cell_begin(cells);
+  const auto first_cell = [&](int k) {
+    if (k >= threads) return cells;
+    const std::uint64_t target = n * std::uint64_t(k) / std::uint64_t(threads);
+    int lo = 0, hi = cells;  // the first cell c with cell_begin(c) >= target
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (grid.cell_begin(mid) < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+  return {std::uint32_t(first_cell(t)), std::uint32_t(first_cell(t + 1))};
+}
+// The same share as particle indices.
+inline IndexRange particle_share(const NeighbourGrid& grid, int t, int threads) {
+  const IndexRange c = cell_share(grid, t, threads);
+  return {grid.cell_begin(int(c.begin)), grid.cell_begin(int(c.end))};
+}
+
+// Runs body(cell, buffer) for every non-empty cell, in parallel over cells (each thread its
+// cell_share), each thread with its own buffer (buffers must hold omp_get_max_threads() entries).
 template <class Body>
 void for_each_cell(const NeighbourGrid& grid, std::vector<CandidateBuffer>& buffers, Body&& body) {
-  const int cells = grid.cell_count();
 #pragma omp parallel
   {
     CandidateBuffer& buffer = buffers[std::size_t(omp_get_thread_num())];
-#pragma omp for schedule(dynamic, 16)
-    for (int c = 0; c < cells; ++c)
+    const IndexRange share = cell_share(grid, omp_get_thread_num(), omp_get_num_threads());
+    for (int c = int(share.begin); c < int(share.end); ++c)
       if (grid.cell_end(c) > grid.cell_begin(c)) body(c, buffer);
   }
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <ranges>
 #include <stdexcept>
 #include <utility>
 
@@ -590,8 +591,10 @@ void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df
   const float scale = ctx.mass * w.value_coef;
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
   [[maybe_unused]] const float* mass = df.mass.data();
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelBelow)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
+#pragma omp parallel if (n > kParallelBelow)
+  for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
+       std::ptrdiff_t i : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
     const std::uint32_t* js = lists.padded(std::uint32_t(i));
     const std::uint32_t count = lists.padded_count(std::uint32_t(i));
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
@@ -710,8 +713,10 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
-#pragma omp parallel for schedule(dynamic, 256) if (sn > kParallelBelow)
-    for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
+  // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
+#pragma omp parallel if (sn > kParallelBelow)
+    for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
+         std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
       const std::uint32_t i = std::uint32_t(ii);
       const std::uint32_t* js = lists.padded(i);
       const std::uint32_t padded = lists.padded_count(i);

@@ -1,5 +1,8 @@
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <ranges>
 #include <stdexcept>
 
 #include "stages.h"
@@ -175,8 +178,10 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+  // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
+#pragma omp parallel
+  for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
+       std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
     const std::uint32_t i = std::uint32_t(ii);
     ForceSums sums = pair_sums<kViscosity, kPressure>(lists, records, i, ps.pressure[i], constants);
     if (kPressure && sums.close > 0) {
