@@ -287,7 +287,7 @@ void velocities_to_fields(StageContext& ctx, DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   double ux = 0, uy = 0, uz = 0;
-#pragma omp parallel for schedule(static) reduction(+ : ux, uy, uz) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(+ : ux, uy, uz) if (n > 4000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     f.vx[i] = ps.velocity[i].x();
     f.vy[i] = ps.velocity[i].y();
@@ -304,7 +304,7 @@ void fields_to_velocities(StageContext& ctx) {
   Particles& ps = ctx.particles;
   const FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > 4000)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     ps.velocity[i] = Eigen::Vector3f(f.vx[i], f.vy[i], f.vz[i]);
 }
@@ -663,7 +663,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     df.mass.assign(std::size_t(n + ghosts + 1), 1.0f);
   else
     df.mass.clear();
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > 4000)
   for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
     const bool fluid = k < n;
     const std::size_t j = std::size_t(fluid ? k : k - n);
@@ -840,7 +840,7 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
   // p_i = kappa_i rho_i with kappa_i = (kappa/rho)_i rho_i, the stiffness both solves applied
   // (dfsph_solver.h).
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(static) if (n > 20000)
+#pragma omp parallel for schedule(static) if (n > 4000)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     ps.pressure[i] =
         (ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i]) * ps.density[i] * ps.density[i];

@@ -357,13 +357,19 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     if (bodies.active()) bodies.viscous_forces(ctx);
   });
   timed(s, Stage::density_solve, [&] {
-    velocity_before = particles.velocity;
     const float fdt = float(dt);
-    for (std::size_t i = 0; i < n; ++i) particles.velocity[i] += fdt * particles.accel[i];
+    velocity_before.resize(n);
+    const std::ptrdiff_t sn = std::ptrdiff_t(n);
+#pragma omp parallel for schedule(static) if (sn > 4000)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      velocity_before[i] = particles.velocity[i];
+      particles.velocity[i] += fdt * particles.accel[i];
+    }
     density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
     if (bodies.active()) bodies.dfsph_forces(ctx, dfsph);
     // The integrator then takes v = v_before + dt a: the corrected velocity.
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (sn > 4000)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
       particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
       particles.velocity[i] = velocity_before[i];
     }
@@ -392,7 +398,7 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   const double rho0 = active.rest_density;
   double err_sum = 0, err_max = -1e300, v2max = 0, ke = 0;
   const std::ptrdiff_t n = std::ptrdiff_t(particles.size());
-#pragma omp parallel for reduction(+ : err_sum, ke) reduction(max : err_max, v2max) if (n > 20000)
+#pragma omp parallel for reduction(+ : err_sum, ke) reduction(max : err_max, v2max) if (n > 4000)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double err = (particles.density[i] - rho0) / rho0;
     const double v2 = particles.velocity[i].squaredNorm();
