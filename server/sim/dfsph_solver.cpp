@@ -713,7 +713,7 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
-  // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
+    // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
 #pragma omp parallel if (sn > kParallelBelow)
     for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
          std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
