@@ -713,8 +713,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
-    // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
 #pragma omp parallel if (sn > kParallelBelow)
+    // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
     for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
          std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
       const std::uint32_t i = std::uint32_t(ii);

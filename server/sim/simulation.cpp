@@ -367,8 +367,8 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     }
     density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
     if (bodies.active()) bodies.dfsph_forces(ctx, dfsph);
-    // The integrator then takes v = v_before + dt a: the corrected velocity.
 #pragma omp parallel for schedule(static) if (sn > 4000)
+    // The integrator then takes v = v_before + dt a: the corrected velocity.
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
       particles.velocity[i] = velocity_before[i];
