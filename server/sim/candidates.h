@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstring>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "neighbour_grid.h"
@@ -194,9 +196,10 @@ inline IndexRange cell_share(const NeighbourGrid& grid, int t, int threads) {
   };
   return {std::uint32_t(first_cell(t)), std::uint32_t(first_cell(t + 1))};
 }
-// The same share as particle indices.
-inline IndexRange particle_share(const NeighbourGrid& grid, int t, int threads) {
-  const IndexRange c = cell_share(grid, t, threads);
+// The calling thread's share as particle indices [first, second), for the passes over the lists
+// inside a parallel region (all particles outside one or on one thread).
+inline std::pair<std::ptrdiff_t, std::ptrdiff_t> particle_share(const NeighbourGrid& grid) {
+  const IndexRange c = cell_share(grid, omp_get_thread_num(), omp_get_num_threads());
   return {grid.cell_begin(int(c.begin)), grid.cell_begin(int(c.end))};
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "parallel.h"
+
 namespace sph {
 namespace {
 
@@ -31,7 +33,7 @@ float enforce_container(const Container& box, Particles& ps) {
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   float deepest = 0;
   if (!box.rotated() && !box.moving()) {
-#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > 4000)
+#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > kParallelAbove)
     for (std::ptrdiff_t i = 0; i < n; ++i)
       deepest = std::max(deepest, collide(ps.position[i], ps.velocity[i], lim, e));
     return deepest;
@@ -40,7 +42,7 @@ float enforce_container(const Container& box, Particles& ps) {
   const Eigen::Matrix3f box_from_world = world_from_box.transpose();
   const Eigen::Vector3f omega = box.angular_velocity;
   const bool moving = box.moving();
-#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > 4000)
+#pragma omp parallel for schedule(static) reduction(max : deepest) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Eigen::Vector3f p = box_from_world * ps.position[i];
     if ((p.array().abs() <= lim.array()).all()) continue;
@@ -61,7 +63,7 @@ int count_outside(const Container& box, const Particles& ps) {
   const bool rotated = box.rotated();
   int outside = 0;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for reduction(+ : outside) schedule(static) if (n > 4000)
+#pragma omp parallel for reduction(+ : outside) schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Eigen::Vector3f p =
         rotated ? Eigen::Vector3f(box_from_world * ps.position[i]) : ps.position[i];

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "parallel.h"
 #include "stages.h"
 
 #if defined(__AVX512F__)
@@ -119,7 +120,7 @@ void sort_by_cell(StageContext& ctx) {
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   ctx.fields.resize(ps.size());
   FluidFields& f = ctx.fields;
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     f.x[i] = ps.position[i].x();
     f.y[i] = ps.position[i].y();

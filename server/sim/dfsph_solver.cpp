@@ -7,9 +7,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <ranges>
 #include <stdexcept>
 #include <utility>
+
+#include "parallel.h"
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -46,10 +47,6 @@ constexpr float kMinRelaxation = 0.2f;
 // alone, since its D rho/Dt mixes the flow with the missing neighbours (SPlisHSPlasH's DFSPH does
 // the same with a fixed count of 20 at h = 2 d; 0.6 of 33.5 is that count).
 constexpr double kSparseFraction = 0.6;
-
-// The iterations' passes over the pair list cost about 10 ns per particle: below this many
-// particles a parallel region's start and barrier cost more than the pass.
-constexpr std::ptrdiff_t kParallelBelow = 4000;
 
 // Where the lists' padding entry sits (neighbour_list.h: dummy()): r^2 ~ 3e30, finite and far
 // beyond h^2.
@@ -100,7 +97,7 @@ void unify_velocities(StageContext& ctx, DfsphFields& df) {
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
   SolveRecord* r = df.records.data();
   const float ux = df.vref[0], uy = df.vref[1], uz = df.vref[2];
-#pragma omp parallel if (n + ghosts > kParallelBelow)
+#pragma omp parallel if (n + ghosts > kParallelAbove)
   {
     for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i)
       set_velocity(r[i], f.vx[i] - ux, f.vy[i] - uy, f.vz[i] - uz);
@@ -116,7 +113,7 @@ void q_to_records(DfsphFields& df) {
   const std::ptrdiff_t total = std::ptrdiff_t(df.records.size()) - 1;
   const std::ptrdiff_t n = std::ptrdiff_t(df.alpha.size());
   SolveRecord* r = df.records.data();
-#pragma omp parallel if (total > kParallelBelow)
+#pragma omp parallel if (total > kParallelAbove)
   {
     for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i) r[i].q = df.q[std::size_t(i)];
 #pragma omp for schedule(static) nowait
@@ -163,12 +160,11 @@ inline Quad load_quad(const SolveRecord* records, const std::uint32_t* jk, int o
 // sum_j w_ij s_j with g_i = sum_j w_ij (x_i - x_j) (DfsphFields::gx, fixed over the sub-step)
 // and s_j = v_j . x_j (SolveRecord::s): the pass reads four floats of a neighbour (its velocity
 // and s) instead of eight: the density solve at 20k took 7.5 ms a sub-step against 8.3
-// (docs/performance.md, "DFSPH: the rate
-// pass"). The sum is the same for velocities relative to any uniform one, and the records hold
-// them relative to the fluid's mean (DfsphFields::vref): the expansion's rounding grows with
-// |v| |x| / (|v_i - v_j| h), which keeps it small where the fluid moves as one (a column falling
-// at the start of a density solve, v* = v + g dt). The positions are the box's, centred at the
-// origin.
+// (docs/performance.md, "DFSPH: the rate pass"). The sum is the same for velocities relative to
+// any uniform one, and the records hold them relative to the fluid's mean (DfsphFields::vref):
+// the expansion's rounding grows with |v| |x| / (|v_i - v_j| h), which keeps it small where the
+// fluid moves as one (a column falling at the start of a density solve, v* = v + g dt). The
+// positions are the box's, centred at the origin.
 template <class Each>
 double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRecord* rec,
                          Each&& each) {
@@ -177,7 +173,7 @@ double density_rate_over(StageContext& ctx, const DfsphFields& df, const SolveRe
   const float* ws = pl.w.data();
   const std::ptrdiff_t n = std::ptrdiff_t(ctx.fields.x.size());
   double total = 0;
-#pragma omp parallel reduction(+ : total) if (n > kParallelBelow)
+#pragma omp parallel reduction(+ : total) if (n > kParallelAbove)
   for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
@@ -218,7 +214,7 @@ void correct_pass(const PairList& pl, const SolveRecord* rec, std::ptrdiff_t n, 
                   float* out_y, float* out_z, bool assign) {
   const std::uint32_t* js = pl.j.data();
   const float* ws = pl.w.data();
-#pragma omp parallel if (n > kParallelBelow)
+#pragma omp parallel if (n > kParallelAbove)
   for (auto [i, e] = pair_share(pl, n); i < e; ++i) {
     const SolveRecord& ri = rec[i];
 #if defined(__AVX2__) && defined(__FMA__)
@@ -259,7 +255,7 @@ void spread_q_to_ghosts(StageContext& ctx, DfsphFields& df) {
   const WallGhosts& gh = ctx.ghosts;
   const std::size_t fluid = ctx.fields.x.size();
   const std::ptrdiff_t n = std::ptrdiff_t(gh.size());
-#pragma omp parallel for schedule(static) if (n > kParallelBelow)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::uint32_t source = gh.source[k];
     if (!(source & WallGhosts::kBodyEntry)) {
@@ -287,7 +283,7 @@ void velocities_to_fields(StageContext& ctx, DfsphFields& df) {
   FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   double ux = 0, uy = 0, uz = 0;
-#pragma omp parallel for schedule(static) reduction(+ : ux, uy, uz) if (n > 4000)
+#pragma omp parallel for schedule(static) reduction(+ : ux, uy, uz) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     f.vx[i] = ps.velocity[i].x();
     f.vy[i] = ps.velocity[i].y();
@@ -304,7 +300,7 @@ void fields_to_velocities(StageContext& ctx) {
   Particles& ps = ctx.particles;
   const FluidFields& f = ctx.fields;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     ps.velocity[i] = Eigen::Vector3f(f.vx[i], f.vy[i], f.vz[i]);
 }
@@ -333,7 +329,7 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
   } else if (warm_start) {
     // 2017, Sect. 4.3: the last step's kappa as the first correction.
     bool any = false;
-#pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelBelow)
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > kParallelAbove)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       kappa[i] *= warm;
       df.q[i] = kappa[i] * fdt;
@@ -363,9 +359,9 @@ SolveResult iterate(StageContext& ctx, DfsphFields& df, std::vector<float>& kapp
     }
     if (result.error > last_error) omega = std::max(omega * 0.5f, kMinRelaxation);
     last_error = result.error;
-    // In the shares of the records (fluid_share).
-#pragma omp parallel if (n > kParallelBelow)
-    for (auto [i, e] = pair_share(df.pairs, n); i < e; ++i) {
+    // In the shares of the records (fluid_share: the pair list is built).
+#pragma omp parallel if (n > kParallelAbove)
+    for (auto [i, e] = fluid_share(df.pairs, n); i < e; ++i) {
       const float q = omega * df.source[i] * df.alpha[i] * q_scale * ctx.fields.inv_density[i];
       const float next = std::max(kappa[i] + q / fdt, 0.0f);
       df.q[i] = (next - kappa[i]) * fdt;
@@ -413,7 +409,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
   const std::ptrdiff_t ghosts = std::ptrdiff_t(ctx.ghosts.size());
   const float fdt = float(dt);
   if (n == 0) return {};
-  const bool par = n > kParallelBelow;
+  const bool par = n > kParallelAbove;
   const auto apply = [&](auto&& q_of) {
     bool any = false;
 #pragma omp parallel for schedule(static) reduction(|| : any) if (par)
@@ -484,7 +480,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
       // themselves change once, by a dv.
 #pragma omp parallel for schedule(static) if (par)
       for (std::ptrdiff_t i = 0; i < n; ++i) drec[i].q = dir[i];
-#pragma omp parallel for schedule(static) if (ghosts > kParallelBelow)
+#pragma omp parallel for schedule(static) if (ghosts > kParallelAbove)
       for (std::ptrdiff_t k = 0; k < ghosts; ++k) {
         const std::uint32_t source = gh.source[k];
         float q = 0;
@@ -499,7 +495,7 @@ SolveResult iterate_cg(StageContext& ctx, DfsphFields& df, std::vector<float>& k
       correct_pass(df.pairs, drec.data(), n, dvx.data(), dvy.data(), dvz.data(), true);
 #pragma omp parallel for schedule(static) if (par)
       for (std::ptrdiff_t i = 0; i < n; ++i) set_velocity(drec[i], dvx[i], dvy[i], dvz[i]);
-#pragma omp parallel for schedule(static) if (ghosts > kParallelBelow)
+#pragma omp parallel for schedule(static) if (ghosts > kParallelAbove)
       for (std::ptrdiff_t k = 0; k < ghosts; ++k) {
         const std::uint32_t source = gh.source[k];
         SolveRecord& g = drec[n + k];
@@ -592,9 +588,8 @@ void density_sums(StageContext& ctx, const CubicSplineKernel& w, DfsphFields& df
   [[maybe_unused]] const SolveRecord* rec = df.records.data();
   [[maybe_unused]] const float* mass = df.mass.data();
   // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
-#pragma omp parallel if (n > kParallelBelow)
-  for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
-       std::ptrdiff_t i : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
+#pragma omp parallel if (n > kParallelAbove)
+  for (auto [i, e] = particle_share(ctx.grid); i < e; ++i) {
     const std::uint32_t* js = lists.padded(std::uint32_t(i));
     const std::uint32_t count = lists.padded_count(std::uint32_t(i));
     const float xi = f.x[i], yi = f.y[i], zi = f.z[i];
@@ -663,7 +658,7 @@ void compute_density(StageContext& ctx, const CubicSplineKernel& w, DfsphFields&
     df.mass.assign(std::size_t(n + ghosts + 1), 1.0f);
   else
     df.mass.clear();
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t k = 0; k < n + ghosts; ++k) {
     const bool fluid = k < n;
     const std::size_t j = std::size_t(fluid ? k : k - n);
@@ -713,10 +708,9 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
-#pragma omp parallel if (sn > kParallelBelow)
+#pragma omp parallel if (sn > kParallelAbove)
     // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
-    for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
-         std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
+    for (auto [ii, e] = particle_share(ctx.grid); ii < e; ++ii) {
       const std::uint32_t i = std::uint32_t(ii);
       const std::uint32_t* js = lists.padded(i);
       const std::uint32_t padded = lists.padded_count(i);
@@ -840,7 +834,7 @@ SolveResult density_solve(StageContext& ctx, DfsphFields& df, double dt, double 
   // p_i = kappa_i rho_i with kappa_i = (kappa/rho)_i rho_i, the stiffness both solves applied
   // (dfsph_solver.h).
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     ps.pressure[i] =
         (ps.dfsph_density_kappa[i] + ps.dfsph_divergence_kappa[i]) * ps.density[i] * ps.density[i];

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ranges>
 #include <stdexcept>
 
 #include "stages.h"
@@ -177,11 +176,9 @@ void force_loop(StageContext& ctx, bool with_surface_tension) {
   const float viscosity_scale =
       float(ctx.params.viscosity) * ctx.mass * ctx.kernels.viscosity.laplacian_coef;
   const Eigen::Vector3f gravity(0, -float(ctx.params.gravity), 0);
-  const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
   // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
 #pragma omp parallel
-  for (auto [b, e] = particle_share(ctx.grid, omp_get_thread_num(), omp_get_num_threads());
-       std::ptrdiff_t ii : std::views::iota(std::ptrdiff_t(b), std::ptrdiff_t(e))) {
+  for (auto [ii, e] = particle_share(ctx.grid); ii < e; ++ii) {
     const std::uint32_t i = std::uint32_t(ii);
     ForceSums sums = pair_sums<kViscosity, kPressure>(lists, records, i, ps.pressure[i], constants);
     if (kPressure && sums.close > 0) {

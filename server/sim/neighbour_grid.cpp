@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "parallel.h"
+
 namespace sph {
 
 void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
@@ -16,7 +18,9 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
   if (n > 0) {
     float lx = positions[0].x(), ly = positions[0].y(), lz = positions[0].z();
     float hx = lx, hy = ly, hz = lz;
-#pragma omp parallel for reduction(min : lx, ly, lz) reduction(max : hx, hy, hz) if (n > 4000)
+#pragma omp parallel for reduction(min                         \
+                                   : lx, ly, lz) reduction(max \
+                                                           : hx, hy, hz) if (n > kParallelAbove)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const Eigen::Vector3f& p = positions[i];
       lx = std::min(lx, p.x()), ly = std::min(ly, p.y()), lz = std::min(lz, p.z());
@@ -46,7 +50,7 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
   // Counting sort: each thread histograms its static share of particles, the offsets are laid
   // out cell-major then thread-minor, and each thread scatters its share. The result is stable
   // and the same for any thread count.
-  const int threads = n > 4000 ? omp_get_max_threads() : 1;
+  const int threads = n > kParallelAbove ? omp_get_max_threads() : 1;
   cell_of_.resize(std::size_t(n));
   thread_offsets_.assign(std::size_t(threads) * cells, 0);
   cell_start_.assign(std::size_t(cells) + 1, 0);

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "parallel.h"
+
 namespace sph {
 namespace {
 
@@ -14,7 +16,7 @@ void permute(std::span<const std::uint32_t> order,
              std::pair<std::vector<T>*, std::vector<T>*>... arrays) {
   (arrays.second->resize(order.size()), ...);
   const std::ptrdiff_t n = std::ptrdiff_t(order.size());
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t from = order[i];
     (((*arrays.second)[i] = (*arrays.first)[from]), ...);

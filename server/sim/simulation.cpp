@@ -15,6 +15,7 @@
 #include "dfsph_solver.h"
 #include "fluid_fill.h"
 #include "integrate_stage.h"
+#include "parallel.h"
 #include "sph/time_step_limits.h"
 #include "stages.h"
 #include "surface_calibration.h"
@@ -360,14 +361,14 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     const float fdt = float(dt);
     velocity_before.resize(n);
     const std::ptrdiff_t sn = std::ptrdiff_t(n);
-#pragma omp parallel for schedule(static) if (sn > 4000)
+#pragma omp parallel for schedule(static) if (sn > kParallelAbove)
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       velocity_before[i] = particles.velocity[i];
       particles.velocity[i] += fdt * particles.accel[i];
     }
     density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
     if (bodies.active()) bodies.dfsph_forces(ctx, dfsph);
-#pragma omp parallel for schedule(static) if (sn > 4000)
+#pragma omp parallel for schedule(static) if (sn > kParallelAbove)
     // The integrator then takes v = v_before + dt a: the corrected velocity.
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
@@ -398,7 +399,7 @@ void Simulation::Impl::finish_stats(StepStats& s) const {
   const double rho0 = active.rest_density;
   double err_sum = 0, err_max = -1e300, v2max = 0, ke = 0;
   const std::ptrdiff_t n = std::ptrdiff_t(particles.size());
-#pragma omp parallel for reduction(+ : err_sum, ke) reduction(max : err_max, v2max) if (n > 4000)
+#pragma omp parallel for reduction(+ : err_sum, ke) reduction(max : err_max, v2max) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double err = (particles.density[i] - rho0) / rho0;
     const double v2 = particles.velocity[i].squaredNorm();

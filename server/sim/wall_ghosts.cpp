@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "parallel.h"
+
 namespace sph {
 
 void WallGhosts::build(const Particles& ps, const Container& box, float h,
@@ -19,7 +21,7 @@ void WallGhosts::build(const Particles& ps, const Container& box, float h,
   // Each thread makes the images of its static share of the particles, then the ghosts are
   // counting-sorted on the grid as the grid sorts the fluid (cell-major, thread-minor offsets):
   // the result is the same for any number of threads.
-  const int threads = n > 4000 ? std::max(1, omp_get_max_threads()) : 1;
+  const int threads = n > kParallelAbove ? std::max(1, omp_get_max_threads()) : 1;
   if (drafts_.size() < std::size_t(threads)) drafts_.resize(std::size_t(threads));
   thread_counts_.assign(std::size_t(threads) * std::size_t(cells), 0);
   cell_start.assign(std::size_t(cells) + 1, 0);
@@ -111,7 +113,7 @@ void WallGhosts::refresh_velocities(const FluidFields& fluid, const Container& b
   const Eigen::Vector3f omega = box.angular_velocity;
   const std::ptrdiff_t n = std::ptrdiff_t(source.size());
   // DFSPH calls this after every velocity correction: parallel from a few thousand ghosts on.
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::uint32_t s = source[k];
     if (s & kBodyEntry) continue;  // the body's velocity, set by build
@@ -130,7 +132,7 @@ void WallGhosts::refresh_velocities(const FluidFields& fluid, const Container& b
 
 void WallGhosts::copy_from_sources(const FluidFields& fluid) {
   const std::ptrdiff_t n = std::ptrdiff_t(source.size());
-#pragma omp parallel for schedule(static) if (n > 4000)
+#pragma omp parallel for schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     if (source[k] & kBodyEntry) continue;  // Bodies sets these
     fields.inv_density[k] = fluid.inv_density[source[k]];

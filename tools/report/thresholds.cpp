@@ -129,13 +129,13 @@ constexpr Gate kGates[] = {
     {"droplet", "laplace_pressure_ratio", 1.36, 1.88, Sweep::both, 0, 999,
      "relaxed inner pressure over 2 sigma/R"},
     // The free drop's drift (its centre of mass; the surface force is not pairwise), m/s: full
-    // 3.3-10.9 mm/s at 1021-3911 particles (2.4-18.0 in the sweep of 2026-12-24); at 461 quick
-    // 8.4-14.6, median 12.8 (r = 6.2). At 461 the full sweep's own settings (2.5 periods), eleven
-    // runs at --perturb 0-10 of the code of 2026-12-24 (after the lists' shares, which moved the
-    // unperturbed run from 8.4 to 22.2 mm/s) gave 6.8-22.2, median 11.5 (r = 15.4), and the code
-    // before them 8.3-15.8: the gate at 461 is that spread's median plus 1.5 r. The same runs'
-    // frequency errors spread over 0.030-0.309 (two above 0.2; before: 0.033-0.106), so the
-    // 461-particle Mueller drop is gated at one seed, not at every one.
+    // 2.4-12.6 mm/s at 1021-3911 particles; at 461 quick 8.4-14.6, median 12.8 (r = 6.2). At 461
+    // the full sweep's own settings (2.5 periods), eleven runs at --perturb 0-10 gave 8.3-15.8
+    // (frequency errors 0.033-0.106); a variant of the force loop that differed from this code
+    // only in its rounding (2026-12-24) gave 22.2 unperturbed and 6.8-22.2 over the same eleven
+    // (frequency errors 0.030-0.309, two above 0.2). The gate at 461 is that variant's median plus
+    // 1.5 r (11.5 + 1.5 x 15.4 mm/s): round-off alone reaches 22 mm/s, and the 461-particle
+    // Mueller drop is gated at one seed, not at every one.
     {"droplet", "drift_speed_max", 0, 0.020, Sweep::both, 1000, kAny,
      "drift of the centre of mass (m/s)"},
     {"droplet", "drift_speed_max", 0, 0.035, Sweep::both, 0, 999,
