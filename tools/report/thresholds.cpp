@@ -129,7 +129,7 @@ constexpr Gate kGates[] = {
     {"droplet", "laplace_pressure_ratio", 1.36, 1.88, Sweep::both, 0, 999,
      "relaxed inner pressure over 2 sigma/R"},
     // The free drop's drift (its centre of mass; the surface force is not pairwise), m/s: full
-    // 2.4-12.6 mm/s at 1021-3911 particles; at 461 quick 8.4-14.6, median 12.8 (r = 6.2). At 461
+    // 2.6-12.6 mm/s at 1021-3911 particles; at 461 quick 8.4-14.6, median 12.8 (r = 6.2). At 461
     // the full sweep's own settings (2.5 periods), eleven runs at --perturb 0-10 gave 8.3-15.8
     // (frequency errors 0.033-0.106); a variant of the force loop that differed from this code
     // only in its rounding (2026-12-24) gave 22.2 unperturbed and 6.8-22.2 over the same eleven
