@@ -1,6 +1,8 @@
 #include "integrate_stage.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "parallel.h"
 
@@ -15,6 +17,47 @@ MotionBounds motion_bounds(const Particles& ps) {
     a2 = std::max(a2, ps.accel[i].squaredNorm());
   }
   return {std::sqrt(double(v2)), std::sqrt(double(a2))};
+}
+
+double deepest_water(const Particles& ps, float spacing, float particle_volume) {
+  const std::size_t n = ps.size();
+  if (n == 0 || !(spacing > 0)) return 0;
+  float x0 = HUGE_VALF, x1 = -HUGE_VALF, z0 = HUGE_VALF, z1 = -HUGE_VALF;
+  for (std::size_t i = 0; i < n; ++i) {
+    x0 = std::min(x0, ps.position[i].x()), x1 = std::max(x1, ps.position[i].x());
+    z0 = std::min(z0, ps.position[i].z()), z1 = std::max(z1, ps.position[i].z());
+  }
+  if (!std::isfinite(x1 - x0) || !std::isfinite(z1 - z0)) return 0;  // the guard's concern
+  // Bins one spacing wide; each particle shared among the four nearest bins' centres by its
+  // distances (cloud in cell), so a lattice of that spacing fills each bin with one column
+  // whatever its offset; then windows of 3 x 3 bins.
+  x0 -= spacing, z0 -= spacing;
+  const int nx = int((x1 - x0) / spacing) + 2, nz = int((z1 - z0) / spacing) + 2;
+  std::vector<float> count(std::size_t(nx) * std::size_t(nz), 0.0f);
+  const auto at = [nx](int ix, int iz) {
+    return std::size_t(iz) * std::size_t(nx) + std::size_t(ix);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const float fx = (ps.position[i].x() - x0) / spacing - 0.5f;
+    const float fz = (ps.position[i].z() - z0) / spacing - 0.5f;
+    const int ix = std::clamp(int(fx), 0, nx - 2), iz = std::clamp(int(fz), 0, nz - 2);
+    const float tx = std::clamp(fx - float(ix), 0.0f, 1.0f),
+                tz = std::clamp(fz - float(iz), 0.0f, 1.0f);
+    count[at(ix, iz)] += (1 - tx) * (1 - tz);
+    count[at(ix + 1, iz)] += tx * (1 - tz);
+    count[at(ix, iz + 1)] += (1 - tx) * tz;
+    count[at(ix + 1, iz + 1)] += tx * tz;
+  }
+  float most = 0;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int ix = 0; ix < nx; ++ix) {
+      float sum = 0;
+      for (int jz = std::max(0, iz - 1); jz <= std::min(nz - 1, iz + 1); ++jz)
+        for (int jx = std::max(0, ix - 1); jx <= std::min(nx - 1, ix + 1); ++jx)
+          sum += count[at(jx, jz)];
+      most = std::max(most, sum);
+    }
+  return double(most) * particle_volume / (9.0 * double(spacing) * double(spacing));
 }
 
 bool integrate(Particles& ps, float dt, float max_move) {

@@ -12,6 +12,11 @@ struct MotionBounds {
 // NaN is ignored by the max reductions; the integrate check catches it.
 MotionBounds motion_bounds(const Particles& particles);
 
+// The deepest water along gravity (-y), m: the particles' volume over the area of each vertical
+// column 3 spacings square in x and z, the largest over the columns. Gaps in a column (spray
+// above a pool) do not count, and a thin sheet up a wall counts as thin.
+double deepest_water(const Particles& particles, float spacing, float particle_volume);
+
 // v += a dt, then x += v dt. Returns false when any velocity is non-finite or a particle moved
 // more than max_move (m) in this step: the solver then rolls the sub-step back.
 bool integrate(Particles& particles, float dt, float max_move);

@@ -337,6 +337,14 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     const double speed = mb.max_speed + wall_speed + body_speed;
     if (speed > 0) limit = std::min(limit, 0.4 * d / speed);
     if (mb.max_accel > 0) limit = std::min(limit, std::sqrt(0.8 * d / mb.max_accel));
+    // Deep water: dt <= 0.45 d / sqrt(g H), H the deepest water (deepest_water). Above a threshold
+    // step the particles at depth start to jitter while the water stays put (docs/performance.md,
+    // "DFSPH: deep water at rest"); the threshold is measured at 0.50-0.62 d / sqrt(g H) for
+    // columns 0.1-0.2 m deep at d = 6.25-12.5 mm.
+    if (active.gravity > 0) {
+      const double depth = deepest_water(particles, d, mass() / float(active.rest_density));
+      if (depth > 0) limit = std::min(limit, 0.45 * d / std::sqrt(active.gravity * depth));
+    }
     if (active.adaptive_time_step != 0 && limit < result.dt)
       result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
   }

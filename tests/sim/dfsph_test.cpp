@@ -9,6 +9,7 @@
 
 #include "dfsph_solver.h"
 #include "fluid_fill.h"
+#include "integrate_stage.h"
 #include "sph/parameters.h"
 #include "sph/simulation.h"
 #include "stage_state.h"
@@ -314,6 +315,85 @@ TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
   EXPECT_LT(worst_rms, 0.01 * std::sqrt(g * H));
   EXPECT_LT(worst_density, 0.005);
   EXPECT_NEAR(scale_sum / samples, 1.0, 0.08);
+}
+
+// The report's still column (sph-report's still water at 4000: 0.1 x 0.2 x 0.1 m of water, 4394
+// particles, d = 7.7 mm) at the default 4 ms step. Without the deep-water step limit
+// (simulation.cpp, 0.45 d / sqrt(g H): 2 ms sub-steps here) the particles at depth jitter: the
+// largest RMS speed over 0.4-0.6 s was 0.054 m/s, the largest speed 0.25 m/s and a particle 16.6%
+// compressed (docs/performance.md, "DFSPH: deep water at rest"). With it, over four starts moved by
+// up to 4 ulps: RMS at most 0.0150-0.0153 m/s (0.0107-0.0109 sqrt(gH); the figure is 0.01),
+// the largest speed 0.0214-0.0218 m/s.
+TEST(DfsphScene, DeepColumnAtTheDefaultStepStaysStill) {
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.1f, 0.3f, 0.1f};
+  scene.blocks = {FluidBlock{{-0.05f, -0.15f, -0.05f}, {0.05f, 0.05f, 0.05f}, {0, 0, 0}}};
+  scene.params.particle_count = 4000;
+  scene.params.surface_tension = 0;
+  scene.params.rotation_speed = 0;
+  scene.params.solver = double(Solver::dfsph);
+  Simulation sim(scene);
+  const Particles& ps = sim.particles();
+  ASSERT_GT(ps.size(), 4000u);
+  const double g = scene.params.gravity, H = 0.2;
+  double worst_rms = 0, fastest = 0, worst_density = 0;
+  while (sim.time() < 0.6) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.particles_outside, 0);
+    if (sim.time() < 0.4) continue;
+    double v2 = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      v2 += ps.velocity[i].squaredNorm();
+      fastest = std::max(fastest, double(ps.velocity[i].norm()));
+    }
+    worst_rms = std::max(worst_rms, std::sqrt(v2 / double(ps.size())));
+    worst_density = std::max(worst_density, s.density_error_max);
+  }
+  std::printf(
+      "deep column: largest RMS speed %.4f m/s (%.4f sqrt(gH)), largest %.4f m/s, "
+      "density at most %.4f above rho0\n",
+      worst_rms, worst_rms / std::sqrt(g * H), fastest, worst_density);
+  EXPECT_LT(worst_rms, 0.02 * std::sqrt(g * H));
+  EXPECT_LT(fastest, 0.05);
+  EXPECT_LT(worst_density, 0.005);
+}
+
+// deepest_water, which sets that limit: a lattice column's depth exactly, spray above a pool and
+// a thin sheet up a wall not counted as depth.
+TEST(DeepestWater, ReadsALatticeColumnsDepthAndIgnoresSprayAndSheets) {
+  const float d = 0.01f, V = d * d * d;
+  Particles ps;
+  const auto add = [&](float x, float y, float z) {
+    ps.resize(ps.size() + 1);
+    ps.position.back() = {x, y, z};
+  };
+  // A pool 10 x 10 spacings wide and 5 deep, and a column 4 x 4 wide and 30 deep beside it.
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 10; ++k)
+      for (int j = 0; j < 5; ++j) add(d * float(i), d * float(j), d * float(k));
+  EXPECT_NEAR(deepest_water(ps, d, V), 5 * d, 1e-6);
+  // Spray: a sparse cloud high above the pool, one particle in 27 cells' worth of space.
+  for (int i = 0; i < 10; i += 3)
+    for (int k = 0; k < 10; k += 3)
+      for (int j = 20; j < 60; j += 3) add(d * float(i), d * float(j), d * float(k));
+  EXPECT_LT(deepest_water(ps, d, V), 7 * d);
+  // A sheet one spacing thick up the wall x = -d, 50 spacings high: the window three bins wide
+  // takes it with two columns of the pool and a column of the spray, (50 + 2 x 5 + 14 / 3) / 3
+  // = 21.6 spacings.
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 50; ++j) add(-d, d * float(j), d * float(k));
+  EXPECT_LT(deepest_water(ps, d, V), 21.6 * d + 1e-6);
+  // The deep column: its depth, whichever way the lattice is offset against the bins.
+  for (float offset : {0.0f, 0.3f * d, 0.5f * d, 0.77f * d, 0.99f * d}) {
+    Particles col = ps;
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < 30; ++j) {
+          col.resize(col.size() + 1);
+          col.position.back() = {0.5f + offset + d * float(i), d * float(j), d * float(k)};
+        }
+    EXPECT_NEAR(deepest_water(col, d, V), 30 * d, 1e-5) << offset;
+  }
 }
 
 }  // namespace
