@@ -341,9 +341,14 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     // step the particles at depth start to jitter while the water stays put (docs/performance.md,
     // "DFSPH: deep water at rest"); the threshold is measured at 0.50-0.62 d / sqrt(g H) for
     // columns 0.1-0.2 m deep at d = 6.25-12.5 mm.
-    if (active.gravity > 0) {
+    // The water is no deeper than the particles' extent plus their own size, so the columns
+    // are counted only when that extent could bind.
+    const auto deep_water_limit = [&](double depth) {
+      return 0.45 * d / std::sqrt(active.gravity * depth);
+    };
+    if (active.gravity > 0 && deep_water_limit(mb.height + 2 * d) < limit) {
       const double depth = deepest_water(particles, d, mass() / float(active.rest_density));
-      if (depth > 0) limit = std::min(limit, 0.45 * d / std::sqrt(active.gravity * depth));
+      if (depth > 0) limit = std::min(limit, deep_water_limit(depth));
     }
     if (active.adaptive_time_step != 0 && limit < result.dt)
       result.dt = std::min(cap, remaining / std::ceil(remaining / limit));
