@@ -73,6 +73,26 @@ TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
   EXPECT_EQ(mesh.bodies[0].mesh->triangles.size(), 256u);  // scenes/meshes/torus.stl
 }
 
+// The shipped scenes of flowing water run as the built-in scene does, DFSPH with no-slip walls
+// (README, "Scenes and parameters": 1.7-3 times quicker than Müller's solver on each); the
+// column at rest and the droplet keep Müller's solver (the 0.6 m column at d = 20 mm moves at
+// 0.1-0.3 m/s under DFSPH, and DFSPH's density solve diverges at the droplet's support ratio 3).
+TEST(SceneFiles, ShippedFlowScenesRunDfsphWithNoSlipWalls) {
+  for (const char* name : {"dam_break", "dam_break_obstacle", "dam_break_mesh_obstacle",
+                           "stirred_pool", "floating_box_rotating_tank", "rotating_tank",
+                           "drop_into_pool"}) {
+    SCOPED_TRACE(name);
+    const auto scene = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/" + name + ".json");
+    EXPECT_EQ(sph::solver_of(scene.params), sph::Solver::dfsph);
+    EXPECT_EQ(scene.params.wall_slip, 0.0);
+  }
+  for (const char* name : {"still_water", "droplet"}) {
+    SCOPED_TRACE(name);
+    const auto scene = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/" + name + ".json");
+    EXPECT_EQ(sph::solver_of(scene.params), sph::Solver::mueller2003);
+  }
+}
+
 // The moving-body scenes (docs/design.md, "Solid bodies"): their bodies as written, and a short
 // run at a tenth of their particles: the floating box stays afloat in the turning tank, the
 // stirred sphere moves, and no fluid particle is ever inside a body.
@@ -90,14 +110,15 @@ TEST(SceneFiles, ShippedMovingBodyScenesRun) {
   for (auto* scene : {&tank, &pool}) {
     SCOPED_TRACE(scene->name);
     scene->params.particle_count = 2000;
-    scene->params.solver = 1;  // DFSPH: the quicker at this size
     sph::Simulation sim(*scene);
     const Eigen::Vector3f start = sim.bodies()[0].position;
     while (sim.time() < 0.3) ASSERT_EQ(sim.step().body_inside, 0);
     const sph::BodyState body = sim.bodies()[0];
     EXPECT_GT((body.position - start).norm(), 0.01f);
     EXPECT_LT(body.position.cwiseAbs().maxCoeff(), 0.5f);
-    if (scene == &tank) EXPECT_GT(body.position.y(), -0.3f);  // afloat, not sunk
+    if (scene == &tank) {
+      EXPECT_GT(body.position.y(), -0.3f);  // afloat, not sunk
+    }
   }
 }
 
