@@ -337,12 +337,11 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     const double speed = mb.max_speed + wall_speed + body_speed;
     if (speed > 0) limit = std::min(limit, 0.4 * d / speed);
     if (mb.max_accel > 0) limit = std::min(limit, std::sqrt(0.8 * d / mb.max_accel));
-    // Deep water: dt <= 0.45 d / sqrt(g H), H the deepest water (deepest_water). Above a threshold
-    // step the particles at depth start to jitter while the water stays put (docs/performance.md,
-    // "DFSPH: deep water at rest"); the threshold is measured at 0.50-0.62 d / sqrt(g H) for
-    // columns 0.1-0.2 m deep at d = 6.25-12.5 mm.
-    // The water is no deeper than the particles' extent plus their own size, so the columns
-    // are counted only when that extent could bind.
+    // Deep water: dt <= 0.45 d / sqrt(g H), H the deepest water (deepest_water). Above a
+    // threshold step the particles at depth start to jitter while the water stays put; measured
+    // between 0.46 and 0.67 d / sqrt(g H) for columns 0.1-0.2 m deep at d = 6.25-12.5 mm
+    // (docs/performance.md, "DFSPH: deep water at rest"). The water is no deeper than the
+    // particles' extent plus their own size, so the columns are counted only when that could bind.
     const auto deep_water_limit = [&](double depth) {
       return 0.45 * d / std::sqrt(active.gravity * depth);
     };

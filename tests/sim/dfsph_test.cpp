@@ -319,11 +319,12 @@ TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
 
 // The report's still column (sph-report's still water at 4000: 0.1 x 0.2 x 0.1 m of water, 4394
 // particles, d = 7.7 mm) at the default 4 ms step. Without the deep-water step limit
-// (simulation.cpp, 0.45 d / sqrt(g H): 2 ms sub-steps here) the particles at depth jitter: the
-// largest RMS speed over 0.4-0.6 s was 0.054 m/s, the largest speed 0.25 m/s and a particle 16.6%
-// compressed (docs/performance.md, "DFSPH: deep water at rest"). With it, over four starts moved by
-// up to 4 ulps: RMS at most 0.0150-0.0153 m/s (0.0107-0.0109 sqrt(gH); the figure is 0.01),
-// the largest speed 0.0214-0.0218 m/s.
+// (simulation.cpp, 0.45 d / sqrt(g H): 2 ms sub-steps here) the particles at depth jitter: this
+// test then read a largest RMS speed of 0.059 m/s over 0.4-0.6 s, a largest speed of 0.255 m/s
+// and a particle 6.2% compressed (the full sweep of 72261a2: 0.25 m/s and 16.6% over its run;
+// docs/performance.md, "DFSPH: deep water at rest"). With it, over four starts moved by up to 4
+// ulps: RMS at most 0.0150-0.0153 m/s (0.0107-0.0109 sqrt(gH); the figure is 0.01), the
+// largest speed 0.0214-0.0218 m/s.
 TEST(DfsphScene, DeepColumnAtTheDefaultStepStaysStill) {
   SceneDesc scene = default_scene();
   scene.box_size = {0.1f, 0.3f, 0.1f};
