@@ -26,3 +26,16 @@ add_test(NAME report_refuses_a_bad_droplet_sigma
          COMMAND sph-report --droplet-sigma 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_sigma)
 set_tests_properties(report_refuses_a_bad_droplet_sigma PROPERTIES
                      PASS_REGULAR_EXPRESSION "--droplet-sigma: Value 0 not in range")
+
+# --floating-particles runs the floating box at the counts given (here one, under DFSPH: about
+# 1 s) instead of the plan's 5000, and a count of 0 is refused with the option named.
+add_test(NAME report_floating_box_at_a_given_count
+         COMMAND sph-report --parts validation --cases floating_box --solvers dfsph
+                 --floating-particles 1000 --out ${CMAKE_CURRENT_BINARY_DIR}/floating_count)
+set_tests_properties(report_floating_box_at_a_given_count PROPERTIES
+                     PASS_REGULAR_EXPRESSION "floating box, dfsph, 1000 particles, adaptive"
+                     TIMEOUT 300)
+add_test(NAME report_refuses_a_floating_count_of_zero
+         COMMAND sph-report --floating-particles 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_floating)
+set_tests_properties(report_refuses_a_floating_count_of_zero PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--floating-particles: Value 0 not in range")

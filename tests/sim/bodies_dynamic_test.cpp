@@ -3,10 +3,12 @@
 // and the momentum of fluid plus bodies in a closed box without gravity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "bodies.h"
@@ -184,22 +186,72 @@ BodyDesc floating_box(float density, float bottom) {
 
 class Floating : public ::testing::TestWithParam<Solver> {};
 
-// Released with its bottom 0.05 m under the surface (the answer is 0.06 m), a box of 500 kg/m^3
-// settles with its draft at half its height, the level taken from the water's mass over rho0
-// (report::mass_level): the box on its own lattice (bodies.h: Bodies::sample) displaces its true
-// volume wherever the fluid's lattice falls. DFSPH: measured 1.0085, held to the 5%.
-// Müller's solver: 0.948, held to 8% (its draft nears the answer with the resolution, 3 d here:
-// docs/design.md, "Solid bodies"); on N d^3 instead of M / rho0 (Müller's particle holds
-// 0.94 d^3) it read 1.22.
+// A box of width b, height h and density s rho0 floating upright: its draft T = s h, and it is
+// stable upright when its metacentre lies above its centre of mass, GM = T / 2 + b^2 / (12 T) -
+// h / 2 > 0 (the buoyancy's centre, T / 2 over the bottom, moves with a small tilt by b^2 / (12 T)
+// times the angle). At s = 0.5 a cube has GM = -h / 12 and tips, a box twice as wide as high
+// GM = 5 h / 12 and stays upright.
+double metacentric_height(double b, double h, double s) {
+  const double T = s * h;
+  return T / 2 + b * b / (12 * T) - h / 2;
+}
+
+// The box of sph-report's floating_box: 0.2 m wide, 0.1 m high (stable upright at 500 kg/m^3).
+BodyDesc flat_box(float density, float bottom) {
+  BodyDesc b = floating_box(density, bottom);
+  b.half_extents = {0.1f, 0.05f, 0.1f};
+  b.position = {0, bottom + 0.05f, 0};
+  return b;
+}
+
+// Released with its bottom 0.035 m under the surface (the answer is 0.05 m, 2.5 d), the flat box
+// of 500 kg/m^3 settles with its draft at half its height, the level taken from the water's mass
+// over rho0 (report::mass_level): the box on its own lattice (bodies.h: Bodies::sample) displaces
+// its true volume wherever the fluid's lattice falls. This test used to float a cube, which at half
+// the water's density is not stable upright (metacentric_height < 0; Metacentre below): it tipped
+// within a few seconds, faster or slower by the rounding of its start, and its draft from its
+// lowest corner read 0.98-1.21 (Müller) and 0.99-1.14 (DFSPH) at 5000-40,000 particles over 2 s.
+// Measured here: DFSPH 0.9882, Müller's solver 0.9207, held to the 5% and to 10% (the
+// quick report's six perturbed starts of the same box: 0.918-0.942; its full sweep reads 0.952
+// and 1.026 at 4600 and 9037 particles; docs/design.md, "Solid bodies").
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   const Solver solver = GetParam();
-  const double expected = 0.5 * 0.12;
-  const FloatResult r = float_body(solver, floating_box(500, -0.05f), expected, 1.2);
+  const double expected = 0.5 * 0.1;
+  ASSERT_GT(metacentric_height(0.2, 0.1, 0.5), 0);
+  const FloatResult r = float_body(solver, flat_box(500, -0.035f), expected, 1.2);
   std::printf("%s: box 500 kg/m^3: draft / expected %.4f, final speed %.4f m/s\n",
               solver_name(solver), r.draft_ratio, r.final_speed);
   EXPECT_EQ(r.inside, 0);
-  EXPECT_NEAR(r.draft_ratio, 1, solver == Solver::dfsph ? 0.05 : 0.08);
+  EXPECT_NEAR(r.draft_ratio, 1, solver == Solver::dfsph ? 0.05 : 0.10);
   EXPECT_LT(r.final_speed, 0.05);
+}
+
+// Metacentric stability: started 3 degrees off upright in still water, a cube of 500 kg/m^3
+// (GM = -0.01 m) tips over towards its stable pose, an edge down at 45 degrees, while the flat
+// box of the same density (GM = +0.042 m) rights itself. DFSPH, measured: the cube at 20 degrees
+// after 1 s and 43.1-43.2 after 2 s (1 and 2 threads), the flat box at 0.1-0.5 degrees from 0.25 s
+// on. Müller's solver
+// does not tip the cube within 2 s (4.4 degrees at 2 s; not tested).
+TEST(Metacentre, ACubeOfHalfTheWatersDensityTipsAndAFlatBoxRightsItself) {
+  ASSERT_LT(metacentric_height(0.12, 0.12, 0.5), 0);
+  ASSERT_GT(metacentric_height(0.2, 0.1, 0.5), 0);
+  const auto tilt_after = [](BodyDesc body, double seconds) {
+    SceneDesc scene = tank(5000, Solver::dfsph);
+    body.orientation = Eigen::Quaternionf(
+        Eigen::AngleAxisf(3.0f * float(std::numbers::pi) / 180, Eigen::Vector3f::UnitZ()));
+    scene.bodies = {body};
+    Simulation sim(scene);
+    while (sim.time() < seconds) EXPECT_EQ(sim.step().body_inside, 0);
+    const Eigen::Vector3f up = sim.bodies()[0].orientation * Eigen::Vector3f::UnitY();
+    return std::acos(std::min(1.0f, std::abs(up.y()))) * 180 / std::numbers::pi;
+  };
+  const double cube = tilt_after(floating_box(500, -0.05f), 2.0);
+  const double flat = tilt_after(flat_box(500, -0.05f), 2.0);
+  std::printf("tilt after 2 s from 3 degrees: cube %.1f degrees, flat box %.1f degrees\n", cube,
+              flat);
+  EXPECT_GT(cube, 30);
+  EXPECT_LT(cube, 50);
+  EXPECT_LT(flat, 1.5);
 }
 
 // A box of 2000 kg/m^3 sinks and rests on the floor, never through it.

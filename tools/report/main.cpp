@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
   app.add_option("--droplet-particles", opt.drop_counts, "droplet particle counts (list)")
       ->check(CLI::PositiveNumber)
       ->delimiter(',');
+  app.add_option("--floating-particles", opt.floating_counts,
+                 "floating box particle counts (list; adaptive step only; default 5000 quick, "
+                 "5000,10000 full)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
   std::vector<std::string> policies;
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')

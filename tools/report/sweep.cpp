@@ -28,7 +28,7 @@ struct Plan {
 // `fixed_counts` of them (the fixed step costs about as much as the adaptive one, so it is
 // swept at the cheaper counts only).
 template <class Config>
-void add_runs(std::vector<Config>& out, const Config& base, std::initializer_list<int> counts,
+void add_runs(std::vector<Config>& out, const Config& base, const std::vector<int>& counts,
               std::size_t fixed_counts) {
   std::size_t k = 0;
   for (int n : counts) {
@@ -104,6 +104,11 @@ Plan make_plan(const SweepOptions& o) {
   override(plan.still, o.still_counts);
   override(plan.dam, o.dam_counts);
   override(plan.drop, o.drop_counts);
+  if (!o.floating_counts.empty()) {
+    const FloatingBoxConfig base = plan.floating.empty() ? floating : plan.floating.front();
+    plan.floating.clear();
+    add_runs(plan.floating, base, o.floating_counts, 0);
+  }
   if (!o.still_water) plan.still.clear();
   if (!o.dam_break) plan.dam.clear();
   if (!o.droplet) plan.drop.clear();

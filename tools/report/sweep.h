@@ -25,6 +25,8 @@ struct SweepOptions {
   double case_timeout_s = 300;     // a stability case running longer counts as hung
   // Overrides of the plan's particle counts and policies (empty: the plan's own).
   std::vector<int> still_counts, dam_counts, drop_counts;
+  // The floating box's counts (its runs take the adaptive step only).
+  std::vector<int> floating_counts;
   // DFSPH's dam-break counts (empty: in the full sweep without dam_counts 1k-32k, otherwise
   // dam_counts or the plan's).
   std::vector<int> dfsph_dam_counts;
