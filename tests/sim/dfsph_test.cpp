@@ -274,14 +274,21 @@ namespace {
 // (no creeping speed), its density at the solver's tolerance, and its pressure hydrostatic,
 // p = rho0 g (H - y), on average over the last 0.2 s (a single step's pressure carries the solve's
 // residual, which at the tolerance is a smooth mode: docs/design.md, "DFSPH").
-TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
+// Water H deep on the floor of a closed box w wide and `height` high, under DFSPH.
+SceneDesc column_at_rest(float w, float height, float H, int particles) {
   SceneDesc scene = default_scene();
-  scene.box_size = {0.2f, 0.6f, 0.2f};
-  scene.blocks = {FluidBlock{{-0.1f, -0.3f, -0.1f}, {0.1f, 0.0f, 0.1f}, {0, 0, 0}}};
-  scene.params.particle_count = 3000;
+  scene.box_size = {w, height, w};
+  const float floor = -0.5f * height;
+  scene.blocks = {FluidBlock{{-w / 2, floor, -w / 2}, {w / 2, floor + H, w / 2}, {0, 0, 0}}};
+  scene.params.particle_count = particles;
   scene.params.surface_tension = 0;
   scene.params.rotation_speed = 0;
   scene.params.solver = double(Solver::dfsph);
+  return scene;
+}
+
+TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
+  SceneDesc scene = column_at_rest(0.2f, 0.6f, 0.3f, 3000);
   Simulation sim(scene);
   const Particles& ps = sim.particles();
   const double g = scene.params.gravity, rho0 = scene.params.rest_density;
@@ -326,13 +333,7 @@ TEST(DfsphScene, ColumnAtRestIsHydrostaticAndStill) {
 // ulps: RMS at most 0.0150-0.0153 m/s (0.0107-0.0109 sqrt(gH); the figure is 0.01), the
 // largest speed 0.0214-0.0218 m/s.
 TEST(DfsphScene, DeepColumnAtTheDefaultStepStaysStill) {
-  SceneDesc scene = default_scene();
-  scene.box_size = {0.1f, 0.3f, 0.1f};
-  scene.blocks = {FluidBlock{{-0.05f, -0.15f, -0.05f}, {0.05f, 0.05f, 0.05f}, {0, 0, 0}}};
-  scene.params.particle_count = 4000;
-  scene.params.surface_tension = 0;
-  scene.params.rotation_speed = 0;
-  scene.params.solver = double(Solver::dfsph);
+  const SceneDesc scene = column_at_rest(0.1f, 0.3f, 0.2f, 4000);
   Simulation sim(scene);
   const Particles& ps = sim.particles();
   ASSERT_GT(ps.size(), 4000u);
