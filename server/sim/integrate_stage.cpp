@@ -24,27 +24,38 @@ MotionBounds motion_bounds(const Particles& ps) {
   return {std::sqrt(double(v2)), std::sqrt(double(a2)), n > 0 ? double(high - low) : 0.0};
 }
 
-double deepest_water(const Particles& ps, float spacing, float particle_volume) {
+double deepest_water(const Particles& ps, float bin_x, float bin_z, float particle_volume) {
   const std::size_t n = ps.size();
-  if (n == 0 || !(spacing > 0)) return 0;
-  float x0 = HUGE_VALF, x1 = -HUGE_VALF, z0 = HUGE_VALF, z1 = -HUGE_VALF;
+  if (n == 0 || !(bin_x > 0) || !(bin_z > 0)) return 0;
+  const auto finite = [&](std::size_t i) { return ps.position[i].allFinite(); };
+  float x0 = HUGE_VALF, x1 = -HUGE_VALF, y0 = HUGE_VALF, y1 = -HUGE_VALF, z0 = HUGE_VALF,
+        z1 = -HUGE_VALF;
   for (std::size_t i = 0; i < n; ++i) {
-    x0 = std::min(x0, ps.position[i].x()), x1 = std::max(x1, ps.position[i].x());
-    z0 = std::min(z0, ps.position[i].z()), z1 = std::max(z1, ps.position[i].z());
+    if (!finite(i)) continue;  // the integrator's guard deals with it
+    const Eigen::Vector3f& p = ps.position[i];
+    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    z0 = std::min(z0, p.z()), z1 = std::max(z1, p.z());
   }
-  if (!std::isfinite(x1 - x0) || !std::isfinite(z1 - z0)) return 0;  // the guard's concern
-  // Bins one spacing wide; each particle shared among the four nearest bins' centres by its
-  // distances (cloud in cell), so a lattice of that spacing fills each bin with one column
+  if (!(x1 >= x0)) return 0;  // no finite particle
+  // Bins one lattice cell wide; each particle shared among the four nearest bins' centres by its
+  // distances (cloud in cell), so a lattice of these cells fills each bin with one column
   // whatever its offset; then windows of 3 x 3 bins.
-  x0 -= spacing, z0 -= spacing;
-  const int nx = int((x1 - x0) / spacing) + 2, nz = int((z1 - z0) / spacing) + 2;
+  x0 -= bin_x, z0 -= bin_z;
+  const double cols_x = double(x1 - x0) / bin_x + 2, cols_z = double(z1 - z0) / bin_z + 2;
+  // Water spread thin over a wide box: rather than a grid far larger than the particle count,
+  // the particles' height plus two cells, which is never less than the depth.
+  if (cols_x * cols_z > 16.0 * double(n) + 4096.0)
+    return double(y1 - y0) + 2.0 * std::max(bin_x, bin_z);
+  const int nx = int(cols_x), nz = int(cols_z);
   std::vector<float> count(std::size_t(nx) * std::size_t(nz), 0.0f);
   const auto at = [nx](int ix, int iz) {
     return std::size_t(iz) * std::size_t(nx) + std::size_t(ix);
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const float fx = (ps.position[i].x() - x0) / spacing - 0.5f;
-    const float fz = (ps.position[i].z() - z0) / spacing - 0.5f;
+    if (!finite(i)) continue;
+    const float fx = (ps.position[i].x() - x0) / bin_x - 0.5f;
+    const float fz = (ps.position[i].z() - z0) / bin_z - 0.5f;
     const int ix = std::clamp(int(fx), 0, nx - 2), iz = std::clamp(int(fz), 0, nz - 2);
     const float tx = std::clamp(fx - float(ix), 0.0f, 1.0f),
                 tz = std::clamp(fz - float(iz), 0.0f, 1.0f);
@@ -62,7 +73,7 @@ double deepest_water(const Particles& ps, float spacing, float particle_volume) 
           sum += count[at(jx, jz)];
       most = std::max(most, sum);
     }
-  return double(most) * particle_volume / (9.0 * double(spacing) * double(spacing));
+  return double(most) * particle_volume / (9.0 * double(bin_x) * double(bin_z));
 }
 
 bool integrate(Particles& ps, float dt, float max_move) {

@@ -342,11 +342,12 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     // between 0.46 and 0.67 d / sqrt(g H) for columns 0.1-0.2 m deep at d = 6.25-12.5 mm
     // (docs/performance.md, "DFSPH: deep water at rest"). The water is no deeper than the
     // particles' extent plus their own size, so the columns are counted only when that could bind.
-    const auto deep_water_limit = [&](double depth) {
-      return 0.45 * d / std::sqrt(active.gravity * depth);
-    };
-    if (active.gravity > 0 && deep_water_limit(mb.height + 2 * d) < limit) {
-      const double depth = deepest_water(particles, d, mass() / float(active.rest_density));
+    const double g = std::abs(active.gravity);  // water on the ceiling is deep too
+    const auto deep_water_limit = [&](double depth) { return 0.45 * d / std::sqrt(g * depth); };
+    if (active.adaptive_time_step != 0 && g > 0 &&
+        deep_water_limit(mb.height + 2 * d) < std::min(limit, result.dt)) {
+      const double depth =
+          deepest_water(particles, cell.x(), cell.z(), mass() / float(active.rest_density));
       if (depth > 0) limit = std::min(limit, deep_water_limit(depth));
     }
     if (active.adaptive_time_step != 0 && limit < result.dt)

@@ -32,8 +32,11 @@ set_tests_properties(report_refuses_a_bad_droplet_sigma PROPERTIES
 add_test(NAME report_floating_box_at_a_given_count
          COMMAND sph-report --parts validation --cases floating_box --solvers dfsph
                  --floating-particles 1000 --out ${CMAKE_CURRENT_BINARY_DIR}/floating_count)
+# The run is announced with the count asked for, and its last progress line (the case's 1.8 s,
+# with the count seeded) comes only from a run that went to its end.
 set_tests_properties(report_floating_box_at_a_given_count PROPERTIES
-                     PASS_REGULAR_EXPRESSION "floating box, dfsph, 1000 particles, adaptive"
+                     PASS_REGULAR_EXPRESSION
+                     "floating box, dfsph, 1000 particles, adaptive.*floating box dfsph [0-9]+: t = 1.8 s"
                      TIMEOUT 300)
 add_test(NAME report_refuses_a_floating_count_of_zero
          COMMAND sph-report --floating-particles 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_floating)

@@ -174,11 +174,13 @@ TEST(StabilityCases, UnknownNameIsRefused) {
 namespace sph::report {
 namespace {
 
-// DFSPH's pressure is what both of its solves applied (dfsph_solver.h). In a deep column at a
-// large step the divergence solve carries part of the weight: with the density solve's stiffness
-// alone the full sweep's still water at 4225 particles showed 0.76 of rho0 g (H - y) (RMS 13.8%),
-// with both 0.99 (1.3%).
-TEST(DfsphStillWater, ADeepColumnAtALargeStepCarriesTheHydrostaticPressure) {
+// The report's deep still column under DFSPH carries the hydrostatic pressure. DFSPH's pressure
+// is what both of its solves applied (dfsph_solver.h): at the 4 ms step this column took before
+// the deep-water step limit, the density solve's stiffness alone gave 0.76 of rho0 g (H - y)
+// (RMS 13.8%), both 0.99 (1.3%). The limit now steps it at 2 ms, where the density solve's
+// stiffness alone gives 0.983 (a scratch build, session 14), so this test no longer tells the two
+// apart; it holds the column's pressure within 5%.
+TEST(DfsphStillWater, TheReportsDeepColumnCarriesTheHydrostaticPressure) {
   StillWaterConfig config;
   config.particles = 4000;
   config.solver = 1;  // dfsph

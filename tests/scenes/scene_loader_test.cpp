@@ -74,13 +74,13 @@ TEST(SceneFiles, ShippedObstacleScenesHaveTheirBodies) {
 }
 
 // The shipped scenes of flowing water run as the built-in scene does, DFSPH with no-slip walls
-// (README, "Scenes and parameters": 1.7-3 times quicker than Müller's solver on each); the
+// (README, "Scenes and parameters": 1.5-3.1 times quicker than Müller's solver on each); the
 // column at rest and the droplet keep Müller's solver (the 0.6 m column at d = 20 mm moves at
-// 0.1-0.3 m/s under DFSPH, and DFSPH's density solve diverges at the droplet's support ratio 3).
+// 0.13-0.18 m/s under DFSPH, and DFSPH's density solve diverges at the droplet's support ratio 3).
 TEST(SceneFiles, ShippedFlowScenesRunDfsphWithNoSlipWalls) {
-  for (const char* name : {"dam_break", "dam_break_obstacle", "dam_break_mesh_obstacle",
-                           "stirred_pool", "floating_box_rotating_tank", "rotating_tank",
-                           "drop_into_pool"}) {
+  for (const char* name :
+       {"dam_break", "dam_break_obstacle", "dam_break_mesh_obstacle", "stirred_pool",
+        "floating_box_rotating_tank", "rotating_tank", "drop_into_pool"}) {
     SCOPED_TRACE(name);
     const auto scene = sph::load_scene_file(std::string(SPH_SCENES_DIR) + "/" + name + ".json");
     EXPECT_EQ(sph::solver_of(scene.params), sph::Solver::dfsph);

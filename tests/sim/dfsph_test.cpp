@@ -373,18 +373,18 @@ TEST(DeepestWater, ReadsALatticeColumnsDepthAndIgnoresSprayAndSheets) {
   for (int i = 0; i < 10; ++i)
     for (int k = 0; k < 10; ++k)
       for (int j = 0; j < 5; ++j) add(d * float(i), d * float(j), d * float(k));
-  EXPECT_NEAR(deepest_water(ps, d, V), 5 * d, 1e-6);
+  EXPECT_NEAR(deepest_water(ps, d, d, V), 5 * d, 1e-6);
   // Spray: a sparse cloud high above the pool, one particle in 27 cells' worth of space.
   for (int i = 0; i < 10; i += 3)
     for (int k = 0; k < 10; k += 3)
       for (int j = 20; j < 60; j += 3) add(d * float(i), d * float(j), d * float(k));
-  EXPECT_LT(deepest_water(ps, d, V), 7 * d);
+  EXPECT_LT(deepest_water(ps, d, d, V), 7 * d);
   // A sheet one spacing thick up the wall x = -d, 50 spacings high: the window three bins wide
-  // takes it with two columns of the pool and a column of the spray, (50 + 2 x 5 + 14 / 3) / 3
-  // = 21.6 spacings.
+  // holds at most the sheet, two columns of the pool and a column of the spray,
+  // (50 + 2 x 5 + 14 / 3) / 3 = 21.6 spacings.
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < 50; ++j) add(-d, d * float(j), d * float(k));
-  EXPECT_LT(deepest_water(ps, d, V), 21.6 * d + 1e-6);
+  EXPECT_LT(deepest_water(ps, d, d, V), 21.6 * d + 1e-6);
   // The deep column: its depth, whichever way the lattice is offset against the bins.
   for (float offset : {0.0f, 0.3f * d, 0.5f * d, 0.77f * d, 0.99f * d}) {
     Particles col = ps;
@@ -394,8 +394,18 @@ TEST(DeepestWater, ReadsALatticeColumnsDepthAndIgnoresSprayAndSheets) {
           col.resize(col.size() + 1);
           col.position.back() = {0.5f + offset + d * float(i), d * float(j), d * float(k)};
         }
-    EXPECT_NEAR(deepest_water(col, d, V), 30 * d, 1e-5) << offset;
+    EXPECT_NEAR(deepest_water(col, d, d, V), 30 * d, 1e-5) << offset;
   }
+  // A particle gone non-finite is left out (the integrator's guard deals with it).
+  const double before = deepest_water(ps, d, d, V);
+  add(std::numeric_limits<float>::quiet_NaN(), 0, 0);
+  EXPECT_DOUBLE_EQ(deepest_water(ps, d, d, V), before);
+  // Two particles a kilometre apart: no grid of 10^5 bins, their height plus two bins instead.
+  Particles far;
+  far.resize(2);
+  far.position[0] = {0, 0, 0};
+  far.position[1] = {1000, 0.5f, 0};
+  EXPECT_NEAR(deepest_water(far, d, d, V), 0.5 + 2 * d, 1e-6);
 }
 
 }  // namespace

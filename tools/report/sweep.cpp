@@ -228,7 +228,8 @@ std::vector<std::string> setup_lines(const Plan& plan) {
       "sqrt(g H); droplet: the l = 2 start's largest surface speed), within the viscous and "
       "surface-tension limits at rest and sqrt(0.8 d / g). adaptive = the output interval as "
       "time_step, sub-stepped by the solver: mueller2003 by the library's stability limits "
-      "(docs/design.md), dfsph by its CFL step 0.4 d / v_max on the largest speed.");
+      "(docs/design.md), dfsph by its CFL step 0.4 d / v_max on the largest speed and, in deep "
+      "water, 0.45 d / sqrt(g H) (H the deepest water).");
   lines.push_back(
       "dam break, raw front RMS = the RMS of Z against the data as run; time shift dT = the shift "
       "of the run's T that fits the data best (dT > 0: the run leads), searched in [-1, 1], and "
