@@ -708,8 +708,8 @@ void compute_alpha(StageContext& ctx, DfsphFields& df) {
   // w_ij; else every neighbour is m.
   [[maybe_unused]] const float* mass = df.mass.data();
   const auto pass = [&]<bool kMasses>() {
+  // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
 #pragma omp parallel if (sn > kParallelAbove)
-    // In the shares of the candidate pass that wrote the lists (candidates.h: particle_share).
     for (auto [ii, e] = particle_share(ctx.grid); ii < e; ++ii) {
       const std::uint32_t i = std::uint32_t(ii);
       const std::uint32_t* js = lists.padded(i);

@@ -9,19 +9,14 @@
 namespace sph {
 
 MotionBounds motion_bounds(const Particles& ps) {
-  float v2 = 0, a2 = 0, high = -HUGE_VALF, low = HUGE_VALF;
+  float v2 = 0, a2 = 0;
   const std::ptrdiff_t n = std::ptrdiff_t(ps.size());
-#pragma omp parallel for reduction(max                              \
-                                   : v2, a2, high) reduction(min    \
-                                                             : low) \
-    schedule(static) if (n > kParallelAbove)
+#pragma omp parallel for reduction(max : v2, a2) schedule(static) if (n > kParallelAbove)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     v2 = std::max(v2, ps.velocity[i].squaredNorm());
     a2 = std::max(a2, ps.accel[i].squaredNorm());
-    high = std::max(high, ps.position[i].y());
-    low = std::min(low, ps.position[i].y());
   }
-  return {std::sqrt(double(v2)), std::sqrt(double(a2)), n > 0 ? double(high - low) : 0.0};
+  return {std::sqrt(double(v2)), std::sqrt(double(a2))};
 }
 
 double deepest_water(const Particles& ps, float bin_x, float bin_z, float particle_volume) {

@@ -8,7 +8,6 @@ namespace sph {
 struct MotionBounds {
   double max_speed = 0;  // m/s
   double max_accel = 0;  // m/s^2
-  double height = 0;     // the particles' extent along gravity (y), centre to centre, m
 };
 // NaN is ignored by the max reductions; the integrate check catches it.
 MotionBounds motion_bounds(const Particles& particles);

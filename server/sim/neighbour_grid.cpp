@@ -43,6 +43,7 @@ void NeighbourGrid::build(std::span<const Eigen::Vector3f> positions, float h,
   while (cells_for(s) > max_cells) s *= 1.25;
   cell_size_ = float(s);
   origin_ = lo;
+  extent_ = extent;
   for (int a = 0; a < 3; ++a) dims_[a] = int(std::floor(double(extent[a]) / s)) + 1;
   const int cells = dims_.prod();
   inv_cell_size_ = float(1.0 / s);

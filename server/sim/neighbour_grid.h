@@ -31,6 +31,8 @@ class NeighbourGrid {
   std::uint32_t cell_end(int c) const { return cell_start_[c + 1]; }
   Eigen::Vector3i dims() const { return dims_; }
   float cell_size() const { return cell_size_; }
+  // The positions' bounding box as build found it: its size along each axis.
+  Eigen::Vector3f extent() const { return extent_; }
   Eigen::Vector3i cell_coords(int c) const {
     return {c % dims_.x(), (c / dims_.x()) % dims_.y(), c / (dims_.x() * dims_.y())};
   }
@@ -48,7 +50,7 @@ class NeighbourGrid {
   std::uint32_t cell_of(const Eigen::Vector3f& p) const;
 
  private:
-  Eigen::Vector3f origin_{0, 0, 0};
+  Eigen::Vector3f origin_{0, 0, 0}, extent_{0, 0, 0};
   Eigen::Vector3i dims_{1, 1, 1};
   float cell_size_ = 1, inv_cell_size_ = 1;
   std::vector<std::uint32_t> cell_start_{0, 0};  // cell_count() + 1 prefix offsets

@@ -341,11 +341,12 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     // threshold step the particles at depth start to jitter while the water stays put; measured
     // between 0.46 and 0.67 d / sqrt(g H) for columns 0.1-0.2 m deep at d = 6.25-12.5 mm
     // (docs/performance.md, "DFSPH: deep water at rest"). The water is no deeper than the
-    // particles' extent plus their own size, so the columns are counted only when that could bind.
+    // particles' extent (the neighbour grid's, built this sub-step) plus their own size, so the
+    // columns are counted only when that could bind.
     const double g = std::abs(active.gravity);  // water on the ceiling is deep too
     const auto deep_water_limit = [&](double depth) { return 0.45 * d / std::sqrt(g * depth); };
     if (active.adaptive_time_step != 0 && g > 0 &&
-        deep_water_limit(mb.height + 2 * d) < std::min(limit, result.dt)) {
+        deep_water_limit(double(grid.extent().y()) + 2 * d) < std::min(limit, result.dt)) {
       const double depth =
           deepest_water(particles, cell.x(), cell.z(), mass() / float(active.rest_density));
       if (depth > 0) limit = std::min(limit, deep_water_limit(depth));
@@ -381,8 +382,8 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
     }
     density = density_solve(ctx, dfsph, dt, active.dfsph_density_tolerance, max_iterations, true);
     if (bodies.active()) bodies.dfsph_forces(ctx, dfsph);
+      // The integrator then takes v = v_before + dt a: the corrected velocity.
 #pragma omp parallel for schedule(static) if (sn > kParallelAbove)
-    // The integrator then takes v = v_before + dt a: the corrected velocity.
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       particles.accel[i] = (particles.velocity[i] - velocity_before[i]) / fdt;
       particles.velocity[i] = velocity_before[i];
