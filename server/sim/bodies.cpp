@@ -221,21 +221,108 @@ void Bodies::build(const SceneDesc& scene, const Eigen::Vector3f& cell, float h)
   for (const BodyDesc& body : scene.bodies) add(body);
 }
 
+void Bodies::sample_layers(std::size_t b) {
+  // Layers one spacing a thick under the surface, k = 0, 1, ... while the layer's middle,
+  // (k + 1/2) a deep, is within depth_: the layer between the offset surfaces k a and (k + 1) a
+  // deep (the last may be the core: radius 0 inside) is cut into N pieces of about a^3 each, one
+  // boundary particle at each piece's centroid weighing the piece's exact volume. A sphere's
+  // layer is a spherical shell, N points on a golden spiral at the shell's centroid radius,
+  // 3/4 (o^4 - i^4) / (o^3 - i^3) (o, i its outer and inner radii); a capsule's is a
+  // cylindrical shell cut into rings about a long, N points a ring at 2/3 (o^3 - i^3) /
+  // (o^2 - i^2), and two hemispherical shells. Each layer's spiral is turned by the golden
+  // angle from the last so the layers' points do not line up.
+  const BodyDesc& desc = bodies_[b].state.desc;
+  const float radius = desc.scale * desc.radius;
+  const float half_length = desc.shape == BodyShape::capsule ? desc.scale * desc.half_length : 0;
+  const double cell_volume = double(cell_.prod());
+  const float a = std::cbrt(cell_.prod());
+  constexpr double kPi = 3.14159265358979323846;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  const auto push = [&](const Eigen::Vector3f& p, double volume) {
+    local_.push_back(p);
+    body_of_.push_back(std::uint32_t(b));
+    compression_.push_back(0);
+    mass_ratio_.push_back(float(volume / cell_volume));
+  };
+  // n points on the unit sphere's cap z >= z_min (z_min -1: the whole sphere), equal areas each.
+  const auto spiral = [&](int n, double z_min, double turn, auto&& emit) {
+    for (int i = 0; i < n; ++i) {
+      const double z = 1.0 - (1.0 - z_min) * (i + 0.5) / n;
+      const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double phi = turn + golden * i;
+      emit(Eigen::Vector3d(rho * std::cos(phi), z, rho * std::sin(phi)));
+    }
+  };
+  const auto count = [&](double volume) { return std::max(1, int(std::lround(volume / a / a / a))); };
+  for (int k = 0;; ++k) {
+    const double outer = double(radius) - double(k) * a;
+    if (outer <= 0 || (k + 0.5) * a > double(depth_) + face_tolerance()) break;
+    const double inner = std::max(0.0, outer - a);
+    const double o3 = outer * outer * outer, i3 = inner * inner * inner;
+    const double ball = 0.75 * (o3 * outer - i3 * inner) / (o3 - i3);  // centroid radius
+    const double turn = golden * 7.0 * k;
+    // The sphere (or the capsule's two ends): hemispheres about y = +-half_length.
+    const double shell = 4.0 / 3.0 * kPi * (o3 - i3);
+    if (half_length <= 0) {
+      const int n = count(shell);
+      if (n == 1) push(Eigen::Vector3f::Zero(), shell);
+      else
+        spiral(n, -1.0, turn,
+               [&](const Eigen::Vector3d& u) { push((ball * u).cast<float>(), shell / n); });
+    } else {
+      const int n = count(0.5 * shell);
+      for (const float side : {1.0f, -1.0f}) {
+        const Eigen::Vector3f end(0, side * half_length, 0);
+        // One piece: at the hemispherical shell's centroid on the axis, 3/8 (o^4 - i^4) /
+        // (o^3 - i^3) beyond the end.
+        if (n == 1) push(end + Eigen::Vector3f(0, side * float(0.5 * ball), 0), 0.5 * shell);
+        else
+          spiral(n, 0.0, turn, [&](const Eigen::Vector3d& u) {
+            const Eigen::Vector3d q = ball * u;
+            push(end + Eigen::Vector3f(float(q.x()), side * float(q.y()), float(q.z())),
+                 0.5 * shell / n);
+          });
+      }
+      // The cylinder between the ends: rings about a long.
+      const int rings = std::max(1, int(std::lround(2 * half_length / a)));
+      const double length = 2.0 * half_length / rings;
+      const double ring = kPi * (outer * outer - inner * inner) * length;
+      const double rc = 2.0 / 3.0 * (o3 - i3) / (outer * outer - inner * inner);
+      const int m = count(ring);
+      for (int j = 0; j < rings; ++j) {
+        const float y = -half_length + float((j + 0.5) * length);
+        for (int i = 0; i < m; ++i) {
+          const double phi = turn + 2 * kPi * (i + 0.5 * (j % 2)) / m;
+          const double r = m == 1 ? 0.0 : rc;
+          push(Eigen::Vector3f(float(r * std::cos(phi)), y, float(r * std::sin(phi))), ring / m);
+        }
+      }
+    }
+  }
+}
+
 void Bodies::sample(std::size_t b) {
   const BodyGeometry& g = bodies_[b].geometry;
-  const bool box = bodies_[b].state.desc.shape == BodyShape::box;
+  const BodyShape shape = bodies_[b].state.desc.shape;
+  if (shape == BodyShape::sphere || shape == BodyShape::capsule) {
+    sample_layers(b);
+    return;
+  }
+  const bool box = shape == BodyShape::box;
   // The body's own lattice, in its own frame: points p_i = offset + i a (i integer) whose cells
   // have their centre inside the shape (or on its surface), no deeper than depth_ below it.
   //  - A box: per axis n_a = max(1, round(2 half_a / cell_a)) cells of a_a = 2 half_a / n_a
   //    tile it exactly, centred on it: the outer layer lies a_a / 2 inside every face, so the
   //    boundary's mass ends at the true face wherever the fluid's lattice falls.
-  //  - A sphere, capsule or mesh: the fluid's spacings, a = cell_, offset as the fluid's lattice
-  //    lies at the body's position when it is added (an unrotated body shares the fluid's
-  //    lattice). A curved surface cuts any lattice at every offset, so no offset is better; a
-  //    lattice centred on a sphere of radius 2.5 a instead puts 24 points 0.02 a inside its
-  //    surface, where the projection (enforce) puts the fluid, and the fluid pressed on them
-  //    drove the dragged sphere's flow wild (BodyMoves.KinematicSphereDraggedFastThroughThePool;
-  //    docs/design.md, "Solid bodies").
+  //  - A mesh: the fluid's spacings, a = cell_, offset as the fluid's lattice lies at the body's
+  //    position when it is added (an unrotated mesh shares the fluid's lattice). A sphere or
+  //    capsule is sampled in layers that follow its surface instead (sample_layers): on the
+  //    fluid's lattice, whose every offset a curved surface cuts, the volume it displaced swung
+  //    with the lattice's offset, 0.985-1.087 of a sphere's and 0.971-1.074 of a capsule's
+  //    weight in water under DFSPH (SubmergedCurvedBody.*), and a lattice centred on a sphere of
+  //    radius 2.5 a put 24 points 0.02 a inside its surface, where the projection (enforce) puts
+  //    the fluid, and drove the dragged sphere's flow wild
+  //    (BodyMoves.KinematicSphereDraggedFastThroughThePool; docs/design.md, "Solid bodies").
   // Each boundary particle weighs the fluid's mass per volume times its cell's volume:
   // m_b = (m / (cell_x cell_y cell_z)) a_x a_y a_z, rho0 a_x a_y a_z with the fluid's calibrated
   // rest density (fluid_fill.h: calibrated_mass).
@@ -1012,13 +1099,15 @@ void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
   // kg/m^3 rose 1.07 d at 0.15 and 1.5 d at 0.01 (Floating.HeavyBoxReleasedAtRestNeverRises, 0.009
   // d from 0.25 on). Farther out, the gap left is up to 1.35 d, which gravity closes under a
   // face and DFSPH beside one, but Müller's solver does not beside a face near the surface
-  // (EffectiveFace.StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox). Other unrotated
-  // shapes stand on the fluid's lattice, which the lattice partition shares between the two.
+  // (EffectiveFace.StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox). A sphere's or
+  // capsule's layers follow its surface, the outer one about a/2 inside it as a box's: the same
+  // 0.35 of a spacing. An unrotated mesh stands on the fluid's lattice, which the lattice
+  // partition shares between the two; a rotated one keeps half a spacing.
   std::vector<float> clearance;
   for (const Body& body : bodies_)
-    clearance.push_back(body.state.desc.shape == BodyShape::box ? 0.35f * cell_.minCoeff()
-                        : body.pose.rotation.isIdentity(1e-6f)  ? face_tolerance()
-                                                                : 0.5f * spacing);
+    clearance.push_back(body.state.desc.shape != BodyShape::mesh ? 0.35f * cell_.minCoeff()
+                        : body.pose.rotation.isIdentity(1e-6f)   ? face_tolerance()
+                                                                 : 0.5f * spacing);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < position.size(); ++i) {
     bool inside = false;

@@ -5,9 +5,11 @@
 // Each body is filled, in its own frame, on a lattice of its own to a depth of the kernel support
 // below its surface: the lattice points whose cell centre is inside (sample). A box's cells tile
 // it exactly, about the fluid's spacings, its outer layer half a cell inside every face, so the
-// boundary's mass ends at the true face wherever the fluid's lattice falls; a curved shape keeps
-// the fluid's spacings, placed as the fluid's lattice lies when it is added (an unrotated one
-// shares it). Each boundary particle weighs m_b = rho0 V_b, V_b its cell's volume and rho0 the
+// boundary's mass ends at the true face wherever the fluid's lattice falls; a sphere or capsule
+// in layers a spacing thick that follow its surface, each cut into pieces of about a cell with
+// one particle at each piece's centroid (sample_layers); a mesh keeps the fluid's spacings,
+// placed as the fluid's lattice lies when it is added (an unrotated one shares it). Each boundary
+// particle weighs m_b = rho0 V_b, V_b its cell's (or piece's) volume and rho0 the
 // fluid's calibrated rest density (m over the fluid's cell volume): a filled analogue of Akinci
 // et al. 2012's psi = rho0 V_b ("Versatile rigid-fluid coupling for incompressible SPH"). Every
 // sub-step the boundary particles join the wall ghosts (wall_ghosts.h) on the fluid's grid, with
@@ -150,12 +152,12 @@ class Bodies {
   void viscous_forces(StageContext& ctx);
 
   // Removes the initial fluid points inside a body or too near it, by shape: nearer a box's
-  // face than 0.35 of the smallest cell (the box's lattice is its own, its outer layer a/2
-  // inside each face; a point nearer starts compressed against it and the first density solve
-  // throws the water up: Floating.HeavyBoxReleasedAtRestNeverRises), on the surface of another
-  // unrotated shape (face_tolerance(): it shares the fluid's lattice), and nearer than
-  // spacing / 2 to a rotated curved body, whose lattice is turned against the fluid's
-  // (docs/design.md, "Solid bodies").
+  // face, a sphere's or a capsule's surface than 0.35 of the smallest cell (their outer layer
+  // lies about a/2 inside; a point nearer starts compressed against it and the first density
+  // solve throws the water up: Floating.HeavyBoxReleasedAtRestNeverRises), on the surface of an
+  // unrotated mesh (face_tolerance(): it shares the fluid's lattice), and nearer than
+  // spacing / 2 to a rotated mesh, whose lattice is turned against the fluid's (docs/design.md,
+  // "Solid bodies").
   void remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
                            std::vector<Eigen::Vector3f>& velocity, float spacing) const;
 
@@ -265,6 +267,8 @@ class Bodies {
   // Appends the boundary particles of bodies_[b], sampled on its own lattice (see the head of
   // this file), with their masses.
   void sample(std::size_t b);
+  // The same for a sphere or capsule: layers that follow its surface (see sample()).
+  void sample_layers(std::size_t b);
   // The velocity of body b's point x (box frame) relative to the box, m/s.
   Eigen::Vector3f point_velocity(std::size_t b, const Eigen::Vector3f& x_box) const;
 };

@@ -324,8 +324,10 @@ double cap_fraction(double h, double r) {
 }
 
 // A sphere of 900 kg/m^3 floats with 0.9 of its volume under the surface, the level from the
-// water's mass as above (measured 0.926 under DFSPH and 0.972 under Müller's solver, held to
-// 10%).
+// water's mass as above, averaged over 1.67-2.5 s. Its layers follow its surface (bodies.h:
+// Bodies::sample_layers). Measured 0.874 under DFSPH (0.877 at 10k and 20k particles; 0.888 after
+// 10 s, still sinking slowly) and 0.896 under Müller's solver (0.886, 0.889); held to 5%. On the
+// fluid's lattice the sphere read 0.948 (DFSPH, 5000, 4 s), 0.882 and 0.894 (10k, 20k).
 TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   const Solver solver = GetParam();
   BodyDesc sphere;
@@ -335,14 +337,14 @@ TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   sphere.radius = 0.07f;
   sphere.position = {0, 0.0f, 0};
   const double r = sphere.radius;
-  const FloatResult res = float_body(solver, sphere, 1.0, 1.2);
+  const FloatResult res = float_body(solver, sphere, 1.0, 2.5);
   const double fraction = cap_fraction(res.draft_ratio, r);
   std::printf(
       "%s: sphere 900 kg/m^3: draft %.4f m, submerged fraction %.4f (0.9), final speed "
       "%.4f m/s\n",
       solver_name(solver), res.draft_ratio, fraction, res.final_speed);
   EXPECT_EQ(res.inside, 0);
-  EXPECT_NEAR(fraction, 0.9, 0.09);
+  EXPECT_NEAR(fraction, 0.9, 0.045);
   EXPECT_LT(res.final_speed, 0.05);
 }
 

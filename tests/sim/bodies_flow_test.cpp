@@ -1,14 +1,17 @@
 // Solid bodies in the flow (bodies.h), for both solvers: no fluid particle ever ends inside a
-// body in a dam break onto it, and a submerged fixed box feels Archimedes' force and the
-// hydrostatic pressure on its bottom (docs/design.md, "Solid bodies", for the figures).
+// body in a dam break onto it or dragged and turned fast through a pool, a submerged fixed box
+// feels Archimedes' force and the hydrostatic pressure on its bottom, and a sphere and a capsule
+// Archimedes' force (docs/design.md, "Solid bodies", for the figures).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "body_test_names.h"
 #include "sph/mesh_io.h"
@@ -63,6 +66,21 @@ struct Case {
   Solver solver;
 };
 
+// The parameterised tests' cases: every shape under both solvers, named shape_solver.
+auto every_shape_and_solver() {
+  return ::testing::Values(Case{BodyShape::box, Solver::mueller2003},
+                           Case{BodyShape::box, Solver::dfsph},
+                           Case{BodyShape::sphere, Solver::mueller2003},
+                           Case{BodyShape::sphere, Solver::dfsph},
+                           Case{BodyShape::capsule, Solver::mueller2003},
+                           Case{BodyShape::capsule, Solver::dfsph},
+                           Case{BodyShape::mesh, Solver::mueller2003},
+                           Case{BodyShape::mesh, Solver::dfsph});
+}
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(to_string(info.param.shape)) + "_" + solver_name(info.param.solver);
+}
+
 class DamBreakOntoBody : public ::testing::TestWithParam<Case> {};
 
 // A column released onto a body on the floor: every step, no particle inside it (count_inside),
@@ -103,18 +121,62 @@ TEST_P(DamBreakOntoBody, NoFluidEverInsideTheBody) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
-                         ::testing::Values(Case{BodyShape::box, Solver::mueller2003},
-                                           Case{BodyShape::box, Solver::dfsph},
-                                           Case{BodyShape::sphere, Solver::mueller2003},
-                                           Case{BodyShape::sphere, Solver::dfsph},
-                                           Case{BodyShape::capsule, Solver::mueller2003},
-                                           Case{BodyShape::capsule, Solver::dfsph},
-                                           Case{BodyShape::mesh, Solver::mueller2003},
-                                           Case{BodyShape::mesh, Solver::dfsph}),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                           return std::string(to_string(info.param.shape)) + "_" +
-                                  solver_name(info.param.solver);
-                         });
+                         every_shape_and_solver(), case_name);
+
+// Each shape made kinematic and dragged at 1.5 m/s through the middle of a pool 0.2 m deep while
+// it turns at 8 rad/s (a rotated mesh and capsule as in the dam break above): after every step no
+// fluid particle is inside it, none left the box, and the fluid took momentum along the drag.
+class DraggedBody : public ::testing::TestWithParam<Case> {};
+
+TEST_P(DraggedBody, NoFluidEverInsideAShapeDraggedAndTurnedFast) {
+  const Case c = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.5f, 0.4f, 0.24f};
+  scene.blocks = {FluidBlock{{-0.25f, -0.2f, -0.12f}, {0.25f, 0.0f, 0.12f}, {0, 0, 0}}};
+  BodyDesc body = body_of(c.shape);
+  body.kind = BodyKind::kinematic;
+  body.position = {-0.13f, -0.09f, 0};
+  body.velocity = {1.5f, 0, 0};
+  body.angular_velocity = {0, 0, 8};
+  scene.bodies = {body};
+  scene.params.particle_count = 2500;
+  scene.params.solver = double(c.solver);
+  Simulation sim(scene);
+  int steps = 0, corrections = 0;
+  while (sim.time() < 0.15) {
+    const StepStats& s = sim.step();
+    ASSERT_EQ(s.body_inside, 0) << "at t = " << sim.time();
+    ASSERT_EQ(s.particles_outside, 0) << "at t = " << sim.time();
+    corrections += s.body_corrections;
+    ++steps;
+  }
+  // The fluid just ahead: the five particles nearest in front of the body's centre, within
+  // 0.03 m of its line of motion.
+  const BodyState b = sim.bodies()[0];
+  const Particles& ps = sim.particles();
+  std::vector<std::pair<float, float>> ahead;  // (distance ahead, speed along the drag)
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Eigen::Vector3f rel = ps.position[i] - b.position;
+    if (rel.x() > 0 && std::abs(rel.y()) < 0.03f && std::abs(rel.z()) < 0.03f)
+      ahead.emplace_back(rel.x(), ps.velocity[i].x());
+  }
+  ASSERT_GE(ahead.size(), 5u);
+  std::partial_sort(ahead.begin(), ahead.begin() + 5, ahead.end());
+  double ahead_speed = 0;
+  for (int i = 0; i < 5; ++i) ahead_speed += ahead[std::size_t(i)].second / 5;
+  const float turned =
+      2 * std::acos(std::min(1.0f, std::abs((b.orientation * body.orientation.inverse()).w())));
+  std::printf("%s %s: %d steps, %d projections, at x = %.3f m, turned %.2f rad, the fluid just "
+              "ahead at %.2f m/s\n",
+              std::string(to_string(c.shape)).c_str(), solver_name(c.solver), steps,
+              corrections, b.position.x(), turned, ahead_speed);
+  EXPECT_NEAR(b.position.x(), -0.13f + 1.5f * float(sim.time()), 1e-3f);  // through the pool
+  EXPECT_NEAR(turned, 8 * sim.time(), 0.01);
+  EXPECT_GT(ahead_speed, 0.3 * 1.5);  // pushed along
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, DraggedBody,
+                         every_shape_and_solver(), case_name);
 
 // Where still water settles beside a fixed box whose faces fall between the fluid's lattice
 // points (half edge 3.14 d, its bottom 2.5 d under the surface): the first layer of fluid
@@ -329,6 +391,58 @@ TEST_P(SubmergedBox, ArchimedesAndBottomPressure) {
 
 INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox, body_tests::both_solvers(),
                          body_tests::solver_param_name);
+
+// Archimedes for the curved shapes: a fixed sphere (r = 0.07 m) and capsule (r = 0.05 m, its
+// segment 0.12 m) fully under water in the tests' tank at 5000 particles (d = 0.022 m, the
+// sphere's radius 3.2 d), the fluid's force averaged over 0.8-1.6 s against rho0 g V. Their
+// layers follow the surface (bodies.h: Bodies::sample_layers), so the displaced volume is the
+// shape's at any offset of the fluid's lattice; on the fluid's lattice the sphere read 1.087
+// and the capsule 1.074 here under DFSPH (and 0.985 / 0.971 at 20k / 10k). Measured: DFSPH
+// 1.023 (sphere) and 1.026 (capsule), Müller 0.968 and 0.970; held to the 5%.
+class SubmergedCurvedBody : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SubmergedCurvedBody, FeelsTheWeightOfTheWaterItDisplaces) {
+  const Case c = GetParam();
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.5f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.25f, -0.2f}, {0.2f, 0.1f, 0.2f}, {0, 0, 0}}};
+  scene.params.particle_count = 5000;
+  scene.params.solver = double(c.solver);
+  BodyDesc body;
+  body.shape = c.shape;
+  const double pi = 3.14159265358979;
+  double volume = 0;
+  if (c.shape == BodyShape::sphere) {
+    body.radius = 0.07f;
+    volume = 4.0 / 3.0 * pi * std::pow(0.07, 3);
+  } else {
+    body.radius = 0.05f;
+    body.half_length = 0.06f;
+    volume = 4.0 / 3.0 * pi * std::pow(0.05, 3) + pi * 0.05 * 0.05 * 0.12;
+  }
+  body.position = {0, -0.08f, 0};
+  scene.bodies = {body};
+  Simulation sim(scene);
+  double sum = 0;
+  int samples = 0;
+  while (sim.time() < 1.6) {
+    ASSERT_EQ(sim.step().body_inside, 0);
+    if (sim.time() < 0.8) continue;
+    sum += sim.body_forces()[0].force.y();
+    ++samples;
+  }
+  const double ratio = sum / samples / (scene.params.rest_density * scene.params.gravity * volume);
+  std::printf("%s %s: force / (rho0 g V) = %.4f (d %.4f m)\n", std::string(to_string(c.shape)).c_str(),
+              solver_name(c.solver), ratio, sim.spacing());
+  EXPECT_NEAR(ratio, 1.0, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, SubmergedCurvedBody,
+                         ::testing::Values(Case{BodyShape::sphere, Solver::mueller2003},
+                                           Case{BodyShape::sphere, Solver::dfsph},
+                                           Case{BodyShape::capsule, Solver::mueller2003},
+                                           Case{BodyShape::capsule, Solver::dfsph}),
+                         case_name);
 
 }  // namespace
 }  // namespace sph

@@ -236,25 +236,43 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
   float highest = -1;
   for (const auto& p : in_box) highest = std::max(highest, p.y());
   EXPECT_NEAR(highest, box.position.y() + box.half_extents.y() - 0.5f * d, 1e-5f);
-  // The sphere: every particle inside, none deeper than h, neighbours d apart, and the shell's
-  // count that of the lattice cells between r - h and r (within the lattice's roughness).
+  // The sphere (Bodies::sample_layers): every particle inside, none deeper than h, two layers
+  // of it (h = 2 d), the outer one at the centroid radius of the shell r - d .. r, neighbours
+  // about d apart, and the volumes of all of them that of the shell r - 2 d .. r.
   const auto in_sphere = bodies.boundary_particles(1);
+  const auto sphere_volumes = bodies.boundary_volumes(1);
+  ASSERT_EQ(in_sphere.size(), sphere_volumes.size());
   const float r = sphere.radius;
-  for (const auto& p : in_sphere) {
-    const float s = (p - sphere.position).norm();
+  const double pi = 3.14159265358979;
+  const auto shell = [&](double outer, double inner) {
+    return 4.0 / 3.0 * pi * (std::pow(outer, 3) - std::pow(inner, 3));
+  };
+  const double outer_layer = 0.75 * (std::pow(r, 4) - std::pow(r - d, 4)) /
+                             (std::pow(r, 3) - std::pow(r - d, 3));
+  double volume = 0;
+  int outer_count = 0;
+  for (std::size_t i = 0; i < in_sphere.size(); ++i) {
+    const float s = (in_sphere[i] - sphere.position).norm();
     EXPECT_LT(s, r);
     EXPECT_GE(s, r - h - 1e-6f);
+    volume += sphere_volumes[i];
+    if (s > r - d) {
+      EXPECT_NEAR(s, outer_layer, 1e-5);
+      ++outer_count;
+    }
   }
+  EXPECT_NEAR(volume / shell(r, r - h), 1.0, 1e-5);
+  // Each piece about a cell: the outer shell holds round(its volume / d^3) of them.
+  EXPECT_EQ(outer_count, std::lround(shell(r, r - d) / std::pow(d, 3)));
   for (std::size_t i = 0; i < in_sphere.size(); i += 7) {
     float nearest = 1e9f;
     for (std::size_t j = 0; j < in_sphere.size(); ++j)
       if (j != i) nearest = std::min(nearest, (in_sphere[i] - in_sphere[j]).norm());
-    EXPECT_NEAR(nearest, d, 1e-5f);
+    EXPECT_GT(nearest, 0.5f * d);
+    EXPECT_LT(nearest, 1.3f * d);
   }
-  const double shell =
-      4.0 / 3.0 * 3.14159265 * (std::pow(r, 3) - std::pow(r - h, 3)) / std::pow(d, 3);
-  EXPECT_NEAR(double(in_sphere.size()), shell, 0.15 * shell);
-  // The fluid lattice loses exactly the points inside the bodies.
+  // The fluid lattice loses exactly the points inside the box (its faces on lattice points'
+  // cells) and those inside the sphere or within 0.35 d of it (Bodies::remove_fluid_inside).
   FluidLattice fluid = fill_fluid(scene, 8000);
   const std::size_t before = fluid.position.size();
   bodies.remove_fluid_inside(fluid.position, fluid.velocity, d);
@@ -262,9 +280,44 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
       before - fluid.position.size(), 6u * 10u * 6u + [&] {
         std::size_t inside = 0;
         for (const auto& p : fill_fluid(scene, 8000).position)
-          inside += (p - sphere.position).norm() < r;
+          inside += (p - sphere.position).norm() < r + 0.35f * d;
         return inside;
       }());
+}
+
+// A capsule's layers (Bodies::sample_layers) hold the volume of its shell h deep, inside it and
+// none deeper than h, under both the ends and the side alike.
+TEST(BodySampling, CapsuleLayersHoldTheirShellsVolume) {
+  SceneDesc scene = default_scene();
+  scene.box_size = {0.4f, 0.6f, 0.4f};
+  scene.blocks = {FluidBlock{{-0.2f, -0.3f, -0.2f}, {0.2f, 0.1f, 0.2f}, {0, 0, 0}}};
+  BodyDesc capsule;
+  capsule.shape = BodyShape::capsule;
+  capsule.radius = 0.05f;
+  capsule.half_length = 0.08f;
+  capsule.position = {0, -0.1f, 0};
+  scene.bodies = {capsule};
+  const FluidLattice lattice = fill_fluid(scene, 8000);
+  const float d = lattice.spacing, h = 2 * d;
+  Bodies bodies;
+  bodies.build(scene, lattice.cell, h);
+  const auto points = bodies.boundary_particles(0);
+  const auto volumes = bodies.boundary_volumes(0);
+  const BodyGeometry g(capsule, 0);
+  double total = 0, ends = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f local = points[i] - capsule.position;
+    const float s = g.distance(local);
+    EXPECT_LT(s, 0);
+    EXPECT_GE(s, -h - 1e-6f);
+    total += volumes[i];
+    if (std::abs(local.y()) > capsule.half_length) ends += volumes[i];
+  }
+  const double pi = 3.14159265358979, r = capsule.radius, l = 2 * capsule.half_length;
+  const double side = pi * (r * r - (r - h) * (r - h)) * l;
+  const double caps = 4.0 / 3.0 * pi * (std::pow(r, 3) - std::pow(r - h, 3));
+  EXPECT_NEAR(total / (side + caps), 1.0, 1e-5);
+  EXPECT_NEAR(ends / caps, 1.0, 1e-5);
 }
 
 // A box whose faces run through the fluid's lattice points (half edges of 3.5 d about a cell
