@@ -466,6 +466,53 @@ void Bodies::set_pose_from_state(Body& body) {
   body.pose = {body.state.orientation.toRotationMatrix(), body.state.position};
 }
 
+void Bodies::friction_velocities(StageContext& ctx, float slip) {
+  FluidFields& g = ctx.ghosts.fields;
+  const Particles& ps = ctx.particles;
+  const DensityKernel w = ctx.kernels.density;
+  const float tangential = 2 * slip - 1;
+  const std::vector<std::uint32_t> slots = body_slots(ctx.ghosts);
+  const std::ptrdiff_t count = std::ptrdiff_t(slots.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t sl = slots[std::size_t(q)];
+    const std::uint32_t e = ctx.ghosts.source[sl] & ~WallGhosts::kBodyEntry;
+    const Eigen::Vector3f vb = world_velocity_[e];
+    float sum_w = 0;
+    Eigen::Vector3f sum_v = Eigen::Vector3f::Zero();
+    fluid_near(ctx, Eigen::Vector3f(g.x[sl], g.y[sl], g.z[sl]), w.h2,
+               [&](std::uint32_t j, const Eigen::Vector3f&, float r2) {
+                 const float wj = w.value(r2);
+                 sum_w += wj;
+                 sum_v += wj * ps.velocity[j];
+               });
+    Eigen::Vector3f v = vb;
+    if (sum_w > 0) {
+      const std::uint32_t k = placed_[e];
+      const Body& body = bodies_[body_of_[k]];
+      const Eigen::Vector3f n =
+          world_from_box_ * (body.pose.rotation * body.geometry.normal(local_[k]));
+      const Eigen::Vector3f u = sum_v / sum_w - vb;
+      v = vb + tangential * (u - u.dot(n) * n);
+    }
+    g.vx[sl] = v.x();
+    g.vy[sl] = v.y();
+    g.vz[sl] = v.z();
+  }
+}
+
+void Bodies::body_velocities(StageContext& ctx) const {
+  FluidFields& g = ctx.ghosts.fields;
+  for (std::size_t sl = 0; sl < ctx.ghosts.size(); ++sl) {
+    const std::uint32_t source = ctx.ghosts.source[sl];
+    if (!(source & WallGhosts::kBodyEntry)) continue;
+    const Eigen::Vector3f& v = world_velocity_[source & ~WallGhosts::kBodyEntry];
+    g.vx[sl] = v.x();
+    g.vy[sl] = v.y();
+    g.vz[sl] = v.z();
+  }
+}
+
 void Bodies::viscous_forces(StageContext& ctx) {
   if (!(ctx.params.viscosity > 0)) return;
   const WallGhosts& gh = ctx.ghosts;

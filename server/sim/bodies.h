@@ -146,6 +146,17 @@ class Bodies {
   };
   static MassProperties mass_properties(const BodyDesc& body);
 
+  // Friction as at the walls (wall_ghosts.h: wall_slip): before the forces stage, each boundary
+  // particle's velocity in ctx.ghosts becomes the one the viscosity term sees, from the fluid
+  // around it (Adami, Hu & Adams 2012, eq. 23-24, with the walls' slip): with u the Shepard
+  // average of the fluid's velocity relative to the body point there, split along the body's
+  // outward normal n into u_n and u_t, v = v_body - u_n + (2 slip - 1) u_t. No slip (0) is
+  // Adami's 2 v_body - u, free slip (1) mirrors only the normal part, as the walls' images do.
+  // A particle with no fluid within h keeps the body's velocity. body_velocities() puts the
+  // body's own velocity back after the forces stage (DFSPH's density solve takes it in
+  // D rho / Dt).
+  void friction_velocities(StageContext& ctx, float slip);
+  void body_velocities(StageContext& ctx) const;
   // After the forces stage: the reaction of the viscosity pair term (force_stage.cpp) between
   // the fluid and each body's boundary particles is added to forces() (with_viscosity false:
   // nothing).

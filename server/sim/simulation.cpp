@@ -274,8 +274,13 @@ SubstepResult Simulation::Impl::substep(double cap, double remaining, StepStats&
   });
   if (surface_tension) timed(s, Stage::colour_field, [&] { compute_surface_tension(ctx); });
   timed(s, Stage::forces, [&] {
+    const bool friction = bodies.active() && viscosity;
+    if (friction) bodies.friction_velocities(ctx, float(active.wall_slip));
     compute_forces(ctx, viscosity, surface_tension);
-    if (bodies.active()) bodies.viscous_forces(ctx);
+    if (friction) {
+      bodies.viscous_forces(ctx);
+      bodies.body_velocities(ctx);
+    }
   });
 
   SubstepResult result{.dt = std::min(cap, remaining), .accepted = true};
@@ -368,8 +373,13 @@ SubstepResult Simulation::Impl::dfsph_substep(double cap, double remaining, Step
   timed(s, Stage::forces, [&] {
     // Non-pressure accelerations only: the solves carry the pressure (density_solve sets the
     // particles' pressure).
+    const bool friction = bodies.active() && active.viscosity > 0;
+    if (friction) bodies.friction_velocities(ctx, float(active.wall_slip));
     compute_forces(ctx, active.viscosity > 0, surface_tension, /*with_pressure=*/false);
-    if (bodies.active()) bodies.viscous_forces(ctx);
+    if (friction) {
+      bodies.viscous_forces(ctx);
+      bodies.body_velocities(ctx);  // the density solve's D rho / Dt takes the body's own
+    }
   });
   timed(s, Stage::density_solve, [&] {
     const float fdt = float(dt);

@@ -211,9 +211,9 @@ BodyDesc flat_box(float density, float bottom) {
 // the water's density is not stable upright (metacentric_height < 0; Metacentre below): it tipped
 // within a few seconds, faster or slower by the rounding of its start, and its draft from its
 // lowest corner read 0.98-1.21 (Müller) and 0.99-1.14 (DFSPH) at 5000-40,000 particles over 2 s.
-// Measured here: DFSPH 0.9882, Müller's solver 0.9207, held to the 5% and to 10% (the
-// quick report's six perturbed starts of the same box: 0.918-0.942; its full sweep reads 0.952
-// and 1.026 at 4600 and 9037 particles; docs/design.md, "Solid bodies").
+// Measured here: DFSPH 0.981, Müller's solver 0.970 (0.988 and 0.921 before the bodies took the
+// walls' slip, here free: Bodies::friction_velocities), held to the 5% and to 10%
+// (docs/design.md, "Solid bodies").
 TEST_P(Floating, BoxOfHalfTheWatersDensityFloatsAtHalfItsHeight) {
   const Solver solver = GetParam();
   const double expected = 0.5 * 0.1;
@@ -325,9 +325,11 @@ double cap_fraction(double h, double r) {
 
 // A sphere of 900 kg/m^3 floats with 0.9 of its volume under the surface, the level from the
 // water's mass as above, averaged over 1.67-2.5 s. Its layers follow its surface (bodies.h:
-// Bodies::sample_layers). Measured 0.874 under DFSPH (0.877 at 10k and 20k particles; 0.888 after
-// 10 s, still sinking slowly) and 0.896 under Müller's solver (0.886, 0.889); held to 5%. On the
-// fluid's lattice the sphere read 0.948 (DFSPH, 5000, 4 s), 0.882 and 0.894 (10k, 20k).
+// Bodies::sample_layers). Measured with the free-slip body of the parameter's default: 0.891
+// under DFSPH and 0.935 under Müller's solver (0.932 and 0.936 at 10k and 20k); with no slip
+// 0.871 and 0.879; with the body's own velocity in the viscosity (half slip) 0.874 (0.877 at 10k
+// and 20k; 0.888 after 10 s, still sinking slowly) and 0.896. Held to 5%. On the fluid's lattice
+// the sphere read 0.948 (DFSPH, 5000, 4 s), 0.882 and 0.894 (10k, 20k).
 TEST_P(Floating, SphereFloatsWithTheRightSubmergedVolume) {
   const Solver solver = GetParam();
   BodyDesc sphere;

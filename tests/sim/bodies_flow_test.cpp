@@ -397,8 +397,10 @@ INSTANTIATE_TEST_SUITE_P(Solvers, SubmergedBox, body_tests::both_solvers(),
 // sphere's radius 3.2 d), the fluid's force averaged over 0.8-1.6 s against rho0 g V. Their
 // layers follow the surface (bodies.h: Bodies::sample_layers), so the displaced volume is the
 // shape's at any offset of the fluid's lattice; on the fluid's lattice the sphere read 1.087
-// and the capsule 1.074 here under DFSPH (and 0.985 / 0.971 at 20k / 10k). Measured: DFSPH
-// 1.023 (sphere) and 1.026 (capsule), Müller 0.968 and 0.970; held to the 5%.
+// and the capsule 1.074 here under DFSPH (and 0.985 / 0.971 at 20k / 10k). Measured with the
+// parameter's free slip: DFSPH 1.025 (sphere) and 1.020 (capsule), Müller 1.011 and 0.954 (at
+// half slip, the body's own velocity in the viscosity: 1.023, 1.026, 0.968, 0.970); held to the
+// issue's 5%.
 class SubmergedCurvedBody : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SubmergedCurvedBody, FeelsTheWeightOfTheWaterItDisplaces) {

@@ -197,10 +197,13 @@ TEST_P(BodyMoves, AddedAndTeleportedBodiesLeaveNoFluidInside) {
 
 // A kinematic sphere dragged at 1.5 m/s through the pool: after every step no fluid particle is
 // inside it, the density stays bounded, and the fluid takes momentum in the direction of motion,
-// the fluid just in front of the sphere moving with it.
+// the fluid just in front of the sphere moving with it. No-slip walls and body, as the shipped
+// stirred_pool has them (free slip: the fluid took 0.18 of the displaced water's momentum under
+// DFSPH, the sphere pushing it by its pressure alone).
 TEST_P(BodyMoves, KinematicSphereDraggedFastThroughThePool) {
   const Solver solver = GetParam();
   SceneDesc scene = pool(2500, solver);
+  scene.params.wall_slip = 0;
   const float r = 0.05f, speed = 1.5f;
   scene.bodies = {sphere_at({-0.16f, -0.1f, 0}, r, BodyKind::kinematic)};
   scene.bodies[0].velocity = {speed, 0, 0};

@@ -2,10 +2,13 @@
 // a uniform speed U feels no viscous force from free-slip walls (their images slide with it) and,
 // at no slip, the force of images sliding the other way at -U, which the test sums directly from
 // the viscosity kernel: a_i = mu sum_j m (v_j - v_i) / (rho_i rho_j) lap W_visc(|x_i - x_j'|), x_j'
-// the floor's mirror image of particle j (Morris, Fox & Zhu 1997: the no-slip wall by images).
+// the floor's mirror image of particle j (Morris, Fox & Zhu 1997: the no-slip wall by images);
+// and a body's surface the same way (BodyFriction).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "kernels.h"
 #include "sph/simulation.h"
@@ -88,6 +91,58 @@ TEST(WallFriction, NoSlipWallsDragSlidingFluidByTheImagesViscosity) {
   const Sliding half = slide_along_floor(0.5, 1.0);
   EXPECT_NEAR(half.mean_ax / stuck.mean_ax, 0.5, 0.02);
 }
+
+// The same friction at a body's surface (bodies.h: Bodies::friction_velocities): fluid sliding
+// at U past a fixed plate across the middle of the box pulls the plate along +x by the viscous
+// pairs with its boundary particles, whose velocity the viscosity sees is the body's plus
+// (2 slip - 1) times the fluid's tangential velocity there: the drag goes as 1 - slip, twice at no
+// slip what the body's own velocity alone gave (slip 0.5), none at free slip but at the plate's
+// two ends, where the fluid runs into the surface and its normal velocity is the body's at any
+// slip. Measured: 5.41 N (Müller) and 6.13 N (DFSPH) at no slip, 0.512 of it at half slip, 0.025
+// at free slip. The plate's pressure force along x is what the lattice's symmetry cancels. One
+// tiny step, as above.
+double plate_drag(double slip, Solver solver) {
+  SceneDesc s = default_scene();
+  s.name = "sliding past a plate";
+  s.box_size = {0.4f, 0.2f, 0.2f};
+  s.blocks = {FluidBlock{{-0.2f, -0.1f, -0.1f}, {0.2f, 0.1f, 0.1f}, {0, 0, 0}}};
+  s.params.particle_count = 2000;  // 20 x 10 x 10
+  s.params.gravity = 0;
+  s.params.surface_tension = 0;
+  s.params.viscosity = 1.0;
+  s.params.wall_slip = slip;
+  s.params.solver = double(solver);
+  s.params.time_step = 1e-5;
+  s.params.adaptive_time_step = 0;
+  BodyDesc plate;
+  plate.shape = BodyShape::box;
+  plate.half_extents = {0.19f, 0.02f, 0.09f};
+  s.bodies = {plate};
+  Simulation sim(s);
+  for (auto& v : sim.particles_mutable().velocity) v = {0.5f, 0, 0};
+  sim.step();
+  return sim.body_forces()[0].force.x();
+}
+
+class BodyFriction : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(BodyFriction, APlateDragsSlidingFluidAsTheWallsDo) {
+  const double stuck = plate_drag(0.0, GetParam());
+  const double half = plate_drag(0.5, GetParam());
+  const double free = plate_drag(1.0, GetParam());
+  std::printf("plate's drag: %.5f N at no slip, %.5f at half slip, %.2e at free slip\n", stuck,
+              half, free);
+  ASSERT_GT(stuck, 1e-3) << "the fluid does not pull the plate along: the case tests nothing";
+  EXPECT_NEAR(half / stuck, 0.5, 0.02);
+  EXPECT_LT(std::abs(free), 0.04 * stuck);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, BodyFriction,
+                         ::testing::Values(Solver::mueller2003, Solver::dfsph),
+                         [](const ::testing::TestParamInfo<Solver>& info) {
+                           return std::string(info.param == Solver::dfsph ? "dfsph"
+                                                                          : "mueller2003");
+                         });
 
 }  // namespace
 }  // namespace sph

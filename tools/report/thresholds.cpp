@@ -144,29 +144,32 @@ constexpr Gate kGates[] = {
     // Floating box (floating_box.cpp), 4600 particles, the six adaptive runs at --perturb 0-5,
     // gated at their median plus 1.5 r. The draft from the still level the water's mass gives
     // (M / rho0 and the box's submerged part: measures.h, mass_level) over the expected 0.05 m:
-    // Müller 0.9178-0.9418, median 0.9271 (r = 0.0240); DFSPH 0.9884-0.9921, median 0.9908
-    // (r = 0.0037). The same runs as a gauge at the walls reads it (the top particles plus d/2,
-    // which stand 0.16 d (DFSPH) and 0.34 d (Müller) under the mass's level: the free surface's
-    // layers pack closer than d; docs/design.md, "Solid bodies"): Müller 0.7577-0.7942, median
-    // 0.7831 (r = 0.0365); DFSPH 0.9255-0.9318, median 0.9279 (r = 0.0063). The draft read on
-    // N d^3 instead of M / rho0 (m = 0.94 rho0 d^3 for Müller's kernels) read Müller's at
-    // 1.30. The box's largest tilt after settling, degrees: Müller 0.40-1.03, median 0.62
-    // (r = 0.63); DFSPH 0.044-0.107, median 0.081 (r = 0.063); with a face split between body and
-    // fluid by round-off (bodies.h: Bodies::face_tolerance) it tipped by 37-42 degrees. No fluid
-    // inside the box after any step.
-    {"floating_box", "draft_over_expected", 0.891, 0.963, Sweep::quick, 0, kAny,
+    // Müller 0.9394-0.9736, median 0.9630 (r = 0.0342); DFSPH 0.9711-0.9810, median 0.9747
+    // (r = 0.0099). The same runs as a gauge at the walls reads it (the top particles plus d/2,
+    // which stand under the mass's level: the free surface's layers pack closer than d;
+    // docs/design.md, "Solid bodies"): Müller 0.7789-0.8106, median 0.7947 (r = 0.0317); DFSPH
+    // 0.9123-0.9208, median 0.9162 (r = 0.0085). The box's largest tilt after settling, degrees:
+    // Müller 0.400-0.957, median 0.908 (r = 0.557); DFSPH 0.052-0.093, median 0.080 (r = 0.041).
+    // Measured in session 15, after the bodies took the walls' slip (free slip here, the
+    // parameter's default; bodies.h: Bodies::friction_velocities). With the body's own velocity
+    // in the viscosity (half slip) they were Müller 0.9178-0.9418 (gauge 0.7577-0.7942) and DFSPH
+    // 0.9884-0.9921 (gauge 0.9255-0.9318). The draft read on N d^3 instead of M / rho0
+    // (m = 0.94 rho0 d^3 for Müller's kernels) read Müller's at 1.30; with a face split between
+    // body and fluid by round-off (bodies.h: Bodies::face_tolerance) the box tipped by 37-42
+    // degrees. No fluid inside the box after any step.
+    {"floating_box", "draft_over_expected", 0.912, 1.014, Sweep::quick, 0, kAny,
      "draft / expected draft (the level from the water's mass)"},
-    {"floating_box", "gauge_draft_over_expected", 0.728, 0.838, Sweep::quick, 0, kAny,
+    {"floating_box", "gauge_draft_over_expected", 0.747, 0.842, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)"},
-    {"floating_box", "tilt_max_settled_deg", 0, 1.57, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 1.74, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)"},
-    {"floating_box", "draft_over_expected", 0.985, 0.997, Sweep::quick, 0, kAny,
+    {"floating_box", "draft_over_expected", 0.960, 0.989, Sweep::quick, 0, kAny,
      "draft / expected draft (the level from the water's mass)", "dfsph"},
-    {"floating_box", "gauge_draft_over_expected", 0.918, 0.938, Sweep::quick, 0, kAny,
+    {"floating_box", "gauge_draft_over_expected", 0.903, 0.929, Sweep::quick, 0, kAny,
      "draft / expected draft (the level at the walls)", "dfsph"},
-    {"floating_box", "tilt_max_settled_deg", 0, 0.18, Sweep::quick, 0, kAny,
+    {"floating_box", "tilt_max_settled_deg", 0, 0.141, Sweep::quick, 0, kAny,
      "largest tilt after settling (degrees)", "dfsph"},
     {"floating_box", "fluid_inside_body", 0, 0, Sweep::quick, 0, kAny,
      "fluid particles inside the box (summed over the steps)", "dfsph"},
