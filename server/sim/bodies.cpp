@@ -315,11 +315,14 @@ void Bodies::sample(std::size_t b) {
   //    tile it exactly, centred on it: the outer layer lies a_a / 2 inside every face, so the
   //    boundary's mass ends at the true face wherever the fluid's lattice falls.
   //  - A mesh: the fluid's spacings, a = cell_, offset as the fluid's lattice lies at the body's
-  //    position when it is added (an unrotated mesh shares the fluid's lattice). A sphere or
+  //    position when it is added, each cell the surface cuts kept for its part inside: one
+  //    particle at that part's centroid weighing its volume (4 x 4 x 4 sub-cells), so the mass
+  //    ends at the surface (kept whole or left out by its centre, a cut cell moved an
+  //    octahedron's weight in water to 0.92-0.99 with the lattice's offset). A sphere or
   //    capsule is sampled in layers that follow its surface instead (sample_layers): on the
   //    fluid's lattice, whose every offset a curved surface cuts, the volume it displaced swung
   //    with the lattice's offset, 0.985-1.087 of a sphere's and 0.971-1.074 of a capsule's
-  //    weight in water under DFSPH (SubmergedCurvedBody.*), and a lattice centred on a sphere of
+  //    weight in water under DFSPH (SubmergedBody.*), and a lattice centred on a sphere of
   //    radius 2.5 a put 24 points 0.02 a inside its surface, where the projection (enforce) puts
   //    the fluid, and drove the dragged sphere's flow wild
   //    (BodyMoves.KinematicSphereDraggedFastThroughThePool; docs/design.md, "Solid bodies").
@@ -337,6 +340,11 @@ void Bodies::sample(std::size_t b) {
     offset = -half_box_ - bodies_[b].state.position + 0.5f * cell_;
   }
   const float mass_ratio = a.prod() / cell_.prod();
+  // A cell whose centre is farther than half its diagonal from a mesh's surface is not cut by it.
+  const float reach = 0.5f * a.norm();
+  constexpr int kCut = 4;
+  constexpr float kCut3 = float(kCut * kCut * kCut);
+  const float sub = std::cbrt(a.prod()) / kCut;
   Eigen::Vector3i first, last;
   for (int axis = 0; axis < 3; ++axis) {
     first[axis] = int(std::floor((-g.bound()[axis] - offset[axis]) / a[axis]));
@@ -348,14 +356,41 @@ void Bodies::sample(std::size_t b) {
         const Eigen::Vector3f p =
             offset + a.cwiseProduct(Eigen::Vector3f(float(i), float(j), float(k)));
         const float s = g.distance(p);
-        // On the surface counts as inside, as for the fluid (remove_fluid_inside): the fluid's
-        // lattice points are each the body's or the fluid's.
-        if (s < face_tolerance() && s >= -depth_) {
-          local_.push_back(p);
+        if (s < -depth_) continue;
+        const auto push = [&](const Eigen::Vector3f& at, float ratio) {
+          local_.push_back(at);
           body_of_.push_back(std::uint32_t(b));
           compression_.push_back(0);
-          mass_ratio_.push_back(mass_ratio);
+          mass_ratio_.push_back(ratio);
+        };
+        if (box || s < -reach) {
+          // A box's cell (on the surface counts as inside, as for the fluid:
+          // remove_fluid_inside), or a mesh's cell wholly inside.
+          if (s < face_tolerance()) push(p, mass_ratio);
+          continue;
         }
+        if (s >= reach) continue;
+        // A mesh's cell the surface cuts: its part inside, summed over 4 x 4 x 4 sub-cells, each
+        // inside by clamp(1/2 - distance / its size, 0, 1) (exact for a face parallel to the
+        // lattice, which whole sub-cells would count in quarters of a cell), with one particle at
+        // that part's centroid weighing its volume.
+        float inside = 0;
+        int count = 0;  // the sub-cells whose centre is inside: the part's centroid
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        for (int w = 0; w < kCut; ++w)
+          for (int v = 0; v < kCut; ++v)
+            for (int u = 0; u < kCut; ++u) {
+              const Eigen::Vector3f q =
+                  p + a.cwiseProduct(Eigen::Vector3f(float(u), float(v), float(w)) / kCut -
+                                     Eigen::Vector3f::Constant(0.5f * (kCut - 1) / kCut));
+              const float sd = g.distance(q);
+              inside += std::clamp(0.5f - sd / sub, 0.0f, 1.0f);
+              if (sd < 0) {
+                ++count;
+                sum += q;
+              }
+            }
+        if (count > 0) push(sum / float(count), mass_ratio * inside / kCut3);
       }
 }
 
@@ -1138,7 +1173,7 @@ std::vector<float> Bodies::boundary_volumes(std::size_t b) const {
 }
 
 void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
-                                 std::vector<Eigen::Vector3f>& velocity, float spacing) const {
+                                 std::vector<Eigen::Vector3f>& velocity) const {
   // A box stands on a lattice of its own (its faces are its cells' faces), while the fluid's
   // lattice falls where the fill puts it: a fluid point nearer a face than 0.35 of a spacing is
   // taken out. Nearer, it starts compressed against the box's outer layer (a/2 inside the face),
@@ -1147,19 +1182,14 @@ void Bodies::remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
   // d from 0.25 on). Farther out, the gap left is up to 1.35 d, which gravity closes under a
   // face and DFSPH beside one, but Müller's solver does not beside a face near the surface
   // (EffectiveFace.StillWaterRestsHalfASpacingFromEveryFaceOfAnOffLatticeBox). A sphere's or
-  // capsule's layers follow its surface, the outer one about a/2 inside it as a box's: the same
-  // 0.35 of a spacing. An unrotated mesh stands on the fluid's lattice, which the lattice
-  // partition shares between the two; a rotated one keeps half a spacing.
-  std::vector<float> clearance;
-  for (const Body& body : bodies_)
-    clearance.push_back(body.state.desc.shape != BodyShape::mesh ? 0.35f * cell_.minCoeff()
-                        : body.pose.rotation.isIdentity(1e-6f)   ? face_tolerance()
-                                                                 : 0.5f * spacing);
+  // capsule's layers follow its surface, the outer one about a/2 inside it as a box's, and a
+  // mesh's cut cells end its mass at its surface: the same 0.35 of a spacing for every shape.
+  const float clearance = 0.35f * cell_.minCoeff();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < position.size(); ++i) {
     bool inside = false;
     for (std::size_t b = 0; b < bodies_.size() && !inside; ++b)
-      inside = contains(b, position[i], clearance[b]);
+      inside = contains(b, position[i], clearance);
     if (inside) continue;
     position[kept] = position[i];
     velocity[kept] = velocity[i];

@@ -8,7 +8,8 @@
 // boundary's mass ends at the true face wherever the fluid's lattice falls; a sphere or capsule
 // in layers a spacing thick that follow its surface, each cut into pieces of about a cell with
 // one particle at each piece's centroid (sample_layers); a mesh keeps the fluid's spacings,
-// placed as the fluid's lattice lies when it is added (an unrotated one shares it). Each boundary
+// placed as the fluid's lattice lies when it is added, each cell its surface cuts kept for its
+// part inside, at that part's centroid (sample). Each boundary
 // particle weighs m_b = rho0 V_b, V_b its cell's (or piece's) volume and rho0 the
 // fluid's calibrated rest density (m over the fluid's cell volume): a filled analogue of Akinci
 // et al. 2012's psi = rho0 V_b ("Versatile rigid-fluid coupling for incompressible SPH"). Every
@@ -162,15 +163,12 @@ class Bodies {
   // nothing).
   void viscous_forces(StageContext& ctx);
 
-  // Removes the initial fluid points inside a body or too near it, by shape: nearer a box's
-  // face, a sphere's or a capsule's surface than 0.35 of the smallest cell (their outer layer
-  // lies about a/2 inside; a point nearer starts compressed against it and the first density
-  // solve throws the water up: Floating.HeavyBoxReleasedAtRestNeverRises), on the surface of an
-  // unrotated mesh (face_tolerance(): it shares the fluid's lattice), and nearer than
-  // spacing / 2 to a rotated mesh, whose lattice is turned against the fluid's (docs/design.md,
-  // "Solid bodies").
+  // Removes the initial fluid points inside a body or nearer its surface than 0.35 of the
+  // smallest cell (the boundary's mass ends at the surface, its outer particles about a/2
+  // inside; a point nearer starts compressed against them and the first density solve throws
+  // the water up: Floating.HeavyBoxReleasedAtRestNeverRises; docs/design.md, "Solid bodies").
   void remove_fluid_inside(std::vector<Eigen::Vector3f>& position,
-                           std::vector<Eigen::Vector3f>& velocity, float spacing) const;
+                           std::vector<Eigen::Vector3f>& velocity) const;
 
   // Poses the boundary particles in the world for this sub-step's box and lists those within h
   // of the fluid's bounding box; WallGhosts::build takes them from positions()/velocities().

@@ -161,7 +161,7 @@ void Simulation::Impl::rebuild() {
   h = float(active.support_ratio) * d;
   kernels = Kernels(h);
   bodies.build(scene, lattice.cell, h);
-  if (bodies.active()) bodies.remove_fluid_inside(lattice.position, lattice.velocity, d);
+  if (bodies.active()) bodies.remove_fluid_inside(lattice.position, lattice.velocity);
   mueller_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.density);
   dfsph_mass = calibrated_mass(float(active.rest_density), lattice.cell, kernels.cubic);
   surface.reset();

@@ -20,22 +20,10 @@
 namespace sph {
 namespace {
 
+using body_tests::cube_mesh;
 using body_tests::solver_name;
 
 using body_tests::verbose;
-
-// A closed cube mesh of half size 1 about (ox, 0, 0): its centre of mass is off the origin.
-std::shared_ptr<const TriangleMesh> cube_mesh(float ox) {
-  auto mesh = std::make_shared<TriangleMesh>();
-  for (int c = 0; c < 8; ++c)
-    mesh->vertices.push_back(
-        {ox + (c & 1 ? 1.0f : -1.0f), c & 2 ? 1.0f : -1.0f, c & 4 ? 1.0f : -1.0f});
-  // Two outward triangles per face.
-  mesh->triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                     {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  check_closed(*mesh, "cube");
-  return mesh;
-}
 
 TEST(BodyMass, VolumesCentresAndInertiaOfTheShapes) {
   BodyDesc box;

@@ -275,7 +275,7 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
   // cells) and those inside the sphere or within 0.35 d of it (Bodies::remove_fluid_inside).
   FluidLattice fluid = fill_fluid(scene, 8000);
   const std::size_t before = fluid.position.size();
-  bodies.remove_fluid_inside(fluid.position, fluid.velocity, d);
+  bodies.remove_fluid_inside(fluid.position, fluid.velocity);
   EXPECT_EQ(
       before - fluid.position.size(), 6u * 10u * 6u + [&] {
         std::size_t inside = 0;
@@ -341,7 +341,7 @@ TEST(BodySampling, FacesThroughLatticePointsAreSeededAlikeOnEverySide) {
   scene.bodies = {box};
   Bodies bodies;
   bodies.build(scene, lattice.cell, h);
-  bodies.remove_fluid_inside(lattice.position, lattice.velocity, d);
+  bodies.remove_fluid_inside(lattice.position, lattice.velocity);
   const auto boundary = bodies.boundary_particles(0);
   // Mirror images across x = 0, z = 0 and the box's mid-plane y = -0.1: as many points on
   // either side of each.
