@@ -21,10 +21,9 @@ struct Sliding {
   int count = 0;
 };
 
-// A box full of fluid on the lattice sliding along +x at U, no gravity; one tiny step, so that
-// the accelerations read are those of the state set. The particles within h of the floor and
-// more than h from the other walls.
-Sliding slide_along_floor(double slip, double mu) {
+// A box full of fluid on the lattice, no gravity, one tiny step (so that the accelerations and
+// forces read are those of the state set).
+SceneDesc sliding_scene(double slip, double mu) {
   SceneDesc s = default_scene();
   s.name = "sliding";
   s.box_size = {0.4f, 0.2f, 0.2f};
@@ -36,7 +35,13 @@ Sliding slide_along_floor(double slip, double mu) {
   s.params.wall_slip = slip;
   s.params.time_step = 1e-5;
   s.params.adaptive_time_step = 0;
-  Simulation sim(s);
+  return s;
+}
+
+// The fluid sliding along +x at U: the particles within h of the floor and more than h from the
+// other walls.
+Sliding slide_along_floor(double slip, double mu) {
+  Simulation sim(sliding_scene(slip, mu));
   const float U = 0.5f;
   Particles& p = sim.particles_mutable();
   for (auto& v : p.velocity) v = {U, 0, 0};
@@ -102,18 +107,8 @@ TEST(WallFriction, NoSlipWallsDragSlidingFluidByTheImagesViscosity) {
 // at free slip. The plate's pressure force along x is what the lattice's symmetry cancels. One
 // tiny step, as above.
 double plate_drag(double slip, Solver solver) {
-  SceneDesc s = default_scene();
-  s.name = "sliding past a plate";
-  s.box_size = {0.4f, 0.2f, 0.2f};
-  s.blocks = {FluidBlock{{-0.2f, -0.1f, -0.1f}, {0.2f, 0.1f, 0.1f}, {0, 0, 0}}};
-  s.params.particle_count = 2000;  // 20 x 10 x 10
-  s.params.gravity = 0;
-  s.params.surface_tension = 0;
-  s.params.viscosity = 1.0;
-  s.params.wall_slip = slip;
+  SceneDesc s = sliding_scene(slip, 1.0);
   s.params.solver = double(solver);
-  s.params.time_step = 1e-5;
-  s.params.adaptive_time_step = 0;
   BodyDesc plate;
   plate.shape = BodyShape::box;
   plate.half_extents = {0.19f, 0.02f, 0.09f};
