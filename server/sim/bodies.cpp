@@ -253,7 +253,9 @@ void Bodies::sample_layers(std::size_t b) {
       emit(Eigen::Vector3d(rho * std::cos(phi), z, rho * std::sin(phi)));
     }
   };
-  const auto count = [&](double volume) { return std::max(1, int(std::lround(volume / a / a / a))); };
+  const auto count = [&](double volume) {
+    return std::max(1, int(std::lround(volume / a / a / a)));
+  };
   for (int k = 0;; ++k) {
     const double outer = double(radius) - double(k) * a;
     if (outer <= 0 || (k + 0.5) * a > double(depth_) + face_tolerance()) break;
@@ -265,7 +267,8 @@ void Bodies::sample_layers(std::size_t b) {
     const double shell = 4.0 / 3.0 * kPi * (o3 - i3);
     if (half_length <= 0) {
       const int n = count(shell);
-      if (n == 1) push(Eigen::Vector3f::Zero(), shell);
+      if (n == 1)
+        push(Eigen::Vector3f::Zero(), shell);
       else
         spiral(n, -1.0, turn,
                [&](const Eigen::Vector3d& u) { push((ball * u).cast<float>(), shell / n); });
@@ -275,7 +278,8 @@ void Bodies::sample_layers(std::size_t b) {
         const Eigen::Vector3f end(0, side * half_length, 0);
         // One piece: at the hemispherical shell's centroid on the axis, 3/8 (o^4 - i^4) /
         // (o^3 - i^3) beyond the end.
-        if (n == 1) push(end + Eigen::Vector3f(0, side * float(0.5 * ball), 0), 0.5 * shell);
+        if (n == 1)
+          push(end + Eigen::Vector3f(0, side * float(0.5 * ball), 0), 0.5 * shell);
         else
           spiral(n, 0.0, turn, [&](const Eigen::Vector3d& u) {
             const Eigen::Vector3d q = ball * u;

@@ -68,14 +68,11 @@ struct Case {
 
 // The parameterised tests' cases: every shape under both solvers, named shape_solver.
 auto every_shape_and_solver() {
-  return ::testing::Values(Case{BodyShape::box, Solver::mueller2003},
-                           Case{BodyShape::box, Solver::dfsph},
-                           Case{BodyShape::sphere, Solver::mueller2003},
-                           Case{BodyShape::sphere, Solver::dfsph},
-                           Case{BodyShape::capsule, Solver::mueller2003},
-                           Case{BodyShape::capsule, Solver::dfsph},
-                           Case{BodyShape::mesh, Solver::mueller2003},
-                           Case{BodyShape::mesh, Solver::dfsph});
+  return ::testing::Values(
+      Case{BodyShape::box, Solver::mueller2003}, Case{BodyShape::box, Solver::dfsph},
+      Case{BodyShape::sphere, Solver::mueller2003}, Case{BodyShape::sphere, Solver::dfsph},
+      Case{BodyShape::capsule, Solver::mueller2003}, Case{BodyShape::capsule, Solver::dfsph},
+      Case{BodyShape::mesh, Solver::mueller2003}, Case{BodyShape::mesh, Solver::dfsph});
 }
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(to_string(info.param.shape)) + "_" + solver_name(info.param.solver);
@@ -120,8 +117,7 @@ TEST_P(DamBreakOntoBody, NoFluidEverInsideTheBody) {
   EXPECT_LT(deepest, 0.5 * d);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody,
-                         every_shape_and_solver(), case_name);
+INSTANTIATE_TEST_SUITE_P(Shapes, DamBreakOntoBody, every_shape_and_solver(), case_name);
 
 // Each shape made kinematic and dragged at 1.5 m/s through the middle of a pool 0.2 m deep while
 // it turns at 8 rad/s (a rotated mesh and capsule as in the dam break above): after every step no
@@ -166,17 +162,17 @@ TEST_P(DraggedBody, NoFluidEverInsideAShapeDraggedAndTurnedFast) {
   for (int i = 0; i < 5; ++i) ahead_speed += ahead[std::size_t(i)].second / 5;
   const float turned =
       2 * std::acos(std::min(1.0f, std::abs((b.orientation * body.orientation.inverse()).w())));
-  std::printf("%s %s: %d steps, %d projections, at x = %.3f m, turned %.2f rad, the fluid just "
-              "ahead at %.2f m/s\n",
-              std::string(to_string(c.shape)).c_str(), solver_name(c.solver), steps,
-              corrections, b.position.x(), turned, ahead_speed);
+  std::printf(
+      "%s %s: %d steps, %d projections, at x = %.3f m, turned %.2f rad, the fluid just "
+      "ahead at %.2f m/s\n",
+      std::string(to_string(c.shape)).c_str(), solver_name(c.solver), steps, corrections,
+      b.position.x(), turned, ahead_speed);
   EXPECT_NEAR(b.position.x(), -0.13f + 1.5f * float(sim.time()), 1e-3f);  // through the pool
   EXPECT_NEAR(turned, 8 * sim.time(), 0.01);
   EXPECT_GT(ahead_speed, 0.3 * 1.5);  // pushed along
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, DraggedBody,
-                         every_shape_and_solver(), case_name);
+INSTANTIATE_TEST_SUITE_P(Shapes, DraggedBody, every_shape_and_solver(), case_name);
 
 // Where still water settles beside a fixed box whose faces fall between the fluid's lattice
 // points (half edge 3.14 d, its bottom 2.5 d under the surface): the first layer of fluid
@@ -445,8 +441,8 @@ TEST_P(SubmergedBody, FeelsTheWeightOfTheWaterItDisplaces) {
     ++samples;
   }
   const double ratio = sum / samples / (scene.params.rest_density * scene.params.gravity * volume);
-  std::printf("%s %s: force / (rho0 g V) = %.4f (d %.4f m)\n", std::string(to_string(c.shape)).c_str(),
-              solver_name(c.solver), ratio, sim.spacing());
+  std::printf("%s %s: force / (rho0 g V) = %.4f (d %.4f m)\n",
+              std::string(to_string(c.shape)).c_str(), solver_name(c.solver), ratio, sim.spacing());
   EXPECT_NEAR(ratio, 1.0, c.solver == Solver::dfsph ? 0.05 : 0.10);
 }
 

@@ -247,8 +247,8 @@ TEST(BodySampling, BoundaryParticlesLieInsideAtTheLatticeSpacing) {
   const auto shell = [&](double outer, double inner) {
     return 4.0 / 3.0 * pi * (std::pow(outer, 3) - std::pow(inner, 3));
   };
-  const double outer_layer = 0.75 * (std::pow(r, 4) - std::pow(r - d, 4)) /
-                             (std::pow(r, 3) - std::pow(r - d, 3));
+  const double outer_layer =
+      0.75 * (std::pow(r, 4) - std::pow(r - d, 4)) / (std::pow(r, 3) - std::pow(r - d, 3));
   double volume = 0;
   int outer_count = 0;
   for (std::size_t i = 0; i < in_sphere.size(); ++i) {
