@@ -38,6 +38,18 @@ set_tests_properties(report_floating_box_at_a_given_count PROPERTIES
                      PASS_REGULAR_EXPRESSION
                      "floating box, dfsph, 1000 particles, adaptive.*floating box dfsph [0-9]+: t = 1.8 s"
                      TIMEOUT 300)
+# The fixed bodies under water (--cases submerged) at 5000 particles under DFSPH (about 12 s):
+# --check holds each shape's force to the issue's 5% of the displaced water's weight and no
+# fluid inside it (tools/report/thresholds.cpp).
+add_test(NAME report_submerged_bodies_feel_archimedes_force
+         COMMAND sph-report --parts validation --cases submerged --solvers dfsph
+                 --submerged-particles 5000 --check
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/submerged)
+set_tests_properties(report_submerged_bodies_feel_archimedes_force PROPERTIES TIMEOUT 300)
+add_test(NAME report_refuses_a_submerged_count_of_zero
+         COMMAND sph-report --submerged-particles 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_submerged)
+set_tests_properties(report_refuses_a_submerged_count_of_zero PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--submerged-particles: Value 0 not in range")
 add_test(NAME report_refuses_a_floating_count_of_zero
          COMMAND sph-report --floating-particles 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_floating)
 set_tests_properties(report_refuses_a_floating_count_of_zero PROPERTIES

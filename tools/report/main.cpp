@@ -91,14 +91,19 @@ int main(int argc, char** argv) {
                  "5000,10000 full)")
       ->check(CLI::PositiveNumber)
       ->delimiter(',');
+  app.add_option("--submerged-particles", opt.submerged_counts,
+                 "submerged bodies' particle counts (list; adaptive step only; default none "
+                 "quick, 5000,10000 full; the quick run takes the sphere)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
   std::vector<std::string> policies;
   app.add_option("--policies", policies, "dt policies to sweep: adaptive, fixed (list)")
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed"}));
-  std::string cases = "still_water,dam_break,droplet,floating_box";
+  std::string cases = "still_water,dam_break,droplet,floating_box,submerged";
   app.add_option("--cases", cases,
                  "comma-separated subset of the validation cases: still_water, dam_break, "
-                 "droplet, floating_box")
+                 "droplet, floating_box, submerged (the fixed bodies under water)")
       ->capture_default_str();
   std::string solvers = "mueller2003,dfsph";
   app.add_option("--solvers", solvers,
@@ -162,7 +167,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  opt.still_water = opt.dam_break = opt.droplet = opt.floating_box = false;
+  opt.still_water = opt.dam_break = opt.droplet = opt.floating_box = opt.submerged = false;
   {
     std::istringstream case_list(cases);
     for (std::string name; std::getline(case_list, name, ',');) {
@@ -174,9 +179,11 @@ int main(int argc, char** argv) {
         opt.droplet = true;
       else if (name == "floating_box")
         opt.floating_box = true;
+      else if (name == "submerged")
+        opt.submerged = true;
       else {
         std::cerr << "sph-report: --cases: unknown case '" << name
-                  << "' (known: still_water, dam_break, droplet, floating_box)\n";
+                  << "' (known: still_water, dam_break, droplet, floating_box, submerged)\n";
         return 2;
       }
     }

@@ -19,6 +19,7 @@ struct Plan {
   std::vector<DamBreakConfig> dam;
   std::vector<DropletConfig> drop;
   std::vector<FloatingBoxConfig> floating;
+  std::vector<SubmergedBodyConfig> submerged;
   std::vector<double> dt_stiffness;
   int dt_particles = 1000;
   int dt_steps = 300;
@@ -80,6 +81,14 @@ Plan make_plan(const SweepOptions& o) {
     floating.settle_time = 1.2;
     floating.end_time = 1.8;
     add_runs(plan.floating, floating, {5000, 10000}, 0);
+    // Archimedes for the three primitives at d = 0.022 and 0.018 m (the quick run has none).
+    for (const BodyShape shape : {BodyShape::box, BodyShape::sphere, BodyShape::capsule}) {
+      SubmergedBodyConfig c;
+      c.perturb_seed = o.perturb_seed;
+      c.shape = shape;
+      c.radius = shape == BodyShape::box ? 0.06 : shape == BodyShape::sphere ? 0.07 : 0.05;
+      add_runs(plan.submerged, c, {5000, 10000}, 0);
+    }
     plan.dt_stiffness = {1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
     plan.dt_steps = 200;
   }
@@ -112,7 +121,20 @@ Plan make_plan(const SweepOptions& o) {
   if (!o.still_water) plan.still.clear();
   if (!o.dam_break) plan.dam.clear();
   if (!o.droplet) plan.drop.clear();
+  if (!o.submerged_counts.empty()) {
+    // Each shape of the plan (or, in the quick run, the sphere) at the counts given.
+    std::vector<SubmergedBodyConfig> shapes;
+    for (const auto& c : plan.submerged)
+      if (c.particles == plan.submerged.front().particles) shapes.push_back(c);
+    if (shapes.empty()) shapes.push_back(SubmergedBodyConfig{});
+    plan.submerged.clear();
+    for (auto c : shapes) {
+      c.perturb_seed = o.perturb_seed;
+      add_runs(plan.submerged, c, o.submerged_counts, 0);
+    }
+  }
   if (!o.floating_box) plan.floating.clear();
+  if (!o.submerged) plan.submerged.clear();
   // Every run once per solver, the solvers in the order asked for.
   auto per_solver = [&](auto& configs) {
     const auto base = configs;
@@ -127,6 +149,7 @@ Plan make_plan(const SweepOptions& o) {
   per_solver(plan.dam);
   per_solver(plan.drop);
   per_solver(plan.floating);
+  per_solver(plan.submerged);
   // DFSPH's dam break has counts of its own: --dfsph-dam-particles, or in the full sweep (without
   // --dam-particles) 1k-32k, where the issue's targets and the peer's figures are (issue 14).
   std::vector<int> dfsph_counts = o.dfsph_dam_counts;
@@ -220,6 +243,21 @@ std::vector<std::string> setup_lines(const Plan& plan) {
          "those columns (wall_pressure_slope_over_rho0_g its slope); tilt_max_settled_deg: the "
          "box's largest tilt.";
     lines.push_back(s.str());
+    s.str("");
+  }
+  if (!plan.submerged.empty()) {
+    const auto& c = plan.submerged.front();
+    s << "submerged_box, submerged_sphere, submerged_capsule: a fixed body (docs/design.md, "
+         "\"Solid bodies\"), a cube of 0.12 m, a sphere of radius 0.07 m or a capsule of radius "
+         "0.05 m with a segment of 0.12 m, its centre "
+      << c.water_top - c.centre_y << " m under the surface of still water "
+      << c.water_top + 0.5 * c.tank_height << " m deep in a tank " << c.tank_width
+      << " m square; table defaults except sigma = 0; the fluid's vertical force on it averaged "
+         "from t = "
+      << c.settle_time << " to " << c.end_time
+      << " s; error = |F / (rho0 g V) - 1| (Archimedes); sideways_force_max_over_weight: the "
+         "largest horizontal force over the same time.";
+    lines.push_back(s.str());
   }
   lines.push_back(
       "fixed dt = one constant step predicted before the run, with adaptive_time_step = 0: for "
@@ -288,6 +326,11 @@ void run_validation(const SweepOptions& o, const Plan& plan, Report& report, std
   for (const auto& c : plan.floating) {
     announce("floating box", c);
     report.cases.push_back(run_floating_box(c, progress));
+    saved();
+  }
+  for (const auto& c : plan.submerged) {
+    announce(submerged_case_name(c.shape), c);
+    report.cases.push_back(run_submerged_body(c, progress));
     saved();
   }
 }

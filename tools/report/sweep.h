@@ -14,7 +14,8 @@ struct SweepOptions {
   bool check = false;
   bool validation = false, stability = false, dt_study = false, scenes = false;
   // Which validation cases run (--cases).
-  bool still_water = true, dam_break = true, droplet = true, floating_box = true;
+  bool still_water = true, dam_break = true, droplet = true, floating_box = true,
+       submerged = true;
   std::string out_dir;
   std::string reference_csv;
   std::string scene_dir;
@@ -27,6 +28,9 @@ struct SweepOptions {
   std::vector<int> still_counts, dam_counts, drop_counts;
   // The floating box's counts (its runs take the adaptive step only).
   std::vector<int> floating_counts;
+  // The submerged bodies' counts (adaptive step only; the full sweep's three shapes, or the
+  // sphere in the quick run, which otherwise has none).
+  std::vector<int> submerged_counts;
   // DFSPH's dam-break counts (empty: in the full sweep without dam_counts 1k-32k, otherwise
   // dam_counts or the plan's).
   std::vector<int> dfsph_dam_counts;

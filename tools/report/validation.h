@@ -141,6 +141,31 @@ struct FloatingBoxConfig {
 };
 CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progress);
 
+// A fixed body fully under still water (submerged_body.cpp): the fluid's vertical force on it,
+// averaged from settle_time to end_time, against the weight of the water it displaces, rho0 g V
+// (Archimedes). A sphere of `radius`, a capsule of `radius` with a segment 2 half_length along
+// y, or a box: a cube of edge 2 radius. The tank and the body as in tests/sim/bodies_flow_test.cpp
+// (SubmergedBody): water 0.35 m deep, the body's centre 0.18 m under its surface.
+struct SubmergedBodyConfig {
+  int particles = 5000;
+  unsigned perturb_seed = 0;  // perturb_positions after seeding
+  DtPolicy policy = DtPolicy::adaptive;
+  double solver = 0;  // the parameter `solver`: 0 mueller2003, 1 dfsph
+  BodyShape shape = BodyShape::sphere;
+  double radius = 0.07;        // m (a capsule's 0.05, a cube's half edge 0.06: see sweep.cpp)
+  double half_length = 0.06;   // a capsule's, m
+  double tank_width = 0.4;     // m, square
+  double tank_height = 0.5;    // m
+  double water_top = 0.1;      // m, the tank's centre at 0
+  double centre_y = -0.08;     // the body's centre, m
+  double rest_density = 1000;  // rho0
+  double settle_time = 0.8;    // s
+  double end_time = 1.6;       // s
+};
+CaseResult run_submerged_body(const SubmergedBodyConfig& config, std::ostream& progress);
+// The case's name in the results: submerged_box, submerged_sphere or submerged_capsule.
+const char* submerged_case_name(BodyShape shape);
+
 // omega^2 = 8 sigma / (rho R^3): the l = 2 mode of an inviscid drop (Rayleigh 1879, Lamb 1932).
 double droplet_omega(double sigma, double rho, double radius);
 
