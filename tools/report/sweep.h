@@ -14,8 +14,7 @@ struct SweepOptions {
   bool check = false;
   bool validation = false, stability = false, dt_study = false, scenes = false;
   // Which validation cases run (--cases).
-  bool still_water = true, dam_break = true, droplet = true, floating_box = true,
-       submerged = true;
+  bool still_water = true, dam_break = true, droplet = true, floating_box = true, submerged = true;
   std::string out_dir;
   std::string reference_csv;
   std::string scene_dir;

@@ -175,11 +175,12 @@ constexpr Gate kGates[] = {
      "fluid particles inside the box (summed over the steps)", "dfsph"},
 
     // The fixed bodies under water (submerged_body.cpp), 5000 and 10,000 particles, adaptive:
-    // the Archimedes figure itself, not a measured spread. Force over rho0 g V, measured
-    // by tests/sim's driver of the same scene: DFSPH box 0.987 / 0.971, sphere 1.025 / 1.012,
-    // capsule 1.020 / 1.007, held to 5%; Müller's solver box 0.937 / 0.915, sphere 1.011,
-    // capsule 0.954, held to 10% (its figures in this tank scatter with the resolution by more
-    // than the shape does; docs/design.md, "Solid bodies"). No fluid inside after any step.
+    // the Archimedes figure itself, not a measured spread. Force over rho0 g V in the
+    // full sweep (docs/report, fb61027) at 5000 / 10,000: DFSPH box 0.987 / 0.971, sphere 1.025 /
+    // 1.012, capsule 1.020 / 1.007, held to 5%; Müller's solver box 0.937 / 0.915, sphere 1.011 /
+    // 0.946, capsule 0.954 / 0.984, held to 10% (its figures in this tank scatter with the
+    // resolution by more than the shape does; docs/design.md, "Solid bodies"). No fluid inside
+    // after any step.
     {"submerged_box", "error", 0, 0.05, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|", "dfsph"},
     {"submerged_sphere", "error", 0, 0.05, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|",
      "dfsph"},
