@@ -321,8 +321,9 @@ void Bodies::sample(std::size_t b) {
   //  - A mesh: the fluid's spacings, a = cell_, offset as the fluid's lattice lies at the body's
   //    position when it is added, each cell the surface cuts kept for its part inside: one
   //    particle at that part's centroid weighing its volume (4 x 4 x 4 sub-cells), so the mass
-  //    ends at the surface (kept whole or left out by its centre, a cut cell moved an
-  //    octahedron's weight in water to 0.92-0.99 with the lattice's offset). A sphere or
+  //    ends at the surface (kept whole or left out by its centre, a cut cell moved a fixed
+  //    octahedron's weight in water to 0.92-0.99 and a turned cube's to 0.77-1.33 with the
+  //    lattice's offset: SubmergedBody.*). A sphere or
   //    capsule is sampled in layers that follow its surface instead (sample_layers): on the
   //    fluid's lattice, whose every offset a curved surface cuts, the volume it displaced swung
   //    with the lattice's offset, 0.985-1.087 of a sphere's and 0.971-1.074 of a capsule's

@@ -149,13 +149,14 @@ class Bodies {
 
   // Friction as at the walls (wall_ghosts.h: wall_slip): before the forces stage, each boundary
   // particle's velocity in ctx.ghosts becomes the one the viscosity term sees, from the fluid
-  // around it (Adami, Hu & Adams 2012, eq. 23-24, with the walls' slip): with u the Shepard
-  // average of the fluid's velocity relative to the body point there, split along the body's
-  // outward normal n into u_n and u_t, v = v_body - u_n + (2 slip - 1) u_t. No slip (0) is
-  // Adami's 2 v_body - u, free slip (1) mirrors only the normal part, as the walls' images do.
-  // A particle with no fluid within h keeps the body's velocity. body_velocities() puts the
-  // body's own velocity back after the forces stage (DFSPH's density solve takes it in
-  // D rho / Dt).
+  // around it (after Adami, Hu & Adams 2012, eq. 23-24, with the walls' slip): with u_t the
+  // tangential part (along the body's outward normal there) of the Shepard average of the
+  // fluid's velocity relative to the body point, v = v_body + (2 slip - 1) u_t. No slip (0) is
+  // Adami's 2 v_body - u for the tangential part, free slip (1) moves with the fluid along the
+  // surface; the normal part stays the body's (mirroring it as the walls' images do moved
+  // Müller's static figures: docs/design.md, "Friction at a body's surface"). A particle with
+  // no fluid within h keeps the body's velocity. body_velocities() puts the body's own velocity
+  // back after the forces stage (DFSPH's density solve takes it in D rho / Dt).
   void friction_velocities(StageContext& ctx, float slip);
   void body_velocities(StageContext& ctx) const;
   // After the forces stage: the reaction of the viscosity pair term (force_stage.cpp) between
