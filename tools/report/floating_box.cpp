@@ -123,13 +123,7 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
       next_report += 0.2;
     }
   }
-  out.health = run.health();
-  if (out.health.non_finite || samples == 0) {
-    out.ok = false;
-    out.note = out.health.non_finite ? "non-finite value" : "no sample after settling";
-    out.error = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
+  if (!take_health(out, run.health(), samples)) return out;
   const double mean = sum / double(samples);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double spread = std::sqrt(std::max(0.0, sum2 / double(samples) - mean * mean));
@@ -149,8 +143,7 @@ CaseResult run_floating_box(const FloatingBoxConfig& config, std::ostream& progr
       {"fluid_inside_body", double(inside)},
       {"h", sim.support_radius()},
   };
-  if (inside > 0) out.ok = false, out.note += " fluid inside the body";
-  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+  flag_body_failures(out, inside);
   return out;
 }
 

@@ -46,6 +46,20 @@ double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_
   return dt;
 }
 
+bool take_health(CaseResult& out, const Health& health, long samples) {
+  out.health = health;
+  if (!health.non_finite && samples > 0) return true;
+  out.ok = false;
+  out.note = health.non_finite ? "non-finite value" : "no sample after settling";
+  out.error = std::numeric_limits<double>::quiet_NaN();
+  return false;
+}
+
+void flag_body_failures(CaseResult& out, int fluid_inside) {
+  if (fluid_inside > 0) out.ok = false, out.note += " fluid inside the body";
+  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+}
+
 void perturb_positions(Simulation& sim, unsigned seed) {
   if (seed == 0) return;
   std::mt19937 rng(seed);
@@ -141,13 +155,7 @@ CaseResult run_still_water(const StillWaterConfig& config, std::ostream& progres
       next_report += 0.1;
     }
   }
-  out.health = run.health();
-  if (out.health.non_finite || samples == 0) {
-    out.ok = false;
-    out.note = out.health.non_finite ? "non-finite value" : "no sample after settling";
-    out.error = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
+  if (!take_health(out, run.health(), samples)) return out;
   try {
     const auto r = profile.result();
     out.error = r.pressure_rms;

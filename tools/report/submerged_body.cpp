@@ -2,7 +2,6 @@
 // rho0 g V. The body is a static one (server/sim/bodies.h; docs/design.md, "Solid bodies"): the
 // fluid's force on it is the reaction of the boundary particles' pressure and viscous pairs.
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <ostream>
 
@@ -102,13 +101,7 @@ CaseResult run_submerged_body(const SubmergedBodyConfig& config, std::ostream& p
       next_report += 0.4;
     }
   }
-  out.health = run.health();
-  if (out.health.non_finite || samples == 0) {
-    out.ok = false;
-    out.note = out.health.non_finite ? "non-finite value" : "no sample after settling";
-    out.error = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
+  if (!take_health(out, run.health(), samples)) return out;
   const double mean = sum / double(samples);
   const double spread = std::sqrt(std::max(0.0, sum2 / double(samples) - mean * mean));
   out.error = std::abs(mean / weight - 1);
@@ -121,8 +114,7 @@ CaseResult run_submerged_body(const SubmergedBodyConfig& config, std::ostream& p
       {"fluid_inside_body", double(inside)},
       {"h", sim.support_radius()},
   };
-  if (inside > 0) out.ok = false, out.note += " fluid inside the body";
-  if (out.health.max_outside > 0) out.ok = false, out.note += " particles outside the box";
+  flag_body_failures(out, inside);
   return out;
 }
 

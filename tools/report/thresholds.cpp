@@ -179,8 +179,8 @@ constexpr Gate kGates[] = {
     // full sweep (docs/report, fb61027) at 5000 / 10,000: DFSPH box 0.987 / 0.971, sphere 1.025 /
     // 1.012, capsule 1.020 / 1.007, held to 5%; Müller's solver box 0.937 / 0.915, sphere 1.011 /
     // 0.946, capsule 0.954 / 0.984, held to 10% (its figures in this tank scatter with the
-    // resolution by more than the shape does; docs/design.md, "Solid bodies"). No fluid inside
-    // after any step.
+    // resolution by more than the shape does; docs/design.md, "Solid bodies"). Fluid inside
+    // after a step fails the case itself (flag_body_failures), which check_case holds.
     {"submerged_box", "error", 0, 0.05, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|", "dfsph"},
     {"submerged_sphere", "error", 0, 0.05, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|",
      "dfsph"},
@@ -189,18 +189,6 @@ constexpr Gate kGates[] = {
     {"submerged_box", "error", 0, 0.10, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|"},
     {"submerged_sphere", "error", 0, 0.10, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|"},
     {"submerged_capsule", "error", 0, 0.10, Sweep::both, 4000, kAny, "|F / (rho0 g V) - 1|"},
-    {"submerged_box", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)", "dfsph"},
-    {"submerged_sphere", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)", "dfsph"},
-    {"submerged_capsule", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)", "dfsph"},
-    {"submerged_box", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)"},
-    {"submerged_sphere", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)"},
-    {"submerged_capsule", "fluid_inside_body", 0, 0, Sweep::both, 0, kAny,
-     "fluid particles inside the body (summed over the steps)"},
 
     // DFSPH, quick run only (the full sweep's DFSPH figures are in docs/report, not gated yet),
     // at 468/637/461 particles; the same method: twelve runs, --perturb 0-5 at both policies,

@@ -43,7 +43,7 @@ double apply_dt_policy(DtPolicy policy, const DtScales& scales, double adaptive_
                        Parameters& params);
 
 struct CaseResult {
-  std::string case_name;  // still_water, dam_break, droplet, floating_box
+  std::string case_name;  // still_water, dam_break, droplet, floating_box, submerged_*
   int requested_particles = 0;
   int particles = 0;                   // as seeded by the library
   std::string solver = "mueller2003";  // the parameter `solver` the run used, by name
@@ -57,6 +57,13 @@ struct CaseResult {
   std::string note;  // why it failed, or remarks
   double measure(const std::string& name) const;  // NaN when absent
 };
+
+// Takes the run's health into out; when the run went non-finite or took no sample after
+// settling, marks the case failed (error NaN, the reason in note) and returns false.
+bool take_health(CaseResult& out, const Health& health, long samples);
+// A case with a body: marks it failed when fluid was inside the body after a step (fluid_inside,
+// summed over the steps) or particles left the box.
+void flag_body_failures(CaseResult& out, int fluid_inside);
 
 struct StillWaterConfig {
   int particles = 2000;
